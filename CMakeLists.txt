@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(Raster VERSION 0.1.0 DESCRIPTION "A SIMD software rasterizer" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RASTER_WERROR "Treat warnings as errors" OFF)
+option(RASTER_BUILD_TESTS "Build the tests" ON)
+option(RASTER_BUILD_BENCH "Build the benchmarks" ON)
+option(RASTER_BUILD_DEMOS "Build the demos" ON)
+
+# Warnings and floating-point rules are INTERFACE targets, never global flags.
+# -ffp-contract=off: no silent fused multiply-adds, so depth (computed with
+# the same float operations in every backend) is bit-identical across ISAs.
+add_library(raster_build_flags INTERFACE)
+target_compile_options(raster_build_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
+  $<$<BOOL:${RASTER_WERROR}>:-Werror>)
+
+set(RASTER_SANITIZE "" CACHE STRING "Sanitizers to build everything with: address,undefined or thread")
+if(RASTER_SANITIZE)
+  target_compile_options(raster_build_flags INTERFACE
+    -fsanitize=${RASTER_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(raster_build_flags INTERFACE -fsanitize=${RASTER_SANITIZE})
+endif()
+
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+add_subdirectory(math)
+add_subdirectory(raster)
+add_subdirectory(cli)
+if(RASTER_BUILD_DEMOS)
+  add_subdirectory(demos)
+endif()
+
+if(RASTER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# Demo programs; see README.md.

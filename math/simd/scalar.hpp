@@ -1,0 +1,79 @@
+// Width-1 lanes: the scalar reference implementation of lanes.hpp. Plain C++,
+// exact library functions (std::sqrt, division), so the scalar backend is the
+// ground truth for the SIMD ones.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "math/simd/lanes.hpp"
+
+namespace raster::simd {
+
+template <> struct vbool<1> {
+    bool v;
+    vbool() = default;
+    constexpr vbool(bool b) : v(b) {}
+    friend vbool operator&(vbool a, vbool b) { return a.v && b.v; }
+    friend vbool operator|(vbool a, vbool b) { return a.v || b.v; }
+    friend vbool andnot(vbool a, vbool b) { return !a.v && b.v; }  // ~a & b
+    friend bool any(vbool a) { return a.v; }
+    friend bool all(vbool a) { return a.v; }
+    friend std::uint32_t bits(vbool a) { return a.v ? 1u : 0u; }
+};
+
+template <> struct vfloat<1> {
+    static constexpr int width = 1;
+    float v;
+    vfloat() = default;
+    constexpr vfloat(float f) : v(f) {}
+    static vfloat load(const float* p) { return *p; }
+    void store(float* p) const { *p = v; }
+
+    friend vfloat operator+(vfloat a, vfloat b) { return a.v + b.v; }
+    friend vfloat operator-(vfloat a, vfloat b) { return a.v - b.v; }
+    friend vfloat operator*(vfloat a, vfloat b) { return a.v * b.v; }
+    friend vfloat operator/(vfloat a, vfloat b) { return a.v / b.v; }
+    friend vfloat operator-(vfloat a) { return -a.v; }
+    vfloat& operator+=(vfloat b) { v += b.v; return *this; }
+    vfloat& operator*=(vfloat b) { v *= b.v; return *this; }
+    friend vbool<1> operator<(vfloat a, vfloat b) { return a.v < b.v; }
+    friend vbool<1> operator<=(vfloat a, vfloat b) { return a.v <= b.v; }
+    friend vbool<1> operator>(vfloat a, vfloat b) { return a.v > b.v; }
+    friend vbool<1> operator>=(vfloat a, vfloat b) { return a.v >= b.v; }
+    friend vfloat min(vfloat a, vfloat b) { return std::min(a.v, b.v); }
+    friend vfloat max(vfloat a, vfloat b) { return std::max(a.v, b.v); }
+    friend vfloat abs(vfloat a) { return std::fabs(a.v); }
+    friend vfloat sqrt(vfloat a) { return std::sqrt(a.v); }
+    friend vfloat rcp(vfloat a) { return 1.0f / a.v; }
+    friend vfloat rsqrt(vfloat a) { return 1.0f / std::sqrt(a.v); }
+    friend vfloat pow(vfloat a, vfloat b) { return std::pow(a.v, b.v); }
+    friend vfloat select(vbool<1> m, vfloat a, vfloat b) { return m.v ? a : b; }
+    friend void store_masked(float* p, vbool<1> m, vfloat a) { if (m.v) *p = a.v; }
+};
+
+template <> struct vint<1> {
+    static constexpr int width = 1;
+    std::int32_t v;
+    vint() = default;
+    constexpr vint(std::int32_t i) : v(i) {}
+    static vint load(const std::int32_t* p) { return *p; }
+
+    // Wrapping arithmetic, as the SIMD instructions do (no signed-overflow UB).
+    friend vint operator+(vint a, vint b) { return std::int32_t(std::uint32_t(a.v) + std::uint32_t(b.v)); }
+    friend vint operator-(vint a, vint b) { return std::int32_t(std::uint32_t(a.v) - std::uint32_t(b.v)); }
+    friend vint operator*(vint a, vint b) { return std::int32_t(std::uint32_t(a.v) * std::uint32_t(b.v)); }
+    friend vint operator|(vint a, vint b) { return a.v | b.v; }
+    friend vint operator&(vint a, vint b) { return a.v & b.v; }
+    friend vint operator<<(vint a, int s) { return std::int32_t(std::uint32_t(a.v) << s); }
+    friend vbool<1> operator>=(vint a, vint b) { return a.v >= b.v; }
+    friend vbool<1> operator<(vint a, vint b) { return a.v < b.v; }
+    friend vfloat<1> to_float(vint a) { return static_cast<float>(a.v); }
+    friend void store_masked(std::uint32_t* p, vbool<1> m, vint a) { if (m.v) *p = std::uint32_t(a.v); }
+};
+
+// Round to nearest, ties to even, as cvtps2dq does under the default MXCSR.
+inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std::nearbyint(a.v)); }
+
+}  // namespace raster::simd

@@ -1,0 +1,64 @@
+// Mesh sources: Wavefront OBJ files and the scene format's procedural
+// primitives, built exactly as docs/scene-format.md specifies so that two
+// renderers of one scene draw the same triangles.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include "raster/error.hpp"
+#include "raster/types.hpp"
+
+namespace raster {
+
+// Reads `v`, `vn` and `f` records (other records are skipped); polygons are
+// triangulated as fans from their first vertex; negative (relative) indices
+// are resolved. When every face gives normals, the output has one vertex per
+// distinct (position, normal) pair; otherwise (no normals, or only some faces
+// have them) it keeps one vertex per `v` record and gets smooth area-weighted
+// normals, ignoring the file's. Throws InputError("FILE", "line N", ...) for a
+// malformed record or an index out of range, InputError("FILE", "open", ...)
+// if the file cannot be read.
+Mesh load_obj(const std::filesystem::path& file);
+Mesh parse_obj(const std::string& text, const std::string& file_name);
+
+// Smooth, area-weighted vertex normals (positions and indices must be set):
+// each vertex gets the normalized sum of the un-normalized cross products of
+// its triangles, or (0, 1, 0) if that sum is zero. Throws raster::Error if an
+// index is out of range.
+void compute_vertex_normals(Mesh& mesh);
+
+// Thrown by the make_* functions for an argument out of range. what() reads
+// "make_sphere: stacks: expected an integer from 2 to 16384, got 1"; the
+// scene reader turns it into an InputError at the JSON path of parameter(),
+// quoting the value as the file spells it.
+class PrimitiveArgumentError : public Error {
+public:
+    PrimitiveArgumentError(const std::string& function, std::string parameter, std::string expected,
+                           const std::string& got)
+        : Error(function + ": " + parameter + ": " + expected + ", got " + got),
+          parameter_(std::move(parameter)), expected_(std::move(expected)) {}
+
+    const std::string& parameter() const { return parameter_; }  // named as in the scene format
+    const std::string& expected() const { return expected_; }    // "expected ..."
+
+private:
+    std::string parameter_, expected_;
+};
+
+// Grid resolution limits of the primitives. The upper bound keeps every vertex
+// index of the largest grid, (16384 + 1)^2, well inside 32 bits.
+inline constexpr int min_sphere_stacks = 2;  // one stack would be all poles
+inline constexpr int min_segments = 3;       // sphere slices, torus rings and sides
+inline constexpr int min_plane_divisions = 1;
+inline constexpr int max_segments = 16384;
+
+// Built as docs/scene-format.md, "Procedural primitives" says; sizes must be
+// finite and > 0. Throw PrimitiveArgumentError otherwise.
+Mesh make_sphere(float radius, int stacks, int slices);
+Mesh make_plane(float size, int divisions);
+Mesh make_cube(float size);
+Mesh make_torus(float major, float minor, int rings, int sides);
+
+}  // namespace raster

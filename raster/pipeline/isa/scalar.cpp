@@ -1,0 +1,19 @@
+// The scalar backend: the kernel over width-1 lanes, plain C++. It is the
+// reference the SIMD backends are tested against, and the fallback.
+#include <algorithm>
+#include <cstdint>
+
+#include "math/simd/scalar.hpp"
+#include "pipeline/rasterize.hpp"
+
+namespace raster::pipeline {
+namespace isa_scalar {
+#include "pipeline/rasterize.inl"
+}  // namespace isa_scalar
+
+const Backend& scalar_backend() {
+    static const Backend backend{"scalar", &isa_scalar::rasterize_tile_lanes<1>};
+    return backend;
+}
+
+}  // namespace raster::pipeline

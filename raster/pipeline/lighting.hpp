@@ -1,0 +1,128 @@
+// The local lighting equation of docs/scene-format.md, written once over lane
+// types so the vertex stage (Gouraud), setup (flat) and the fragment stage
+// (Phong) of every ISA evaluate the same formula:
+//
+//   I = emission + sum_ambient(R_a * color)
+//       + sum_i f*s * (R_a*A_i + R_d*D_i*max(0, n.l) + R_s*S_i*spec)
+//
+// f = 1 / (a + b d + c d^2) for point and spot lights (1 for directional),
+// s = max(0, -l.s_dir)^exponent inside the spot cone and 0 outside (1 for
+// non-spots); spec = max(0, r.v)^shininess (Phong) or max(0, n.h)^shininess
+// (Blinn-Phong), and 0 where n.l <= 0. Two-sided lighting flips n toward each
+// light before both terms.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "math/simd/lanes.hpp"
+#include "raster/types.hpp"
+
+namespace raster::pipeline {
+
+// One non-ambient light with the material's colors folded in (built once per
+// draw, so the per-pixel loop multiplies nothing it does not have to).
+struct ShadeLight {
+    LightType type = LightType::directional;
+    glm::vec3 position{0.0f};
+    glm::vec3 to_light{0.0f};   // directional: unit vector toward the light
+    glm::vec3 spot_direction{0.0f};
+    glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f};  // R_a*A_i, R_d*D_i, R_s*S_i
+    glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
+    float cos_cutoff = -1.0f;
+    float exponent = 0.0f;
+    bool has_specular = false;
+};
+
+// Everything the lighting equation needs for one draw.
+struct ShadeParams {
+    glm::vec3 base{0.0f};  // emission + R_a * (sum of ambient light colors)
+    glm::vec3 eye{0.0f};
+    float shininess = 32.0f;
+    Reflection reflection = Reflection::phong;
+    bool two_sided = false;
+    std::span<const ShadeLight> lights;
+};
+
+// Folds `material` into `lights`; the ShadeLight records are appended to
+// `storage` (reused across draws) and `params.lights` points into it, so the
+// caller must not grow `storage` again while `params` is in use.
+ShadeParams make_shade_params(const Material& material, std::span<const Light> lights,
+                              const glm::vec3& eye, const RenderOptions& options,
+                              std::vector<ShadeLight>& storage);
+
+template <class F>
+struct V3 {
+    F x, y, z;
+};
+
+template <class F> inline V3<F> operator+(const V3<F>& a, const V3<F>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class F> inline V3<F> operator-(const V3<F>& a, const V3<F>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class F> inline V3<F> operator*(const V3<F>& a, F s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class F> inline F dot(const V3<F>& a, const V3<F>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class F> inline V3<F> splat(const glm::vec3& v) { return {F(v.x), F(v.y), F(v.z)}; }
+template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot(a, a)); }
+// Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0.
+template <class F> inline F saturate(F x) { return select(x > F(0.0f), min(x, F(1.0f)), F(0.0f)); }
+
+// Lights one lane-set of surface points. `n` and `v` are unit vectors (v from
+// the surface to the eye); `p` is the world position. Returns unclamped RGB.
+template <int N>
+V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vfloat<N>>& p,
+                                      const V3<simd::vfloat<N>>& n, const V3<simd::vfloat<N>>& v) {
+    using F = simd::vfloat<N>;
+    const F zero(0.0f), one(1.0f);
+    V3<F> color = splat<F>(sp.base);
+    for (const ShadeLight& light : sp.lights) {
+        V3<F> l;
+        F scale = one;  // f * s
+        if (light.type == LightType::directional) {
+            l = splat<F>(light.to_light);
+        } else {
+            const V3<F> to_light = splat<F>(light.position) - p;
+            const F d2 = dot(to_light, to_light);
+            const F inv_d = rsqrt(d2);
+            const F d = d2 * inv_d;
+            l = to_light * inv_d;
+            const glm::vec3& k = light.attenuation;
+            scale = rcp(F(k.x) + d * F(k.y) + d2 * F(k.z));
+            if (light.type == LightType::spot) {
+                // Inside the cone (angle between -l and the axis <= cutoff) the
+                // factor is max(0, -l.s)^exponent; outside it is 0.
+                const F cos_angle = -dot(l, splat<F>(light.spot_direction));
+                const F falloff = pow(max(cos_angle, zero), F(light.exponent));
+                scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
+            }
+        }
+        F n_dot_l = dot(n, l);
+        V3<F> nn = n;
+        if (sp.two_sided) {
+            // Flip n toward the light: the diffuse term becomes |n.l|.
+            const auto back = n_dot_l < zero;
+            nn = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
+            n_dot_l = abs(n_dot_l);
+        }
+        const F diffuse = max(n_dot_l, zero);
+        V3<F> term = splat<F>(light.ka) + splat<F>(light.kd) * diffuse;
+        if (light.has_specular) {
+            F spec_base;
+            if (sp.reflection == Reflection::phong) {
+                // r = 2 (n.l) n - l, the mirror of l about n.
+                const V3<F> r = nn * (F(2.0f) * n_dot_l) - l;
+                spec_base = max(dot(r, v), zero);
+            } else {
+                const V3<F> h = normalize(l + v);
+                spec_base = max(dot(nn, h), zero);
+            }
+            const F spec = select(n_dot_l > zero, pow(spec_base, F(sp.shininess)), zero);
+            term = term + splat<F>(light.ks) * spec;
+        }
+        color = color + term * scale;
+    }
+    return color;
+}
+
+}  // namespace raster::pipeline

@@ -1,0 +1,91 @@
+// Stage 4b, z-buffered rasterization of one tile, written once over N-wide
+// lanes. Included by each pipeline/isa/*.cpp inside its own namespace, after
+// math/simd/<isa>.hpp, so every ISA gets its own copy of every function here
+// (no inline function is shared, and so none can be merged across ISAs by
+// the linker).
+//
+// Coverage is hierarchical: for each 8x8 block of the triangle's bounds, each
+// edge function is evaluated exactly (int64) at the block's corners. A block
+// outside one edge is skipped; an edge that holds for all four corners needs
+// no per-pixel test, so a block inside all three (the common case for large
+// triangles) takes a path with no edge tests at all. Only edges crossing the
+// block are tested per pixel, in 32 bits: crossing bounds the value by
+// 7 (|a| + |b|) < 2^28 at the corner, and by 2^29 anywhere in the block.
+//
+// Depth is tested LESS before shading (early z) and written with the color.
+
+#include "pipeline/shade.inl"
+
+struct EdgeAtBlock {
+    std::int32_t value[3];  // E at the block's top-left pixel, for crossing edges
+    int crossing[3];        // indices of the edges that cross the block
+    int count;
+};
+
+// Classifies the block at pixel (px, py) against the triangle's edges;
+// returns false when the block lies outside one of them.
+inline bool classify_block(const SetupTriangle& t, int px, int py, EdgeAtBlock& out) {
+    constexpr int last = block_size - 1;
+    out.count = 0;
+    for (int k = 0; k < 3; ++k) {
+        const EdgeFunction& e = t.edges[k];
+        const std::int64_t corner = e.c + std::int64_t(e.a) * px + std::int64_t(e.b) * py;
+        const std::int64_t lo = corner + std::int64_t(std::min(e.a, 0)) * last + std::int64_t(std::min(e.b, 0)) * last;
+        const std::int64_t hi = corner + std::int64_t(std::max(e.a, 0)) * last + std::int64_t(std::max(e.b, 0)) * last;
+        if (hi < 0) return false;
+        if (lo < 0) {
+            out.value[out.count] = static_cast<std::int32_t>(corner);
+            out.crossing[out.count++] = k;
+        }
+    }
+    return true;
+}
+
+inline int popcount_mask(std::uint32_t m) { return __builtin_popcount(m); }
+
+template <int N>
+std::uint64_t rasterize_tile_lanes(const TileWork& work) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    using M = simd::vbool<N>;
+    static_assert(block_pixels % N == 0, "a block is a whole number of lane groups");
+
+    std::uint64_t shaded = 0;
+    for (const std::uint32_t index : work.triangles) {
+        const SetupTriangle& t = work.setup[index];
+        const DrawRecord& draw = work.draws[t.draw];
+        const int x0 = std::max(t.min_x, work.x0), x1 = std::min(t.max_x + 1, work.x1);
+        const int y0 = std::max(t.min_y, work.y0), y1 = std::min(t.max_y + 1, work.y1);
+        for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
+            for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
+                EdgeAtBlock edges;
+                if (!classify_block(t, px, py, edges)) continue;
+                // Blocks reaching past the image's right or bottom edge mask
+                // those pixels (the target is padded to whole blocks).
+                const bool clipped = px + block_size > work.width || py + block_size > work.height;
+                float* depth = work.target->depth_block(px / block_size, py / block_size);
+                std::uint32_t* color = work.target->color_block(px / block_size, py / block_size);
+                for (int k = 0; k < block_pixels; k += N) {
+                    const I lx = I::load(block_lanes.x + k);
+                    const I ly = I::load(block_lanes.y + k);
+                    M covered(true);
+                    for (int e = 0; e < edges.count; ++e) {
+                        const EdgeFunction& edge = t.edges[edges.crossing[e]];
+                        covered = covered & (I(edges.value[e]) + I(edge.a) * lx + I(edge.b) * ly >= I(0));
+                    }
+                    if (clipped) covered = covered & (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
+                    if (!any(covered)) continue;
+                    const F fx = to_float(I(px) + lx) + F(t.offset_x);
+                    const F fy = to_float(I(py) + ly) + F(t.offset_y);
+                    const F z = evaluate<N>(t.depth, fx, fy);
+                    const M pass = covered & (z < F::load(depth + k));
+                    if (!any(pass)) continue;
+                    store_masked(depth + k, pass, z);
+                    store_masked(color + k, pass, shade_fragments<N>(t, draw, fx, fy));
+                    shaded += popcount_mask(bits(pass));
+                }
+            }
+        }
+    }
+    return shaded;
+}

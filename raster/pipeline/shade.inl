@@ -1,0 +1,70 @@
+// Stage 5, fragment shading, for N lanes of pixels of one triangle: flat
+// (the face color from setup), Gouraud (vertex colors interpolated
+// perspective-correctly) or Phong (world position and normal interpolated
+// perspective-correctly, the normal renormalized, lit per pixel). Returns
+// packed RGBA8. Included by rasterize.inl inside an ISA's namespace.
+
+// Perspective-correct barycentrics of v1 and v2: b_i = (b_i/w)(x, y) / (1/w)(x, y),
+// both numerator and denominator affine in screen space.
+template <int N>
+struct Barycentrics {
+    simd::vfloat<N> b1, b2;
+};
+
+template <int N>
+simd::vfloat<N> evaluate(const PlaneEquation& p, simd::vfloat<N> fx, simd::vfloat<N> fy) {
+    using F = simd::vfloat<N>;
+    return (F(p.at_v0) + F(p.dx) * fx) + F(p.dy) * fy;
+}
+
+template <int N>
+Barycentrics<N> perspective_barycentrics(const SetupTriangle& t, simd::vfloat<N> fx, simd::vfloat<N> fy) {
+    const simd::vfloat<N> w = rcp(evaluate<N>(t.inv_w, fx, fy));
+    return {evaluate<N>(t.bary1_w, fx, fy) * w, evaluate<N>(t.bary2_w, fx, fy) * w};
+}
+
+// a0 + b1 (a1 - a0) + b2 (a2 - a0) from the attribute slots at `slot`.
+template <int N>
+V3<simd::vfloat<N>> interpolate(const float* slot, const Barycentrics<N>& b) {
+    using F = simd::vfloat<N>;
+    return {F(slot[0]) + b.b1 * F(slot[3]) + b.b2 * F(slot[6]),
+            F(slot[1]) + b.b1 * F(slot[4]) + b.b2 * F(slot[7]),
+            F(slot[2]) + b.b1 * F(slot[5]) + b.b2 * F(slot[8])};
+}
+
+// IEC 61966-2-1 sRGB transfer curve.
+template <int N>
+simd::vfloat<N> srgb_encode(simd::vfloat<N> c) {
+    using F = simd::vfloat<N>;
+    const F curve = F(1.055f) * pow(c, F(1.0f / 2.4f)) - F(0.055f);
+    return select(c <= F(0.0031308f), c * F(12.92f), curve);
+}
+
+// Clamps to [0, 1], optionally sRGB-encodes and rounds to 8 bits, alpha 255.
+template <int N>
+simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
+    using F = simd::vfloat<N>;
+    F r = saturate(color.x), g = saturate(color.y), b = saturate(color.z);
+    if (srgb) {
+        r = srgb_encode<N>(r);
+        g = srgb_encode<N>(g);
+        b = srgb_encode<N>(b);
+    }
+    const F scale(255.0f);
+    return round_to_int(r * scale) | (round_to_int(g * scale) << 8) | (round_to_int(b * scale) << 16) |
+           simd::vint<N>(std::int32_t(0xff000000u));
+}
+
+template <int N>
+simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd::vfloat<N> fx,
+                              simd::vfloat<N> fy) {
+    using F = simd::vfloat<N>;
+    const float* a = t.attributes;
+    if (d.shading == Shading::flat) return pack_rgba8<N>(V3<F>{F(a[0]), F(a[1]), F(a[2])}, d.srgb);
+    const Barycentrics<N> b = perspective_barycentrics<N>(t, fx, fy);
+    if (d.shading == Shading::gouraud) return pack_rgba8<N>(interpolate<N>(a, b), d.srgb);
+    const V3<F> p = interpolate<N>(a, b);
+    const V3<F> n = normalize(interpolate<N>(a + 9, b));
+    const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
+    return pack_rgba8<N>(evaluate_lighting<N>(d.shade, p, n, v), d.srgb);
+}

@@ -1,0 +1,38 @@
+#include "pipeline/vertex.hpp"
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "math/simd/scalar.hpp"
+
+namespace raster::pipeline {
+
+VertexTransform::VertexTransform(const glm::mat4& m, const glm::mat4& vp)
+    : model(m), view_projection(vp * m), normal_matrix(glm::transpose(glm::inverse(glm::mat3(m)))) {}
+
+glm::vec3 light_point(const ShadeParams& shade, const glm::vec3& position, const glm::vec3& normal) {
+    using F = simd::vfloat<1>;
+    const V3<F> p = splat<F>(position);
+    const V3<F> n = splat<F>(normal);
+    const V3<F> v = normalize(splat<F>(shade.eye) - p);
+    const V3<F> c = evaluate_lighting<1>(shade, p, n, v);
+    return {saturate(c.x).v, saturate(c.y).v, saturate(c.z).v};
+}
+
+void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
+                        const ShadeParams& shade, std::vector<ClipVertex>& out) {
+    const std::size_t count = mesh.positions.size();
+    const bool has_normals = !mesh.normals.empty();
+    out.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const glm::vec4 p(mesh.positions[i], 1.0f);
+        ClipVertex& v = out[i];
+        v.clip = xf.view_projection * p;
+        v.world = glm::vec3(xf.model * p);
+        v.normal = has_normals ? glm::normalize(xf.normal_matrix * mesh.normals[i]) : glm::vec3(0.0f);
+        v.color = (has_normals && shading == Shading::gouraud) ? light_point(shade, v.world, v.normal)
+                                                               : glm::vec3(0.0f);
+    }
+}
+
+}  // namespace raster::pipeline

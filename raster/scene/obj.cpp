@@ -1,0 +1,266 @@
+// Wavefront OBJ meshes (docs/scene-format.md, "OBJ meshes"): only `v`, `vn`
+// and `f` matter to the renderer; every other record is skipped. The reader
+// walks the text once with std::from_chars, so a 100k-line file costs a few
+// milliseconds.
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
+#include "scene/text_file.hpp"
+
+namespace raster {
+namespace {
+
+// Mesh normals are unit vectors; a zero sum (a vertex in no triangle, or only
+// in degenerate ones) or a zero `vn` gets +Y rather than NaN. Normalized in
+// double, where the length of float components cannot overflow.
+glm::vec3 unit_or_up(const glm::dvec3& v) {
+    const double length = glm::length(v);
+    return length > 0.0 ? glm::vec3(v / length) : glm::vec3(0.0f, 1.0f, 0.0f);
+}
+
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// The whitespace-separated tokens of one line, as views into the text.
+class Tokens {
+public:
+    explicit Tokens(std::string_view line) : rest_(line) {}
+
+    // The next token, or an empty view at the end of the line.
+    std::string_view next() {
+        std::size_t begin = 0;
+        while (begin < rest_.size() && is_blank(rest_[begin])) ++begin;
+        std::size_t end = begin;
+        while (end < rest_.size() && !is_blank(rest_[end])) ++end;
+        const std::string_view token = rest_.substr(begin, end - begin);
+        rest_.remove_prefix(end);
+        return token;
+    }
+
+private:
+    std::string_view rest_;
+};
+
+// One corner of a face: 0-based indices into the file's positions and normals.
+struct Corner {
+    std::uint32_t position;
+    std::uint32_t normal;
+    bool has_normal;
+};
+
+class ObjParser {
+public:
+    ObjParser(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+
+    Mesh parse() {
+        std::size_t begin = 0;
+        while (begin < text_.size()) {
+            std::size_t end = text_.find('\n', begin);
+            if (end == std::string_view::npos) end = text_.size();
+            ++line_;
+            std::string_view line = text_.substr(begin, end - begin);
+            // A comment may also end a record ("v 1 2 3 # tip"); names after
+            // o, g or usemtl may contain '#', but those records are skipped.
+            line = line.substr(0, line.find('#'));
+            parse_line(line);
+            begin = end + 1;
+        }
+        return build_mesh();
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& expected) const {
+        throw InputError(file_, "line " + std::to_string(line_), expected);
+    }
+
+    void parse_line(std::string_view line) {
+        Tokens tokens(line);
+        const std::string_view keyword = tokens.next();
+        if (keyword == "v") {
+            positions_.push_back(read_vector(tokens, "3 coordinates (x y z)"));
+            // An optional w (rational curves) or r g b (a common vertex-color
+            // extension) may follow; neither matters here, but each must
+            // still be a number.
+            for (std::string_view extra = tokens.next(); !extra.empty(); extra = tokens.next()) {
+                read_number(extra, "a number");
+            }
+        } else if (keyword == "vn") {
+            const glm::vec3 normal = read_vector(tokens, "3 normal components (x y z)");
+            if (const std::string_view extra = tokens.next(); !extra.empty()) {
+                fail("expected 3 normal components (x y z), got more: '" + std::string(extra) + "'");
+            }
+            normals_.push_back(unit_or_up(glm::dvec3(normal)));
+        } else if (keyword == "f") {
+            read_face(tokens);
+        } else if (keyword == "vt") {
+            ++texcoord_count_;
+        }
+    }
+
+    float read_number(std::string_view token, const char* expected) const {
+        std::string_view digits = token;
+        // std::from_chars does not take the leading '+' that strtod accepts
+        // and some writers emit.
+        if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);
+        // Parsed as double so that values below float's range round to 0
+        // instead of failing; values above it are refused.
+        double value = 0.0;
+        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        const float result = static_cast<float>(value);
+        if (token.empty() || error != std::errc() || end != digits.data() + digits.size() ||
+            !std::isfinite(result)) {
+            fail(std::string("expected ") + expected + ", got " +
+                 (token.empty() ? std::string("the end of the line") : "'" + std::string(token) + "'"));
+        }
+        return result;
+    }
+
+    glm::vec3 read_vector(Tokens& tokens, const char* expected) const {
+        glm::vec3 v;
+        for (int k = 0; k < 3; ++k) {
+            const std::string_view token = tokens.next();
+            if (token.empty()) fail(std::string("expected ") + expected + ", got " + std::to_string(k));
+            v[k] = read_number(token, "a number");
+        }
+        return v;
+    }
+
+    // An OBJ index: 1-based, or negative counting back from the last element
+    // defined so far. References must point backwards (as every writer does),
+    // so the range is known when the face is read.
+    std::uint32_t resolve(std::string_view token, std::string_view part, std::size_t count,
+                          const char* what) const {
+        long long value = 0;
+        const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+        if (part.empty() || error != std::errc() || end != part.data() + part.size()) {
+            fail(std::string("expected a ") + what + " index (an integer) in '" + std::string(token) + "', got '" +
+                 std::string(part) + "'");
+        }
+        const long long n = static_cast<long long>(count);
+        if (value >= 1 && value <= n) return static_cast<std::uint32_t>(value - 1);
+        if (value <= -1 && value >= -n) return static_cast<std::uint32_t>(n + value);
+        if (n == 0) {
+            fail(std::string("expected a ") + what + " index referring to an earlier record, got " +
+                 std::to_string(value) + " but no " + what + " is defined before this line");
+        }
+        fail(std::string("expected a ") + what + " index from 1 to " + std::to_string(n) + " or from -1 to -" +
+             std::to_string(n) + " (the " + what + "s defined so far), got " + std::to_string(value));
+    }
+
+    // Forms: i, i/t, i//n, i/t/n.
+    Corner read_corner(std::string_view token) const {
+        const std::size_t slash = token.find('/');
+        Corner corner{resolve(token, token.substr(0, slash), positions_.size(), "position"), 0, false};
+        if (slash == std::string_view::npos) return corner;
+        const std::string_view rest = token.substr(slash + 1);
+        const std::size_t second = rest.find('/');
+        const std::string_view texcoord = rest.substr(0, second);
+        // Texture coordinates are not used; an i/t/... index is still checked
+        // so that a broken face is not half read.
+        if (!texcoord.empty() || second == std::string_view::npos) {
+            resolve(token, texcoord, texcoord_count_, "texture coordinate");
+        }
+        if (second != std::string_view::npos) {
+            corner.normal = resolve(token, rest.substr(second + 1), normals_.size(), "normal");
+            corner.has_normal = true;
+        }
+        return corner;
+    }
+
+    void read_face(Tokens& tokens) {
+        face_.clear();
+        for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
+            face_.push_back(read_corner(token));
+        }
+        if (face_.size() < 3) {
+            fail("expected a face with at least 3 vertices, got " + std::to_string(face_.size()));
+        }
+        // A polygon becomes a fan from its first vertex (the format's rule).
+        for (std::size_t k = 1; k + 1 < face_.size(); ++k) {
+            corners_.push_back(face_[0]);
+            corners_.push_back(face_[k]);
+            corners_.push_back(face_[k + 1]);
+        }
+    }
+
+    Mesh build_mesh() {
+        bool every_corner_has_normal = !corners_.empty();
+        for (const Corner& corner : corners_) every_corner_has_normal = every_corner_has_normal && corner.has_normal;
+
+        Mesh mesh;
+        mesh.indices.reserve(corners_.size());
+        if (!every_corner_has_normal) {
+            // Mixing faces with and without normals would leave seams between
+            // file normals and computed ones, so all of them are computed.
+            mesh.positions = std::move(positions_);
+            for (const Corner& corner : corners_) mesh.indices.push_back(corner.position);
+            compute_vertex_normals(mesh);
+            return mesh;
+        }
+        // One output vertex per distinct (position, normal) pair, so that
+        // positions and normals share the index as Mesh requires.
+        std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_pair;
+        vertex_of_pair.reserve(corners_.size());
+        for (const Corner& corner : corners_) {
+            const std::uint64_t key = std::uint64_t(corner.position) << 32 | corner.normal;
+            const auto [it, inserted] = vertex_of_pair.try_emplace(key, std::uint32_t(mesh.positions.size()));
+            if (inserted) {
+                mesh.positions.push_back(positions_[corner.position]);
+                mesh.normals.push_back(normals_[corner.normal]);
+            }
+            mesh.indices.push_back(it->second);
+        }
+        return mesh;
+    }
+
+    std::string_view text_;
+    const std::string& file_;
+    std::size_t line_ = 0;
+    std::vector<glm::vec3> positions_;
+    std::vector<glm::vec3> normals_;
+    std::size_t texcoord_count_ = 0;
+    std::vector<Corner> face_;     // the face being read, reused
+    std::vector<Corner> corners_;  // three per triangle
+};
+
+}  // namespace
+
+Mesh parse_obj(const std::string& text, const std::string& file_name) {
+    return ObjParser(text, file_name).parse();
+}
+
+Mesh load_obj(const std::filesystem::path& file) {
+    return parse_obj(scene::read_text_file(file), file.string());
+}
+
+void compute_vertex_normals(Mesh& mesh) {
+    if (mesh.indices.size() % 3 != 0) throw Error("compute_vertex_normals: index count is not a multiple of 3");
+    for (const std::uint32_t index : mesh.indices) {
+        if (index >= mesh.positions.size()) throw Error("compute_vertex_normals: index out of range");
+    }
+    // Summed in double: the cross product of float positions neither
+    // overflows nor loses small triangles next to large ones.
+    std::vector<glm::dvec3> sums(mesh.positions.size(), glm::dvec3(0.0));
+    for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
+        const std::uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
+        const glm::dvec3 a(mesh.positions[i0]);
+        // Un-normalized, so each triangle weighs by its area.
+        const glm::dvec3 face = glm::cross(glm::dvec3(mesh.positions[i1]) - a, glm::dvec3(mesh.positions[i2]) - a);
+        sums[i0] += face;
+        sums[i1] += face;
+        sums[i2] += face;
+    }
+    mesh.normals.resize(mesh.positions.size());
+    for (std::size_t v = 0; v < sums.size(); ++v) mesh.normals[v] = unit_or_up(sums[v]);
+}
+
+}  // namespace raster

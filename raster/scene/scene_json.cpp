@@ -1,0 +1,613 @@
+// Scene files (docs/scene-format.md). The JSON is parsed by nlohmann::json and
+// then checked field by field against the format, so that every refusal names
+// the JSON path of the bad value and what was expected there (the format's
+// "Errors" section). Unknown keys are refused at every level: a typo must not
+// silently change the picture.
+#include <algorithm>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
+#include "raster/scene.hpp"
+#include "scene/text_file.hpp"
+
+namespace raster {
+namespace {
+
+using nlohmann::json;
+
+// `key` of the object at `parent` in JSON path syntax: `materials.clay`, or
+// `materials["two words"]` for a key that is not a plain name (material
+// names are the user's).
+std::string member_path(const std::string& parent, const std::string& key) {
+    const bool plain = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+    if (!plain) return parent + "[" + json(key).dump(-1, ' ', true) + "]";
+    return parent.empty() ? key : parent + "." + key;
+}
+
+std::string element_path(const std::string& parent, std::size_t index) {
+    return parent + "[" + std::to_string(index) + "]";
+}
+
+// A value as quoted after "got" in messages: scalars as the file spells them.
+std::string describe(const json& value) {
+    switch (value.type()) {
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array of " + std::to_string(value.size());
+    default: {
+        std::string text = value.dump(-1, ' ', true);
+        if (text.size() > 40) text = text.substr(0, 37) + "...";
+        return text;
+    }
+    }
+}
+
+std::string shortest(float value) {
+    char buffer[32];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return std::string(buffer, result.ptr);
+}
+
+std::string join(std::initializer_list<std::string_view> names) {
+    std::string text;
+    for (const std::string_view name : names) {
+        if (!text.empty()) text += ", ";
+        text += name;
+    }
+    return text;
+}
+
+// Follows the parser through the document so that the JSON path of the value
+// being read is known while parsing. It refuses duplicate keys (nlohmann::json
+// would silently keep the last, and a scene must have one meaning) and places
+// the one parser error that has no position, a number overflow.
+class PathTracker {
+public:
+    explicit PathTracker(const std::string& file) : file_(file) {}
+
+    bool operator()(json::parse_event_t event, const json& parsed) {
+        switch (event) {
+        case json::parse_event_t::object_start:
+        case json::parse_event_t::array_start:
+            frames_.push_back({event == json::parse_event_t::array_start, 0, value_path(), {}, {}});
+            break;
+        case json::parse_event_t::object_end:
+        case json::parse_event_t::array_end:
+            frames_.pop_back();
+            end_value();
+            break;
+        case json::parse_event_t::key: {
+            Frame& frame = frames_.back();
+            frame.key = parsed.get<std::string>();
+            if (!frame.keys.insert(frame.key).second) {
+                throw InputError(file_, value_path(), "duplicate key; expected each key once per object");
+            }
+            break;
+        }
+        case json::parse_event_t::value:
+            end_value();
+            break;
+        }
+        return true;
+    }
+
+    // The path of the value the parser is reading now ("" at the top level).
+    std::string value_path() const {
+        if (frames_.empty()) return "";
+        const Frame& frame = frames_.back();
+        return frame.array ? element_path(frame.path, frame.elements) : member_path(frame.path, frame.key);
+    }
+
+private:
+    struct Frame {
+        bool array;
+        std::size_t elements;  // arrays: elements read so far
+        std::string path;
+        std::string key;  // objects: the key being read
+        std::set<std::string> keys;
+    };
+
+    void end_value() {
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().elements;
+    }
+
+    const std::string& file_;
+    std::vector<Frame> frames_;
+};
+
+// nlohmann's message without its "[json.exception...] parse error at ...: " prefix,
+// which the error's place already says.
+std::string parser_detail(const json::exception& e) {
+    std::string_view text = e.what();
+    if (const std::size_t bracket = text.find("] "); bracket != std::string_view::npos) text.remove_prefix(bracket + 2);
+    if (text.starts_with("parse error")) {
+        if (const std::size_t colon = text.find(": "); colon != std::string_view::npos) text.remove_prefix(colon + 2);
+    }
+    return std::string(text);
+}
+
+// nlohmann reports the 1-based index of the last byte it read.
+std::string line_and_column(const std::string& text, std::size_t byte) {
+    const std::size_t offset = std::min(byte > 0 ? byte - 1 : 0, text.size());
+    const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(offset), '\n'));
+    const std::size_t line_start = offset == 0 ? 0 : text.rfind('\n', offset - 1);
+    const std::size_t column = line_start == std::string::npos || offset == 0 ? offset + 1 : offset - line_start;
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// A JSON value and its path in the document.
+struct Node {
+    const json* value;
+    std::string path;
+
+    const json& operator*() const { return *value; }
+    const json* operator->() const { return value; }
+};
+
+class SceneReader {
+public:
+    explicit SceneReader(const std::filesystem::path& file) : file_(file.string()), folder_(file.parent_path()) {}
+
+    Scene read(const json& document) {
+        const Node root{&document, ""};
+        expect_object(root, "a JSON object (a scene)");
+        // The version comes first: a file of a later version may have keys
+        // this reader does not know.
+        const Node format = required(root, "format", "1, the format version");
+        if (!format->is_number_integer() || *format != 1) {
+            fail(format.path, "expected 1, the only format version, got " + describe(*format));
+        }
+        check_keys(root, {"format", "image", "camera", "render", "lights", "materials", "objects"});
+
+        Scene scene;
+        scene.image = read_image(required(root, "image", "an object with width and height"));
+        scene.camera = read_camera(required(root, "camera", "an object with eye and target"));
+        if (const auto render = member(root, "render")) scene.render = read_render(*render);
+        if (const auto lights = member(root, "lights")) {
+            expect_array(*lights, "an array of lights");
+            for (std::size_t i = 0; i < lights->value->size(); ++i) scene.lights.push_back(read_light(element(*lights, i)));
+        }
+        if (const auto materials = member(root, "materials")) {
+            expect_object(*materials, "an object mapping material names to materials");
+            for (auto it = materials->value->begin(); it != materials->value->end(); ++it) {
+                scene.materials.emplace(it.key(), read_material(Node{&it.value(), member_path(materials->path, it.key())}));
+            }
+        }
+        const Node objects = required(root, "objects", "a non-empty array of objects");
+        expect_array(objects, "a non-empty array of objects");
+        if (objects->empty()) fail(objects.path, "expected a non-empty array of objects, got an empty array");
+        for (std::size_t i = 0; i < objects->size(); ++i) {
+            scene.objects.push_back(read_object(element(objects, i), scene.materials));
+        }
+        return scene;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+        throw InputError(file_, path.empty() ? "top level" : path, message);
+    }
+
+    std::optional<Node> member(const Node& object, const char* key) const {
+        const auto it = object->find(key);
+        if (it == object->end()) return std::nullopt;
+        return Node{&*it, member_path(object.path, key)};
+    }
+
+    Node required(const Node& object, const char* key, const std::string& expected) const {
+        if (auto node = member(object, key)) return *node;
+        fail(member_path(object.path, key), "missing; expected " + expected);
+    }
+
+    Node element(const Node& array, std::size_t index) const {
+        return Node{&(*array.value)[index], element_path(array.path, index)};
+    }
+
+    void expect_object(const Node& node, const std::string& expected) const {
+        if (!node->is_object()) fail(node.path, "expected " + expected + ", got " + describe(*node));
+    }
+
+    void expect_array(const Node& node, const std::string& expected) const {
+        if (!node->is_array()) fail(node.path, "expected " + expected + ", got " + describe(*node));
+    }
+
+    // `owner` qualifies the message where the allowed keys depend on a type.
+    void check_keys(const Node& object, std::initializer_list<std::string_view> allowed,
+                    const std::string& owner = "") const {
+        for (auto it = object->begin(); it != object->end(); ++it) {
+            if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end()) {
+                fail(member_path(object.path, it.key()),
+                     "unknown key" + (owner.empty() ? "" : " for " + owner) + "; expected one of: " + join(allowed));
+            }
+        }
+    }
+
+    // A number that fits a float and that `accept` takes.
+    template <class Accept>
+    float number(const Node& node, const std::string& expected, Accept accept) const {
+        if (node->is_number()) {
+            const float value = static_cast<float>(node->get<double>());
+            if (!std::isfinite(value)) fail(node.path, "expected " + expected + " within float range, got " + describe(*node));
+            if (accept(value)) return value;
+        }
+        fail(node.path, "expected " + expected + ", got " + describe(*node));
+    }
+
+    float number(const Node& node) const {
+        return number(node, "a number", [](float) { return true; });
+    }
+
+    // 0 <= max; a JSON integer above INT64_MAX is only readable as unsigned.
+    int integer(const Node& node, int min, int max) const {
+        if (node->is_number_unsigned()) {
+            const std::uint64_t value = node->get<std::uint64_t>();
+            if (value <= std::uint64_t(max) && std::int64_t(value) >= min) return int(value);
+        } else if (node->is_number_integer()) {
+            const std::int64_t value = node->get<std::int64_t>();
+            if (value >= min && value <= max) return int(value);
+        }
+        fail(node.path, "expected an integer from " + std::to_string(min) + " to " + std::to_string(max) + ", got " +
+                            describe(*node));
+    }
+
+    bool boolean(const Node& node) const {
+        if (!node->is_boolean()) fail(node.path, "expected true or false, got " + describe(*node));
+        return node->get<bool>();
+    }
+
+    template <int N, class Accept>
+    glm::vec<N, float> numbers(const Node& node, const std::string& element_expected, Accept accept) const {
+        if (!node->is_array() || node->size() != N) {
+            fail(node.path, "expected an array of " + std::to_string(N) + " numbers, got " + describe(*node));
+        }
+        glm::vec<N, float> v;
+        for (int k = 0; k < N; ++k) v[k] = number(element(node, std::size_t(k)), element_expected, accept);
+        return v;
+    }
+
+    glm::vec3 vec3(const Node& node) const {
+        return numbers<3>(node, "a number", [](float) { return true; });
+    }
+
+    // Directions are normalized here, as the format says for lights; in
+    // double, where the squared length of a tiny float vector cannot underflow.
+    glm::vec3 direction(const Node& node) const {
+        const glm::vec3 v = vec3(node);
+        if (v == glm::vec3(0.0f)) fail(node.path, "expected a non-zero direction, got [0, 0, 0]");
+        return glm::vec3(glm::normalize(glm::dvec3(v)));
+    }
+
+    template <class Enum>
+    Enum choice(const Node& node, std::initializer_list<std::pair<std::string_view, Enum>> options) const {
+        std::string names;
+        for (const auto& [name, value] : options) {
+            if (node->is_string() && node->get_ref<const std::string&>() == name) return value;
+            names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+        }
+        fail(node.path, "expected one of " + names + ", got " + describe(*node));
+    }
+
+    ImageSettings read_image(const Node& node) const {
+        expect_object(node, "an object with width and height");
+        check_keys(node, {"width", "height", "background"});
+        ImageSettings image;
+        const std::string side = "an integer from 1 to " + std::to_string(max_image_side);
+        image.width = integer(required(node, "width", side), 1, max_image_side);
+        image.height = integer(required(node, "height", side), 1, max_image_side);
+        if (const auto background = member(node, "background")) image.background = vec3(*background);
+        return image;
+    }
+
+    Camera read_camera(const Node& node) const {
+        expect_object(node, "an object with eye and target");
+        check_keys(node, {"eye", "target", "up", "fov_y", "near", "far"});
+        Camera camera;
+        camera.eye = vec3(required(node, "eye", "a point: an array of 3 numbers"));
+        const Node target = required(node, "target", "a point: an array of 3 numbers");
+        camera.target = vec3(target);
+        const auto up = member(node, "up");
+        if (up) camera.up = vec3(*up);
+        if (const auto fov = member(node, "fov_y")) {
+            camera.fov_y_deg = number(*fov, "an angle in degrees greater than 0 and less than 180",
+                                      [](float x) { return x > 0.0f && x < 180.0f; });
+        }
+        const auto near_node = member(node, "near");
+        if (near_node) camera.near_plane = number(*near_node, "a number > 0", [](float x) { return x > 0.0f; });
+        const auto far_node = member(node, "far");
+        if (far_node) camera.far_plane = number(*far_node);
+        if (!(camera.far_plane > camera.near_plane)) {
+            if (far_node) {
+                fail(far_node->path,
+                     "expected a number > near (" + shortest(camera.near_plane) + "), got " + describe(**far_node));
+            }
+            fail(near_node->path, "expected a number < far (" + shortest(camera.far_plane) + ", the default), got " +
+                                      describe(**near_node));
+        }
+        // Not in the format's list, but a look-at camera has no view matrix
+        // without a view direction and an up vector apart from it.
+        const glm::vec3 forward = camera.target - camera.eye;
+        if (forward == glm::vec3(0.0f)) fail(target.path, "expected a point different from eye, got " + describe(*target));
+        if (glm::cross(forward, camera.up) == glm::vec3(0.0f)) {
+            fail(member_path(node.path, "up"),
+                 "expected an up direction not parallel to target - eye, got " +
+                     (up ? describe(**up) : std::string("the default [0, 1, 0]")));
+        }
+        return camera;
+    }
+
+    RenderOptions read_render(const Node& node) const {
+        expect_object(node, "an object of render options");
+        check_keys(node, {"shading", "reflection", "two_sided", "cull", "srgb"});
+        RenderOptions options;
+        if (const auto shading = member(node, "shading")) {
+            options.shading = choice<Shading>(
+                *shading, {{"flat", Shading::flat}, {"gouraud", Shading::gouraud}, {"phong", Shading::phong}});
+        }
+        if (const auto reflection = member(node, "reflection")) {
+            options.reflection = choice<Reflection>(*reflection, {{"phong", Reflection::phong},
+                                                                  {"blinn-phong", Reflection::blinn_phong},
+                                                                  {"lambert", Reflection::lambert}});
+        }
+        if (const auto two_sided = member(node, "two_sided")) options.two_sided = boolean(*two_sided);
+        if (const auto cull = member(node, "cull")) {
+            options.cull = choice<Cull>(*cull, {{"back", Cull::back}, {"front", Cull::front}, {"none", Cull::none}});
+        }
+        if (const auto srgb = member(node, "srgb")) options.srgb = boolean(*srgb);
+        return options;
+    }
+
+    Light read_light(const Node& node) const {
+        expect_object(node, "a light object with a type");
+        Light light;
+        light.type = choice<LightType>(
+            required(node, "type", "one of \"ambient\", \"directional\", \"point\", \"spot\""),
+            {{"ambient", LightType::ambient},
+             {"directional", LightType::directional},
+             {"point", LightType::point},
+             {"spot", LightType::spot}});
+        switch (light.type) {
+        case LightType::ambient:
+            check_keys(node, {"type", "color"}, "an ambient light");
+            // The format gives no default for an ambient light's color.
+            light.ambient = vec3(required(node, "color", "an RGB color: an array of 3 numbers"));
+            return light;
+        case LightType::directional:
+            check_keys(node, {"type", "direction", "color", "diffuse", "specular", "ambient"}, "a directional light");
+            light.direction = direction(required(node, "direction", "a direction: an array of 3 numbers"));
+            break;
+        case LightType::point:
+            check_keys(node, {"type", "position", "attenuation", "color", "diffuse", "specular", "ambient"},
+                       "a point light");
+            break;
+        case LightType::spot:
+            check_keys(node,
+                       {"type", "position", "direction", "cutoff", "exponent", "attenuation", "color", "diffuse",
+                        "specular", "ambient"},
+                       "a spot light");
+            break;
+        }
+        if (light.type == LightType::point || light.type == LightType::spot) {
+            light.position = vec3(required(node, "position", "a point: an array of 3 numbers"));
+            // A spot is "a point light with" a cone, so it is attenuated too.
+            if (const auto attenuation = member(node, "attenuation")) {
+                light.attenuation = numbers<3>(*attenuation, "a number >= 0", [](float x) { return x >= 0.0f; });
+                if (light.attenuation == glm::vec3(0.0f)) {
+                    fail(attenuation->path, "expected [a, b, c] not all 0, got [0, 0, 0]");
+                }
+            }
+        }
+        if (light.type == LightType::spot) {
+            light.direction = direction(required(node, "direction", "a direction: an array of 3 numbers"));
+            // No defaults in the format; these are OpenGL's (GL_SPOT_CUTOFF
+            // 180, GL_SPOT_EXPONENT 0), which make the spot a point light.
+            if (const auto cutoff = member(node, "cutoff")) {
+                light.cutoff_deg = number(*cutoff, "an angle in degrees from 0 to 180",
+                                          [](float x) { return x >= 0.0f && x <= 180.0f; });
+            }
+            if (const auto exponent = member(node, "exponent")) {
+                light.exponent = number(*exponent, "a number >= 0", [](float x) { return x >= 0.0f; });
+            }
+        }
+        read_light_colors(node, light);
+        return light;
+    }
+
+    // `color` sets diffuse and specular; giving it with either of them would
+    // leave two meanings, so that is refused.
+    void read_light_colors(const Node& node, Light& light) const {
+        const auto color = member(node, "color");
+        const auto diffuse = member(node, "diffuse");
+        const auto specular = member(node, "specular");
+        if (color) {
+            if (diffuse || specular) {
+                fail((diffuse ? diffuse : specular)->path,
+                     "expected either color or both diffuse and specular, not color and " +
+                         std::string(diffuse ? "diffuse" : "specular"));
+            }
+            light.diffuse = light.specular = vec3(*color);
+        } else if (diffuse && specular) {
+            light.diffuse = vec3(*diffuse);
+            light.specular = vec3(*specular);
+        } else if (diffuse || specular) {
+            fail(member_path(node.path, diffuse ? "specular" : "diffuse"),
+                 std::string("missing; expected ") + (diffuse ? "specular" : "diffuse") + " with " +
+                     (diffuse ? "diffuse" : "specular") + " (or color for both)");
+        } else {
+            fail(member_path(node.path, "color"),
+                 "missing; expected color (an array of 3 numbers), or both diffuse and specular");
+        }
+        if (const auto ambient = member(node, "ambient")) light.ambient = vec3(*ambient);
+    }
+
+    Material read_material(const Node& node) const {
+        expect_object(node, "a material object");
+        check_keys(node, {"ambient", "diffuse", "specular", "shininess", "emission"});
+        Material material;
+        if (const auto ambient = member(node, "ambient")) material.ambient = vec3(*ambient);
+        if (const auto diffuse = member(node, "diffuse")) material.diffuse = vec3(*diffuse);
+        if (const auto specular = member(node, "specular")) material.specular = vec3(*specular);
+        if (const auto shininess = member(node, "shininess")) {
+            material.shininess = number(*shininess, "a number >= 0", [](float x) { return x >= 0.0f; });
+        }
+        if (const auto emission = member(node, "emission")) material.emission = vec3(*emission);
+        return material;
+    }
+
+    SceneObject read_object(const Node& node, const std::map<std::string, Material>& materials) {
+        expect_object(node, "an object with mesh and material");
+        check_keys(node, {"mesh", "material", "transform"});
+        SceneObject object;
+        // Checked before the mesh, which may be a slow file to read.
+        const Node material = required(node, "material", "the name of a material");
+        const auto it = material->is_string() ? materials.find(material->get<std::string>()) : materials.end();
+        if (it == materials.end()) {
+            std::string names;
+            for (const auto& entry : materials) names += (names.empty() ? "" : ", ") + json(entry.first).dump();
+            fail(material.path, "expected the name of a material in materials (" +
+                                    (names.empty() ? std::string("none is defined") : names) + "), got " +
+                                    describe(*material));
+        }
+        object.material_name = it->first;
+        object.material = it->second;
+        if (const auto transform = member(node, "transform")) object.model = read_transform(*transform);
+        object.mesh = read_mesh(required(node, "mesh", "an OBJ file path or a primitive object"));
+        return object;
+    }
+
+    glm::mat4 read_transform(const Node& node) const {
+        expect_object(node, "an object with scale, rotate and translate");
+        check_keys(node, {"scale", "rotate", "translate"});
+        Transform transform;
+        if (const auto scale = member(node, "scale")) {
+            // The normals' inverse transpose does not exist for a zero scale.
+            transform.scale = numbers<3>(*scale, "a non-zero number", [](float x) { return x != 0.0f; });
+        }
+        if (const auto rotate = member(node, "rotate")) {
+            const glm::vec4 r = numbers<4>(*rotate, "a number", [](float) { return true; });
+            transform.rotate_axis = glm::vec3(r);
+            transform.rotate_deg = r.w;
+            if (transform.rotate_axis == glm::vec3(0.0f) && transform.rotate_deg != 0.0f) {
+                fail(rotate->path, "expected a non-zero axis in [x, y, z, angle] (or an angle of 0), got " +
+                                       describe(**rotate));
+            }
+        }
+        if (const auto translate = member(node, "translate")) transform.translate = vec3(*translate);
+        return transform.matrix();
+    }
+
+    std::shared_ptr<const Mesh> read_mesh(const Node& node) {
+        if (node->is_string()) {
+            const std::string& name = node->get_ref<const std::string&>();
+            if (name.empty()) fail(node.path, "expected an OBJ file path or a primitive object, got \"\"");
+            // Relative to the scene file's folder; one file is read once
+            // however many objects use it.
+            const std::filesystem::path path = (folder_ / name).lexically_normal();
+            if (const auto it = meshes_.find(path); it != meshes_.end()) return it->second;
+            auto mesh = std::make_shared<const Mesh>(load_obj(path));
+            meshes_.emplace(path, mesh);
+            return mesh;
+        }
+        expect_object(node, "an OBJ file path or a primitive object");
+        check_keys(node, {"sphere", "plane", "cube", "torus"}, "a primitive");
+        if (node->size() != 1) {
+            fail(node.path, "expected exactly one of sphere, plane, cube, torus, got " +
+                                (node->empty() ? std::string("none") : std::to_string(node->size())));
+        }
+        const auto primitive = node->begin();
+        return std::make_shared<const Mesh>(
+            read_primitive(Node{&primitive.value(), member_path(node.path, primitive.key())}, primitive.key()));
+    }
+
+    // Types are checked here; ranges are make_*'s, reported at the parameter's path.
+    Mesh read_primitive(const Node& node, const std::string& kind) const {
+        expect_object(node, "an object of " + kind + " parameters");
+        const auto size = [&](const char* key) {
+            const Node value = required(node, key, "a number > 0");
+            if (!value->is_number()) fail(value.path, "expected a number > 0, got " + describe(*value));
+            return static_cast<float>(value->get<double>());  // overflow gives inf, which make_* refuses
+        };
+        const auto count = [&](const char* key) {
+            const Node value = required(node, key, "an integer");
+            if (!value->is_number_integer()) fail(value.path, "expected an integer, got " + describe(*value));
+            // Clamped values out of int's range stay out of make_*'s range.
+            if (value->is_number_unsigned()) return int(std::min<std::uint64_t>(value->get<std::uint64_t>(), INT_MAX));
+            return int(std::clamp<std::int64_t>(value->get<std::int64_t>(), INT_MIN, INT_MAX));
+        };
+        try {
+            if (kind == "sphere") {
+                check_keys(node, {"radius", "stacks", "slices"}, "a sphere");
+                const float radius = size("radius");
+                const int stacks = count("stacks");
+                const int slices = count("slices");
+                return make_sphere(radius, stacks, slices);
+            }
+            if (kind == "plane") {
+                check_keys(node, {"size", "divisions"}, "a plane");
+                const float edge = size("size");
+                const int divisions = count("divisions");
+                return make_plane(edge, divisions);
+            }
+            if (kind == "cube") {
+                check_keys(node, {"size"}, "a cube");
+                return make_cube(size("size"));
+            }
+            check_keys(node, {"major", "minor", "rings", "sides"}, "a torus");
+            const float major = size("major");
+            const float minor = size("minor");
+            const int rings = count("rings");
+            const int sides = count("sides");
+            return make_torus(major, minor, rings, sides);
+        } catch (const PrimitiveArgumentError& e) {
+            // make_* names its parameters as the format does.
+            const Node value = member(node, e.parameter().c_str()).value();
+            fail(value.path, e.expected() + ", got " + describe(*value));
+        }
+    }
+
+    std::string file_;
+    std::filesystem::path folder_;
+    std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;
+};
+
+}  // namespace
+
+Scene parse_scene(const std::string& json_text, const std::filesystem::path& file) {
+    const std::string file_name = file.string();
+    PathTracker tracker(file_name);
+    json document;
+    try {
+        document = json::parse(json_text, [&tracker](int, json::parse_event_t event, json& parsed) {
+            return tracker(event, parsed);
+        });
+    } catch (const json::parse_error& e) {
+        throw InputError(file_name, line_and_column(json_text, e.byte), "expected valid JSON: " + parser_detail(e));
+    } catch (const json::out_of_range& e) {
+        const std::string path = tracker.value_path();
+        throw InputError(file_name, path.empty() ? "top level" : path,
+                         "expected a number within range: " + parser_detail(e));
+    }
+    return SceneReader(file).read(document);
+}
+
+Scene load_scene(const std::filesystem::path& file) {
+    return parse_scene(scene::read_text_file(file), file);
+}
+
+}  // namespace raster
