@@ -2,10 +2,17 @@ find_package(doctest CONFIG REQUIRED)
 
 add_executable(raster_tests
   main.cpp
+  stb_image.cpp
   test_scene.cpp
   test_obj.cpp
   test_primitives.cpp
   test_images.cpp
+  test_transform.cpp
+  test_clip.cpp
+  test_setup.cpp
+  test_raster.cpp
+  test_lighting.cpp
+  test_oracle.cpp
 )
 target_include_directories(raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(raster_tests PRIVATE raster raster_math raster_build_flags doctest::doctest

@@ -247,11 +247,9 @@ TEST_CASE("clip_triangle: w very close to 0") {
         check_window_bounds(polygon, 0.01);
     }
     // Raw clip coordinates no projection makes (z = 0 at w = 1e-30, so the
-    // near and far planes do not apply): only the guard band cuts. The
-    // intersection is interpolated from the inside end (for the shared-edge
-    // rule), so its tiny w carries the rounding of 1 - t, about 2e-5
-    // relative here; the result must still be finite, in front of the eye,
-    // and near the guard band, far inside the 2^15 fixed-point range.
+    // near and far planes do not apply): only the guard band cuts, and the
+    // intersection's w (interpolated from the inside end, w = 2 there, down
+    // to about 0.002) must not lose its precision to the cancellation.
     for (const float w : {1e-30f, -1e-30f}) {
         CAPTURE(w);
         const ClipVertex tiny = raw_vertex({0.3f, 0.2f, 0.0f, w});

@@ -144,12 +144,14 @@ TEST_CASE("obj: errors name the file, the line and what was expected") {
         {square + "f 1/1 2/1 3/1\n", "line 5",
          "expected a texture coordinate index referring to an earlier record, got 1 but no texture coordinate is "
          "defined before this line"},
-        {square + "f 1 2 x\n", "line 5", "expected a position index (an integer) in 'x', got 'x'"},
-        {square + "f 1 2 3.0\n", "line 5", "expected a position index (an integer) in '3.0', got '3.0'"},
-        {square + "f 1 2 3/\n", "line 5", "expected a texture coordinate index (an integer) in '3/', got ''"},
-        {square + "f 1 2 3//\n", "line 5", "expected a normal index (an integer) in '3//', got ''"},
+        {square + "f 1 2 x\n", "line 5", "expected a position index (an integer), got 'x'"},
+        {square + "f 1 2 3.0\n", "line 5", "expected a position index (an integer), got '3.0'"},
+        {square + "f 1 2 3/\n", "line 5", "expected a texture coordinate index (an integer), got '' in '3/'"},
+        {square + "f 1 2 3//\n", "line 5", "expected a normal index (an integer), got '' in '3//'"},
         {square + "f 1 2 99999999999999999999\n", "line 5",
-         "expected a position index (an integer) in '99999999999999999999', got '99999999999999999999'"},
+         "expected a position index (an integer), got '99999999999999999999'"},
+        {square + "vt 0 0\nf 1/1 2/x 3/1\n", "line 6",
+         "expected a texture coordinate index (an integer), got 'x' in '2/x'"},
     };
     for (const Case& c : cases) {
         CAPTURE(c.text);

@@ -16,7 +16,6 @@
 #include <nlohmann/json.hpp>
 
 // The one definition of stb_image for the test binary (test_images.cpp uses it too).
-#define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
 
 #include "input_error.hpp"
@@ -51,6 +50,13 @@ json minimal() {
         "materials": {"clay": {}},
         "objects": [{"mesh": {"cube": {"size": 1}}, "material": "clay"}]
     })");
+}
+
+// A point light at (0, 1, 0) with `keys` added.
+json point_light(const json& keys) {
+    json light = {{"type", "point"}, {"position", {0, 1, 0}}};
+    light.update(keys);
+    return light;
 }
 
 bool near(const glm::vec3& a, const glm::vec3& b, float tolerance = 1e-6f) {
@@ -213,7 +219,8 @@ TEST_CASE("scene: every field") {
 TEST_CASE("scene: OBJ paths are relative to the scene's folder, and each file is read once") {
     json document = minimal();
     document["objects"] = json::array();
-    for (const std::string& path : {std::string("quad.obj"), std::string("./quad.obj"), std::string("no/../quad.obj"), data + "/quad.obj"}) {
+    const std::string spellings[] = {"quad.obj", "./quad.obj", "no/../quad.obj", data + "/quad.obj"};
+    for (const std::string& path : spellings) {
         document["objects"].push_back({{"mesh", path}, {"material", "clay"}});
     }
     document["objects"].push_back({{"mesh", {{"cube", {{"size", 1}}}}}, {"material", "clay"}});
@@ -345,15 +352,15 @@ TEST_CASE("scene: each refusal names the file, the JSON path and what was expect
         {[](json& j) { j["lights"] = {{{"type", "point"}, {"color", {1, 1, 1}}}}; }, "lights[0].position",
          "missing; expected a point: an array of 3 numbers"},
         {[](json& j) {
-             j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"direction", {0, -1, 0}}, {"color", {1, 1, 1}}}};
+             j["lights"] = {point_light({{"direction", {0, -1, 0}}, {"color", {1, 1, 1}}})};
          },
          "lights[0].direction", "unknown key for a point light" + light_keys},
         {[](json& j) {
-             j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"color", {1, 1, 1}}, {"attenuation", {1, -0.5, 0}}}};
+             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"attenuation", {1, -0.5, 0}}})};
          },
          "lights[0].attenuation[1]", "expected a number >= 0, got -0.5"},
         {[](json& j) {
-             j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"color", {1, 1, 1}}, {"attenuation", {0, 0, 0}}}};
+             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"attenuation", {0, 0, 0}}})};
          },
          "lights[0].attenuation", "expected [a, b, c] not all 0, got [0, 0, 0]"},
         {[](json& j) { j["lights"] = {{{"type", "spot"}, {"position", {0, 1, 0}}, {"color", {1, 1, 1}}}}; },
@@ -373,23 +380,22 @@ TEST_CASE("scene: each refusal names the file, the JSON path and what was expect
                              {"color", {1, 1, 1}}}};
          },
          "lights[0].exponent", "expected a number >= 0, got -2"},
-        {[](json& j) { j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}}}; }, "lights[0].color",
+        {[](json& j) { j["lights"] = {point_light(json::object())}; }, "lights[0].color",
          "missing; expected color (an array of 3 numbers), or both diffuse and specular"},
-        {[](json& j) { j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"diffuse", {1, 1, 1}}}}; },
+        {[](json& j) { j["lights"] = {point_light({{"diffuse", {1, 1, 1}}})}; },
          "lights[0].specular", "missing; expected specular with diffuse (or color for both)"},
-        {[](json& j) { j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"specular", {1, 1, 1}}}}; },
+        {[](json& j) { j["lights"] = {point_light({{"specular", {1, 1, 1}}})}; },
          "lights[0].diffuse", "missing; expected diffuse with specular (or color for both)"},
         {[](json& j) {
-             j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"color", {1, 1, 1}}, {"diffuse", {1, 1, 1}},
-                             {"specular", {1, 1, 1}}}};
+             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"diffuse", {1, 1, 1}}, {"specular", {1, 1, 1}}})};
          },
          "lights[0].diffuse", "expected either color or both diffuse and specular, not color and diffuse"},
         {[](json& j) {
-             j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"color", {1, 1, 1}}, {"specular", {1, 1, 1}}}};
+             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"specular", {1, 1, 1}}})};
          },
          "lights[0].specular", "expected either color or both diffuse and specular, not color and specular"},
         {[](json& j) {
-             j["lights"] = {{{"type", "point"}, {"position", {0, 1, 0}}, {"color", {1, 1, 1}}, {"ambient", true}}};
+             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"ambient", true}})};
          },
          "lights[0].ambient", "expected an array of 3 numbers, got true"},
         {[](json& j) { j["lights"] = {{{"type", "ambient"}, {"color", {1, 1, 1}}}, {{"type", "ambient"}}}; },
@@ -537,7 +543,7 @@ TEST_CASE("scene: duplicate keys are refused where they occur") {
     REQUIRE(top);
     CHECK(top->place() == "format");
     CHECK(top->message() == "duplicate key; expected each key once per object");
-    const auto nested = scene_error(R"({"objects": [{"mesh": "a.obj"}, {"mesh": "a.obj", "material": "x", "mesh": "b.obj"}]})");
+    const auto nested = scene_error(R"({"objects": [{"mesh": "a"}, {"mesh": "a", "material": "x", "mesh": "b"}]})");
     REQUIRE(nested);
     CHECK(nested->place() == "objects[1].mesh");
     const auto after_arrays = scene_error(R"({"a": [[1, 2], {"b": [3]}, {"c": 1, "c": 2}]})");
@@ -615,7 +621,8 @@ raster::Framebuffer test_pattern() {
     raster::Framebuffer framebuffer(5, 3);
     for (int y = 0; y < 3; ++y) {
         for (int x = 0; x < 5; ++x) {
-            const std::uint32_t r = std::uint32_t(50 * x), g = std::uint32_t(100 * y), b = 7, a = std::uint32_t(255 - 40 * x);
+            const std::uint32_t r = std::uint32_t(50 * x), g = std::uint32_t(100 * y), b = 7;
+            const std::uint32_t a = std::uint32_t(255 - 40 * x);
             framebuffer.color()[y * 5 + x] = r | g << 8 | b << 16 | a << 24;
         }
     }

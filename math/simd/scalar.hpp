@@ -42,8 +42,10 @@ template <> struct vfloat<1> {
     friend vbool<1> operator<=(vfloat a, vfloat b) { return a.v <= b.v; }
     friend vbool<1> operator>(vfloat a, vfloat b) { return a.v > b.v; }
     friend vbool<1> operator>=(vfloat a, vfloat b) { return a.v >= b.v; }
-    friend vfloat min(vfloat a, vfloat b) { return std::min(a.v, b.v); }
-    friend vfloat max(vfloat a, vfloat b) { return std::max(a.v, b.v); }
+    // minps/maxps semantics: the second operand when either is NaN, so
+    // max(nan, 0) is 0 in every backend (a degenerate half-vector lights nothing).
+    friend vfloat min(vfloat a, vfloat b) { return a.v < b.v ? a : b; }
+    friend vfloat max(vfloat a, vfloat b) { return a.v > b.v ? a : b; }
     friend vfloat abs(vfloat a) { return std::fabs(a.v); }
     friend vfloat sqrt(vfloat a) { return std::sqrt(a.v); }
     friend vfloat rcp(vfloat a) { return 1.0f / a.v; }

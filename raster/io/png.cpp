@@ -41,13 +41,17 @@ struct Sink {
 void write_bytes(void* context, void* data, int size) {
     Sink& sink = *static_cast<Sink*>(context);
     if (sink.error != 0) return;
-    if (std::fwrite(data, 1, std::size_t(size), sink.stream) != std::size_t(size)) sink.error = errno != 0 ? errno : EIO;
+    if (std::fwrite(data, 1, std::size_t(size), sink.stream) != std::size_t(size)) {
+        sink.error = errno != 0 ? errno : EIO;
+    }
 }
 
 }  // namespace
 
 void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file) {
-    const auto failure = [&](const std::string& reason) { return Error(file.string() + ": cannot write PNG: " + reason); };
+    const auto failure = [&](const std::string& reason) {
+        return Error(file.string() + ": cannot write PNG: " + reason);
+    };
     const int width = framebuffer.width();
     const int height = framebuffer.height();
     if (width <= 0 || height <= 0) throw failure("the framebuffer is empty");

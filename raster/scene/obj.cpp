@@ -1,7 +1,8 @@
 // Wavefront OBJ meshes (docs/scene-format.md, "OBJ meshes"): only `v`, `vn`
 // and `f` matter to the renderer; every other record is skipped. The reader
-// walks the text once with std::from_chars, so a 100k-line file costs a few
-// milliseconds.
+// walks the text once, splitting it into string_views and converting with
+// std::from_chars: no allocation or stream per token, so a 100k-line file is
+// read in tens of milliseconds.
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -91,7 +92,7 @@ private:
             // extension) may follow; neither matters here, but each must
             // still be a number.
             for (std::string_view extra = tokens.next(); !extra.empty(); extra = tokens.next()) {
-                read_number(extra, "a number");
+                read_number(extra);
             }
         } else if (keyword == "vn") {
             const glm::vec3 normal = read_vector(tokens, "3 normal components (x y z)");
@@ -106,7 +107,7 @@ private:
         }
     }
 
-    float read_number(std::string_view token, const char* expected) const {
+    float read_number(std::string_view token) const {
         std::string_view digits = token;
         // std::from_chars does not take the leading '+' that strtod accepts
         // and some writers emit.
@@ -116,10 +117,11 @@ private:
         double value = 0.0;
         const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
         const float result = static_cast<float>(value);
-        if (token.empty() || error != std::errc() || end != digits.data() + digits.size() ||
-            !std::isfinite(result)) {
-            fail(std::string("expected ") + expected + ", got " +
-                 (token.empty() ? std::string("the end of the line") : "'" + std::string(token) + "'"));
+        if (error != std::errc() || end != digits.data() + digits.size() || !std::isfinite(result)) {
+            // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on a + chain here.
+            std::string message = "expected a number, got '";
+            message.append(token).append("'");
+            fail(message);
         }
         return result;
     }
@@ -129,7 +131,7 @@ private:
         for (int k = 0; k < 3; ++k) {
             const std::string_view token = tokens.next();
             if (token.empty()) fail(std::string("expected ") + expected + ", got " + std::to_string(k));
-            v[k] = read_number(token, "a number");
+            v[k] = read_number(token);
         }
         return v;
     }
@@ -142,8 +144,8 @@ private:
         long long value = 0;
         const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
         if (part.empty() || error != std::errc() || end != part.data() + part.size()) {
-            fail(std::string("expected a ") + what + " index (an integer) in '" + std::string(token) + "', got '" +
-                 std::string(part) + "'");
+            fail(std::string("expected a ") + what + " index (an integer), got '" + std::string(part) + "'" +
+                 (part == token ? "" : " in '" + std::string(token) + "'"));
         }
         const long long n = static_cast<long long>(count);
         if (value >= 1 && value <= n) return static_cast<std::uint32_t>(value - 1);

@@ -1,8 +1,8 @@
 // The scene format's procedural primitives, built exactly as
 // docs/scene-format.md ("Procedural primitives") prescribes, vertex by vertex
 // and triangle by triangle, so that two renderers of one scene draw the same
-// triangles. Angles and positions are computed in double and rounded once to
-// float, the precision a second implementation is most likely to use.
+// triangles. Angles, sines and positions are computed in double and rounded
+// once to float, so the floats are as close to the formulas as they can be.
 #include <charconv>
 #include <cmath>
 #include <cstdint>

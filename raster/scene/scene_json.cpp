@@ -183,12 +183,15 @@ public:
         if (const auto render = member(root, "render")) scene.render = read_render(*render);
         if (const auto lights = member(root, "lights")) {
             expect_array(*lights, "an array of lights");
-            for (std::size_t i = 0; i < lights->value->size(); ++i) scene.lights.push_back(read_light(element(*lights, i)));
+            for (std::size_t i = 0; i < lights->value->size(); ++i) {
+                scene.lights.push_back(read_light(element(*lights, i)));
+            }
         }
         if (const auto materials = member(root, "materials")) {
             expect_object(*materials, "an object mapping material names to materials");
             for (auto it = materials->value->begin(); it != materials->value->end(); ++it) {
-                scene.materials.emplace(it.key(), read_material(Node{&it.value(), member_path(materials->path, it.key())}));
+                const Node material{&it.value(), member_path(materials->path, it.key())};
+                scene.materials.emplace(it.key(), read_material(material));
             }
         }
         const Node objects = required(root, "objects", "a non-empty array of objects");
@@ -244,7 +247,9 @@ private:
     float number(const Node& node, const std::string& expected, Accept accept) const {
         if (node->is_number()) {
             const float value = static_cast<float>(node->get<double>());
-            if (!std::isfinite(value)) fail(node.path, "expected " + expected + " within float range, got " + describe(*node));
+            if (!std::isfinite(value)) {
+                fail(node.path, "expected " + expected + " within float range, got " + describe(*node));
+            }
             if (accept(value)) return value;
         }
         fail(node.path, "expected " + expected + ", got " + describe(*node));
@@ -337,13 +342,16 @@ private:
                 fail(far_node->path,
                      "expected a number > near (" + shortest(camera.near_plane) + "), got " + describe(**far_node));
             }
-            fail(near_node->path, "expected a number < far (" + shortest(camera.far_plane) + ", the default), got " +
-                                      describe(**near_node));
+            // Only a given near can exceed the default far (0.1 < 100).
+            fail(near_node.value().path, "expected a number < far (" + shortest(camera.far_plane) +
+                                             ", the default), got " + describe(**near_node));
         }
         // Not in the format's list, but a look-at camera has no view matrix
         // without a view direction and an up vector apart from it.
         const glm::vec3 forward = camera.target - camera.eye;
-        if (forward == glm::vec3(0.0f)) fail(target.path, "expected a point different from eye, got " + describe(*target));
+        if (forward == glm::vec3(0.0f)) {
+            fail(target.path, "expected a point different from eye, got " + describe(*target));
+        }
         if (glm::cross(forward, camera.up) == glm::vec3(0.0f)) {
             fail(member_path(node.path, "up"),
                  "expected an up direction not parallel to target - eye, got " +
