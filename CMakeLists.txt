@@ -14,6 +14,7 @@ option(RASTER_WERROR "Treat warnings as errors" OFF)
 option(RASTER_BUILD_TESTS "Build the tests" ON)
 option(RASTER_BUILD_BENCH "Build the benchmarks" ON)
 option(RASTER_BUILD_DEMOS "Build the demos" ON)
+option(BUILD_SHARED_LIBS "Build libraster as a shared library (default: static)" OFF)
 
 # Warnings and floating-point rules are INTERFACE targets, never global flags.
 # -ffp-contract=off: no silent fused multiply-adds, so depth (computed with
@@ -40,6 +41,8 @@ add_subdirectory(cli)
 if(RASTER_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()
+
+include(cmake/RasterInstall.cmake)
 
 if(RASTER_BUILD_TESTS)
   enable_testing()

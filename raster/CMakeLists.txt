@@ -16,9 +16,43 @@ add_library(raster
   io/png.cpp
 )
 add_library(Raster::raster ALIAS raster)
-target_include_directories(raster
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(raster PUBLIC glm::glm PRIVATE raster_math raster_build_flags nlohmann_json::nlohmann_json)
-configure_file(include/raster/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/raster/version.hpp @ONLY)
-target_include_directories(raster PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+# The public headers use C++20 (std::span).
+target_compile_features(raster PUBLIC cxx_std_20)
+target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCLUDE_DIR})
+# Only glm is part of the interface (the public headers use its types).
+# nlohmann_json, stb and our own helpers are header-only and compiled into the
+# library; BUILD_INTERFACE keeps them out of the installed target, where a
+# static library would otherwise list them as $<LINK_ONLY:...> dependencies.
+target_link_libraries(raster
+  PUBLIC glm::glm
+  PRIVATE $<BUILD_INTERFACE:raster_math> $<BUILD_INTERFACE:raster_build_flags>
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+# The public headers: these and the two generated below are what
+# `cmake --install` copies to include/raster/ (cmake/RasterInstall.cmake).
+set(RASTER_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/include)
+get_target_property(raster_type raster TYPE)
+if(raster_type STREQUAL "SHARED_LIBRARY")
+  set(RASTER_SHARED 1)
+else()
+  set(RASTER_SHARED 0)
+endif()
+configure_file(include/raster/version.hpp.in ${RASTER_GENERATED_INCLUDE_DIR}/raster/version.hpp @ONLY)
+configure_file(include/raster/export.hpp.in ${RASTER_GENERATED_INCLUDE_DIR}/raster/export.hpp @ONLY)
+target_sources(raster PUBLIC FILE_SET HEADERS
+  BASE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${RASTER_GENERATED_INCLUDE_DIR}
+  FILES
+    include/raster/error.hpp
+    include/raster/framebuffer.hpp
+    include/raster/image_io.hpp
+    include/raster/mesh_io.hpp
+    include/raster/renderer.hpp
+    include/raster/scene.hpp
+    include/raster/types.hpp
+    ${RASTER_GENERATED_INCLUDE_DIR}/raster/export.hpp
+    ${RASTER_GENERATED_INCLUDE_DIR}/raster/version.hpp)
+
+# Hidden by default: only what the headers mark RASTER_API is exported. The
+# version and soname are set with the rest of the ABI policy in
+# cmake/RasterInstall.cmake.
+set_target_properties(raster PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -15,3 +15,8 @@ target_compile_definitions(raster_tests PRIVATE
   RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME unit COMMAND raster_tests)
+
+# `raster --version` starts with the project's version (docs/api.md, "Versions and ABI").
+string(REPLACE "." "\\." raster_version_regex ${PROJECT_VERSION})
+add_test(NAME cli_version COMMAND raster_cli --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^raster ${raster_version_regex}( |\n)")

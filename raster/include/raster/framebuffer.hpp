@@ -1,30 +1,46 @@
-// The render target: RGBA8 color and 32-bit float depth, row-major, row 0 at
-// the top of the image.
+// The image a Renderer draws into: RGBA8 color and 32-bit float depth, both
+// row-major with row 0 at the top of the image.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "raster/export.hpp"
+
 namespace raster {
 
-class Framebuffer {
+// A width x height image: one packed RGBA8 color and one float depth per
+// pixel. A value type (copyable, movable); a default-constructed one is
+// empty (0 x 0).
+class RASTER_API Framebuffer {
 public:
     Framebuffer() = default;
+    // Color 0 (transparent black), depth 1. Throws raster::Error if width or
+    // height is negative.
     Framebuffer(int width, int height);
 
+    // In pixels.
     int width() const { return width_; }
     int height() const { return height_; }
 
-    // Pixel (x, y) is color()[y * width() + x], packed R | G << 8 | B << 16 | A << 24
-    // (bytes R, G, B, A in memory).
+    // width() * height() packed pixels, row-major, row 0 at the top: pixel
+    // (x, y) is color()[y * width() + x] = R | G << 8 | B << 16 | A << 24
+    // (bytes R, G, B, A in memory on a little-endian machine). The renderer
+    // writes A = 255 and R, G, B as 8-bit values, sRGB-encoded when
+    // RenderOptions::srgb, linear otherwise.
     const std::uint32_t* color() const { return color_.data(); }
     std::uint32_t* color() { return color_.data(); }
-    // Window-space depth in [0, 1]; cleared to 1 (the far plane).
+    // width() * height() window-space depths in [0, 1] in the same order:
+    // 0 at the near plane, 1 at the far plane and where nothing was drawn.
     const float* depth() const { return depth_.data(); }
     float* depth() { return depth_.data(); }
 
+    // The packed color of pixel (x, y). Precondition (not checked):
+    // 0 <= x < width(), 0 <= y < height().
     std::uint32_t pixel(int x, int y) const { return color_[std::size_t(y) * width_ + x]; }
 
+    // Sets every pixel's color to `rgba` (packed as color()) and depth to `depth`.
     void clear(std::uint32_t rgba, float depth = 1.0f);
 
 private:

@@ -1,6 +1,8 @@
 // Mesh sources: Wavefront OBJ files and the scene format's procedural
 // primitives, built exactly as docs/scene-format.md specifies so that two
-// renderers of one scene draw the same triangles.
+// renderers of one scene draw the same triangles. Every function here is
+// reentrant: it touches nothing but its arguments, so any number of threads
+// may load meshes at once.
 #pragma once
 
 #include <filesystem>
@@ -8,32 +10,37 @@
 #include <utility>
 
 #include "raster/error.hpp"
+#include "raster/export.hpp"
 #include "raster/types.hpp"
 
 namespace raster {
 
-// Reads `v`, `vn` and `f` records (other records are skipped); polygons are
-// triangulated as fans from their first vertex; negative (relative) indices
-// are resolved. When every face gives normals, the output has one vertex per
-// distinct (position, normal) pair; otherwise (no normals, or only some faces
-// have them) it keeps one vertex per `v` record and gets smooth area-weighted
-// normals, ignoring the file's. Throws InputError("FILE", "line N", ...) for a
-// malformed record or an index out of range, InputError("FILE", "open", ...)
-// if the file cannot be read.
-Mesh load_obj(const std::filesystem::path& file);
-Mesh parse_obj(const std::string& text, const std::string& file_name);
+// Reads a Wavefront OBJ file: `v`, `vn` and `f` records (other records, such
+// as `vt`, `o`, `g`, `usemtl`, are skipped; `#` starts a comment). Polygons
+// are triangulated as fans from their first vertex; negative (relative)
+// indices are resolved. When every face gives normals, the output has one
+// vertex per distinct (position, normal) pair; otherwise (no normals, or only
+// some faces have them) it keeps one vertex per `v` record and gets smooth
+// area-weighted normals (compute_vertex_normals), ignoring the file's.
+// Coordinates are taken as they are (no unit or axis conversion).
+// Throws InputError(FILE, "line N", ...) for a malformed record or an index
+// out of range, InputError(FILE, "open", ...) if the file cannot be read.
+RASTER_API Mesh load_obj(const std::filesystem::path& file);
+// The same, from the file's text; `file_name` is used only in messages.
+RASTER_API Mesh parse_obj(const std::string& text, const std::string& file_name);
 
-// Smooth, area-weighted vertex normals (positions and indices must be set):
-// each vertex gets the normalized sum of the un-normalized cross products of
-// its triangles, or (0, 1, 0) if that sum is zero. Throws raster::Error if an
-// index is out of range.
-void compute_vertex_normals(Mesh& mesh);
+// Sets smooth, area-weighted vertex normals (positions and indices must be
+// set; existing normals are replaced): each vertex gets the normalized sum of
+// the un-normalized cross products of its triangles, or (0, 1, 0) if that sum
+// is zero. Throws raster::Error, leaving `mesh` unchanged, if the index count
+// is not a multiple of 3 or an index is out of range.
+RASTER_API void compute_vertex_normals(Mesh& mesh);
 
 // Thrown by the make_* functions for an argument out of range. what() reads
 // "make_sphere: stacks: expected an integer from 2 to 16384, got 1"; the
 // scene reader turns it into an InputError at the JSON path of parameter(),
 // quoting the value as the file spells it.
-class PrimitiveArgumentError : public Error {
+class RASTER_API PrimitiveArgumentError : public Error {
 public:
     PrimitiveArgumentError(const std::string& function, std::string parameter, std::string expected,
                            const std::string& got)
@@ -54,11 +61,24 @@ inline constexpr int min_segments = 3;       // sphere slices, torus rings and s
 inline constexpr int min_plane_divisions = 1;
 inline constexpr int max_segments = 16384;
 
-// Built as docs/scene-format.md, "Procedural primitives" says; sizes must be
-// finite and > 0. Throw PrimitiveArgumentError otherwise.
-Mesh make_sphere(float radius, int stacks, int slices);
-Mesh make_plane(float size, int divisions);
-Mesh make_cube(float size);
-Mesh make_torus(float major, float minor, int rings, int sides);
+// Procedural meshes with unit normals and counter-clockwise (outward-facing)
+// triangles, built as docs/scene-format.md, "Procedural primitives" says.
+// Sizes are in world units and must be finite and > 0; counts must lie within
+// the limits above. Throw PrimitiveArgumentError otherwise.
+
+// A UV sphere of `radius` centered at the origin, poles on the Y axis:
+// `stacks` bands from pole to pole (>= min_sphere_stacks), `slices` around
+// (>= min_segments).
+RASTER_API Mesh make_sphere(float radius, int stacks, int slices);
+// A square of side `size` in the XZ plane (y = 0) centered at the origin,
+// facing +Y, split into `divisions` x `divisions` quads (>= min_plane_divisions).
+RASTER_API Mesh make_plane(float size, int divisions);
+// An axis-aligned cube of side `size` centered at the origin, with flat
+// faces (24 vertices, 12 triangles).
+RASTER_API Mesh make_cube(float size);
+// A torus in the XZ plane around the Y axis: `major` is the distance from
+// the center to the tube's center, `minor` the tube's radius; `rings`
+// segments around the Y axis and `sides` around the tube (both >= min_segments).
+RASTER_API Mesh make_torus(float major, float minor, int rings, int sides);
 
 }  // namespace raster

@@ -29,6 +29,7 @@
 #include <memory>
 #include <span>
 
+#include "raster/export.hpp"
 #include "raster/framebuffer.hpp"
 #include "raster/types.hpp"
 
@@ -36,7 +37,7 @@ namespace raster {
 
 // What one frame did; counts are summed over its draws.
 struct FrameStats {
-    std::uint64_t triangles_in = 0;    // submitted
+    std::uint64_t triangles_in = 0;       // submitted
     std::uint64_t triangles_clipped = 0;  // cut by the near/far/guard-band planes
     std::uint64_t triangles_culled = 0;   // facing, zero area, outside the frustum, non-finite
     std::uint64_t triangles_drawn = 0;    // reached the rasterizer (after clipping)
@@ -46,32 +47,57 @@ struct FrameStats {
 // What every draw of a frame shares.
 struct FrameSetup {
     Camera camera;
-    std::span<const Light> lights;  // must stay alive until end_frame()
+    // Any number of lights, in the order the lighting equation sums them. The
+    // renderer keeps only the span: the lights must stay alive and unchanged
+    // until end_frame().
+    std::span<const Light> lights;
     RenderOptions options;
-    glm::vec3 background{0.0f};     // linear RGB; sRGB-encoded when options.srgb
+    glm::vec3 background{0.0f};  // linear RGB in [0, 1]; sRGB-encoded when options.srgb
 };
 
-// Owns a framebuffer and draws into it. Not thread-safe: use one renderer per
-// thread; distinct renderers share nothing.
+// Owns a framebuffer and draws into it. A frame is begin_frame(), any number
+// of draw() calls, end_frame().
+//
+// Thread safety: a Renderer is used from one thread at a time (calls on one
+// renderer must not overlap); distinct renderers share nothing and may be
+// used from different threads at once.
+//
+// RASTER_API marks each member rather than the class, so that the private
+// Impl (and everything it uses) is not exported along with it.
 class Renderer {
 public:
-    Renderer(int width, int height);
-    ~Renderer();
-    Renderer(Renderer&&) noexcept;
-    Renderer& operator=(Renderer&&) noexcept;
+    // A width x height pixel framebuffer, both 1 to 16384. Throws
+    // raster::Error otherwise.
+    RASTER_API Renderer(int width, int height);
+    RASTER_API ~Renderer();
+    // Movable, not copyable. A moved-from renderer may only be destroyed or
+    // assigned to.
+    RASTER_API Renderer(Renderer&&) noexcept;
+    RASTER_API Renderer& operator=(Renderer&&) noexcept;
 
-    // Clears color to `setup.background` and depth to 1, and fixes camera,
-    // lights and options for the draws that follow.
-    void begin_frame(const FrameSetup& setup);
-    // Draws a mesh with a material and model matrix. Throws raster::Error if
-    // an index is out of range or the normals do not match the positions.
+    // Starts a frame: clears color to `setup.background` and depth to 1,
+    // resets stats() and fixes camera, lights and options for the draws that
+    // follow. The aspect ratio is width / height. The camera is not checked:
+    // one outside the ranges documented on Camera gives a meaningless,
+    // possibly empty image. Calling it while a frame is open discards
+    // that frame's draws.
+    RASTER_API void begin_frame(const FrameSetup& setup);
+    // Draws a mesh with a material and model matrix (object to world space),
+    // between begin_frame() and end_frame(). Throws raster::Error, drawing
+    // nothing, if no frame is open, the index count is not a multiple of 3,
+    // an index is out of range or there are normals but not one per position.
     // The mesh may be released as soon as draw() returns.
-    void draw(const Mesh& mesh, const Material& material, const glm::mat4& model);
-    // Finishes every pending draw; the framebuffer is complete afterwards.
-    void end_frame();
+    RASTER_API void draw(const Mesh& mesh, const Material& material, const glm::mat4& model);
+    // Finishes every pending draw and closes the frame; framebuffer() holds
+    // the frame afterwards. Throws raster::Error if no frame is open.
+    RASTER_API void end_frame();
 
-    const Framebuffer& framebuffer() const;
-    const FrameStats& stats() const;
+    // The last finished frame (color 0 and depth 1 before the first
+    // end_frame()); its contents change only in end_frame(). The reference
+    // stays valid while the renderer (or one it was moved into) lives.
+    RASTER_API const Framebuffer& framebuffer() const;
+    // The counts of the current frame, or of the last one after end_frame().
+    RASTER_API const FrameStats& stats() const;
 
 private:
     struct Impl;

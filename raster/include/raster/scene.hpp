@@ -1,6 +1,7 @@
 // Scene files (docs/scene-format.md): reading one into values the renderer
 // draws, and drawing it. Scene loading lives outside the pipeline core; the
-// renderer itself never reads files.
+// renderer itself never reads files. load_scene and parse_scene are
+// reentrant: any number of threads may load scenes at once.
 #pragma once
 
 #include <filesystem>
@@ -9,47 +10,58 @@
 #include <string>
 #include <vector>
 
+#include "raster/export.hpp"
 #include "raster/types.hpp"
 
 namespace raster {
 
 class Renderer;
 
+// The scene's `image` block: the size a renderer for it should have (the
+// scene does not create one) and the color it is cleared to.
 struct ImageSettings {
-    int width = 0;
-    int height = 0;
-    glm::vec3 background{0.0f};
+    int width = 0;                // pixels, 1 to max_image_side once loaded
+    int height = 0;               // pixels, 1 to max_image_side once loaded
+    glm::vec3 background{0.0f};   // linear RGB
 };
 
+// One entry of `objects`: a mesh, its material and its object-to-world matrix.
 struct SceneObject {
-    std::shared_ptr<const Mesh> mesh;  // meshes loaded from one file are shared
-    std::string material_name;
-    Material material;
-    glm::mat4 model{1.0f};
+    std::shared_ptr<const Mesh> mesh;  // never null once loaded; meshes loaded from one file are shared
+    std::string material_name;         // its key in Scene::materials
+    Material material;                 // a copy of Scene::materials[material_name]
+    glm::mat4 model{1.0f};             // from the object's `transform` (Transform::matrix())
 };
 
+// Everything a scene file says, validated and with every default filled in.
 struct Scene {
     ImageSettings image;
     Camera camera;
     RenderOptions render;
-    std::vector<Light> lights;
-    std::map<std::string, Material> materials;
-    std::vector<SceneObject> objects;
+    std::vector<Light> lights;                   // in file order
+    std::map<std::string, Material> materials;   // by name
+    std::vector<SceneObject> objects;            // in file order
 };
 
-// Largest image side the scene format allows.
+// Largest image side the scene format allows (and Renderer accepts).
 inline constexpr int max_image_side = 16384;
 
 // Reads and validates a scene file and every mesh it names (OBJ paths are
-// relative to the scene file's folder). Throws InputError naming the file and
-// the JSON path (or OBJ line) of the first problem.
-Scene load_scene(const std::filesystem::path& file);
+// relative to the scene file's folder; a file named twice is read once).
+// Throws InputError naming the file and the JSON path (or OBJ line) of the
+// first problem, or InputError(FILE, "open", ...) if a file cannot be read.
+RASTER_API Scene load_scene(const std::filesystem::path& file);
 
 // The same, from JSON text; `file` is used in messages and to resolve mesh
-// paths.
-Scene parse_scene(const std::string& json_text, const std::filesystem::path& file);
+// paths (it need not exist).
+RASTER_API Scene parse_scene(const std::string& json_text, const std::filesystem::path& file);
 
-// Clears `renderer` to the scene's background and draws every object.
-void draw_scene(Renderer& renderer, const Scene& scene);
+// One whole frame of `scene`: begin_frame() with the scene's camera, lights,
+// render options and background, one draw() per object in order, end_frame().
+// The renderer's size is the caller's choice (scene.image gives the size the
+// file asks for). `scene` must outlive the call only. Throws raster::Error if
+// an object has no mesh (only a Scene built by hand can lack one) or a draw()
+// throws; the frame is then left open with the objects before it drawn.
+RASTER_API void draw_scene(Renderer& renderer, const Scene& scene);
 
 }  // namespace raster

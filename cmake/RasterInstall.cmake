@@ -1,0 +1,62 @@
+# What `cmake --install` puts under the prefix, and the two ways a consumer
+# finds it: the CMake package Raster (find_package(Raster) -> Raster::raster)
+# and raster.pc for pkg-config. docs/api.md documents the versioning policy
+# implemented here.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Versioning (semver): while the major version is 0 a minor release may break
+# the API and ABI, so the soname and the package's compatibility follow
+# major.minor; from 1.0 on, the major version alone.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(raster_soversion ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  set(raster_compatibility SameMinorVersion)
+else()
+  set(raster_soversion ${PROJECT_VERSION_MAJOR})
+  set(raster_compatibility SameMajorVersion)
+endif()
+set_target_properties(raster PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${raster_soversion})
+
+set(raster_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/Raster)
+set(raster_data_dir ${CMAKE_INSTALL_DATADIR}/raster)
+
+install(TARGETS raster EXPORT RasterTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS raster_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Every executable demos/CMakeLists.txt defines, whatever its name, so that a
+# new demo is installed without touching this file.
+if(RASTER_BUILD_DEMOS)
+  get_property(raster_demo_targets DIRECTORY ${PROJECT_SOURCE_DIR}/demos PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS raster_demo_targets)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
+  endforeach()
+endif()
+
+# The default scene and the bunny it draws, so that `raster render` and the
+# program in docs/api.md have something to render right after installing.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/demos/scenes ${PROJECT_SOURCE_DIR}/demos/models
+  DESTINATION ${raster_data_dir})
+
+install(EXPORT RasterTargets NAMESPACE Raster:: DESTINATION ${raster_cmake_dir})
+configure_package_config_file(cmake/RasterConfig.cmake.in ${PROJECT_BINARY_DIR}/RasterConfig.cmake
+  INSTALL_DESTINATION ${raster_cmake_dir}
+  PATH_VARS raster_data_dir)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/RasterConfigVersion.cmake
+  COMPATIBILITY ${raster_compatibility})
+install(FILES ${PROJECT_BINARY_DIR}/RasterConfig.cmake ${PROJECT_BINARY_DIR}/RasterConfigVersion.cmake
+  DESTINATION ${raster_cmake_dir})
+
+# raster.pc finds the prefix from its own location (${pcfiledir}), so the
+# installed tree stays correct under `cmake --install --prefix` and when moved.
+set(raster_pc_dir ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+file(RELATIVE_PATH raster_pc_to_prefix /prefix/${raster_pc_dir} /prefix)
+string(REGEX REPLACE "/$" "" raster_pc_to_prefix ${raster_pc_to_prefix})
+configure_file(cmake/raster.pc.in ${PROJECT_BINARY_DIR}/raster.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/raster.pc DESTINATION ${raster_pc_dir})
