@@ -1,4 +1,5 @@
 find_package(doctest CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 add_executable(raster_tests
   main.cpp
@@ -6,10 +7,11 @@ add_executable(raster_tests
   test_obj.cpp
   test_primitives.cpp
   test_images.cpp
+  test_api.cpp
 )
 target_include_directories(raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(raster_tests PRIVATE raster raster_math raster_build_flags doctest::doctest
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(raster_tests PRIVATE
   RASTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,140 @@
+// The contract the public headers and docs/api.md state: errors are thrown as
+// raster::Error and leave things unchanged, the framebuffer's initial state,
+// the version constants, and the thread-safety rules (loaders reentrant,
+// distinct renderers independent).
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "raster/error.hpp"
+#include "raster/framebuffer.hpp"
+#include "raster/image_io.hpp"
+#include "raster/mesh_io.hpp"
+#include "raster/renderer.hpp"
+#include "raster/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path bunny_path = fs::path(RASTER_SOURCE_DIR) / "demos/models/bunny.obj";
+
+raster::Mesh one_triangle(std::uint32_t last_index) {
+    raster::Mesh mesh;
+    mesh.positions = {{-0.5f, -0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}, {0.0f, 0.5f, 0.0f}};
+    mesh.indices = {0, 1, last_index};
+    return mesh;
+}
+
+const raster::Light ambient[] = {{.type = raster::LightType::ambient, .ambient = {1.0f, 1.0f, 1.0f}}};
+
+// What the error says, or "" if `call` did not throw raster::Error.
+template <class Call>
+std::string error_of(Call&& call) {
+    try {
+        call();
+    } catch (const raster::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// The bunny, loaded and drawn in one go: what one thread does.
+raster::Framebuffer render_bunny() {
+    const raster::Mesh bunny = raster::load_obj(bunny_path);
+    raster::FrameSetup setup;
+    setup.camera.eye = {0.0f, 5.0f, 25.0f};
+    setup.camera.target = {0.0f, 5.0f, 0.0f};
+    setup.lights = ambient;
+    raster::Renderer renderer(96, 64);
+    renderer.begin_frame(setup);
+    renderer.draw(bunny, {}, glm::mat4(1.0f));
+    renderer.end_frame();
+    return renderer.framebuffer();
+}
+
+bool same_pixels(const raster::Framebuffer& a, const raster::Framebuffer& b) {
+    const std::size_t n = std::size_t(a.width()) * std::size_t(a.height());
+    return a.width() == b.width() && a.height() == b.height() &&
+           std::memcmp(a.color(), b.color(), n * sizeof(std::uint32_t)) == 0 &&
+           std::memcmp(a.depth(), b.depth(), n * sizeof(float)) == 0;
+}
+
+}  // namespace
+
+TEST_SUITE("api") {
+    TEST_CASE("sizes out of range are raster::Error naming the size") {
+        CHECK(error_of([] { raster::Framebuffer(-1, 4); }) == "Framebuffer: width is -1, expected >= 0");
+        CHECK(error_of([] { raster::Framebuffer(4, -2); }) == "Framebuffer: height is -2, expected >= 0");
+        CHECK(raster::Framebuffer(0, 0).width() == 0);
+        CHECK(error_of([] { raster::Renderer(0, 10); }) == "Renderer: image size 0x10 is outside 1x1 to 16384x16384");
+        CHECK(error_of([] { raster::Renderer(16385, 1); }) != "");
+        CHECK(error_of([] { raster::Renderer(16384, 1); }) == "");
+    }
+
+    TEST_CASE("a renderer before its first frame: color 0, depth 1") {
+        raster::Renderer renderer(3, 2);
+        const raster::Framebuffer& fb = renderer.framebuffer();
+        REQUIRE(fb.width() == 3);
+        REQUIRE(fb.height() == 2);
+        for (int i = 0; i < 6; ++i) {
+            CHECK(fb.color()[i] == 0u);
+            CHECK(fb.depth()[i] == 1.0f);
+        }
+    }
+
+    TEST_CASE("draw and end_frame outside a frame throw") {
+        raster::Renderer renderer(8, 8);
+        CHECK(error_of([&] { renderer.draw(one_triangle(2), {}, glm::mat4(1.0f)); }) ==
+              "Renderer::draw: called outside begin_frame() / end_frame()");
+        CHECK(error_of([&] { renderer.end_frame(); }) == "Renderer::end_frame: called without begin_frame()");
+    }
+
+    TEST_CASE("a draw that throws draws nothing and leaves the frame open") {
+        raster::Renderer renderer(16, 16);
+        raster::FrameSetup setup;
+        setup.camera.eye = {0.0f, 0.0f, 2.0f};
+        setup.lights = ambient;
+        setup.options.cull = raster::Cull::none;
+        renderer.begin_frame(setup);
+        CHECK(error_of([&] { renderer.draw(one_triangle(3), {}, glm::mat4(1.0f)); }) ==
+              "Renderer::draw: index 2 is 3, expected < 3");
+        CHECK(renderer.stats().triangles_in == 0);
+        renderer.draw(one_triangle(2), {}, glm::mat4(1.0f));  // the frame is still usable
+        renderer.end_frame();
+        CHECK(renderer.stats().triangles_in == 1);
+        CHECK(renderer.stats().pixels_shaded > 0);
+    }
+
+    TEST_CASE("write_png failures name the file and leave nothing behind") {
+        const fs::path folder = fs::temp_directory_path() / "raster-test-api-no-such-dir";
+        fs::remove_all(folder);
+        const fs::path file = folder / "x.png";
+        CHECK(error_of([&] { raster::write_png(raster::Framebuffer(2, 2), file); }) ==
+              file.string() + ": cannot write PNG: No such file or directory");
+        CHECK(error_of([] { raster::write_png(raster::Framebuffer(), "empty.png"); }) ==
+              "empty.png: cannot write PNG: the framebuffer is empty");
+        CHECK(!fs::exists("empty.png"));
+    }
+
+    TEST_CASE("the version constants agree with version_string") {
+        CHECK(std::to_string(raster::version_major) + "." + std::to_string(raster::version_minor) + "." +
+                  std::to_string(raster::version_patch) ==
+              raster::version_string);
+    }
+
+    TEST_CASE("loaders and distinct renderers run concurrently with the serial result") {
+        const raster::Framebuffer serial = render_bunny();
+        std::vector<raster::Framebuffer> results(4);
+        std::vector<std::thread> threads;
+        for (raster::Framebuffer& result : results) threads.emplace_back([&result] { result = render_bunny(); });
+        for (std::thread& thread : threads) thread.join();
+        for (const raster::Framebuffer& result : results) CHECK(same_pixels(result, serial));
+        // Something was drawn: the comparison is not between empty images.
+        CHECK(serial.depth()[32 * 96 + 48] < 1.0f);
+    }
+}
