@@ -25,18 +25,37 @@ install(TARGETS raster EXPORT RasterTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS raster_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Every executable demos/CMakeLists.txt defines, whatever its name, so that a
-# new demo is installed without touching this file.
-if(RASTER_BUILD_DEMOS)
-  get_property(raster_demo_targets DIRECTORY ${PROJECT_SOURCE_DIR}/demos PROPERTY BUILDSYSTEM_TARGETS)
-  foreach(target IN LISTS raster_demo_targets)
+# The installed programs find a shared libraster relative to themselves, so
+# they run from any prefix without LD_LIBRARY_PATH.
+file(RELATIVE_PATH raster_bin_to_lib /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${CMAKE_INSTALL_LIBDIR})
+get_target_property(raster_type raster TYPE)
+function(raster_install_program target)
+  if(raster_type STREQUAL "SHARED_LIBRARY")
+    set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/${raster_bin_to_lib}")
+  endif()
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+raster_install_program(raster_cli)
+
+# Every executable defined under demos/ (in its CMakeLists.txt or a
+# subdirectory's), whatever its name, so that a new demo is installed without
+# touching this file.
+function(raster_install_executables directory)
+  get_property(targets DIRECTORY ${directory} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
     if(type STREQUAL "EXECUTABLE")
-      install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+      raster_install_program(${target})
     endif()
   endforeach()
+  get_property(subdirectories DIRECTORY ${directory} PROPERTY SUBDIRECTORIES)
+  foreach(subdirectory IN LISTS subdirectories)
+    raster_install_executables(${subdirectory})
+  endforeach()
+endfunction()
+if(RASTER_BUILD_DEMOS)
+  raster_install_executables(${PROJECT_SOURCE_DIR}/demos)
 endif()
 
 # The default scene and the bunny it draws, so that `raster render` and the

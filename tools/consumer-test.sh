@@ -36,6 +36,8 @@ pass "docs/api.md shows tests/consumer/ verbatim"
 # The version the program must report, from the project() call.
 version=$(sed -n 's/^project(Raster VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 
+# Up to date already when tools/test.sh calls this; cheap then.
+cmake --build "$static_build" -j2 > "$work/static-build.log" || { cat "$work/static-build.log"; fail "static build"; }
 cmake -S . -B "$shared_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON \
   -DRASTER_BUILD_TESTS=OFF -DRASTER_BUILD_BENCH=OFF -DRASTER_BUILD_DEMOS=OFF > "$work/shared-configure.log"
 cmake --build "$shared_build" -j2 > "$work/shared-build.log" || { cat "$work/shared-build.log"; fail "shared build"; }
@@ -77,6 +79,13 @@ for kind in static shared; do
     fi
     grep -q ' raster::Renderer::draw(' "$work/exports" || fail "shared: Renderer::draw is not exported"
   fi
+  # The installed command runs from the prefix as it is (an rpath for the
+  # shared library) and reports the version.
+  "$prefix/bin/raster" --version > "$work/version-$kind.log" || fail "$kind: installed raster --version failed"
+  grep -q "^raster $version\b" "$work/version-$kind.log" || fail "$kind: raster --version: $(cat "$work/version-$kind.log")"
+  "$prefix/bin/raster" render "$prefix/share/raster/scenes/default.json" -o "$work/default-$kind.png" \
+    || fail "$kind: installed raster cannot render the installed default scene"
+  pass "$kind: installed $(cat "$work/version-$kind.log") renders the installed default scene"
 
   # find_package, warnings as errors so that the public headers stay clean.
   cmake -S tests/consumer -B "$work/consumer-$kind" -G Ninja -DCMAKE_BUILD_TYPE=Release \
