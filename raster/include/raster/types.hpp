@@ -40,6 +40,9 @@ struct Material {
     float shininess = 32.0f;   // the specular exponent, >= 0
 };
 
+// ambient: everywhere alike; directional: parallel rays, no position, no
+// attenuation; point: from a position in all directions; spot: a point light
+// limited to a cone around its direction.
 enum class LightType : std::uint8_t { ambient, directional, point, spot };
 
 // One light of the lighting equation (docs/scene-format.md, "The lighting
