@@ -1,0 +1,34 @@
+// Rendering one panel of a demo, and framing a model of any size.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include <glm/mat4x4.hpp>
+#include <raster/renderer.hpp>
+
+#include "common/sheet.hpp"
+
+namespace demo {
+
+struct Draw {
+    const raster::Mesh& mesh;
+    const raster::Material& material;
+    glm::mat4 model{1.0f};
+};
+
+// One frame of `draws` under `setup`, copied out of `renderer` with `label`.
+Panel render_panel(raster::Renderer& renderer, const raster::FrameSetup& setup, std::span<const Draw> draws,
+                   std::string label);
+
+// Maps a mesh's bounding box to one centred on the origin whose longest side
+// is 2; `half_size` is the mapped box's half extent (so its floor is at
+// y = -half_size.y). Throws raster::Error for a mesh with no positions or a
+// zero-size box.
+struct Fit {
+    glm::mat4 model{1.0f};
+    glm::vec3 half_size{1.0f};
+};
+Fit fit_to_unit_box(const raster::Mesh& mesh);
+
+}  // namespace demo
