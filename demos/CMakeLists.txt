@@ -23,3 +23,8 @@ raster_add_demo(shading shading.cpp)
 raster_add_demo(lights lights.cpp)
 raster_add_demo(reflection reflection.cpp)
 raster_add_demo(two-sided two_sided.cpp)
+raster_add_demo(turntable turntable.cpp)
+
+# The embedding example links the library alone, as a user's program would.
+add_executable(raster-demo-embed embed.cpp)
+target_link_libraries(raster-demo-embed PRIVATE raster raster_build_flags)

@@ -15,3 +15,7 @@ target_compile_definitions(raster_tests PRIVATE
   RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME unit COMMAND raster_tests)
+
+if(RASTER_BUILD_DEMOS)
+  include(demos.cmake)
+endif()

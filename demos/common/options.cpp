@@ -84,11 +84,16 @@ int run(int argc, char** argv, const DemoInfo& info, const std::function<void(co
     }
 }
 
-void save(const raster::Framebuffer& image, const Options& options, const std::filesystem::path& file) {
+std::filesystem::path write_image(const raster::Framebuffer& image, const Options& options,
+                                  const std::filesystem::path& file) {
     const std::filesystem::path path = options.out / file;
     std::filesystem::create_directories(path.parent_path());
     raster::write_png(image, path);
-    std::cout << "wrote " << path.string() << '\n';
+    return path;
+}
+
+void save(const raster::Framebuffer& image, const Options& options, const std::filesystem::path& file) {
+    std::cout << "wrote " << write_image(image, options, file).string() << '\n';
 }
 
 }  // namespace demo

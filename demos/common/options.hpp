@@ -49,8 +49,10 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, const
 // failure (message on stderr), 2 after a usage error (usage on stderr).
 int run(int argc, char** argv, const DemoInfo& info, const std::function<void(const Options&)>& body);
 
-// Writes `image` as options.out / file (creating the folders) and prints
-// the path on stdout.
+// Writes `image` as options.out / file, creating the folders; returns that
+// path. save() also prints it on stdout.
+std::filesystem::path write_image(const raster::Framebuffer& image, const Options& options,
+                                  const std::filesystem::path& file);
 void save(const raster::Framebuffer& image, const Options& options, const std::filesystem::path& file);
 
 }  // namespace demo

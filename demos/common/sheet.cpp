@@ -60,8 +60,10 @@ raster::Framebuffer compose(const Sheet& sheet) {
     for (std::size_t r = 0; r < sheet.rows.size(); ++r)
         for (std::size_t c = 0; c < sheet.rows[r].size(); ++c) {
             labels[r].push_back(wrap_text(sheet.rows[r][c].label, column_width[c], text_scale));
-            if (!is_note(sheet.rows[r][c]))
-                label_height[r] = std::max(label_height[r], lines_height(labels[r][c], text_scale));
+            const int text_height = lines_height(labels[r][c], text_scale);
+            // A note stands in the image's place, a label below it.
+            int& height = is_note(sheet.rows[r][c]) ? image_height[r] : label_height[r];
+            height = std::max(height, text_height);
         }
 
     const int header = margin + lines_height(title, title_scale) + label_gap + lines_height(caption, text_scale) + margin;
