@@ -93,7 +93,7 @@ void lights(const demo::Options& options) {
                 .camera = {.eye = {0.0f, 2.3f, 3.6f}, .target = {0.0f, 0.3f, 0.0f}, .fov_y_deg = 42.0f},
                 .lights = shot.lights,
                 .options = {},
-                .background = {0.02f, 0.02f, 0.03f}};
+                .background = demo::panel_background};
             row.push_back(demo::render_panel(renderer, setup, draws, shot.label));
         }
     }

@@ -35,32 +35,18 @@ raster::Material material_for(const Look& look) {
 }
 
 std::string label_for(const Look& look) {
-    const std::string n = std::to_string(int(look.shininess));
-    switch (look.reflection) {
-        case Reflection::lambert: return "Lambert: diffuse only";
-        case Reflection::phong: return std::string(look.metal ? "metal" : "plastic") + ", Phong n=" + n;
-        case Reflection::blinn_phong: break;
-    }
-    const std::string match = look.matches_phong ? " = 4x" + std::to_string(look.matches_phong) : "";
-    return std::string(look.metal ? "metal" : "plastic") + ", Blinn n=" + n + match;
+    if (look.reflection == Reflection::lambert) return "Lambert: diffuse only";
+    std::string label = std::string(look.metal ? "metal" : "plastic") +
+                        (look.reflection == Reflection::phong ? ", Phong n=" : ", Blinn n=") +
+                        std::to_string(int(look.shininess));
+    if (look.matches_phong) label += " = 4x" + std::to_string(look.matches_phong);
+    return label;
 }
 
-// Rows of the sheet; a note (no look) names its row. Row 3's exponents are
-// 4x row 1's, which is what makes their highlights match.
+// A panel of the sheet, or a note (no look) naming its row.
 struct Cell {
     const char* note = nullptr;
     Look look{};
-};
-const std::vector<std::vector<Cell>> layout{
-    {{.look = {Reflection::lambert, 1, false}}, {.look = {Reflection::phong, 5, false}},
-     {.look = {Reflection::phong, 10, false}}, {.look = {Reflection::phong, 100, true}},
-     {.look = {Reflection::phong, 200, true}}},
-    {{.note = "Blinn-Phong, same n: wider highlights"}, {.look = {Reflection::blinn_phong, 5, false}},
-     {.look = {Reflection::blinn_phong, 10, false}}, {.look = {Reflection::blinn_phong, 100, true}},
-     {.look = {Reflection::blinn_phong, 200, true}}},
-    {{.note = "Blinn-Phong, 4x Phong's n: same highlight as row 1"},
-     {.look = {Reflection::blinn_phong, 20, false, 5}}, {.look = {Reflection::blinn_phong, 40, false, 10}},
-     {.look = {Reflection::blinn_phong, 400, true, 100}}, {.look = {Reflection::blinn_phong, 800, true, 200}}},
 };
 
 void render_sheet(const demo::Options& options, const raster::Mesh& mesh, const glm::mat4& model,
@@ -70,6 +56,19 @@ void render_sheet(const demo::Options& options, const raster::Mesh& mesh, const 
         {.type = raster::LightType::point, .position = {-2.0f, 2.5f, 4.0f}, .diffuse = glm::vec3(1.0f),
          .specular = glm::vec3(1.0f)},
     }};
+    // Row 3's exponents are 4x row 1's, which is what makes their highlights match.
+    const std::vector<std::vector<Cell>> layout{
+        {{.look = {Reflection::lambert, 1, false}}, {.look = {Reflection::phong, 5, false}},
+         {.look = {Reflection::phong, 10, false}}, {.look = {Reflection::phong, 100, true}},
+         {.look = {Reflection::phong, 200, true}}},
+        {{.note = "Blinn-Phong, same n: wider highlights"}, {.look = {Reflection::blinn_phong, 5, false}},
+         {.look = {Reflection::blinn_phong, 10, false}}, {.look = {Reflection::blinn_phong, 100, true}},
+         {.look = {Reflection::blinn_phong, 200, true}}},
+        {{.note = "Blinn-Phong, 4x Phong's n: same highlight as row 1"},
+         {.look = {Reflection::blinn_phong, 20, false, 5}}, {.look = {Reflection::blinn_phong, 40, false, 10}},
+         {.look = {Reflection::blinn_phong, 400, true, 100}}, {.look = {Reflection::blinn_phong, 800, true, 200}}},
+    };
+
     raster::Renderer renderer(options.size, options.size);
     demo::Sheet sheet{
         .title = "Reflection: Lambert, Phong, Blinn-Phong (" + subject + ")",
@@ -88,7 +87,7 @@ void render_sheet(const demo::Options& options, const raster::Mesh& mesh, const 
             const raster::FrameSetup setup{.camera = {.eye = {0.0f, 0.0f, 3.6f}, .fov_y_deg = 40.0f},
                                            .lights = lights,
                                            .options = {.reflection = cell.look.reflection},
-                                           .background = {0.05f, 0.055f, 0.07f}};
+                                           .background = demo::panel_background};
             row.push_back(demo::render_panel(renderer, setup, draws, label_for(cell.look)));
         }
     }

@@ -6,7 +6,8 @@
 // vertex sits right on it.
 #include <array>
 #include <cmath>
-#include <numbers>
+#include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -40,12 +41,12 @@ void shading(const demo::Options& options) {
     const glm::vec3 to_light = glm::reflect(-to_eye, peak);
 
     const std::array<raster::Light, 2> lights{{
-        {.type = raster::LightType::ambient, .ambient = glm::vec3(0.12f)},
+        {.type = raster::LightType::ambient, .ambient = glm::vec3(0.08f)},
         {.type = raster::LightType::directional, .direction = -to_light, .diffuse = glm::vec3(1.0f),
          .specular = glm::vec3(1.0f)},
     }};
-    const raster::Material material{.ambient = {0.75f, 0.3f, 0.2f}, .diffuse = {0.75f, 0.3f, 0.2f},
-                                    .specular = glm::vec3(0.9f), .shininess = 60.0f};
+    const raster::Material material{.ambient = {0.9f, 0.55f, 0.35f}, .diffuse = {0.9f, 0.55f, 0.35f},
+                                    .specular = glm::vec3(0.7f), .shininess = 60.0f};
     constexpr std::array<std::pair<raster::Shading, const char*>, 3> modes{{
         {raster::Shading::flat, "flat"}, {raster::Shading::gouraud, "Gouraud"}, {raster::Shading::phong, "Phong"}}};
 
@@ -64,7 +65,7 @@ void shading(const demo::Options& options) {
             const raster::FrameSetup setup{.camera = {.eye = eye},
                                            .lights = lights,
                                            .options = {.shading = mode},
-                                           .background = {0.05f, 0.055f, 0.07f}};
+                                           .background = demo::panel_background};
             row.push_back(demo::render_panel(
                 renderer, setup, draws, std::string(name) + ", " + std::to_string(t.stacks) + "x" + std::to_string(t.slices)));
         }

@@ -55,7 +55,7 @@ void turntable(const demo::Options& options) {
                                               .fov_y_deg = 40.0f},
                                    .lights = lights,
                                    .options = {.reflection = raster::Reflection::blinn_phong},
-                                   .background = {0.05f, 0.055f, 0.07f}};
+                                   .background = demo::panel_background};
 
     raster::Renderer renderer(options.size, options.size);
     const std::string title = "Turntable: " + file.filename().string();

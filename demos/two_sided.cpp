@@ -5,7 +5,10 @@
 // toward the light first (docs/scene-format.md, render.two_sided).
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <raster/mesh_io.hpp>
@@ -85,7 +88,7 @@ void two_sided(const demo::Options& options) {
             const raster::FrameSetup setup{.camera = {.eye = {0.0f, 2.4f, 3.2f}, .fov_y_deg = 42.0f},
                                            .lights = lights,
                                            .options = mode.render,
-                                           .background = {0.05f, 0.055f, 0.07f}};
+                                           .background = demo::panel_background};
             row.push_back(demo::render_panel(renderer, setup, draws, mode.label));
         }
     }

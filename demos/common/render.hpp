@@ -5,11 +5,16 @@
 #include <string>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 #include <raster/renderer.hpp>
 
 #include "common/sheet.hpp"
 
 namespace demo {
+
+// The clear color of every demo panel (linear RGB): a dark blue-grey, a
+// little lighter than the sheet around it so each panel's edge shows.
+inline constexpr glm::vec3 panel_background{0.08f, 0.085f, 0.105f};
 
 struct Draw {
     const raster::Mesh& mesh;
