@@ -1,5 +1,6 @@
 // The smallest complete program using the library: no scene file, no demo
 // helpers. Writes OUT_DIR/embed.png (OUT_DIR: the first argument, or out).
+#include <exception>
 #include <filesystem>
 #include <iostream>
 
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
         const raster::Material material{.diffuse = {0.8f, 0.4f, 0.3f}, .specular = {0.5f, 0.5f, 0.5f}};
 
         raster::Renderer renderer(320, 240);
-        renderer.begin_frame({.camera = {.eye = {0, 0.5f, 3}}, .lights = lights, .options = {}});  // Phong defaults
+        // Default options: Phong shading and reflection, back faces culled.
+        renderer.begin_frame({.camera = {.eye = {0, 0.5f, 3}}, .lights = lights, .options = {}});
         renderer.draw(sphere, material, glm::mat4(1.0f));
         renderer.end_frame();
         raster::write_png(renderer.framebuffer(), out / "embed.png");

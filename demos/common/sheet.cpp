@@ -11,8 +11,11 @@ namespace {
 
 constexpr int margin = 12;        // around the sheet and between panels
 constexpr int label_gap = 6;      // between a panel and its label
-constexpr int title_scale = 3;    // stb_easy_font units to pixels
-constexpr int text_scale = 2;
+// stb_easy_font units to pixels: 2 (about 12 pixels a character) reads well
+// and fits labels of about 12 characters on a 144-pixel panel; columns
+// narrower than `narrow_column` (test-sized panels) get 1 instead.
+constexpr int large_text = 2;
+constexpr int narrow_column = 120;
 constexpr std::uint32_t sheet_color = rgb(6, 6, 8);  // darker than demo::panel_background
 constexpr std::uint32_t title_color = rgb(255, 255, 255);
 constexpr std::uint32_t caption_color = rgb(170, 182, 200);
@@ -48,6 +51,9 @@ raster::Framebuffer compose(const Sheet& sheet) {
     const int widest = *std::max_element(column_width.begin(), column_width.end());
     for (int& w : column_width)
         if (w == 0) w = widest;
+    const int text_scale =
+        *std::min_element(column_width.begin(), column_width.end()) < narrow_column ? 1 : large_text;
+    const int title_scale = text_scale + 1;
 
     int width = margin;
     for (int w : column_width) width += w + margin;
