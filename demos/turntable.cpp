@@ -3,9 +3,11 @@
 //   ffmpeg -framerate 30 -i out/turntable/frame_%04d.png turntable.mp4
 // Shows progress on stderr and, at the end, the frame rate with and without
 // the PNG encoding.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -35,6 +37,19 @@ std::string frame_name(int frame) {
     return name;
 }
 
+// Removes the frames of an earlier run from `folder`, so that a shorter run
+// does not leave a longer one's tail for a video tool to pick up.
+void remove_old_frames(const std::filesystem::path& folder) {
+    if (!std::filesystem::is_directory(folder)) return;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+        const std::string name = entry.path().filename().string();
+        const bool is_frame = name.size() == frame_name(0).size() && name.starts_with("frame_") &&
+                              name.ends_with(".png") &&
+                              std::all_of(name.begin() + 6, name.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
+        if (is_frame) std::filesystem::remove(entry.path());
+    }
+}
+
 void turntable(const demo::Options& options) {
     const std::filesystem::path file = options.obj.empty() ? RASTER_DEMO_MODELS "/bunny.obj" : options.obj;
     const raster::Mesh model = raster::load_obj(file);
@@ -60,6 +75,7 @@ void turntable(const demo::Options& options) {
     raster::Renderer renderer(options.size, options.size);
     const std::string title = "Turntable: " + file.filename().string();
     const std::string caption = std::to_string(model.triangle_count()) + " triangles, Phong shading, Blinn-Phong n=24";
+    remove_old_frames(options.out / "turntable");
     double render_seconds = 0.0;
     const Clock::time_point start = Clock::now();
     for (int frame = 0; frame < options.frames; ++frame) {

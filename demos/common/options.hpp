@@ -34,7 +34,7 @@ struct DemoInfo {
 // see shading, fast enough for a test suite.
 inline constexpr int small_size = 64;
 inline constexpr int max_size = 4096;
-inline constexpr int max_frames = 100000;
+inline constexpr int max_frames = 10000;  // frame numbers keep to four digits
 
 class UsageError : public std::runtime_error {
 public:
