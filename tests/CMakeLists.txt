@@ -29,3 +29,7 @@ add_test(NAME unit COMMAND raster_tests)
 string(REPLACE "." "\\." raster_version_regex ${PROJECT_VERSION})
 add_test(NAME cli_version COMMAND raster_cli --version)
 set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^raster ${raster_version_regex}( |\n)")
+
+if(RASTER_BUILD_DEMOS)
+  include(demos.cmake)
+endif()

@@ -51,7 +51,7 @@ struct FrameSetup {
     // renderer keeps only the span: the lights must stay alive and unchanged
     // until end_frame().
     std::span<const Light> lights;
-    RenderOptions options;
+    RenderOptions options{};
     glm::vec3 background{0.0f};  // linear RGB in [0, 1]; sRGB-encoded when options.srgb
 };
 
