@@ -14,6 +14,17 @@ option(RASTER_WERROR "Treat warnings as errors" OFF)
 option(RASTER_BUILD_TESTS "Build the tests" ON)
 option(RASTER_BUILD_BENCH "Build the benchmarks" ON)
 option(RASTER_BUILD_DEMOS "Build the demos" ON)
+option(RASTER_SIMD "Build the SSE4.1, AVX2 and AVX-512 backends (x86-64); OFF leaves the scalar one" ON)
+
+# Per-ISA compile flags, applied to single source files only (the backends
+# in raster/pipeline/isa/ and their tests), never to a whole target.
+if(RASTER_SIMD AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  message(STATUS "RASTER_SIMD: ${CMAKE_SYSTEM_PROCESSOR} is not x86-64, building the scalar backend only")
+  set(RASTER_SIMD OFF)
+endif()
+set(RASTER_SSE4_FLAGS -msse4.1)
+set(RASTER_AVX2_FLAGS -mavx2 -mfma)
+set(RASTER_AVX512_FLAGS -mavx512f -mavx512bw -mavx512dq -mavx512vl)
 
 # Warnings and floating-point rules are INTERFACE targets, never global flags.
 # -ffp-contract=off: no silent fused multiply-adds, so depth (computed with
@@ -44,4 +55,8 @@ endif()
 if(RASTER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RASTER_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()

@@ -17,7 +17,7 @@
 namespace {
 
 constexpr const char* usage = R"(Usage:
-  raster render SCENE.json -o OUT.png [--frames N] [--stats]
+  raster render SCENE.json -o OUT.png [--frames N] [--stats] [--isa ISA]
   raster --help | --version
 
 Renders a scene file (see docs/scene-format.md) to a PNG.
@@ -27,10 +27,14 @@ Options:
                       nothing is written if anything fails)
   --frames N          render the frame N times (for timing) and write the last
                       (default 1)
-  --stats             print triangle counts, pixels shaded and the median
-                      frame time (clear + all draws + finish) over the frames
+  --stats             print the ISA in use, triangle counts, pixels shaded and
+                      the median frame time (clear + all draws + finish) over
+                      the frames
+  --isa ISA           scalar, sse4, avx2, avx512 or auto (default: auto, which
+                      is RASTER_ISA from the environment if set, else the
+                      widest ISA this CPU has); an ISA the CPU lacks is an error
   -h, --help          this text
-  --version           the version
+  --version           the version and the ISA auto-detection picks
 
 Exit status: 0 on success, 1 if the scene or a mesh cannot be read or the
 image cannot be written, 2 for a usage error.
@@ -41,6 +45,7 @@ struct Options {
     std::string output;
     int frames = 1;
     bool stats = false;
+    raster::Isa isa = raster::Isa::automatic;
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -67,6 +72,14 @@ Options parse_render(int argc, char** argv) {
         if (arg == "-o" || arg == "--output") o.output = value();
         else if (arg == "--frames") o.frames = parse_count(arg, value());
         else if (arg == "--stats") o.stats = true;
+        else if (arg == "--isa") {
+            const char* text = value();
+            try {
+                o.isa = raster::parse_isa(text);
+            } catch (const raster::Error& e) {
+                usage_error(std::string("--isa: ") + e.what());
+            }
+        }
         else if (!arg.empty() && arg[0] == '-') usage_error("unknown option '" + std::string(arg) + "'");
         else if (o.scene.empty()) o.scene = arg;
         else usage_error("more than one scene file given");
@@ -78,7 +91,7 @@ Options parse_render(int argc, char** argv) {
 
 int render(const Options& o) {
     const raster::Scene scene = raster::load_scene(o.scene);
-    raster::Renderer renderer(scene.image.width, scene.image.height);
+    raster::Renderer renderer(scene.image.width, scene.image.height, {.isa = o.isa});
     std::vector<double> ms;
     ms.reserve(o.frames);
     for (int f = 0; f < o.frames; ++f) {
@@ -90,6 +103,7 @@ int render(const Options& o) {
     if (o.stats) {
         const raster::FrameStats& s = renderer.stats();
         std::sort(ms.begin(), ms.end());
+        std::printf("isa               %s\n", raster::to_string(renderer.isa()));
         std::printf("triangles in      %llu\n", (unsigned long long)s.triangles_in);
         std::printf("triangles clipped %llu\n", (unsigned long long)s.triangles_clipped);
         std::printf("triangles culled  %llu\n", (unsigned long long)s.triangles_culled);
@@ -111,7 +125,8 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (command == "--version") {
-        std::printf("raster %s\n", raster::version_string);
+        std::printf("raster %s\nisa %s (auto-detected)\n", raster::version_string,
+                    raster::to_string(raster::detected_isa()));
         return 0;
     }
     if (command != "render") usage_error("unknown command '" + std::string(command) + "'");

@@ -3,6 +3,7 @@ add_library(raster
   pipeline/lighting.cpp
   pipeline/render_target.cpp
   pipeline/isa/scalar.cpp
+  pipeline/dispatch.cpp
   pipeline/framebuffer.cpp
   pipeline/vertex.cpp
   pipeline/clip.cpp
@@ -16,6 +17,13 @@ add_library(raster
   io/png.cpp
 )
 add_library(Raster::raster ALIAS raster)
+if(RASTER_SIMD)
+  target_sources(raster PRIVATE pipeline/isa/sse4.cpp pipeline/isa/avx2.cpp pipeline/isa/avx512.cpp)
+  set_source_files_properties(pipeline/isa/sse4.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_SSE4_FLAGS}")
+  set_source_files_properties(pipeline/isa/avx2.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX2_FLAGS}")
+  set_source_files_properties(pipeline/isa/avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS}")
+endif()
+target_compile_definitions(raster PRIVATE RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)
 target_include_directories(raster
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCLUDE_DIR})

@@ -2,16 +2,28 @@
 // (a per-lane mask) with one interface for every width, so each kernel is
 // written once as a template on N and compiled once per ISA.
 //
-// Interface every width provides (a, b: vfloat; i, j: vint; m: vbool):
-//   construction from a scalar (broadcast); load(p) / store(p) of N values;
-//   arithmetic + - * / and unary -, min, max, abs, sqrt, rcp, rsqrt, select(m, a, b);
-//   comparisons returning vbool; i + j, i - j, i * j (low 32 bits), i | j, i & j;
-//   to_float(i), round_to_int(a) (nearest even); m & m, m | m, andnot(m, m),
-//   any(m), all(m), bits(m) (lane k in bit k);
-//   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is set.
+// Interface every width provides (a, b, c: vfloat; i, j: vint; m: vbool):
+//   construction from a scalar (broadcast); load(p) / store(p) of N values
+//   (unaligned);
+//   arithmetic + - * / and unary -, min, max, abs, sqrt (these are IEEE
+//   exact, so every width gives the same bits), select(m, a, b);
+//   madd(a, b, c) = a * b + c, fused where the ISA has FMA (so it may differ
+//   from a separate multiply and add in the last bit: never used for depth);
+//   rcp_estimate, rsqrt_estimate (the hardware estimates);
+//   rcp, rsqrt, pow, exp2, log2: exact at width 1, from math/fast_math.hpp
+//   (estimate + Newton step, polynomials) at the wider widths;
+//   comparisons < <= > >= == returning vbool (false on NaN, as in C++);
+//   i + j, i - j, i * j (low 32 bits), i | j, i & j, i << s, i >> s
+//   (arithmetic); i >= j, i < j;
+//   to_float(i), round_to_int(a) (nearest even), as_int(a) / as_float(i)
+//   (the same bits); m & m, m | m, andnot(m, m) (~m1 & m2), any(m), all(m),
+//   bits(m) (lane k in bit k);
+//   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is
+//   set (may read and rewrite the others: the caller owns all N).
 //
-// Width 1 (this file's companion scalar.hpp) is plain C++ and is the
-// reference every wider ISA is tested against.
+// Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
+// tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each
+// included only by translation units compiled for that ISA.
 #pragma once
 
 namespace raster::simd {

@@ -1,9 +1,12 @@
 // Width-1 lanes: the scalar reference implementation of lanes.hpp. Plain C++,
-// exact library functions (std::sqrt, division), so the scalar backend is the
-// ground truth for the SIMD ones.
+// exact library functions (std::sqrt, std::pow, division) where the wider
+// widths use math/fast_math.hpp, so the scalar backend is the ground truth
+// for the SIMD ones. Section order, shared by every width: vbool, vfloat,
+// vint, conversions.
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -42,13 +45,20 @@ template <> struct vfloat<1> {
     friend vbool<1> operator<=(vfloat a, vfloat b) { return a.v <= b.v; }
     friend vbool<1> operator>(vfloat a, vfloat b) { return a.v > b.v; }
     friend vbool<1> operator>=(vfloat a, vfloat b) { return a.v >= b.v; }
+    friend vbool<1> operator==(vfloat a, vfloat b) { return a.v == b.v; }
     friend vfloat min(vfloat a, vfloat b) { return std::min(a.v, b.v); }
     friend vfloat max(vfloat a, vfloat b) { return std::max(a.v, b.v); }
     friend vfloat abs(vfloat a) { return std::fabs(a.v); }
     friend vfloat sqrt(vfloat a) { return std::sqrt(a.v); }
+    friend vfloat madd(vfloat a, vfloat b, vfloat c) { return a.v * b.v + c.v; }
+    // The estimates are exact here: the reference has no error to refine.
+    friend vfloat rcp_estimate(vfloat a) { return 1.0f / a.v; }
+    friend vfloat rsqrt_estimate(vfloat a) { return 1.0f / std::sqrt(a.v); }
     friend vfloat rcp(vfloat a) { return 1.0f / a.v; }
     friend vfloat rsqrt(vfloat a) { return 1.0f / std::sqrt(a.v); }
     friend vfloat pow(vfloat a, vfloat b) { return std::pow(a.v, b.v); }
+    friend vfloat exp2(vfloat a) { return std::exp2(a.v); }
+    friend vfloat log2(vfloat a) { return std::log2(a.v); }
     friend vfloat select(vbool<1> m, vfloat a, vfloat b) { return m.v ? a : b; }
     friend void store_masked(float* p, vbool<1> m, vfloat a) { if (m.v) *p = a.v; }
 };
@@ -67,6 +77,7 @@ template <> struct vint<1> {
     friend vint operator|(vint a, vint b) { return a.v | b.v; }
     friend vint operator&(vint a, vint b) { return a.v & b.v; }
     friend vint operator<<(vint a, int s) { return std::int32_t(std::uint32_t(a.v) << s); }
+    friend vint operator>>(vint a, int s) { return a.v >> s; }  // arithmetic (C++20)
     friend vbool<1> operator>=(vint a, vint b) { return a.v >= b.v; }
     friend vbool<1> operator<(vint a, vint b) { return a.v < b.v; }
     friend vfloat<1> to_float(vint a) { return static_cast<float>(a.v); }
@@ -75,5 +86,7 @@ template <> struct vint<1> {
 
 // Round to nearest, ties to even, as cvtps2dq does under the default MXCSR.
 inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std::nearbyint(a.v)); }
+inline vint<1> as_int(vfloat<1> a) { return std::bit_cast<std::int32_t>(a.v); }
+inline vfloat<1> as_float(vint<1> a) { return std::bit_cast<float>(a.v); }
 
 }  // namespace raster::simd

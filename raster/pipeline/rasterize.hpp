@@ -10,6 +10,7 @@
 #include "pipeline/lighting.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
+#include "raster/renderer.hpp"
 
 namespace raster::pipeline {
 
@@ -30,13 +31,28 @@ struct TileWork {
 };
 
 struct Backend {
-    const char* name;
+    Isa isa;  // what dispatch chose this backend as
     // Rasterizes and shades every triangle of the tile; returns how many
     // fragments passed the depth test.
     std::uint64_t (*rasterize_tile)(const TileWork& work);
+    // The ISA the kernel was compiled for, read from the compiler's macros
+    // inside the kernel's own translation unit (rasterize.inl); it must equal
+    // `isa` (tests/test_dispatch.cpp), else the kernel was built with the
+    // wrong flags or the linker merged its functions with another ISA's.
+    Isa (*compiled_isa)();
 };
 
 const Backend& scalar_backend();
+// pipeline/isa/{sse4,avx2,avx512}.cpp, present when RASTER_SIMD is on. Call
+// only where the CPU has the ISA (backend_for checks).
+const Backend& sse4_backend();
+const Backend& avx2_backend();
+const Backend& avx512_backend();
+
+// The backend for `requested` (pipeline/dispatch.cpp): Isa::automatic means
+// RASTER_ISA from the environment if set, else the widest ISA this CPU and
+// build have. Throws raster::Error if the ISA is missing from either.
+const Backend& backend_for(Isa requested);
 
 // Position of lane k of a block, row-major within the 8x8 block.
 struct BlockLanes {

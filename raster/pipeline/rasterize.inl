@@ -16,6 +16,26 @@
 
 #include "pipeline/shade.inl"
 
+// Which ISA this copy was compiled for. Inline, like every function here, so
+// if this file were ever compiled outside an ISA namespace the linker would
+// keep one copy for all backends and the dispatch test would see it.
+inline Isa compiled_isa() {
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512DQ__) && defined(__AVX512VL__)
+    return Isa::avx512;
+#elif defined(__AVX2__) && defined(__FMA__)
+    return Isa::avx2;
+#elif defined(__SSE4_1__)
+    return Isa::sse4;
+#else
+    return Isa::scalar;
+#endif
+}
+
+// Integer min and max local to this ISA's namespace: std::min would be an
+// inline template shared with every other translation unit.
+inline int min_int(int a, int b) { return a < b ? a : b; }
+inline int max_int(int a, int b) { return a < b ? b : a; }
+
 struct EdgeAtBlock {
     std::int32_t value[3];  // E at the block's top-left pixel, for crossing edges
     int crossing[3];        // indices of the edges that cross the block
@@ -30,8 +50,8 @@ inline bool classify_block(const SetupTriangle& t, int px, int py, EdgeAtBlock& 
     for (int k = 0; k < 3; ++k) {
         const EdgeFunction& e = t.edges[k];
         const std::int64_t corner = e.c + std::int64_t(e.a) * px + std::int64_t(e.b) * py;
-        const std::int64_t lo = corner + std::int64_t(std::min(e.a, 0)) * last + std::int64_t(std::min(e.b, 0)) * last;
-        const std::int64_t hi = corner + std::int64_t(std::max(e.a, 0)) * last + std::int64_t(std::max(e.b, 0)) * last;
+        const std::int64_t lo = corner + std::int64_t(min_int(e.a, 0)) * last + std::int64_t(min_int(e.b, 0)) * last;
+        const std::int64_t hi = corner + std::int64_t(max_int(e.a, 0)) * last + std::int64_t(max_int(e.b, 0)) * last;
         if (hi < 0) return false;
         if (lo < 0) {
             out.value[out.count] = static_cast<std::int32_t>(corner);
@@ -54,8 +74,8 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
     for (const std::uint32_t index : work.triangles) {
         const SetupTriangle& t = work.setup[index];
         const DrawRecord& draw = work.draws[t.draw];
-        const int x0 = std::max(t.min_x, work.x0), x1 = std::min(t.max_x + 1, work.x1);
-        const int y0 = std::max(t.min_y, work.y0), y1 = std::min(t.max_y + 1, work.y1);
+        const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+        const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
         for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
             for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
                 EdgeAtBlock edges;

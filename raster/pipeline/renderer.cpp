@@ -52,7 +52,8 @@ bool finite(const glm::vec4& v) {
 }  // namespace
 
 struct Renderer::Impl {
-    Impl(int w, int h) : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&scalar_backend()) {
+    Impl(int w, int h, const RendererConfig& config)
+        : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&backend_for(config.isa)) {
         target.resize(w, h);
         bins.resize(w, h);
         triangles.reserve(max_batch_triangles);
@@ -115,11 +116,11 @@ void Renderer::Impl::flush() {
     bins.clear();
 }
 
-Renderer::Renderer(int width, int height) {
+Renderer::Renderer(int width, int height, const RendererConfig& config) {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
         throw Error("Renderer: image size " + std::to_string(width) + "x" + std::to_string(height) +
                     " is outside 1x1 to 16384x16384");
-    impl_ = std::make_unique<Impl>(width, height);
+    impl_ = std::make_unique<Impl>(width, height, config);
 }
 
 Renderer::~Renderer() = default;
@@ -211,5 +212,6 @@ void Renderer::end_frame() {
 
 const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
 const FrameStats& Renderer::stats() const { return impl_->stats; }
+Isa Renderer::isa() const { return impl_->backend->isa; }
 
 }  // namespace raster

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string_view>
 
 #include "raster/framebuffer.hpp"
 #include "raster/types.hpp"
@@ -51,11 +52,35 @@ struct FrameSetup {
     glm::vec3 background{0.0f};     // linear RGB; sRGB-encoded when options.srgb
 };
 
+// The instruction set the back end (rasterization and shading) runs on.
+// `automatic` takes RASTER_ISA from the environment (scalar, sse4, avx2,
+// avx512 or auto) when set, else the widest ISA both the CPU and the build
+// have. Every ISA gives the scalar path's coverage and depth bit for bit and
+// its colors within 1/255 per channel.
+enum class Isa : std::uint8_t { automatic, scalar, sse4, avx2, avx512 };
+
+// "auto", "scalar", "sse4", "avx2", "avx512".
+const char* to_string(Isa isa);
+// The inverse of to_string; throws raster::Error naming the accepted words.
+Isa parse_isa(std::string_view text);
+// Whether `isa` is compiled into this build (RASTER_SIMD) and supported by
+// this CPU and OS (cpuid, and xgetbv for the AVX and AVX-512 register state).
+// Isa::automatic is always available.
+bool isa_available(Isa isa);
+// What Isa::automatic picks with RASTER_ISA unset: the widest available ISA.
+Isa detected_isa();
+
+struct RendererConfig {
+    Isa isa = Isa::automatic;
+};
+
 // Owns a framebuffer and draws into it. Not thread-safe: use one renderer per
 // thread; distinct renderers share nothing.
 class Renderer {
 public:
-    Renderer(int width, int height);
+    // Throws raster::Error for a size outside the limits or an ISA (asked
+    // for in `config` or RASTER_ISA) that is not available.
+    Renderer(int width, int height, const RendererConfig& config = {});
     ~Renderer();
     Renderer(Renderer&&) noexcept;
     Renderer& operator=(Renderer&&) noexcept;
@@ -72,6 +97,8 @@ public:
 
     const Framebuffer& framebuffer() const;
     const FrameStats& stats() const;
+    // The ISA chosen when the renderer was created (never automatic).
+    Isa isa() const;
 
 private:
     struct Impl;

@@ -1,6 +1,5 @@
 // The scalar backend: the kernel over width-1 lanes, plain C++. It is the
 // reference the SIMD backends are tested against, and the fallback.
-#include <algorithm>
 #include <cstdint>
 
 #include "math/simd/scalar.hpp"
@@ -12,7 +11,7 @@ namespace isa_scalar {
 }  // namespace isa_scalar
 
 const Backend& scalar_backend() {
-    static const Backend backend{"scalar", &isa_scalar::rasterize_tile_lanes<1>};
+    static const Backend backend{Isa::scalar, &isa_scalar::rasterize_tile_lanes<1>, &isa_scalar::compiled_isa};
     return backend;
 }
 

@@ -1,0 +1,112 @@
+// Fast math for the SIMD lane widths (N > 1), written once over the lane
+// interface of math/simd/lanes.hpp; width 1 keeps the exact std functions
+// (math/simd/scalar.hpp), since the scalar path is the reference.
+//
+// Bounds (relative unless said otherwise) are what the derivation allows;
+// tests/test_lanes.cpp measures each function against the double-precision
+// std function over its whole domain on every width and reports the maximum.
+//
+// They are far inside what the renderer needs: a color channel is at most 1
+// before it is scaled to 255, so a relative error e moves it by <= 255 e of
+// one 8-bit step; with e ~ 1e-5 the rounded result differs from the scalar
+// path only where the exact value lies within 0.003 of a rounding boundary,
+// and then by 1. That is the "colors within 1/255" promise of the backends.
+#pragma once
+
+#include <cstdint>
+
+#include "math/simd/lanes.hpp"
+
+namespace raster::simd {
+
+// 1 / a, a finite and nonzero. One Newton-Raphson step x' = x + x (1 - a x)
+// squares the estimate's error e: |e'| <= e^2 + 2^-23 (rounding), so
+// <= 2^-22.6 from the 1.5 * 2^-12 SSE/AVX estimate, ~2^-23 from AVX-512's 2^-14.
+template <int N>
+    requires(N > 1)
+vfloat<N> rcp(vfloat<N> a) {
+    using F = vfloat<N>;
+    const F x = rcp_estimate(a);
+    return madd(x, madd(-a, x, F(1.0f)), x);
+}
+
+// 1 / sqrt(a), a finite and positive. One Newton step y' = y (1.5 - 0.5 a y^2)
+// leaves 1.5 e^2 + rounding: <= 2^-21.6 from SSE/AVX, ~2^-22.5 from AVX-512.
+template <int N>
+    requires(N > 1)
+vfloat<N> rsqrt(vfloat<N> a) {
+    using F = vfloat<N>;
+    const F y = rsqrt_estimate(a);
+    return y * madd(F(-0.5f) * a * y, y, F(1.5f));
+}
+
+// 2^x. x = n + f with n = round(x) and f in [-0.5, 0.5] (exact by Sterbenz);
+// 2^f by Cephes' exp2f polynomial (degree 6, relative error <= 1.7e-7 on
+// [-0.5, 0.5], S. L. Moshier, Cephes Math Library), 2^n by building the
+// exponent field. Below -126 (where 2^x is subnormal) the result is 0; x is
+// clamped at 127.
+template <int N>
+    requires(N > 1)
+vfloat<N> exp2(vfloat<N> x) {
+    using F = vfloat<N>;
+    using I = vint<N>;
+    const F xc = min(max(x, F(-126.0f)), F(127.0f));
+    const I n = round_to_int(xc);
+    const F f = xc - to_float(n);
+    F p(1.535336188319500e-4f);
+    p = madd(p, f, F(1.339887440266574e-3f));
+    p = madd(p, f, F(9.618437357674640e-3f));
+    p = madd(p, f, F(5.550332471162809e-2f));
+    p = madd(p, f, F(2.402264791363012e-1f));
+    p = madd(p, f, F(6.931472028550421e-1f));
+    p = madd(p, f, F(1.0f));
+    return select(x < F(-126.0f), F(0.0f), p * as_float((n + I(127)) << 23));
+}
+
+// log2(x), x positive, finite and normal (a subnormal x reads as its
+// exponent field, -127, and gives a result >= the true one). x = 2^e m with
+// m in [sqrt(1/2), sqrt(2)); ln(m) = t - t^2/2 + t^3 P(t), t = m - 1, by
+// Cephes' logf polynomial (degree 8, relative error <= 1e-7 on that range);
+// log2 = e + ln(m) log2(e), the product split as s + s (log2(e) - 1) to keep
+// the bits of s. Absolute error <= 2^-22 (|log2 x| + 1).
+template <int N>
+    requires(N > 1)
+vfloat<N> log2(vfloat<N> x) {
+    using F = vfloat<N>;
+    using I = vint<N>;
+    const I b = as_int(x);
+    F e = to_float((b >> 23) - I(127));
+    F m = as_float((b & I(0x007fffff)) | I(0x3f800000));
+    const auto high = m > F(1.41421356f);
+    m = select(high, m * F(0.5f), m);
+    e = select(high, e + F(1.0f), e);
+    const F t = m - F(1.0f);
+    const F t2 = t * t;
+    F p(7.0376836292e-2f);
+    p = madd(p, t, F(-1.1514610310e-1f));
+    p = madd(p, t, F(1.1676998740e-1f));
+    p = madd(p, t, F(-1.2420140846e-1f));
+    p = madd(p, t, F(1.4249322787e-1f));
+    p = madd(p, t, F(-1.6668057665e-1f));
+    p = madd(p, t, F(2.0000714765e-1f));
+    p = madd(p, t, F(-2.4999993993e-1f));
+    p = madd(p, t, F(3.3333331174e-1f));
+    const F s = t + madd(t * t2, p, F(-0.5f) * t2);
+    return madd(s, F(0.44269504088896340736f), s) + e;
+}
+
+// a^b for a >= 0 and b >= 0 (the specular, spot and sRGB exponents), as
+// exp2(b log2(a)), with std::pow's values at a = 0: 0^0 = 1, 0^b = 0.
+// The product b log2(a) carries log2's absolute error times b, which exp2
+// turns into a relative error of ln(2) times that: <= 2^-22 ln(2) (|b log2 a|
+// + b) + 1.7e-7. Where a^b >= 2^-24 (the only results that can reach one
+// 8-bit step) |b log2 a| <= 24, so the error is <= 4e-6 + 1.7e-7 b.
+template <int N>
+    requires(N > 1)
+vfloat<N> pow(vfloat<N> a, vfloat<N> b) {
+    using F = vfloat<N>;
+    const F r = exp2(b * log2(a));
+    return select(a > F(0.0f), r, select(b == F(0.0f), F(1.0f), F(0.0f)));
+}
+
+}  // namespace raster::simd

@@ -1,0 +1,97 @@
+// Width-8 lanes on AVX2 + FMA (lanes.hpp's interface). Include only from a
+// translation unit compiled with -mavx2 -mfma (pipeline/isa/avx2.cpp, its tests).
+// Section order, shared by every width: vbool, vfloat, vint, conversions.
+#pragma once
+
+#include <cstdint>
+#include <immintrin.h>
+
+#include "math/simd/lanes.hpp"
+
+namespace raster::simd {
+
+template <> struct vbool<8> {
+    __m256 v;  // all ones or all zeros per lane
+    vbool() = default;
+    vbool(__m256 m) : v(m) {}
+    vbool(bool b) : v(_mm256_castsi256_ps(_mm256_set1_epi32(b ? -1 : 0))) {}
+    friend vbool operator&(vbool a, vbool b) { return _mm256_and_ps(a.v, b.v); }
+    friend vbool operator|(vbool a, vbool b) { return _mm256_or_ps(a.v, b.v); }
+    friend vbool andnot(vbool a, vbool b) { return _mm256_andnot_ps(a.v, b.v); }
+    friend bool any(vbool a) { return _mm256_movemask_ps(a.v) != 0; }
+    friend bool all(vbool a) { return _mm256_movemask_ps(a.v) == 0xff; }
+    friend std::uint32_t bits(vbool a) { return std::uint32_t(_mm256_movemask_ps(a.v)); }
+};
+
+template <> struct vfloat<8> {
+    static constexpr int width = 8;
+    __m256 v;
+    vfloat() = default;
+    vfloat(__m256 x) : v(x) {}
+    vfloat(float f) : v(_mm256_set1_ps(f)) {}
+    static vfloat load(const float* p) { return _mm256_loadu_ps(p); }
+    void store(float* p) const { _mm256_storeu_ps(p, v); }
+
+    friend vfloat operator+(vfloat a, vfloat b) { return _mm256_add_ps(a.v, b.v); }
+    friend vfloat operator-(vfloat a, vfloat b) { return _mm256_sub_ps(a.v, b.v); }
+    friend vfloat operator*(vfloat a, vfloat b) { return _mm256_mul_ps(a.v, b.v); }
+    friend vfloat operator/(vfloat a, vfloat b) { return _mm256_div_ps(a.v, b.v); }
+    friend vfloat operator-(vfloat a) { return _mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f)); }
+    vfloat& operator+=(vfloat b) { v = _mm256_add_ps(v, b.v); return *this; }
+    vfloat& operator*=(vfloat b) { v = _mm256_mul_ps(v, b.v); return *this; }
+    // Ordered, quiet predicates: false when either side is NaN, as in C++.
+    friend vbool<8> operator<(vfloat a, vfloat b) { return _mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ); }
+    friend vbool<8> operator<=(vfloat a, vfloat b) { return _mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ); }
+    friend vbool<8> operator>(vfloat a, vfloat b) { return _mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ); }
+    friend vbool<8> operator>=(vfloat a, vfloat b) { return _mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ); }
+    friend vbool<8> operator==(vfloat a, vfloat b) { return _mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ); }
+    // vminps(x, y) returns y unless x < y; with the operands swapped that is
+    // std::min(a, b) = b < a ? b : a exactly, NaNs and signed zeros included.
+    friend vfloat min(vfloat a, vfloat b) { return _mm256_min_ps(b.v, a.v); }
+    friend vfloat max(vfloat a, vfloat b) { return _mm256_max_ps(b.v, a.v); }
+    friend vfloat abs(vfloat a) { return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v); }
+    friend vfloat sqrt(vfloat a) { return _mm256_sqrt_ps(a.v); }
+    // Fused: a * b + c rounded once.
+    friend vfloat madd(vfloat a, vfloat b, vfloat c) { return _mm256_fmadd_ps(a.v, b.v, c.v); }
+    // Relative error <= 1.5 * 2^-12 (Intel SDM, VRCPPS / VRSQRTPS).
+    friend vfloat rcp_estimate(vfloat a) { return _mm256_rcp_ps(a.v); }
+    friend vfloat rsqrt_estimate(vfloat a) { return _mm256_rsqrt_ps(a.v); }
+    friend vfloat select(vbool<8> m, vfloat a, vfloat b) { return _mm256_blendv_ps(b.v, a.v, m.v); }
+    friend void store_masked(float* p, vbool<8> m, vfloat a) {
+        _mm256_maskstore_ps(p, _mm256_castps_si256(m.v), a.v);
+    }
+};
+
+template <> struct vint<8> {
+    static constexpr int width = 8;
+    __m256i v;
+    vint() = default;
+    vint(__m256i x) : v(x) {}
+    vint(std::int32_t i) : v(_mm256_set1_epi32(i)) {}
+    static vint load(const std::int32_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+
+    friend vint operator+(vint a, vint b) { return _mm256_add_epi32(a.v, b.v); }
+    friend vint operator-(vint a, vint b) { return _mm256_sub_epi32(a.v, b.v); }
+    friend vint operator*(vint a, vint b) { return _mm256_mullo_epi32(a.v, b.v); }
+    friend vint operator|(vint a, vint b) { return _mm256_or_si256(a.v, b.v); }
+    friend vint operator&(vint a, vint b) { return _mm256_and_si256(a.v, b.v); }
+    friend vint operator<<(vint a, int s) { return _mm256_sll_epi32(a.v, _mm_cvtsi32_si128(s)); }
+    friend vint operator>>(vint a, int s) { return _mm256_sra_epi32(a.v, _mm_cvtsi32_si128(s)); }
+    friend vbool<8> operator>=(vint a, vint b) {
+        return _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_max_epi32(a.v, b.v), a.v));
+    }
+    friend vbool<8> operator<(vint a, vint b) { return _mm256_castsi256_ps(_mm256_cmpgt_epi32(b.v, a.v)); }
+    friend vfloat<8> to_float(vint a) { return _mm256_cvtepi32_ps(a.v); }
+    friend void store_masked(std::uint32_t* p, vbool<8> m, vint a) {
+        _mm256_maskstore_epi32(reinterpret_cast<int*>(p), _mm256_castps_si256(m.v), a.v);
+    }
+};
+
+// Round to nearest, ties to even (vcvtps2dq under the default MXCSR).
+inline vint<8> round_to_int(vfloat<8> a) { return _mm256_cvtps_epi32(a.v); }
+inline vint<8> as_int(vfloat<8> a) { return _mm256_castps_si256(a.v); }
+inline vfloat<8> as_float(vint<8> a) { return _mm256_castsi256_ps(a.v); }
+
+}  // namespace raster::simd
+
+#include "math/fast_math.hpp"

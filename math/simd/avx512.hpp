@@ -1,0 +1,100 @@
+// Width-16 lanes on AVX-512 F/BW/DQ/VL (lanes.hpp's interface); masks are
+// __mmask16 registers. Include only from a translation unit compiled with
+// -mavx512f -mavx512bw -mavx512dq -mavx512vl (pipeline/isa/avx512.cpp, its tests).
+// Section order, shared by every width: vbool, vfloat, vint, conversions.
+#pragma once
+
+#include <cstdint>
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*() values that
+// -Wuninitialized reports at every use (GCC bug 105593, fixed in GCC 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+
+#include "math/simd/lanes.hpp"
+
+namespace raster::simd {
+
+template <> struct vbool<16> {
+    __mmask16 v;  // lane k in bit k
+    vbool() = default;
+    vbool(__mmask16 m) : v(m) {}
+    vbool(bool b) : v(b ? __mmask16(0xffff) : __mmask16(0)) {}
+    friend vbool operator&(vbool a, vbool b) { return _kand_mask16(a.v, b.v); }
+    friend vbool operator|(vbool a, vbool b) { return _kor_mask16(a.v, b.v); }
+    friend vbool andnot(vbool a, vbool b) { return _kandn_mask16(a.v, b.v); }
+    friend bool any(vbool a) { return a.v != 0; }
+    friend bool all(vbool a) { return a.v == 0xffff; }
+    friend std::uint32_t bits(vbool a) { return a.v; }
+};
+
+template <> struct vfloat<16> {
+    static constexpr int width = 16;
+    __m512 v;
+    vfloat() = default;
+    vfloat(__m512 x) : v(x) {}
+    vfloat(float f) : v(_mm512_set1_ps(f)) {}
+    static vfloat load(const float* p) { return _mm512_loadu_ps(p); }
+    void store(float* p) const { _mm512_storeu_ps(p, v); }
+
+    friend vfloat operator+(vfloat a, vfloat b) { return _mm512_add_ps(a.v, b.v); }
+    friend vfloat operator-(vfloat a, vfloat b) { return _mm512_sub_ps(a.v, b.v); }
+    friend vfloat operator*(vfloat a, vfloat b) { return _mm512_mul_ps(a.v, b.v); }
+    friend vfloat operator/(vfloat a, vfloat b) { return _mm512_div_ps(a.v, b.v); }
+    friend vfloat operator-(vfloat a) {
+        return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(std::int32_t(0x80000000u))));
+    }
+    vfloat& operator+=(vfloat b) { v = _mm512_add_ps(v, b.v); return *this; }
+    vfloat& operator*=(vfloat b) { v = _mm512_mul_ps(v, b.v); return *this; }
+    // Ordered, quiet predicates: false when either side is NaN, as in C++.
+    friend vbool<16> operator<(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ); }
+    friend vbool<16> operator<=(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ); }
+    friend vbool<16> operator>(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ); }
+    friend vbool<16> operator>=(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_GE_OQ); }
+    friend vbool<16> operator==(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ); }
+    // vminps(x, y) returns y unless x < y; with the operands swapped that is
+    // std::min(a, b) = b < a ? b : a exactly, NaNs and signed zeros included.
+    friend vfloat min(vfloat a, vfloat b) { return _mm512_min_ps(b.v, a.v); }
+    friend vfloat max(vfloat a, vfloat b) { return _mm512_max_ps(b.v, a.v); }
+    friend vfloat abs(vfloat a) { return _mm512_abs_ps(a.v); }
+    friend vfloat sqrt(vfloat a) { return _mm512_sqrt_ps(a.v); }
+    // Fused: a * b + c rounded once.
+    friend vfloat madd(vfloat a, vfloat b, vfloat c) { return _mm512_fmadd_ps(a.v, b.v, c.v); }
+    // Relative error <= 2^-14 (Intel SDM, VRCP14PS / VRSQRT14PS).
+    friend vfloat rcp_estimate(vfloat a) { return _mm512_rcp14_ps(a.v); }
+    friend vfloat rsqrt_estimate(vfloat a) { return _mm512_rsqrt14_ps(a.v); }
+    friend vfloat select(vbool<16> m, vfloat a, vfloat b) { return _mm512_mask_blend_ps(m.v, b.v, a.v); }
+    friend void store_masked(float* p, vbool<16> m, vfloat a) { _mm512_mask_storeu_ps(p, m.v, a.v); }
+};
+
+template <> struct vint<16> {
+    static constexpr int width = 16;
+    __m512i v;
+    vint() = default;
+    vint(__m512i x) : v(x) {}
+    vint(std::int32_t i) : v(_mm512_set1_epi32(i)) {}
+    static vint load(const std::int32_t* p) { return _mm512_loadu_si512(p); }
+
+    friend vint operator+(vint a, vint b) { return _mm512_add_epi32(a.v, b.v); }
+    friend vint operator-(vint a, vint b) { return _mm512_sub_epi32(a.v, b.v); }
+    friend vint operator*(vint a, vint b) { return _mm512_mullo_epi32(a.v, b.v); }
+    friend vint operator|(vint a, vint b) { return _mm512_or_si512(a.v, b.v); }
+    friend vint operator&(vint a, vint b) { return _mm512_and_si512(a.v, b.v); }
+    friend vint operator<<(vint a, int s) { return _mm512_sll_epi32(a.v, _mm_cvtsi32_si128(s)); }
+    friend vint operator>>(vint a, int s) { return _mm512_sra_epi32(a.v, _mm_cvtsi32_si128(s)); }
+    friend vbool<16> operator>=(vint a, vint b) { return _mm512_cmpge_epi32_mask(a.v, b.v); }
+    friend vbool<16> operator<(vint a, vint b) { return _mm512_cmplt_epi32_mask(a.v, b.v); }
+    friend vfloat<16> to_float(vint a) { return _mm512_cvtepi32_ps(a.v); }
+    friend void store_masked(std::uint32_t* p, vbool<16> m, vint a) { _mm512_mask_storeu_epi32(p, m.v, a.v); }
+};
+
+// Round to nearest, ties to even (vcvtps2dq under the default MXCSR).
+inline vint<16> round_to_int(vfloat<16> a) { return _mm512_cvtps_epi32(a.v); }
+inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
+inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
+
+}  // namespace raster::simd
+
+#include "math/fast_math.hpp"

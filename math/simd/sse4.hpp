@@ -1,0 +1,97 @@
+// Width-4 lanes on SSE4.1 (lanes.hpp's interface). Include only from a
+// translation unit compiled with -msse4.1 (pipeline/isa/sse4.cpp, its tests).
+// Section order, shared by every width: vbool, vfloat, vint, conversions.
+#pragma once
+
+#include <cstdint>
+#include <immintrin.h>
+
+#include "math/simd/lanes.hpp"
+
+namespace raster::simd {
+
+template <> struct vbool<4> {
+    __m128 v;  // all ones or all zeros per lane
+    vbool() = default;
+    vbool(__m128 m) : v(m) {}
+    vbool(bool b) : v(_mm_castsi128_ps(_mm_set1_epi32(b ? -1 : 0))) {}
+    friend vbool operator&(vbool a, vbool b) { return _mm_and_ps(a.v, b.v); }
+    friend vbool operator|(vbool a, vbool b) { return _mm_or_ps(a.v, b.v); }
+    friend vbool andnot(vbool a, vbool b) { return _mm_andnot_ps(a.v, b.v); }
+    friend bool any(vbool a) { return _mm_movemask_ps(a.v) != 0; }
+    friend bool all(vbool a) { return _mm_movemask_ps(a.v) == 0xf; }
+    friend std::uint32_t bits(vbool a) { return std::uint32_t(_mm_movemask_ps(a.v)); }
+};
+
+template <> struct vfloat<4> {
+    static constexpr int width = 4;
+    __m128 v;
+    vfloat() = default;
+    vfloat(__m128 x) : v(x) {}
+    vfloat(float f) : v(_mm_set1_ps(f)) {}
+    static vfloat load(const float* p) { return _mm_loadu_ps(p); }
+    void store(float* p) const { _mm_storeu_ps(p, v); }
+
+    friend vfloat operator+(vfloat a, vfloat b) { return _mm_add_ps(a.v, b.v); }
+    friend vfloat operator-(vfloat a, vfloat b) { return _mm_sub_ps(a.v, b.v); }
+    friend vfloat operator*(vfloat a, vfloat b) { return _mm_mul_ps(a.v, b.v); }
+    friend vfloat operator/(vfloat a, vfloat b) { return _mm_div_ps(a.v, b.v); }
+    friend vfloat operator-(vfloat a) { return _mm_xor_ps(a.v, _mm_set1_ps(-0.0f)); }
+    vfloat& operator+=(vfloat b) { v = _mm_add_ps(v, b.v); return *this; }
+    vfloat& operator*=(vfloat b) { v = _mm_mul_ps(v, b.v); return *this; }
+    // Ordered comparisons: false when either side is NaN, as in C++.
+    friend vbool<4> operator<(vfloat a, vfloat b) { return _mm_cmplt_ps(a.v, b.v); }
+    friend vbool<4> operator<=(vfloat a, vfloat b) { return _mm_cmple_ps(a.v, b.v); }
+    friend vbool<4> operator>(vfloat a, vfloat b) { return _mm_cmpgt_ps(a.v, b.v); }
+    friend vbool<4> operator>=(vfloat a, vfloat b) { return _mm_cmpge_ps(a.v, b.v); }
+    friend vbool<4> operator==(vfloat a, vfloat b) { return _mm_cmpeq_ps(a.v, b.v); }
+    // minps(x, y) returns y unless x < y; with the operands swapped that is
+    // std::min(a, b) = b < a ? b : a exactly, NaNs and signed zeros included.
+    friend vfloat min(vfloat a, vfloat b) { return _mm_min_ps(b.v, a.v); }
+    friend vfloat max(vfloat a, vfloat b) { return _mm_max_ps(b.v, a.v); }
+    friend vfloat abs(vfloat a) { return _mm_andnot_ps(_mm_set1_ps(-0.0f), a.v); }
+    friend vfloat sqrt(vfloat a) { return _mm_sqrt_ps(a.v); }
+    // No FMA in SSE4.1: a multiply and an add, each rounded.
+    friend vfloat madd(vfloat a, vfloat b, vfloat c) { return _mm_add_ps(_mm_mul_ps(a.v, b.v), c.v); }
+    // Relative error <= 1.5 * 2^-12 (Intel SDM, RCPPS / RSQRTPS).
+    friend vfloat rcp_estimate(vfloat a) { return _mm_rcp_ps(a.v); }
+    friend vfloat rsqrt_estimate(vfloat a) { return _mm_rsqrt_ps(a.v); }
+    friend vfloat select(vbool<4> m, vfloat a, vfloat b) { return _mm_blendv_ps(b.v, a.v, m.v); }
+    // A read-modify-write of all four lanes: the caller owns the memory.
+    friend void store_masked(float* p, vbool<4> m, vfloat a) {
+        _mm_storeu_ps(p, _mm_blendv_ps(_mm_loadu_ps(p), a.v, m.v));
+    }
+};
+
+template <> struct vint<4> {
+    static constexpr int width = 4;
+    __m128i v;
+    vint() = default;
+    vint(__m128i x) : v(x) {}
+    vint(std::int32_t i) : v(_mm_set1_epi32(i)) {}
+    static vint load(const std::int32_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+
+    friend vint operator+(vint a, vint b) { return _mm_add_epi32(a.v, b.v); }
+    friend vint operator-(vint a, vint b) { return _mm_sub_epi32(a.v, b.v); }
+    friend vint operator*(vint a, vint b) { return _mm_mullo_epi32(a.v, b.v); }
+    friend vint operator|(vint a, vint b) { return _mm_or_si128(a.v, b.v); }
+    friend vint operator&(vint a, vint b) { return _mm_and_si128(a.v, b.v); }
+    friend vint operator<<(vint a, int s) { return _mm_sll_epi32(a.v, _mm_cvtsi32_si128(s)); }
+    friend vint operator>>(vint a, int s) { return _mm_sra_epi32(a.v, _mm_cvtsi32_si128(s)); }
+    friend vbool<4> operator>=(vint a, vint b) { return _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_max_epi32(a.v, b.v), a.v)); }
+    friend vbool<4> operator<(vint a, vint b) { return _mm_castsi128_ps(_mm_cmplt_epi32(a.v, b.v)); }
+    friend vfloat<4> to_float(vint a) { return _mm_cvtepi32_ps(a.v); }
+    friend void store_masked(std::uint32_t* p, vbool<4> m, vint a) {
+        float* f = reinterpret_cast<float*>(p);
+        _mm_storeu_ps(f, _mm_blendv_ps(_mm_loadu_ps(f), _mm_castsi128_ps(a.v), m.v));
+    }
+};
+
+// Round to nearest, ties to even (cvtps2dq under the default MXCSR).
+inline vint<4> round_to_int(vfloat<4> a) { return _mm_cvtps_epi32(a.v); }
+inline vint<4> as_int(vfloat<4> a) { return _mm_castps_si128(a.v); }
+inline vfloat<4> as_float(vint<4> a) { return _mm_castsi128_ps(a.v); }
+
+}  // namespace raster::simd
+
+#include "math/fast_math.hpp"

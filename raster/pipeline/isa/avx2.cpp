@@ -1,0 +1,21 @@
+// The AVX2 + FMA backend: the kernel over width-8 lanes. This file alone is
+// compiled with -mavx2 -mfma (raster/CMakeLists.txt), and everything
+// it instantiates lives in isa_avx2, so no AVX-encoded copy of a shared inline
+// function can reach the other backends. Called only when dispatch has seen
+// the ISA on this CPU.
+#include <cstdint>
+
+#include "math/simd/avx2.hpp"
+#include "pipeline/rasterize.hpp"
+
+namespace raster::pipeline {
+namespace isa_avx2 {
+#include "pipeline/rasterize.inl"
+}  // namespace isa_avx2
+
+const Backend& avx2_backend() {
+    static const Backend backend{Isa::avx2, &isa_avx2::rasterize_tile_lanes<8>, &isa_avx2::compiled_isa};
+    return backend;
+}
+
+}  // namespace raster::pipeline

@@ -1,0 +1,21 @@
+// The AVX-512 F/BW/DQ/VL backend: the kernel over width-16 lanes. This file alone is
+// compiled with -mavx512f -mavx512bw -mavx512dq -mavx512vl (raster/CMakeLists.txt), and everything
+// it instantiates lives in isa_avx512, so no AVX-encoded copy of a shared inline
+// function can reach the other backends. Called only when dispatch has seen
+// the ISA on this CPU.
+#include <cstdint>
+
+#include "math/simd/avx512.hpp"
+#include "pipeline/rasterize.hpp"
+
+namespace raster::pipeline {
+namespace isa_avx512 {
+#include "pipeline/rasterize.inl"
+}  // namespace isa_avx512
+
+const Backend& avx512_backend() {
+    static const Backend backend{Isa::avx512, &isa_avx512::rasterize_tile_lanes<16>, &isa_avx512::compiled_isa};
+    return backend;
+}
+
+}  // namespace raster::pipeline

@@ -1,0 +1,21 @@
+// The SSE4.1 backend: the kernel over width-4 lanes. This file alone is
+// compiled with -msse4.1 (raster/CMakeLists.txt), and everything
+// it instantiates lives in isa_sse4, so no AVX-encoded copy of a shared inline
+// function can reach the other backends. Called only when dispatch has seen
+// the ISA on this CPU.
+#include <cstdint>
+
+#include "math/simd/sse4.hpp"
+#include "pipeline/rasterize.hpp"
+
+namespace raster::pipeline {
+namespace isa_sse4 {
+#include "pipeline/rasterize.inl"
+}  // namespace isa_sse4
+
+const Backend& sse4_backend() {
+    static const Backend backend{Isa::sse4, &isa_sse4::rasterize_tile_lanes<4>, &isa_sse4::compiled_isa};
+    return backend;
+}
+
+}  // namespace raster::pipeline
