@@ -6,12 +6,35 @@ add_executable(raster_tests
   test_obj.cpp
   test_primitives.cpp
   test_images.cpp
+  test_dispatch.cpp
+  test_lanes.cpp
+  test_backends.cpp
+  isa/lanes_scalar.cpp
 )
+# The lane tests of each SIMD width are compiled with that ISA's flags only,
+# like the backends (raster/CMakeLists.txt).
+if(RASTER_SIMD)
+  target_sources(raster_tests PRIVATE isa/lanes_sse4.cpp isa/lanes_avx2.cpp isa/lanes_avx512.cpp)
+  set_source_files_properties(isa/lanes_sse4.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_SSE4_FLAGS}")
+  set_source_files_properties(isa/lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX2_FLAGS}")
+  set_source_files_properties(isa/lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS}")
+endif()
 target_include_directories(raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(raster_tests PRIVATE raster raster_math raster_build_flags doctest::doctest
   nlohmann_json::nlohmann_json)
 target_compile_definitions(raster_tests PRIVATE
   RASTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)
 
-add_test(NAME unit COMMAND raster_tests)
+# The whole suite once per ISA (RASTER_ISA picks the backend every
+# Renderer and the differential tests use); a CPU without the ISA makes
+# main.cpp exit with 77, reported as skipped.
+set(raster_test_isas scalar)
+if(RASTER_SIMD)
+  list(APPEND raster_test_isas sse4 avx2 avx512)
+endif()
+foreach(isa IN LISTS raster_test_isas)
+  add_test(NAME unit_${isa} COMMAND raster_tests)
+  set_tests_properties(unit_${isa} PROPERTIES ENVIRONMENT RASTER_ISA=${isa} SKIP_RETURN_CODE 77)
+endforeach()

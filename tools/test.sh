@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Installs what the build needs, builds the release preset and runs every test.
+# Installs what the build needs, builds and runs every test twice: the
+# release preset (the suite once per ISA the CPU has) and the scalar preset
+# (SIMD backends compiled out, RASTER_SIMD=OFF).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
-cmake --preset release
-cmake --build --preset release
-ctest --preset release
+for preset in release scalar; do
+  cmake --preset "$preset"
+  cmake --build --preset "$preset"
+  ctest --preset "$preset"
+done

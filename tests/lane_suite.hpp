@@ -1,0 +1,38 @@
+// The lane-operation test harness: each width's lane types are exercised by
+// apply_lanes<N> (lane_suite.inl), compiled once per ISA in tests/isa/ with
+// that ISA's flags and inside its own namespace, and reached through the
+// plain function pointers below, so test_lanes.cpp (built for the baseline
+// ISA) can compare every width with the scalar reference.
+#pragma once
+
+#include <cstdint>
+
+namespace raster::test {
+
+enum class LaneOp {
+    add, sub, mul, div, neg, min, max, abs, sqrt, madd, select, store_masked,
+    rcp_estimate, rsqrt_estimate, rcp, rsqrt, exp2, log2, pow,
+    lt, le, gt, ge, eq, mask_and, mask_or, mask_andnot, reductions,
+    iadd, isub, imul, ior, iand, shl, sra, ige, ilt, istore_masked,
+    to_float, round_to_int, as_int, as_float,
+};
+
+// n lanes of inputs (n a multiple of 16) and outputs; a mask result is
+// stored as 0 or 1 per lane in i_out. `reductions` writes any, all and bits
+// of a < b for lane group g (N lanes) to i_out[3g], [3g + 1], [3g + 2].
+struct LaneArgs {
+    const float *a, *b, *c;
+    const std::int32_t *i, *j;
+    float* f_out;
+    std::int32_t* i_out;
+    int n;
+};
+
+using LaneApply = void (*)(LaneOp op, const LaneArgs& args);
+
+void apply_lanes_scalar(LaneOp op, const LaneArgs& args);
+void apply_lanes_sse4(LaneOp op, const LaneArgs& args);
+void apply_lanes_avx2(LaneOp op, const LaneArgs& args);
+void apply_lanes_avx512(LaneOp op, const LaneArgs& args);
+
+}  // namespace raster::test

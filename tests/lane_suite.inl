@@ -1,0 +1,79 @@
+// apply_lanes<N>: runs one lane operation over LaneArgs (lane_suite.hpp).
+// Included by tests/isa/lanes_*.cpp inside their own namespaces, after the
+// width's lane header; it uses nothing but the lane types, so no shared
+// inline function is instantiated with ISA flags.
+
+template <int N>
+void apply_lanes(LaneOp op, const LaneArgs& x) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    using M = simd::vbool<N>;
+    for (int k = 0; k < x.n; k += N) {
+        const F a = F::load(x.a + k), b = F::load(x.b + k), c = F::load(x.c + k);
+        const I i = I::load(x.i + k), j = I::load(x.j + k);
+        float* fo = x.f_out + k;
+        auto* io = reinterpret_cast<std::uint32_t*>(x.i_out + k);
+        const auto put = [io](I v) { store_masked(io, M(true), v); };
+        const auto put_mask = [&](M m) {
+            put(I(0));
+            store_masked(io, m, I(1));
+        };
+        switch (op) {
+        case LaneOp::add: (a + b).store(fo); break;
+        case LaneOp::sub: (a - b).store(fo); break;
+        case LaneOp::mul: (a * b).store(fo); break;
+        case LaneOp::div: (a / b).store(fo); break;
+        case LaneOp::neg: (-a).store(fo); break;
+        case LaneOp::min: min(a, b).store(fo); break;
+        case LaneOp::max: max(a, b).store(fo); break;
+        case LaneOp::abs: abs(a).store(fo); break;
+        case LaneOp::sqrt: sqrt(a).store(fo); break;
+        case LaneOp::madd: madd(a, b, c).store(fo); break;
+        case LaneOp::select: select(a < b, a, c).store(fo); break;
+        case LaneOp::store_masked:
+            c.store(fo);
+            store_masked(fo, a < b, a);
+            break;
+        case LaneOp::rcp_estimate: rcp_estimate(a).store(fo); break;
+        case LaneOp::rsqrt_estimate: rsqrt_estimate(a).store(fo); break;
+        case LaneOp::rcp: rcp(a).store(fo); break;
+        case LaneOp::rsqrt: rsqrt(a).store(fo); break;
+        case LaneOp::exp2: exp2(a).store(fo); break;
+        case LaneOp::log2: log2(a).store(fo); break;
+        case LaneOp::pow: pow(a, b).store(fo); break;
+        case LaneOp::lt: put_mask(a < b); break;
+        case LaneOp::le: put_mask(a <= b); break;
+        case LaneOp::gt: put_mask(a > b); break;
+        case LaneOp::ge: put_mask(a >= b); break;
+        case LaneOp::eq: put_mask(a == b); break;
+        case LaneOp::mask_and: put_mask((a < b) & (i < j)); break;
+        case LaneOp::mask_or: put_mask((a < b) | (i < j)); break;
+        case LaneOp::mask_andnot: put_mask(andnot(a < b, i < j)); break;
+        case LaneOp::reductions: {
+            const M m = a < b;
+            std::int32_t* r = x.i_out + 3 * (k / N);
+            r[0] = any(m);
+            r[1] = all(m);
+            r[2] = std::int32_t(bits(m));
+            break;
+        }
+        case LaneOp::iadd: put(i + j); break;
+        case LaneOp::isub: put(i - j); break;
+        case LaneOp::imul: put(i * j); break;
+        case LaneOp::ior: put(i | j); break;
+        case LaneOp::iand: put(i & j); break;
+        case LaneOp::shl: put(i << 7); break;
+        case LaneOp::sra: put(i >> 7); break;
+        case LaneOp::ige: put_mask(i >= j); break;
+        case LaneOp::ilt: put_mask(i < j); break;
+        case LaneOp::istore_masked:
+            put(j);
+            store_masked(io, i < j, i);
+            break;
+        case LaneOp::to_float: to_float(i).store(fo); break;
+        case LaneOp::round_to_int: put(round_to_int(a)); break;
+        case LaneOp::as_int: put(as_int(a)); break;
+        case LaneOp::as_float: as_float(i).store(fo); break;
+        }
+    }
+}

@@ -1,0 +1,176 @@
+// The ISA under test (RASTER_ISA) against the scalar reference: coverage and
+// depth bit for bit and colors within 1 per channel, on every test scene and
+// on 10^5 random triangles, each rasterized alone into a cleared target by
+// both backends (so a coverage difference cannot hide under another
+// triangle).
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "isa_under_test.hpp"
+#include "pipeline/lighting.hpp"
+#include "pipeline/rasterize.hpp"
+#include "pipeline/render_target.hpp"
+#include "pipeline/setup.hpp"
+#include "pipeline_test_util.hpp"
+#include "raster/renderer.hpp"
+#include "raster/scene.hpp"
+
+namespace fs = std::filesystem;
+using namespace raster;
+using namespace raster::pipeline;
+
+namespace {
+
+int channel_difference(std::uint32_t a, std::uint32_t b) {
+    int worst = 0;
+    for (int shift = 0; shift < 32; shift += 8)
+        worst = std::max(worst, std::abs(int((a >> shift) & 0xff) - int((b >> shift) & 0xff)));
+    return worst;
+}
+
+// A point on the unit sphere.
+glm::vec3 random_direction(std::mt19937& rng) {
+    std::normal_distribution<float> n;
+    glm::vec3 d(n(rng), n(rng), n(rng));
+    return d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+}
+
+}  // namespace
+
+TEST_SUITE("backends") {
+    TEST_CASE("every test scene renders like the scalar path") {
+        const Isa isa = test::isa_under_test();
+        CAPTURE(test::isa_name(isa));
+        int scenes = 0;
+        for (const auto& entry : fs::directory_iterator(fs::path(RASTER_SOURCE_DIR) / "tests/scenes")) {
+            if (entry.path().extension() != ".json") continue;
+            ++scenes;
+            const std::string name = entry.path().stem().string();
+            CAPTURE(name);
+            const Scene scene = load_scene(entry.path());
+            Renderer reference(scene.image.width, scene.image.height, {.isa = Isa::scalar});
+            Renderer candidate(scene.image.width, scene.image.height, {.isa = isa});
+            draw_scene(reference, scene);
+            draw_scene(candidate, scene);
+            const Framebuffer& want = reference.framebuffer();
+            const Framebuffer& got = candidate.framebuffer();
+            const std::size_t pixels = std::size_t(want.width()) * want.height();
+            CHECK(candidate.stats().pixels_shaded == reference.stats().pixels_shaded);
+            CHECK(std::memcmp(got.depth(), want.depth(), pixels * sizeof(float)) == 0);
+            int worst = 0;
+            long differing = 0;
+            for (std::size_t p = 0; p < pixels; ++p) {
+                const int d = channel_difference(got.color()[p], want.color()[p]);
+                worst = std::max(worst, d);
+                differing += d > 0;
+            }
+            MESSAGE(test::isa_name(isa) << " " << name << ": " << differing << " pixels differ from scalar, by at most " << worst);
+            CHECK(worst <= 1);
+        }
+        CHECK(scenes >= 6);
+    }
+
+    TEST_CASE("10^5 random triangles: same coverage and depth as scalar, colors within 1") {
+        const Isa isa = test::isa_under_test();
+        CAPTURE(test::isa_name(isa));
+        constexpr int size = 128;
+        constexpr int triangle_count = 100000;
+        const Backend& reference = backend_for(Isa::scalar);
+        const Backend& candidate = backend_for(isa);
+
+        // One draw per shading mode; Phong lights cover every light type and
+        // both reflection models, sRGB on for half of them.
+        const Light lights[] = {
+            {.type = LightType::ambient, .ambient = {0.1f, 0.1f, 0.1f}},
+            {.type = LightType::directional, .direction = {-1, -2, -1}, .diffuse = {0.6f, 0.5f, 0.4f}, .specular = {1, 1, 1}},
+            {.type = LightType::point, .position = {1, 2, 3}, .diffuse = {0.8f, 0.8f, 0.9f}, .specular = {1, 1, 1},
+             .attenuation = {1.0f, 0.1f, 0.02f}},
+            {.type = LightType::spot, .position = {-2, 1, 2}, .direction = {1, -0.5f, -1}, .diffuse = {0.5f, 0.9f, 0.5f},
+             .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 8.0f},
+        };
+        const Material material{.diffuse = {0.8f, 0.5f, 0.3f}, .specular = {0.6f, 0.6f, 0.6f}, .shininess = 40.0f};
+        std::vector<ShadeLight> storage;
+        storage.reserve(16);
+        std::vector<DrawRecord> draws;
+        const struct {
+            Shading shading;
+            Reflection reflection;
+            bool srgb, two_sided;
+        } modes[] = {{Shading::flat, Reflection::phong, false, false},       {Shading::gouraud, Reflection::phong, true, false},
+                     {Shading::phong, Reflection::phong, false, false},      {Shading::phong, Reflection::blinn_phong, true, true},
+                     {Shading::phong, Reflection::lambert, false, false}};
+        for (const auto& m : modes) {
+            const RenderOptions options{.shading = m.shading, .reflection = m.reflection, .two_sided = m.two_sided,
+                                        .cull = Cull::none, .srgb = m.srgb};
+            draws.push_back({make_shade_params(material, lights, glm::vec3(0, 0, 4), options, storage), m.shading, m.srgb});
+        }
+
+        RenderTarget want, got;
+        want.resize(size, size);
+        got.resize(size, size);
+        want.clear(0u, 1.0f);
+        got.clear(0u, 1.0f);
+
+        std::mt19937 rng(12345);
+        std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+        long tested = 0, pixels = 0, coverage_bad = 0, depth_bad = 0, color_differing = 0;
+        int worst_color = 0;
+        for (int n = 0; tested < triangle_count; ++n) {
+            // Size log-uniform from 1/4 pixel to twice the image, centers
+            // reaching past every side, every orientation and both windings.
+            const float radius = 0.25f * std::exp2(unit(rng) * std::log2(8.0f * size));
+            const float cx = -0.25f * size + 1.5f * size * unit(rng), cy = -0.25f * size + 1.5f * size * unit(rng);
+            pipeline::ClipVertex v[3];
+            for (auto& vertex : v) {
+                const float angle = 6.2831853f * unit(rng), r = radius * (0.2f + 0.8f * unit(rng));
+                const double x = std::round((cx + r * std::cos(angle)) * 256.0) / 256.0;
+                const double y = std::round((cy + r * std::sin(angle)) * 256.0) / 256.0;
+                vertex = test::window_vertex(x, y, unit(rng), size, size, 0.5 + 2.0 * unit(rng));
+                vertex.world = glm::vec3(unit(rng) * 2 - 1, unit(rng) * 2 - 1, unit(rng) * 2 - 1);
+                vertex.normal = random_direction(rng);
+                vertex.color = glm::vec3(unit(rng), unit(rng), unit(rng));
+            }
+            const auto draw = std::uint32_t(n % 10 < 6 ? 0 : 1 + n % 4);
+            SetupTriangle t;
+            // Those outside the image or of zero area are culled; draw more.
+            if (!setup_triangle(v[0], v[1], v[2], {size, size}, Cull::none, draws[draw].shading,
+                                glm::vec3(unit(rng), unit(rng), unit(rng)), draw, t))
+                continue;
+            ++tested;
+            const std::uint32_t index = 0;
+            const TileWork want_work{0, 0, size, size, size, size, {&index, 1}, &t, draws.data(), &want};
+            TileWork got_work = want_work;
+            got_work.target = &got;
+            const std::uint64_t want_shaded = reference.rasterize_tile(want_work);
+            const std::uint64_t got_shaded = candidate.rasterize_tile(got_work);
+            coverage_bad += got_shaded != want_shaded;
+            pixels += long(want_shaded);
+            for (int y = t.min_y; y <= t.max_y; ++y) {
+                for (int x = t.min_x; x <= t.max_x; ++x) {
+                    float& wd = test::target_depth(want, x, y);
+                    float& gd = test::target_depth(got, x, y);
+                    std::uint32_t& wc = test::target_color(want, x, y);
+                    std::uint32_t& gc = test::target_color(got, x, y);
+                    coverage_bad += (wd != 1.0f) != (gd != 1.0f);
+                    depth_bad += std::memcmp(&wd, &gd, sizeof(float)) != 0;
+                    const int d = channel_difference(wc, gc);
+                    worst_color = std::max(worst_color, d);
+                    color_differing += d > 0;
+                    wd = gd = 1.0f;
+                    wc = gc = 0u;
+                }
+            }
+        }
+        MESSAGE(test::isa_name(isa) << ": " << tested << " triangles, " << pixels << " pixels shaded; "
+                               << coverage_bad << " coverage and " << depth_bad << " depth mismatches; "
+                               << color_differing << " pixels differ in color, by at most " << worst_color);
+        CHECK(coverage_bad == 0);
+        CHECK(depth_bad == 0);
+        CHECK(worst_color <= 1);
+    }
+}

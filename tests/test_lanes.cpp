@@ -1,0 +1,264 @@
+// Lane types and fast math (math/simd/, math/fast_math.hpp), for the ISA
+// under test (RASTER_ISA, see tests/isa_under_test.hpp) against width 1:
+// IEEE-exact operations must give the scalar bits, madd and the hardware
+// estimates their documented error, and rcp, rsqrt, exp2, log2 and pow are
+// measured against the double-precision std functions over their whole
+// domains, the maximum error reported with MESSAGE.
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "isa_under_test.hpp"
+#include "lane_suite.hpp"
+#include "raster/renderer.hpp"
+
+using namespace raster;
+using namespace raster::test;
+
+namespace {
+
+constexpr int lanes = 1 << 16;
+
+LaneApply apply_for(Isa isa) {
+    switch (isa) {
+#if RASTER_SIMD
+    case Isa::sse4: return &apply_lanes_sse4;
+    case Isa::avx2: return &apply_lanes_avx2;
+    case Isa::avx512: return &apply_lanes_avx512;
+#endif
+    default: return &apply_lanes_scalar;
+    }
+}
+
+int width_of(Isa isa) {
+    switch (isa) {
+    case Isa::sse4: return 4;
+    case Isa::avx2: return 8;
+    case Isa::avx512: return 16;
+    default: return 1;
+    }
+}
+
+struct Inputs {
+    std::vector<float> a, b, c;
+    std::vector<std::int32_t> i, j;
+};
+
+struct Outputs {
+    std::vector<float> f = std::vector<float>(lanes);
+    std::vector<std::int32_t> i = std::vector<std::int32_t>(3 * lanes);
+};
+
+Outputs run(LaneApply apply, LaneOp op, const Inputs& in) {
+    Outputs out;
+    apply(op, {in.a.data(), in.b.data(), in.c.data(), in.i.data(), in.j.data(), out.f.data(), out.i.data(), lanes});
+    return out;
+}
+
+// Any 32-bit pattern: every exponent, subnormals, infinities and NaNs, with a
+// quarter of the lanes drawn from a small set so that ties and equal
+// operands occur.
+Inputs any_inputs(std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    const float specials[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 2.5f, -3.5f, INFINITY, -INFINITY, NAN, 1e-40f};
+    auto value = [&] {
+        if (rng() % 4 == 0) return specials[rng() % std::size(specials)];
+        return std::bit_cast<float>(std::uint32_t(rng()));
+    };
+    auto integer = [&] { return rng() % 4 == 0 ? std::int32_t(rng() % 7) - 3 : std::int32_t(rng()); };
+    Inputs in;
+    for (int k = 0; k < lanes; ++k) {
+        in.a.push_back(value());
+        in.b.push_back(value());
+        in.c.push_back(value());
+        in.i.push_back(integer());
+        in.j.push_back(integer());
+    }
+    return in;
+}
+
+// Inputs whose `a` lanes are `f(k)` for k in [0, lanes), the rest from any_inputs.
+template <class Fn>
+Inputs inputs_from(Fn f, std::uint32_t seed) {
+    Inputs in = any_inputs(seed);
+    for (int k = 0; k < lanes; ++k) in.a[k] = f(k);
+    return in;
+}
+
+bool same(float x, float y) { return (std::isnan(x) && std::isnan(y)) || std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y); }
+
+void check_same_floats(const Outputs& got, const Outputs& want, const char* what) {
+    int bad = 0;
+    for (int k = 0; k < lanes; ++k) bad += !same(got.f[k], want.f[k]);
+    CAPTURE(what);
+    CHECK(bad == 0);
+}
+
+void check_same_ints(const Outputs& got, const Outputs& want, const char* what, int count = lanes) {
+    int bad = 0;
+    for (int k = 0; k < count; ++k) bad += got.i[k] != want.i[k];
+    CAPTURE(what);
+    CHECK(bad == 0);
+}
+
+// A positive normal float with exponent field in [lo, hi] and any mantissa:
+// log-uniform over its range.
+float normal_float(std::mt19937& rng, int lo, int hi) {
+    const auto exponent = std::uint32_t(lo + int(rng() % std::uint32_t(hi - lo + 1)));
+    return std::bit_cast<float>(exponent << 23 | (std::uint32_t(rng()) & 0x7fffffu));
+}
+
+double relative_error(double got, double want) { return std::abs(got - want) / std::abs(want); }
+
+}  // namespace
+
+TEST_SUITE("lanes") {
+    TEST_CASE("the ISA under test matches the scalar lanes bit for bit on exact operations") {
+        const Isa isa = isa_under_test();
+        CAPTURE(isa_name(isa));
+        const LaneApply simd = apply_for(isa);
+        const Inputs in = any_inputs(1);
+        const struct {
+            LaneOp op;
+            const char* name;
+        } float_ops[] = {{LaneOp::add, "add"}, {LaneOp::sub, "sub"}, {LaneOp::mul, "mul"}, {LaneOp::div, "div"},
+                         {LaneOp::neg, "neg"}, {LaneOp::min, "min"}, {LaneOp::max, "max"}, {LaneOp::abs, "abs"},
+                         {LaneOp::sqrt, "sqrt"}, {LaneOp::select, "select"}, {LaneOp::store_masked, "store_masked"},
+                         {LaneOp::to_float, "to_float"}, {LaneOp::as_float, "as_float"}};
+        for (const auto& op : float_ops) check_same_floats(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
+        const struct {
+            LaneOp op;
+            const char* name;
+        } int_ops[] = {{LaneOp::lt, "lt"}, {LaneOp::le, "le"}, {LaneOp::gt, "gt"}, {LaneOp::ge, "ge"},
+                       {LaneOp::eq, "eq"}, {LaneOp::mask_and, "mask_and"}, {LaneOp::mask_or, "mask_or"},
+                       {LaneOp::mask_andnot, "mask_andnot"}, {LaneOp::iadd, "iadd"}, {LaneOp::isub, "isub"},
+                       {LaneOp::imul, "imul"}, {LaneOp::ior, "ior"}, {LaneOp::iand, "iand"}, {LaneOp::shl, "shl"},
+                       {LaneOp::sra, "sra"}, {LaneOp::ige, "ige"}, {LaneOp::ilt, "ilt"},
+                       {LaneOp::istore_masked, "istore_masked"}, {LaneOp::as_int, "as_int"}};
+        for (const auto& op : int_ops) check_same_ints(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
+
+        // round_to_int in the int32 range, with ties: nearest even both ways.
+        std::mt19937 rng(2);
+        const Inputs rounding = inputs_from([&](int k) {
+            const float t = float(int(rng() % 2001) - 1000) + 0.5f;
+            return k % 2 ? t : std::ldexp(float(rng()) / 4294967296.0f - 0.5f, int(rng() % 32));
+        }, 3);
+        check_same_ints(run(simd, LaneOp::round_to_int, rounding), run(&apply_lanes_scalar, LaneOp::round_to_int, rounding),
+                        "round_to_int");
+
+        // any, all and bits per lane group, from the per-lane a < b.
+        const int width = width_of(isa);
+        const Outputs lt = run(&apply_lanes_scalar, LaneOp::lt, in);
+        const Outputs reduced = run(simd, LaneOp::reductions, in);
+        int bad = 0;
+        for (int g = 0; g < lanes / width; ++g) {
+            std::int32_t expect_bits = 0;
+            for (int l = 0; l < width; ++l) expect_bits |= lt.i[g * width + l] << l;
+            const std::int32_t full = (1 << width) - 1;
+            bad += reduced.i[3 * g] != (expect_bits != 0) || reduced.i[3 * g + 1] != (expect_bits == full) ||
+                   reduced.i[3 * g + 2] != expect_bits;
+        }
+        CHECK(bad == 0);
+    }
+
+    TEST_CASE("madd and the hardware estimates stay within their documented error") {
+        const Isa isa = isa_under_test();
+        CAPTURE(isa_name(isa));
+        const LaneApply simd = apply_for(isa);
+        std::mt19937 rng(4);
+        Inputs in = any_inputs(5);
+        for (int k = 0; k < lanes; ++k) {
+            in.a[k] = (rng() % 2 ? 1.0f : -1.0f) * normal_float(rng, 64, 190);
+            in.b[k] = (rng() % 2 ? 1.0f : -1.0f) * normal_float(rng, 64, 190);
+            in.c[k] = (rng() % 2 ? 1.0f : -1.0f) * normal_float(rng, 64, 190);
+        }
+        // Fused or not, a * b + c is off the exact value by at most one
+        // rounding of each step: 2^-23 (|a b| + |c|) bounds both.
+        const Outputs fused = run(simd, LaneOp::madd, in);
+        double worst = 0.0;
+        for (int k = 0; k < lanes; ++k) {
+            const double exact = double(in.a[k]) * in.b[k] + in.c[k];
+            const double scale = std::abs(double(in.a[k]) * in.b[k]) + std::abs(double(in.c[k]));
+            worst = std::max(worst, std::abs(fused.f[k] - exact) / scale);
+        }
+        MESSAGE(isa_name(isa) << " madd: max error " << worst << " of |a b| + |c|");
+        CHECK(worst <= std::ldexp(1.0, -23));
+
+        for (int k = 0; k < lanes; ++k) in.a[k] = normal_float(rng, 2, 252);
+        const Outputs r = run(simd, LaneOp::rcp_estimate, in), s = run(simd, LaneOp::rsqrt_estimate, in);
+        double worst_rcp = 0.0, worst_rsqrt = 0.0;
+        for (int k = 0; k < lanes; ++k) {
+            worst_rcp = std::max(worst_rcp, relative_error(r.f[k], 1.0 / in.a[k]));
+            worst_rsqrt = std::max(worst_rsqrt, relative_error(s.f[k], 1.0 / std::sqrt(double(in.a[k]))));
+        }
+        MESSAGE(isa_name(isa) << " rcp_estimate: max relative error " << worst_rcp << ", rsqrt_estimate " << worst_rsqrt);
+        CHECK(worst_rcp <= 1.5 * std::ldexp(1.0, -12));
+        CHECK(worst_rsqrt <= 1.5 * std::ldexp(1.0, -12));
+    }
+
+    TEST_CASE("fast rcp, rsqrt, exp2, log2 and pow meet the bounds of math/fast_math.hpp") {
+        const Isa isa = isa_under_test();
+        CAPTURE(isa_name(isa));
+        const LaneApply simd = apply_for(isa);
+        std::mt19937 rng(6);
+
+        // rcp over every finite float whose reciprocal is normal, both signs;
+        // rsqrt and log2 over every positive normal float.
+        const Inputs rcp_in = inputs_from([&](int) { return (rng() % 2 ? 1.0f : -1.0f) * normal_float(rng, 2, 252); }, 7);
+        const Inputs positive = inputs_from([&](int) { return normal_float(rng, 1, 254); }, 8);
+        const Outputs rcp = run(simd, LaneOp::rcp, rcp_in);
+        const Outputs rsqrt = run(simd, LaneOp::rsqrt, positive);
+        const Outputs log2 = run(simd, LaneOp::log2, positive);
+        double worst_rcp = 0.0, worst_rsqrt = 0.0, worst_log2 = 0.0;
+        for (int k = 0; k < lanes; ++k) {
+            worst_rcp = std::max(worst_rcp, relative_error(rcp.f[k], 1.0 / rcp_in.a[k]));
+            worst_rsqrt = std::max(worst_rsqrt, relative_error(rsqrt.f[k], 1.0 / std::sqrt(double(positive.a[k]))));
+            const double exact = std::log2(double(positive.a[k]));
+            worst_log2 = std::max(worst_log2, std::abs(log2.f[k] - exact) / (std::abs(exact) + 1.0));
+        }
+        // exp2 over [-126, 127], where the result is normal.
+        const Inputs exp_in = inputs_from([&](int k) { return -126.0f + 253.0f * float(k) / lanes; }, 9);
+        const Outputs exp2 = run(simd, LaneOp::exp2, exp_in);
+        double worst_exp2 = 0.0;
+        for (int k = 0; k < lanes; ++k) worst_exp2 = std::max(worst_exp2, relative_error(exp2.f[k], std::exp2(double(exp_in.a[k]))));
+        MESSAGE(isa_name(isa) << " rcp: max relative error " << worst_rcp << " (2^" << std::log2(worst_rcp) << ")");
+        MESSAGE(isa_name(isa) << " rsqrt: max relative error " << worst_rsqrt << " (2^" << std::log2(worst_rsqrt) << ")");
+        MESSAGE(isa_name(isa) << " log2: max error " << worst_log2 << " of |log2 x| + 1");
+        MESSAGE(isa_name(isa) << " exp2: max relative error " << worst_exp2);
+        CHECK(worst_rcp <= std::ldexp(1.0, -22));
+        CHECK(worst_rsqrt <= std::ldexp(1.0, -21));
+        CHECK(worst_log2 <= std::ldexp(1.0, -22));
+        CHECK(worst_exp2 <= 3e-7);
+        CHECK(run(simd, LaneOp::exp2, inputs_from([](int k) { return -126.5f - float(k); }, 10)).f[lanes - 1] == 0.0f);
+
+        // pow on its domain: a in [0, 1] (a quarter of it log-uniform down to
+        // 2^-126, the rest uniform), b in [0, 256]; relative error where
+        // a^b >= 2^-24, absolute below.
+        Inputs pow_in = inputs_from([&](int k) {
+            if (k % 4 == 0) return normal_float(rng, 1, 126);
+            return float(rng() % (1u << 24)) / float(1 << 24);
+        }, 11);
+        for (int k = 0; k < lanes; ++k) pow_in.b[k] = k % 8 == 0 ? float(rng() % 4) / 2.4f : 256.0f * float(rng() % (1u << 20)) / float(1 << 20);
+        pow_in.a[0] = 0.0f, pow_in.b[0] = 0.0f;
+        pow_in.a[1] = 0.0f, pow_in.b[1] = 5.0f;
+        pow_in.a[2] = 0.7f, pow_in.b[2] = 0.0f;
+        const Outputs pow = run(simd, LaneOp::pow, pow_in);
+        double worst_pow = 0.0, worst_tiny = 0.0;
+        for (int k = 0; k < lanes; ++k) {
+            const double exact = std::pow(double(pow_in.a[k]), double(pow_in.b[k]));
+            if (exact >= std::ldexp(1.0, -24)) worst_pow = std::max(worst_pow, relative_error(pow.f[k], exact));
+            else worst_tiny = std::max(worst_tiny, std::abs(pow.f[k] - exact));
+        }
+        MESSAGE(isa_name(isa) << " pow: max relative error " << worst_pow << " where a^b >= 2^-24, max absolute error "
+                                << worst_tiny << " below");
+        CHECK(pow.f[0] == 1.0f);
+        CHECK(pow.f[1] == 0.0f);
+        CHECK(pow.f[2] == 1.0f);
+        CHECK(worst_pow <= 2e-5);
+        CHECK(worst_tiny <= std::ldexp(1.0, -24));
+    }
+}
