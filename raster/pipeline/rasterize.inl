@@ -77,6 +77,10 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
         const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
         const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
         for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
+            // Only the lane groups holding rows of the triangle's bounds can
+            // be covered; small triangles skip the rest of the block.
+            const int first = (max_int(y0 - py, 0) * block_size) / N * N;
+            const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
             for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
                 EdgeAtBlock edges;
                 if (!classify_block(t, px, py, edges)) continue;
@@ -85,7 +89,7 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
                 const bool clipped = px + block_size > work.width || py + block_size > work.height;
                 float* depth = work.target->depth_block(px / block_size, py / block_size);
                 std::uint32_t* color = work.target->color_block(px / block_size, py / block_size);
-                for (int k = 0; k < block_pixels; k += N) {
+                for (int k = first; k < last; k += N) {
                     const I lx = I::load(block_lanes.x + k);
                     const I ly = I::load(block_lanes.y + k);
                     M covered(true);
