@@ -25,6 +25,11 @@ endif()
 set(RASTER_SSE4_FLAGS -msse4.1)
 set(RASTER_AVX2_FLAGS -mavx2 -mfma)
 set(RASTER_AVX512_FLAGS -mavx512f -mavx512bw -mavx512dq -mavx512vl)
+# The backends are compiled optimized in every configuration: at -O0 GCC
+# emits out-of-line copies of the std accessors the kernel calls
+# (std::span::begin, std::vector::data), weak symbols the linker may then
+# share with other ISAs' translation units (tests/check_isa_symbols.cmake).
+set(RASTER_ISA_OPTIMIZE $<$<CONFIG:Debug>:-O2>)
 
 # Warnings and floating-point rules are INTERFACE targets, never global flags.
 # -ffp-contract=off: no silent fused multiply-adds, so depth (computed with

@@ -1,5 +1,7 @@
 // Whole frames (clear, every draw, resolve) of each test scene and the demo
-// scene at 1920x1080, one thread, per ISA.
+// scene at 1920x1080, one thread, per ISA. Times are the benchmark thread's
+// CPU time, steadier than wall time on a shared machine; a multi-threaded
+// renderer would need UseRealTime().
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -34,8 +36,8 @@ void register_frame_benchmarks() {
                     benchmark::DoNotOptimize(renderer.framebuffer().color());
                 }
                 state.counters["Mpix_shaded"] = double(renderer.stats().pixels_shaded) * 1e-6;
-                state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-            })->Unit(benchmark::kMillisecond)->UseRealTime();
+                state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+            })->Unit(benchmark::kMillisecond);
         }
     }
 }

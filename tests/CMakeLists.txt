@@ -41,9 +41,8 @@ endforeach()
 
 # No inline function shared with the other ISAs is emitted by a SIMD backend
 # (the hazard tests/test_dispatch.cpp checks at run time, here for every
-# symbol). Optimized builds only: at -O0 GCC also emits the integer-only
-# accessors of std::span and std::vector the kernel calls.
-if(RASTER_SIMD AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
+# symbol).
+if(RASTER_SIMD)
   add_test(NAME isa_symbols COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
     "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:raster>,|>" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
 endif()
