@@ -67,7 +67,8 @@ vfloat<N> exp2(vfloat<N> x) {
 }
 
 // log2(x), x positive, finite and normal (a subnormal x reads as its
-// exponent field, -127, and gives a result >= the true one). x = 2^e m with
+// exponent field, -127, and gives a result >= the true one; infinities and
+// NaNs read as exponent 128, so callers screen them). x = 2^e m with
 // m in [sqrt(1/2), sqrt(2)); ln(m) = t - t^2/2 + t^3 P(t), t = m - 1, by
 // Cephes' logf polynomial (degree 8, relative error <= 1e-7 on that range);
 // log2 = e + ln(m) log2(e), the product split as s + s (log2(e) - 1) to keep
@@ -99,8 +100,10 @@ vfloat<N> log2(vfloat<N> x) {
     return madd(s, F(0.44269504088896340736f), s) + e;
 }
 
-// a^b for a >= 0 and b >= 0 (the specular, spot and sRGB exponents), as
-// exp2(b log2(a)), with std::pow's values at a = 0: 0^0 = 1, 0^b = 0.
+// a^b for finite a >= 0 and b >= 0 (the specular, spot and sRGB exponents), as
+// exp2(b log2(a)), with std::pow's values at a = 0 (0^0 = 1, 0^b = 0) and a
+// NaN for a NaN a (so a degenerate lighting term is NaN, then 0 after
+// saturate, on every width alike; std::pow's NaN^0 = 1 is not kept).
 // The product b log2(a) carries log2's absolute error times b, which exp2
 // turns into a relative error of ln(2) times that: <= 2^-22 ln(2) (|b log2 a|
 // + b) + 1.7e-7. Where a^b >= 2^-24 (the only results that can reach one
@@ -111,7 +114,8 @@ template <int N>
 vfloat<N> pow(vfloat<N> a, vfloat<N> b) {
     using F = vfloat<N>;
     const F r = exp2(b * log2(a));
-    return select(a > F(0.0f), r, select(b == F(0.0f), F(1.0f), F(0.0f)));
+    const F at_zero = select(b == F(0.0f), F(1.0f), F(0.0f));
+    return select(a > F(0.0f), r, select(a == F(0.0f), at_zero, a));
 }
 
 }  // namespace raster::simd

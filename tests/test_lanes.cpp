@@ -246,9 +246,11 @@ TEST_SUITE("lanes") {
         pow_in.a[0] = 0.0f, pow_in.b[0] = 0.0f;
         pow_in.a[1] = 0.0f, pow_in.b[1] = 5.0f;
         pow_in.a[2] = 0.7f, pow_in.b[2] = 0.0f;
+        pow_in.a[3] = NAN, pow_in.b[3] = 32.0f;
+        pow_in.a[4] = -0.0f, pow_in.b[4] = 2.0f;
         const Outputs pow = run(simd, LaneOp::pow, pow_in);
         double worst_pow = 0.0, worst_tiny = 0.0;
-        for (int k = 0; k < lanes; ++k) {
+        for (int k = 5; k < lanes; ++k) {
             const double exact = std::pow(double(pow_in.a[k]), double(pow_in.b[k]));
             if (exact >= std::ldexp(1.0, -24)) worst_pow = std::max(worst_pow, relative_error(pow.f[k], exact));
             else worst_tiny = std::max(worst_tiny, std::abs(pow.f[k] - exact));
@@ -258,6 +260,8 @@ TEST_SUITE("lanes") {
         CHECK(pow.f[0] == 1.0f);
         CHECK(pow.f[1] == 0.0f);
         CHECK(pow.f[2] == 1.0f);
+        CHECK(std::isnan(pow.f[3]));
+        CHECK(pow.f[4] == 0.0f);
         CHECK(worst_pow <= 2e-5);
         CHECK(worst_tiny <= std::ldexp(1.0, -24));
     }
