@@ -15,6 +15,22 @@ option(RASTER_BUILD_TESTS "Build the tests" ON)
 option(RASTER_BUILD_BENCH "Build the benchmarks" ON)
 option(RASTER_BUILD_DEMOS "Build the demos" ON)
 option(BUILD_SHARED_LIBS "Build libraster as a shared library (default: static)" OFF)
+option(RASTER_SIMD "Build the SSE4.1, AVX2 and AVX-512 backends (x86-64); OFF leaves the scalar one" ON)
+
+# Per-ISA compile flags, applied to single source files only (the backends
+# in raster/pipeline/isa/ and their tests), never to a whole target.
+if(RASTER_SIMD AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  message(STATUS "RASTER_SIMD: ${CMAKE_SYSTEM_PROCESSOR} is not x86-64, building the scalar backend only")
+  set(RASTER_SIMD OFF)
+endif()
+set(RASTER_SSE4_FLAGS -msse4.1)
+set(RASTER_AVX2_FLAGS -mavx2 -mfma)
+set(RASTER_AVX512_FLAGS -mavx512f -mavx512bw -mavx512dq -mavx512vl)
+# The backends are compiled optimized in every configuration: at -O0 GCC
+# emits out-of-line copies of the std accessors the kernel calls
+# (std::span::begin, std::vector::data), weak symbols the linker may then
+# share with other ISAs' translation units (tests/check_isa_symbols.cmake).
+set(RASTER_ISA_OPTIMIZE $<$<CONFIG:Debug>:-O2>)
 
 # Warnings and floating-point rules are INTERFACE targets, never global flags.
 # -ffp-contract=off: no silent fused multiply-adds, so depth (computed with
@@ -47,4 +63,8 @@ include(cmake/RasterInstall.cmake)
 if(RASTER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RASTER_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()

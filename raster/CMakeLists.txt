@@ -3,6 +3,7 @@ add_library(raster
   pipeline/lighting.cpp
   pipeline/render_target.cpp
   pipeline/isa/scalar.cpp
+  pipeline/dispatch.cpp
   pipeline/framebuffer.cpp
   pipeline/vertex.cpp
   pipeline/clip.cpp
@@ -56,3 +57,11 @@ target_sources(raster PUBLIC FILE_SET HEADERS
 # version and soname are set with the rest of the ABI policy in
 # cmake/RasterInstall.cmake.
 set_target_properties(raster PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+if(RASTER_SIMD)
+  target_sources(raster PRIVATE pipeline/isa/sse4.cpp pipeline/isa/avx2.cpp pipeline/isa/avx512.cpp)
+  set_source_files_properties(pipeline/isa/sse4.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_SSE4_FLAGS};${RASTER_ISA_OPTIMIZE}")
+  set_source_files_properties(pipeline/isa/avx2.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX2_FLAGS};${RASTER_ISA_OPTIMIZE}")
+  set_source_files_properties(pipeline/isa/avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS};${RASTER_ISA_OPTIMIZE}")
+endif()
+target_compile_definitions(raster PRIVATE RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Installs what the build needs, builds the release preset and runs every test,
-# then the consumer test: install, find_package and pkg-config builds of
-# tests/consumer/ against the static release build and one shared build.
+# Installs what the build needs, builds and runs every test twice: the
+# release preset (the suite once per ISA the CPU has) and the scalar preset
+# (SIMD backends compiled out, RASTER_SIMD=OFF); then the consumer test:
+# install, find_package and pkg-config builds of tests/consumer/ against the
+# static release build and one shared build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
-cmake --preset release
-cmake --build --preset release
-ctest --preset release
+for preset in release scalar; do
+  cmake --preset "$preset"
+  cmake --build --preset "$preset"
+  ctest --preset "$preset"
+done
 bash tools/consumer-test.sh build build-shared

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string_view>
 
 #include "raster/export.hpp"
 #include "raster/framebuffer.hpp"
@@ -55,6 +56,29 @@ struct FrameSetup {
     glm::vec3 background{0.0f};  // linear RGB in [0, 1]; sRGB-encoded when options.srgb
 };
 
+// The instruction set the back end (rasterization and shading) runs on.
+// `automatic` takes RASTER_ISA from the environment (scalar, sse4, avx2,
+// avx512 or auto) when set, else the widest ISA both the CPU and the build
+// have. Every ISA gives the scalar path's coverage and depth bit for bit and
+// its colors within 1/255 per channel.
+enum class Isa : std::uint8_t { automatic, scalar, sse4, avx2, avx512 };
+
+// "auto", "scalar", "sse4", "avx2", "avx512".
+RASTER_API const char* to_string(Isa isa);
+// The inverse of to_string; throws raster::Error naming the accepted words.
+RASTER_API Isa parse_isa(std::string_view text);
+// Whether `isa` is compiled into this build (RASTER_SIMD) and supported by
+// this CPU and OS (cpuid, and xgetbv for the AVX and AVX-512 register state).
+// Isa::automatic is always available.
+RASTER_API bool isa_available(Isa isa);
+// What Isa::automatic picks with RASTER_ISA unset: the widest available ISA.
+RASTER_API Isa detected_isa();
+
+// How a renderer runs; fixed when it is created.
+struct RendererConfig {
+    Isa isa = Isa::automatic;
+};
+
 // Owns a framebuffer and draws into it. A frame is begin_frame(), any number
 // of draw() calls, end_frame().
 //
@@ -67,8 +91,9 @@ struct FrameSetup {
 class Renderer {
 public:
     // A width x height pixel framebuffer, both 1 to 16384. Throws
-    // raster::Error otherwise.
-    RASTER_API Renderer(int width, int height);
+    // raster::Error for a size outside the limits or an ISA (asked for in
+    // `config` or RASTER_ISA) that is not available.
+    RASTER_API Renderer(int width, int height, const RendererConfig& config = {});
     RASTER_API ~Renderer();
     // Movable, not copyable. A moved-from renderer may only be destroyed or
     // assigned to.
@@ -98,6 +123,8 @@ public:
     RASTER_API const Framebuffer& framebuffer() const;
     // The counts of the current frame, or of the last one after end_frame().
     RASTER_API const FrameStats& stats() const;
+    // The ISA chosen when the renderer was created (never automatic).
+    RASTER_API Isa isa() const;
 
 private:
     struct Impl;
