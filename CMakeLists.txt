@@ -40,6 +40,8 @@ add_subdirectory(cli)
 if(RASTER_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()
+# Before tests/: the parity test is registered only if this target exists.
+add_subdirectory(bench/llvmpipe)
 
 if(RASTER_BUILD_TESTS)
   enable_testing()

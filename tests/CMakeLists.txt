@@ -15,3 +15,13 @@ target_compile_definitions(raster_tests PRIVATE
   RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME unit COMMAND raster_tests)
+
+# Parity with Mesa's llvmpipe: only where bench/llvmpipe found OSMesa.
+if(TARGET raster_llvmpipe_gl)
+  add_executable(raster_parity_tests main.cpp test_llvmpipe_parity.cpp)
+  target_link_libraries(raster_parity_tests PRIVATE raster raster_llvmpipe_gl raster_build_flags doctest::doctest)
+  target_compile_definitions(raster_parity_tests PRIVATE
+    RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RASTER_PARITY_OUT="${CMAKE_BINARY_DIR}/parity")
+  add_test(NAME llvmpipe_parity COMMAND raster_parity_tests)
+endif()

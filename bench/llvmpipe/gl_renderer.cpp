@@ -1,0 +1,335 @@
+#include "gl_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+// libOSMesa exports the GL entry points itself (gallium's OSMesa carries its
+// own dispatch), so the prototypes from glext.h link directly against it.
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/glext.h>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/matrix.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "raster/error.hpp"
+#include "shaders.hpp"
+
+namespace raster::llvmpipe {
+
+namespace {
+
+// One vertex array object: either the mesh as indexed (positions, normals,
+// indices; shared by every object drawing that mesh) or de-indexed for one
+// object (corner positions, per-corner world normals and, for flat shading,
+// world centroids).
+struct GpuMesh {
+    GLuint vao = 0;
+    GLuint buffers[4] = {};  // positions, normals, centroids, indices
+    GLsizei count = 0;       // indices or corners to draw
+    bool indexed = false;
+    bool world_normals = false;  // normals already in world space (u_normal_matrix = I)
+};
+
+struct DrawItem {
+    const GpuMesh* mesh;
+    glm::mat4 model;
+    glm::mat3 normal_matrix;
+    Material material;
+};
+
+// Locations of the uniforms set once per object per frame.
+struct ObjectUniforms {
+    GLint mvp, model, normal_matrix, ka, kd, ks, ke, shininess;
+};
+
+float srgb_encode(float c) {
+    return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+[[noreturn]] void fail(const std::string& what) { throw Error("llvmpipe reference: " + what); }
+
+GLuint compile(GLenum stage, const std::string& source) {
+    const GLuint shader = glCreateShader(stage);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        char log[4096] = {};
+        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+        fail(std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log);
+    }
+    return shader;
+}
+
+template <class T>
+GLuint upload(GLenum target, const std::vector<T>& data) {
+    GLuint buffer = 0;
+    glGenBuffers(1, &buffer);
+    glBindBuffer(target, buffer);
+    glBufferData(target, GLsizeiptr(data.size() * sizeof(T)), data.data(), GL_STATIC_DRAW);
+    return buffer;
+}
+
+void attribute(GLuint location, GLuint buffer) {
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+}
+
+}  // namespace
+
+struct GlRenderer::Impl {
+    OSMesaContext context = nullptr;
+    unsigned char osmesa_buffer[4] = {};  // the context's 1x1 window; drawing goes to fbo
+    GLuint fbo = 0, color_rb = 0, depth_rb = 0, program = 0;
+    int width = 0, height = 0;
+    glm::mat4 view_projection{1.0f};
+    ObjectUniforms uniforms{};
+    std::vector<std::unique_ptr<GpuMesh>> meshes;
+    std::vector<DrawItem> items;
+
+    void create_context();
+    void create_framebuffer();
+    void create_program(const Scene& scene);
+    const GpuMesh* indexed_mesh(const Mesh& mesh);
+    const GpuMesh* deindexed_mesh(const Mesh& mesh, const glm::mat4& model, bool flat);
+};
+
+void GlRenderer::Impl::create_context() {
+    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                              OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    context = OSMesaCreateContextAttribs(attributes, nullptr);
+    if (!context) fail("OSMesa could not create an OpenGL 3.3 core profile context");
+    if (!OSMesaMakeCurrent(context, osmesa_buffer, GL_UNSIGNED_BYTE, 1, 1)) fail("OSMesaMakeCurrent failed");
+}
+
+void GlRenderer::Impl::create_framebuffer() {
+    // RGBA8 color (linear, as OpenGL's default framebuffer) and 32-bit float
+    // depth, the formats of raster::Framebuffer.
+    glGenRenderbuffers(1, &color_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, color_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glGenRenderbuffers(1, &depth_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        fail("the " + std::to_string(width) + "x" + std::to_string(height) + " RGBA8 + DEPTH32F framebuffer is incomplete");
+}
+
+void GlRenderer::Impl::create_program(const Scene& scene) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertex_shader_source(scene.render));
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_shader_source(scene.render));
+    program = glCreateProgram();
+    glAttachShader(program, vs);
+    glAttachShader(program, fs);
+    glLinkProgram(program);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = GL_FALSE;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        char log[4096] = {};
+        glGetProgramInfoLog(program, sizeof log, nullptr, log);
+        fail(std::string("program link: ") + log);
+    }
+    glUseProgram(program);
+    auto at = [this](const std::string& name) { return glGetUniformLocation(program, name.c_str()); };
+    uniforms = {at("u_mvp"), at("u_model"), at("u_normal_matrix"), at("u_ka"), at("u_kd"), at("u_ks"),
+                at("u_ke"), at("u_shininess")};
+
+    const glm::vec3& eye = scene.camera.eye;
+    glUniform3f(at("u_eye"), eye.x, eye.y, eye.z);
+    glUniform1i(at("u_light_count"), GLint(scene.lights.size()));
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const Light& light = scene.lights[i];
+        const std::string prefix = "u_lights[" + std::to_string(i) + "].";
+        auto vec3 = [&](const char* field, const glm::vec3& v) { glUniform3fv(at(prefix + field), 1, glm::value_ptr(v)); };
+        glUniform1i(at(prefix + "type"), GLint(light.type));
+        vec3("position", light.position);
+        vec3("direction", light.direction);
+        vec3("ambient", light.ambient);
+        vec3("diffuse", light.diffuse);
+        vec3("specular", light.specular);
+        vec3("attenuation", light.attenuation);
+        // The cosine is taken here, in float as the scene format's reader
+        // would, so a pixel on the cone's edge is not decided by GLSL's cos().
+        glUniform1f(at(prefix + "cos_cutoff"), std::cos(glm::radians(light.cutoff_deg)));
+        glUniform1f(at(prefix + "exponent"), light.exponent);
+    }
+}
+
+const GpuMesh* GlRenderer::Impl::indexed_mesh(const Mesh& mesh) {
+    auto m = std::make_unique<GpuMesh>();
+    glGenVertexArrays(1, &m->vao);
+    glBindVertexArray(m->vao);
+    m->buffers[0] = upload(GL_ARRAY_BUFFER, mesh.positions);
+    attribute(0, m->buffers[0]);
+    m->buffers[1] = upload(GL_ARRAY_BUFFER, mesh.normals);
+    attribute(1, m->buffers[1]);
+    m->buffers[3] = upload(GL_ELEMENT_ARRAY_BUFFER, mesh.indices);
+    m->count = GLsizei(mesh.indices.size());
+    m->indexed = true;
+    glBindVertexArray(0);
+    meshes.push_back(std::move(m));
+    return meshes.back().get();
+}
+
+// Flat shading (docs/scene-format.md): the geometric face normal from the
+// world positions, lit at the centroid. A mesh without normals is lit with
+// its face normals in every mode. Both are per triangle, hence per corner.
+const GpuMesh* GlRenderer::Impl::deindexed_mesh(const Mesh& mesh, const glm::mat4& model, bool flat) {
+    std::vector<glm::vec3> positions, normals, centroids;
+    positions.reserve(mesh.indices.size());
+    normals.reserve(mesh.indices.size());
+    if (flat) centroids.reserve(mesh.indices.size());
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+        glm::vec3 corner[3], world[3];
+        for (int k = 0; k < 3; ++k) {
+            corner[k] = mesh.positions[mesh.indices[i + k]];
+            world[k] = glm::vec3(model * glm::vec4(corner[k], 1.0f));
+        }
+        const glm::vec3 normal = glm::normalize(glm::cross(world[1] - world[0], world[2] - world[0]));
+        const glm::vec3 centroid = (world[0] + world[1] + world[2]) / 3.0f;
+        for (int k = 0; k < 3; ++k) {
+            positions.push_back(corner[k]);
+            normals.push_back(normal);
+            if (flat) centroids.push_back(centroid);
+        }
+    }
+    auto m = std::make_unique<GpuMesh>();
+    glGenVertexArrays(1, &m->vao);
+    glBindVertexArray(m->vao);
+    m->buffers[0] = upload(GL_ARRAY_BUFFER, positions);
+    attribute(0, m->buffers[0]);
+    m->buffers[1] = upload(GL_ARRAY_BUFFER, normals);
+    attribute(1, m->buffers[1]);
+    if (flat) {
+        m->buffers[2] = upload(GL_ARRAY_BUFFER, centroids);
+        attribute(2, m->buffers[2]);
+    }
+    m->count = GLsizei(positions.size());
+    m->world_normals = true;
+    glBindVertexArray(0);
+    meshes.push_back(std::move(m));
+    return meshes.back().get();
+}
+
+GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+    Impl& r = *impl_;
+    if (scene.lights.size() > std::size_t(max_lights))
+        fail("the scene has " + std::to_string(scene.lights.size()) + " lights, the shader holds at most " +
+             std::to_string(max_lights));
+    r.width = scene.image.width;
+    r.height = scene.image.height;
+    r.view_projection = scene.camera.projection(float(r.width) / float(r.height)) * scene.camera.view();
+    r.create_context();
+    r.create_framebuffer();
+    r.create_program(scene);
+
+    const bool flat = scene.render.shading == Shading::flat;
+    std::map<const Mesh*, const GpuMesh*> shared;  // indexed uploads, one per distinct mesh
+    for (const SceneObject& object : scene.objects) {
+        const Mesh& mesh = *object.mesh;
+        const GpuMesh* gpu = nullptr;
+        if (flat || mesh.normals.empty()) {
+            gpu = r.deindexed_mesh(mesh, object.model, flat);
+        } else {
+            const GpuMesh*& slot = shared[&mesh];
+            if (!slot) slot = r.indexed_mesh(mesh);
+            gpu = slot;
+        }
+        const glm::mat3 normal_matrix = gpu->world_normals ? glm::mat3(1.0f)
+                                                           : glm::transpose(glm::inverse(glm::mat3(object.model)));
+        r.items.push_back({gpu, object.model, normal_matrix, object.material});
+    }
+
+    glViewport(0, 0, r.width, r.height);
+    glm::vec3 background = glm::clamp(scene.image.background, 0.0f, 1.0f);
+    if (scene.render.srgb) background = {srgb_encode(background.x), srgb_encode(background.y), srgb_encode(background.z)};
+    glClearColor(background.x, background.y, background.z, 1.0f);
+    glClearDepth(1.0);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glFrontFace(GL_CCW);
+    if (scene.render.cull == Cull::none) {
+        glDisable(GL_CULL_FACE);
+    } else {
+        glEnable(GL_CULL_FACE);
+        glCullFace(scene.render.cull == Cull::back ? GL_BACK : GL_FRONT);
+    }
+    if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("OpenGL error " + std::to_string(error) + " during setup");
+}
+
+GlRenderer::~GlRenderer() {
+    Impl& r = *impl_;
+    if (!r.context) return;
+    for (const auto& m : r.meshes) {
+        glDeleteVertexArrays(1, &m->vao);
+        glDeleteBuffers(4, m->buffers);  // zero names are ignored
+    }
+    glDeleteProgram(r.program);
+    glDeleteFramebuffers(1, &r.fbo);
+    glDeleteRenderbuffers(1, &r.color_rb);
+    glDeleteRenderbuffers(1, &r.depth_rb);
+    OSMesaDestroyContext(r.context);
+}
+
+std::string GlRenderer::renderer_name() const {
+    const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    return name ? name : "(unknown)";
+}
+
+void GlRenderer::draw_frame() {
+    Impl& r = *impl_;
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    for (const DrawItem& item : r.items) {
+        if (item.mesh->count == 0) continue;
+        const ObjectUniforms& u = r.uniforms;
+        const glm::mat4 mvp = r.view_projection * item.model;
+        glUniformMatrix4fv(u.mvp, 1, GL_FALSE, glm::value_ptr(mvp));
+        glUniformMatrix4fv(u.model, 1, GL_FALSE, glm::value_ptr(item.model));
+        glUniformMatrix3fv(u.normal_matrix, 1, GL_FALSE, glm::value_ptr(item.normal_matrix));
+        const Material& m = item.material;
+        glUniform3fv(u.ka, 1, glm::value_ptr(m.ambient));
+        glUniform3fv(u.kd, 1, glm::value_ptr(m.diffuse));
+        glUniform3fv(u.ks, 1, glm::value_ptr(m.specular));
+        glUniform3fv(u.ke, 1, glm::value_ptr(m.emission));
+        glUniform1f(u.shininess, m.shininess);
+        glBindVertexArray(item.mesh->vao);
+        if (item.mesh->indexed) glDrawElements(GL_TRIANGLES, item.mesh->count, GL_UNSIGNED_INT, nullptr);
+        else glDrawArrays(GL_TRIANGLES, 0, item.mesh->count);
+    }
+    glFinish();
+}
+
+Framebuffer GlRenderer::read_color() const {
+    const Impl& r = *impl_;
+    std::vector<std::uint32_t> pixels(std::size_t(r.width) * r.height);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    // GL's row 0 is the bottom; raster::Framebuffer's is the top. Bytes R, G,
+    // B, A in memory are the same packing on both sides.
+    Framebuffer out(r.width, r.height);
+    for (int y = 0; y < r.height; ++y)
+        std::memcpy(out.color() + std::size_t(y) * r.width, pixels.data() + std::size_t(r.height - 1 - y) * r.width,
+                    std::size_t(r.width) * sizeof(std::uint32_t));
+    return out;
+}
+
+}  // namespace raster::llvmpipe

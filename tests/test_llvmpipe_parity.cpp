@@ -1,0 +1,139 @@
+// Parity with Mesa's llvmpipe (docs/llvmpipe.md): every scene in tests/scenes/
+// drawn by the library (default configuration) and by the OpenGL reference
+// renderer in bench/llvmpipe/, from the same loaded Scene, must agree with
+// PSNR >= 40 dB and at most 0.5% of pixels differing by more than 2/255 in any
+// channel. The two differ by design only where rasterization rules do (fill
+// rule ties, llvmpipe's own snapping and interpolation), so the bound is on
+// how many pixels may differ, not on a perfect match.
+//
+// The pictures and an amplified difference image are written to
+// RASTER_PARITY_OUT (build/parity/) for a person to look at.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "gl_renderer.hpp"
+#include "raster/image_io.hpp"
+#include "raster/renderer.hpp"
+#include "raster/scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path source_dir = RASTER_SOURCE_DIR;
+const fs::path out_dir = RASTER_PARITY_OUT;
+
+constexpr double min_psnr_db = 40.0;
+constexpr int max_close_difference = 2;     // of 255, per channel
+constexpr double max_far_fraction = 0.005;  // of all pixels
+
+struct Agreement {
+    double psnr_db = std::numeric_limits<double>::infinity();
+    long differing = 0;   // some channel differs at all
+    long far_pixels = 0;  // some channel differs by more than max_close_difference
+    long pixels = 0;
+    int max_difference = 0;
+};
+
+int channel(std::uint32_t pixel, int c) { return int(pixel >> (8 * c) & 0xffu); }
+
+// PSNR over the R, G and B channels of every pixel; alpha is 255 on both sides.
+// `diff` receives the differences amplified 16x, pixels beyond the close bound
+// marked in pure red.
+Agreement compare(const raster::Framebuffer& a, const raster::Framebuffer& b, raster::Framebuffer& diff) {
+    Agreement r;
+    r.pixels = long(a.width()) * a.height();
+    double squared = 0.0;
+    for (long p = 0; p < r.pixels; ++p) {
+        int worst = 0;
+        std::uint32_t shown = 0xff000000u;
+        for (int c = 0; c < 3; ++c) {
+            const int d = std::abs(channel(a.color()[p], c) - channel(b.color()[p], c));
+            squared += double(d) * d;
+            worst = std::max(worst, d);
+            shown |= std::uint32_t(std::min(255, d * 16)) << (8 * c);
+        }
+        if (worst > 0) ++r.differing;
+        if (worst > max_close_difference) {
+            ++r.far_pixels;
+            shown = 0xff0000ffu;
+        }
+        diff.color()[p] = shown;
+        r.max_difference = std::max(r.max_difference, worst);
+    }
+    const double mse = squared / (3.0 * double(r.pixels));
+    if (mse > 0.0) r.psnr_db = 10.0 * std::log10(255.0 * 255.0 / mse);
+    return r;
+}
+
+raster::Framebuffer render_raster(const raster::Scene& scene) {
+    raster::Renderer renderer(scene.image.width, scene.image.height);
+    raster::draw_scene(renderer, scene);
+    return renderer.framebuffer();
+}
+
+raster::Framebuffer render_llvmpipe(const raster::Scene& scene) {
+    raster::llvmpipe::GlRenderer renderer(scene);
+    const std::string name = renderer.renderer_name();
+    CHECK_MESSAGE(name.find("llvmpipe") != std::string::npos, "GL_RENDERER is '" << name << "', not llvmpipe");
+    renderer.draw_frame();
+    return renderer.read_color();
+}
+
+std::vector<fs::path> test_scenes() {
+    std::vector<fs::path> scenes;
+    for (const auto& entry : fs::directory_iterator(source_dir / "tests/scenes"))
+        if (entry.path().extension() == ".json") scenes.push_back(entry.path());
+    std::sort(scenes.begin(), scenes.end());
+    return scenes;
+}
+
+}  // namespace
+
+TEST_SUITE("llvmpipe") {
+    TEST_CASE("every test scene matches llvmpipe's picture") {
+        fs::create_directories(out_dir);
+        const std::vector<fs::path> scenes = test_scenes();
+        CHECK(scenes.size() >= 7);
+        for (const fs::path& file : scenes) {
+            const std::string name = file.stem().string();
+            CAPTURE(name);
+            const raster::Scene scene = raster::load_scene(file);
+            const raster::Framebuffer ours = render_raster(scene);
+            const raster::Framebuffer theirs = render_llvmpipe(scene);
+            raster::Framebuffer diff(ours.width(), ours.height());
+            const Agreement a = compare(ours, theirs, diff);
+            raster::write_png(ours, out_dir / (name + ".raster.png"));
+            raster::write_png(theirs, out_dir / (name + ".llvmpipe.png"));
+            raster::write_png(diff, out_dir / (name + ".diff.png"));
+            MESSAGE(name << ": PSNR " << a.psnr_db << " dB; of " << a.pixels << " pixels " << a.differing
+                         << " differ, " << a.far_pixels << " by more than " << max_close_difference
+                         << "; max difference " << a.max_difference);
+            CHECK(a.psnr_db >= min_psnr_db);
+            CHECK(double(a.far_pixels) <= max_far_fraction * double(a.pixels));
+        }
+    }
+
+    // The bounds must be tight enough to see a real disagreement: the same
+    // scene with one render option changed on our side fails them.
+    TEST_CASE("a one-option change fails the parity bounds") {
+        raster::Scene scene = raster::load_scene(source_dir / "tests/scenes/sphere_phong.json");
+        const raster::Framebuffer theirs = render_llvmpipe(scene);
+        SUBCASE("Blinn-Phong instead of Phong") { scene.render.reflection = raster::Reflection::blinn_phong; }
+        SUBCASE("Gouraud instead of Phong") { scene.render.shading = raster::Shading::gouraud; }
+        SUBCASE("sRGB encoded") { scene.render.srgb = true; }
+        const raster::Framebuffer ours = render_raster(scene);
+        raster::Framebuffer diff(ours.width(), ours.height());
+        const Agreement a = compare(ours, theirs, diff);
+        MESSAGE("PSNR " << a.psnr_db << " dB, " << a.far_pixels << " pixels differ by more than "
+                        << max_close_difference);
+        CHECK((a.psnr_db < min_psnr_db || double(a.far_pixels) > max_far_fraction * double(a.pixels)));
+    }
+}
