@@ -1,5 +1,5 @@
 // Parity with Mesa's llvmpipe (docs/llvmpipe.md): every scene in tests/scenes/
-// drawn by the library (default configuration) and by the OpenGL reference
+// and bench/scenes/ drawn by the library (default configuration) and by the OpenGL reference
 // renderer in bench/llvmpipe/, from the same loaded Scene, must agree with
 // PSNR >= 40 dB and at most 0.5% of pixels differing by more than 2/255 in any
 // channel. The two differ by design only where rasterization rules do (fill
@@ -7,10 +7,11 @@
 // how many pixels may differ, not on a perfect match.
 //
 // The pictures and an amplified difference image are written to
-// RASTER_PARITY_OUT (build/parity/) for a person to look at.
+// RASTER_PARITY_OUT (build/parity/tests/, build/parity/bench/) for a person to look at.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -39,17 +40,28 @@ struct Agreement {
     long differing = 0;   // some channel differs at all
     long far_pixels = 0;  // some channel differs by more than max_close_difference
     long pixels = 0;
+    long width = 0;
     int max_difference = 0;
+    std::vector<long> first_far;  // indices of the first few far pixels, for the report
 };
 
+constexpr std::size_t far_pixels_listed = 8;
+
 int channel(std::uint32_t pixel, int c) { return int(pixel >> (8 * c) & 0xffu); }
+
+std::string rgb(std::uint32_t pixel) {
+    char text[32];
+    std::snprintf(text, sizeof text, "(%d, %d, %d)", channel(pixel, 0), channel(pixel, 1), channel(pixel, 2));
+    return text;
+}
 
 // PSNR over the R, G and B channels of every pixel; alpha is 255 on both sides.
 // `diff` receives the differences amplified 16x, pixels beyond the close bound
 // marked in pure red.
 Agreement compare(const raster::Framebuffer& a, const raster::Framebuffer& b, raster::Framebuffer& diff) {
     Agreement r;
-    r.pixels = long(a.width()) * a.height();
+    r.width = a.width();
+    r.pixels = r.width * a.height();
     double squared = 0.0;
     for (long p = 0; p < r.pixels; ++p) {
         int worst = 0;
@@ -63,6 +75,7 @@ Agreement compare(const raster::Framebuffer& a, const raster::Framebuffer& b, ra
         if (worst > 0) ++r.differing;
         if (worst > max_close_difference) {
             ++r.far_pixels;
+            if (r.first_far.size() < far_pixels_listed) r.first_far.push_back(p);
             shown = 0xff0000ffu;
         }
         diff.color()[p] = shown;
@@ -87,39 +100,49 @@ raster::Framebuffer render_llvmpipe(const raster::Scene& scene) {
     return renderer.read_color();
 }
 
-std::vector<fs::path> test_scenes() {
+std::vector<fs::path> scenes_in(const fs::path& dir) {
     std::vector<fs::path> scenes;
-    for (const auto& entry : fs::directory_iterator(source_dir / "tests/scenes"))
+    for (const auto& entry : fs::directory_iterator(dir))
         if (entry.path().extension() == ".json") scenes.push_back(entry.path());
     std::sort(scenes.begin(), scenes.end());
     return scenes;
 }
 
+// Renders every scene in `dir` both ways, writes the three pictures and checks the bounds.
+void check_parity(const fs::path& dir, std::size_t min_scenes) {
+    const std::vector<fs::path> scenes = scenes_in(dir);
+    CHECK(scenes.size() >= min_scenes);
+    for (const fs::path& file : scenes) {
+        const std::string name = file.stem().string();
+        CAPTURE(name);
+        const raster::Scene scene = raster::load_scene(file);
+        const raster::Framebuffer ours = render_raster(scene);
+        const raster::Framebuffer theirs = render_llvmpipe(scene);
+        raster::Framebuffer diff(ours.width(), ours.height());
+        const Agreement a = compare(ours, theirs, diff);
+        const fs::path out = out_dir / dir.parent_path().filename();
+        fs::create_directories(out);
+        raster::write_png(ours, out / (name + ".raster.png"));
+        raster::write_png(theirs, out / (name + ".llvmpipe.png"));
+        raster::write_png(diff, out / (name + ".diff.png"));
+        MESSAGE(name << ": PSNR " << a.psnr_db << " dB; of " << a.pixels << " pixels " << a.differing
+                     << " differ, " << a.far_pixels << " by more than " << max_close_difference
+                     << "; max difference " << a.max_difference);
+        for (const long p : a.first_far)
+            MESSAGE("  pixel (" << p % a.width << ", " << p / a.width << "): ours " << rgb(ours.color()[p])
+                                << ", llvmpipe " << rgb(theirs.color()[p]));
+        CHECK(a.psnr_db >= min_psnr_db);
+        CHECK(double(a.far_pixels) <= max_far_fraction * double(a.pixels));
+    }
+}
+
 }  // namespace
 
 TEST_SUITE("llvmpipe") {
-    TEST_CASE("every test scene matches llvmpipe's picture") {
-        fs::create_directories(out_dir);
-        const std::vector<fs::path> scenes = test_scenes();
-        CHECK(scenes.size() >= 7);
-        for (const fs::path& file : scenes) {
-            const std::string name = file.stem().string();
-            CAPTURE(name);
-            const raster::Scene scene = raster::load_scene(file);
-            const raster::Framebuffer ours = render_raster(scene);
-            const raster::Framebuffer theirs = render_llvmpipe(scene);
-            raster::Framebuffer diff(ours.width(), ours.height());
-            const Agreement a = compare(ours, theirs, diff);
-            raster::write_png(ours, out_dir / (name + ".raster.png"));
-            raster::write_png(theirs, out_dir / (name + ".llvmpipe.png"));
-            raster::write_png(diff, out_dir / (name + ".diff.png"));
-            MESSAGE(name << ": PSNR " << a.psnr_db << " dB; of " << a.pixels << " pixels " << a.differing
-                         << " differ, " << a.far_pixels << " by more than " << max_close_difference
-                         << "; max difference " << a.max_difference);
-            CHECK(a.psnr_db >= min_psnr_db);
-            CHECK(double(a.far_pixels) <= max_far_fraction * double(a.pixels));
-        }
-    }
+    TEST_CASE("every test scene matches llvmpipe's picture") { check_parity(source_dir / "tests/scenes", 7); }
+
+    // The benchmark scenes too, so bench/compare times two renderers drawing one picture.
+    TEST_CASE("every benchmark scene matches llvmpipe's picture") { check_parity(source_dir / "bench/scenes", 6); }
 
     // The bounds must be tight enough to see a real disagreement: the same
     // scene with one render option changed on our side fails them.

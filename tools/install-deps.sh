@@ -1,7 +1,15 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Raster builds and tests with (run as root).
+#   --llvmpipe  also Mesa's OSMesa (llvmpipe) and pkg-config, for the
+#               optional reference renderer bench/llvmpipe and its parity test
 set -euo pipefail
 packages=(cmake ninja-build g++ libglm-dev libstb-dev libbenchmark-dev doctest-dev nlohmann-json3-dev)
+for arg in "$@"; do
+  case "$arg" in
+    --llvmpipe) packages+=(pkgconf libosmesa6-dev) ;;
+    *) echo "install-deps.sh: unknown option '$arg' (expected --llvmpipe)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

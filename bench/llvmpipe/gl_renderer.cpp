@@ -132,8 +132,8 @@ void GlRenderer::Impl::create_framebuffer() {
 }
 
 void GlRenderer::Impl::create_program(const Scene& scene) {
-    const GLuint vs = compile(GL_VERTEX_SHADER, vertex_shader_source(scene.render));
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_shader_source(scene.render));
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertex_shader_source(scene.render, scene.lights));
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_shader_source(scene.render, scene.lights));
     program = glCreateProgram();
     glAttachShader(program, vs);
     glAttachShader(program, fs);
@@ -154,12 +154,10 @@ void GlRenderer::Impl::create_program(const Scene& scene) {
 
     const glm::vec3& eye = scene.camera.eye;
     glUniform3f(at("u_eye"), eye.x, eye.y, eye.z);
-    glUniform1i(at("u_light_count"), GLint(scene.lights.size()));
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const Light& light = scene.lights[i];
         const std::string prefix = "u_lights[" + std::to_string(i) + "].";
         auto vec3 = [&](const char* field, const glm::vec3& v) { glUniform3fv(at(prefix + field), 1, glm::value_ptr(v)); };
-        glUniform1i(at(prefix + "type"), GLint(light.type));
         vec3("position", light.position);
         vec3("direction", light.direction);
         vec3("ambient", light.ambient);
@@ -231,9 +229,6 @@ const GpuMesh* GlRenderer::Impl::deindexed_mesh(const Mesh& mesh, const glm::mat
 
 GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     Impl& r = *impl_;
-    if (scene.lights.size() > std::size_t(max_lights))
-        fail("the scene has " + std::to_string(scene.lights.size()) + " lights, the shader holds at most " +
-             std::to_string(max_lights));
     r.width = scene.image.width;
     r.height = scene.image.height;
     r.view_projection = scene.camera.projection(float(r.width) / float(r.height)) * scene.camera.view();

@@ -19,8 +19,7 @@ class GlRenderer {
 public:
     // Creates the context, compiles the scene's program and uploads every
     // mesh once. Throws raster::Error if no OpenGL 3.3 core context can be
-    // made, a shader fails to compile, or the scene has more lights than the
-    // shader holds.
+    // made or a shader fails to compile.
     explicit GlRenderer(const Scene& scene);
     ~GlRenderer();
     GlRenderer(const GlRenderer&) = delete;

@@ -5,19 +5,18 @@
 // implementation with itself.
 #pragma once
 
+#include <span>
 #include <string>
 
 #include "raster/types.hpp"
 
 namespace raster::llvmpipe {
 
-// Lights the shader holds (ambient ones included); a scene with more is refused.
-inline constexpr int max_lights = 16;
-
-// The shading mode, reflection model, two-sided lighting and sRGB encoding are
-// compiled in as constants (one program per scene), the way a GL application
-// would specialize its shaders.
-std::string vertex_shader_source(const RenderOptions& options);
-std::string fragment_shader_source(const RenderOptions& options);
+// The shading mode, reflection model, two-sided lighting, sRGB encoding and
+// the number and types of the lights are compiled in as constants (one
+// program per scene), the way a GL application specializes its shaders; the
+// lights' values stay uniforms (u_lights[i], in the order of `lights`).
+std::string vertex_shader_source(const RenderOptions& options, std::span<const Light> lights);
+std::string fragment_shader_source(const RenderOptions& options, std::span<const Light> lights);
 
 }  // namespace raster::llvmpipe
