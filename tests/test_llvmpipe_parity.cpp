@@ -92,8 +92,9 @@ raster::Framebuffer render_raster(const raster::Scene& scene) {
     return renderer.framebuffer();
 }
 
-raster::Framebuffer render_llvmpipe(const raster::Scene& scene) {
-    raster::llvmpipe::GlRenderer renderer(scene);
+raster::Framebuffer render_llvmpipe(const raster::Scene& scene,
+                                    raster::llvmpipe::WindowOrigin origin = raster::llvmpipe::WindowOrigin::top) {
+    raster::llvmpipe::GlRenderer renderer(scene, origin);
     const std::string name = renderer.renderer_name();
     CHECK_MESSAGE(name.find("llvmpipe") != std::string::npos, "GL_RENDERER is '" << name << "', not llvmpipe");
     renderer.draw_frame();
@@ -158,5 +159,33 @@ TEST_SUITE("llvmpipe") {
         MESSAGE("PSNR " << a.psnr_db << " dB, " << a.far_pixels << " pixels differ by more than "
                         << max_close_difference);
         CHECK((a.psnr_db < min_psnr_db || double(a.far_pixels) > max_far_fraction * double(a.pixels)));
+    }
+
+    // fill_rule.json puts pixel centers exactly on the shared edges of four
+    // quads meeting at the image center (row 127 and column 127 of 255). In
+    // GL's own orientation llvmpipe gives row 127 to the quads above it;
+    // Raster's top-left rule, in the image's orientation, to those below.
+    // Column 127 (left edges) agrees either way, and nothing else differs.
+    TEST_CASE("in GL's orientation only the horizontal ties differ") {
+        const raster::Scene scene = raster::load_scene(source_dir / "tests/scenes/fill_rule.json");
+        const raster::Framebuffer ours = render_raster(scene);
+        const raster::Framebuffer theirs = render_llvmpipe(scene, raster::llvmpipe::WindowOrigin::bottom);
+        const int w = ours.width(), h = ours.height();
+        REQUIRE(w == 255);
+        REQUIRE(h == 255);
+        long differing = 0, in_tie_row = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const std::uint32_t a = ours.pixel(x, y), b = theirs.pixel(x, y);
+                if (a == b) continue;
+                ++differing;
+                if (y != h / 2) continue;
+                ++in_tie_row;
+                // Theirs is the color of the quad above, ours of the one below.
+                CHECK(b == ours.pixel(x, y - 1));
+                CHECK(a == ours.pixel(x, y + 1));
+            }
+        CHECK(differing == w);
+        CHECK(in_tie_row == w);
     }
 }

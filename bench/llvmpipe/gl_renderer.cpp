@@ -15,6 +15,7 @@
 #include <GL/glext.h>
 
 #include <glm/geometric.hpp>
+#include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
@@ -93,6 +94,7 @@ struct GlRenderer::Impl {
     unsigned char osmesa_buffer[4] = {};  // the context's 1x1 window; drawing goes to fbo
     GLuint fbo = 0, color_rb = 0, depth_rb = 0, program = 0;
     int width = 0, height = 0;
+    WindowOrigin origin = WindowOrigin::top;
     glm::mat4 view_projection{1.0f};
     ObjectUniforms uniforms{};
     std::vector<std::unique_ptr<GpuMesh>> meshes;
@@ -227,11 +229,15 @@ const GpuMesh* GlRenderer::Impl::deindexed_mesh(const Mesh& mesh, const glm::mat
     return meshes.back().get();
 }
 
-GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::make_unique<Impl>()) {
     Impl& r = *impl_;
+    r.origin = origin;
     r.width = scene.image.width;
     r.height = scene.image.height;
     r.view_projection = scene.camera.projection(float(r.width) / float(r.height)) * scene.camera.view();
+    // Negating y is exact in float, so clip x, z and w are Raster's own and
+    // window y is Raster's y_w = (1 - y_ndc) / 2 * height.
+    if (origin == WindowOrigin::top) r.view_projection = glm::scale(glm::mat4(1.0f), {1.0f, -1.0f, 1.0f}) * r.view_projection;
     r.create_context();
     r.create_framebuffer();
     r.create_program(scene);
@@ -260,7 +266,8 @@ GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     glClearDepth(1.0);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glFrontFace(GL_CCW);
+    // Counter-clockwise in Raster's NDC; the y flip turns it clockwise in GL's.
+    glFrontFace(origin == WindowOrigin::top ? GL_CW : GL_CCW);
     if (scene.render.cull == Cull::none) {
         glDisable(GL_CULL_FACE);
     } else {
@@ -318,12 +325,15 @@ Framebuffer GlRenderer::read_color() const {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadPixels(0, 0, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-    // GL's row 0 is the bottom; raster::Framebuffer's is the top. Bytes R, G,
-    // B, A in memory are the same packing on both sides.
+    // glReadPixels returns window row 0 first: the image's top with
+    // WindowOrigin::top, its bottom with GL's default. Bytes R, G, B, A in memory are the same
+    // packing on both sides.
     Framebuffer out(r.width, r.height);
-    for (int y = 0; y < r.height; ++y)
-        std::memcpy(out.color() + std::size_t(y) * r.width, pixels.data() + std::size_t(r.height - 1 - y) * r.width,
+    for (int y = 0; y < r.height; ++y) {
+        const int row = r.origin == WindowOrigin::top ? y : r.height - 1 - y;
+        std::memcpy(out.color() + std::size_t(y) * r.width, pixels.data() + std::size_t(row) * r.width,
                     std::size_t(r.width) * sizeof(std::uint32_t));
+    }
     return out;
 }
 

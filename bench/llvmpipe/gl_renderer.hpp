@@ -15,12 +15,27 @@
 
 namespace raster::llvmpipe {
 
+// Which image row GL's window row 0 is. GL leaves the owner of a pixel
+// center lying exactly on an edge shared by two triangles to the
+// implementation. Mesa gives it to the triangle below the edge in GL's
+// window coordinates (y up), whatever glClipControl's origin; Raster gives it
+// to the triangle below the edge in the image (row 0 at the top). See
+// docs/llvmpipe.md, "Fill rule".
+enum class WindowOrigin {
+    // Clip-space y is negated (and the front face set to GL_CW to match), so
+    // GL's row 0 is the image's top row: llvmpipe's ties then fall as
+    // Raster's do, and rows are read back as they are.
+    top,
+    // GL's defaults: row 0 is the image's bottom row, read back flipped.
+    bottom,
+};
+
 class GlRenderer {
 public:
     // Creates the context, compiles the scene's program and uploads every
     // mesh once. Throws raster::Error if no OpenGL 3.3 core context can be
     // made or a shader fails to compile.
-    explicit GlRenderer(const Scene& scene);
+    explicit GlRenderer(const Scene& scene, WindowOrigin origin = WindowOrigin::top);
     ~GlRenderer();
     GlRenderer(const GlRenderer&) = delete;
     GlRenderer& operator=(const GlRenderer&) = delete;
