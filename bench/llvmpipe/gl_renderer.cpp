@@ -57,18 +57,25 @@ float srgb_encode(float c) {
 
 [[noreturn]] void fail(const std::string& what) { throw Error("llvmpipe reference: " + what); }
 
+// Throws with GL's info log if a shader did not compile or a program did not
+// link (`get` and `get_log` are the glGetShader* or glGetProgram* pair).
+void check_status(GLuint object, GLenum status, decltype(&glGetShaderiv) get, decltype(&glGetShaderInfoLog) get_log,
+                  const std::string& what) {
+    GLint ok = GL_FALSE;
+    get(object, status, &ok);
+    if (ok == GL_TRUE) return;
+    char log[4096] = {};
+    get_log(object, sizeof log, nullptr, log);
+    fail(what + ": " + log);
+}
+
 GLuint compile(GLenum stage, const std::string& source) {
     const GLuint shader = glCreateShader(stage);
     const char* text = source.c_str();
     glShaderSource(shader, 1, &text, nullptr);
     glCompileShader(shader);
-    GLint ok = GL_FALSE;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (ok != GL_TRUE) {
-        char log[4096] = {};
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        fail(std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log);
-    }
+    check_status(shader, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog,
+                 stage == GL_VERTEX_SHADER ? "vertex shader" : "fragment shader");
     return shader;
 }
 
@@ -142,13 +149,7 @@ void GlRenderer::Impl::create_program(const Scene& scene) {
     glLinkProgram(program);
     glDeleteShader(vs);
     glDeleteShader(fs);
-    GLint ok = GL_FALSE;
-    glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (ok != GL_TRUE) {
-        char log[4096] = {};
-        glGetProgramInfoLog(program, sizeof log, nullptr, log);
-        fail(std::string("program link: ") + log);
-    }
+    check_status(program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, "program link");
     glUseProgram(program);
     auto at = [this](const std::string& name) { return glGetUniformLocation(program, name.c_str()); };
     uniforms = {at("u_mvp"), at("u_model"), at("u_normal_matrix"), at("u_ka"), at("u_kd"), at("u_ks"),
