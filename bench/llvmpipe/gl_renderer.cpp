@@ -107,12 +107,32 @@ struct GlRenderer::Impl {
     std::vector<std::unique_ptr<GpuMesh>> meshes;
     std::vector<DrawItem> items;
 
+    Impl() = default;
+    Impl(const Impl&) = delete;
+    Impl& operator=(const Impl&) = delete;
+    // Here rather than in ~GlRenderer, so a constructor that throws halfway
+    // still releases the context.
+    ~Impl();
+
     void create_context();
     void create_framebuffer();
     void create_program(const Scene& scene);
     const GpuMesh* indexed_mesh(const Mesh& mesh);
     const GpuMesh* deindexed_mesh(const Mesh& mesh, const glm::mat4& model, bool flat);
 };
+
+GlRenderer::Impl::~Impl() {
+    if (!context) return;
+    for (const auto& m : meshes) {
+        glDeleteVertexArrays(1, &m->vao);
+        glDeleteBuffers(4, m->buffers);  // zero names are ignored
+    }
+    glDeleteProgram(program);
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteRenderbuffers(1, &color_rb);
+    glDeleteRenderbuffers(1, &depth_rb);
+    OSMesaDestroyContext(context);
+}
 
 void GlRenderer::Impl::create_context() {
     const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
@@ -278,19 +298,7 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
     if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("OpenGL error " + std::to_string(error) + " during setup");
 }
 
-GlRenderer::~GlRenderer() {
-    Impl& r = *impl_;
-    if (!r.context) return;
-    for (const auto& m : r.meshes) {
-        glDeleteVertexArrays(1, &m->vao);
-        glDeleteBuffers(4, m->buffers);  // zero names are ignored
-    }
-    glDeleteProgram(r.program);
-    glDeleteFramebuffers(1, &r.fbo);
-    glDeleteRenderbuffers(1, &r.color_rb);
-    glDeleteRenderbuffers(1, &r.depth_rb);
-    OSMesaDestroyContext(r.context);
-}
+GlRenderer::~GlRenderer() = default;
 
 std::string GlRenderer::renderer_name() const {
     const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
