@@ -24,4 +24,6 @@ if(TARGET raster_llvmpipe_gl)
     RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RASTER_PARITY_OUT="${CMAKE_BINARY_DIR}/parity")
   add_test(NAME llvmpipe_parity COMMAND raster_parity_tests)
+  set_tests_properties(llvmpipe_parity PROPERTIES
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-osmesa.supp")
 endif()
