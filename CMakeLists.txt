@@ -40,8 +40,10 @@ add_subdirectory(cli)
 if(RASTER_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()
-# Before tests/: the parity test is registered only if this target exists.
-add_subdirectory(bench/llvmpipe)
+# Before tests/: the parity test is registered only if its target exists.
+if(RASTER_BUILD_BENCH)
+  add_subdirectory(bench/llvmpipe)
+endif()
 
 if(RASTER_BUILD_TESTS)
   enable_testing()

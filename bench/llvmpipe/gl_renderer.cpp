@@ -157,7 +157,8 @@ void GlRenderer::Impl::create_framebuffer() {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        fail("the " + std::to_string(width) + "x" + std::to_string(height) + " RGBA8 + DEPTH32F framebuffer is incomplete");
+        fail("the " + std::to_string(width) + "x" + std::to_string(height) +
+             " RGBA8 + DEPTH32F framebuffer is incomplete");
 }
 
 void GlRenderer::Impl::create_program(const Scene& scene) {
@@ -180,7 +181,9 @@ void GlRenderer::Impl::create_program(const Scene& scene) {
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const Light& light = scene.lights[i];
         const std::string prefix = "u_lights[" + std::to_string(i) + "].";
-        auto vec3 = [&](const char* field, const glm::vec3& v) { glUniform3fv(at(prefix + field), 1, glm::value_ptr(v)); };
+        auto vec3 = [&](const char* field, const glm::vec3& v) {
+            glUniform3fv(at(prefix + field), 1, glm::value_ptr(v));
+        };
         vec3("position", light.position);
         vec3("direction", light.direction);
         vec3("ambient", light.ambient);
@@ -258,7 +261,8 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
     r.view_projection = scene.camera.projection(float(r.width) / float(r.height)) * scene.camera.view();
     // Negating y is exact in float, so clip x, z and w are Raster's own and
     // window y is Raster's y_w = (1 - y_ndc) / 2 * height.
-    if (origin == WindowOrigin::top) r.view_projection = glm::scale(glm::mat4(1.0f), {1.0f, -1.0f, 1.0f}) * r.view_projection;
+    if (origin == WindowOrigin::top)
+        r.view_projection = glm::scale(glm::mat4(1.0f), {1.0f, -1.0f, 1.0f}) * r.view_projection;
     r.create_context();
     r.create_framebuffer();
     r.create_program(scene);
@@ -282,7 +286,8 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
 
     glViewport(0, 0, r.width, r.height);
     glm::vec3 background = glm::clamp(scene.image.background, 0.0f, 1.0f);
-    if (scene.render.srgb) background = {srgb_encode(background.x), srgb_encode(background.y), srgb_encode(background.z)};
+    if (scene.render.srgb)
+        background = {srgb_encode(background.x), srgb_encode(background.y), srgb_encode(background.z)};
     glClearColor(background.x, background.y, background.z, 1.0f);
     glClearDepth(1.0);
     glEnable(GL_DEPTH_TEST);
@@ -295,7 +300,8 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
         glEnable(GL_CULL_FACE);
         glCullFace(scene.render.cull == Cull::back ? GL_BACK : GL_FRONT);
     }
-    if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("OpenGL error " + std::to_string(error) + " during setup");
+    if (const GLenum error = glGetError(); error != GL_NO_ERROR)
+        fail("OpenGL error " + std::to_string(error) + " during setup");
 }
 
 GlRenderer::~GlRenderer() = default;
