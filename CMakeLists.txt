@@ -57,6 +57,10 @@ add_subdirectory(cli)
 if(RASTER_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()
+# Before tests/: the parity test is registered only if its target exists.
+if(RASTER_BUILD_BENCH)
+  add_subdirectory(bench/llvmpipe)
+endif()
 
 include(cmake/RasterInstall.cmake)
 

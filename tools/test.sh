@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# Installs what the build needs, builds and runs every test twice: the
-# release preset (the suite once per ISA the CPU has) and the scalar preset
-# (SIMD backends compiled out, RASTER_SIMD=OFF); then the consumer test:
-# install, find_package and pkg-config builds of tests/consumer/ against the
-# static release build and one shared build.
+# Installs what the build needs (with Mesa's OSMesa, so the llvmpipe parity
+# test is built and registered), then builds and runs every test twice: the
+# release preset (the suite once per ISA the CPU has, and the parity test) and
+# the scalar preset (SIMD backends compiled out, RASTER_SIMD=OFF); then the
+# consumer test: install, find_package and pkg-config builds of
+# tests/consumer/ against the static release build and one shared build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash tools/install-deps.sh
+bash tools/install-deps.sh --llvmpipe
+cmake --preset release -DRASTER_BUILD_LLVMPIPE=ON
+cmake --preset scalar
 for preset in release scalar; do
-  cmake --preset "$preset"
   cmake --build --preset "$preset"
   ctest --preset "$preset"
 done
