@@ -27,7 +27,7 @@ target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCL
 target_link_libraries(raster
   PUBLIC glm::glm
   PRIVATE $<BUILD_INTERFACE:raster_math> $<BUILD_INTERFACE:raster_build_flags>
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ZLIB::ZLIB)
 
 # The public headers: these and the two generated below are what
 # `cmake --install` copies to include/raster/ (cmake/RasterInstall.cmake).

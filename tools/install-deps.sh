@@ -3,7 +3,7 @@
 #   --llvmpipe  also Mesa's OSMesa (llvmpipe), for the
 #               optional reference renderer bench/llvmpipe and its parity test
 set -euo pipefail
-packages=(cmake ninja-build g++ pkgconf libglm-dev libstb-dev libbenchmark-dev doctest-dev nlohmann-json3-dev)
+packages=(cmake ninja-build g++ pkgconf libglm-dev libstb-dev libbenchmark-dev doctest-dev nlohmann-json3-dev zlib1g-dev)
 for arg in "$@"; do
   case "$arg" in
     --llvmpipe) packages+=(libosmesa6-dev) ;;

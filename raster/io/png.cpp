@@ -10,20 +10,45 @@
 #include <climits>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <system_error>
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
+
+namespace raster {
+namespace {
+
+// stb's own deflate searches hard and is the slowest part of writing a frame
+// (most of a small render's process time); zlib at level 1 with stb's row
+// filters gives files about as small several times faster. Returns a malloc'd
+// buffer (stb frees it with STBIW_FREE, i.e. free) or null on failure.
+unsigned char* zlib_compress(const unsigned char* data, int size, int* out_size, int /*stb_quality*/) {
+    uLongf bound = compressBound(uLong(size));
+    auto* out = static_cast<unsigned char*>(std::malloc(bound));
+    if (out == nullptr) return nullptr;
+    if (compress2(out, &bound, data, uLong(size), Z_BEST_SPEED) != Z_OK || bound > uLongf(INT_MAX)) {
+        std::free(out);
+        return nullptr;
+    }
+    *out_size = int(bound);
+    return out;
+}
+
+}  // namespace
+}  // namespace raster
 
 // Static: this TU's private copy, whatever else links a libstb. No stdio: the
 // file variants would hide write errors.
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_WRITE_STATIC
 #define STBI_WRITE_NO_STDIO
+#define STBIW_ZLIB_COMPRESS raster::zlib_compress
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"  // the BMP, TGA, HDR and JPEG writers
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
