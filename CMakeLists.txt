@@ -30,6 +30,7 @@ if(RASTER_SANITIZE)
   target_link_options(raster_build_flags INTERFACE -fsanitize=${RASTER_SANITIZE})
 endif()
 
+find_package(Threads REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)

@@ -17,7 +17,7 @@
 namespace {
 
 constexpr const char* usage = R"(Usage:
-  raster render SCENE.json -o OUT.png [--frames N] [--stats]
+  raster render SCENE.json -o OUT.png [--frames N] [--threads N] [--stats]
   raster --help | --version
 
 Renders a scene file (see docs/scene-format.md) to a PNG.
@@ -27,8 +27,13 @@ Options:
                       nothing is written if anything fails)
   --frames N          render the frame N times (for timing) and write the last
                       (default 1)
-  --stats             print triangle counts, pixels shaded and the median
-                      frame time (clear + all draws + finish) over the frames
+  --threads N         render with N threads, this one included (1 to 256;
+                      1 starts no worker thread). Default: the RASTER_THREADS
+                      environment variable, else the hardware's thread count.
+                      The image is the same for every N
+  --stats             print triangle counts, pixels shaded, the thread count
+                      and the median frame time (clear + all draws + finish)
+                      over the frames
   -h, --help          this text
   --version           the version
 
@@ -40,6 +45,7 @@ struct Options {
     std::string scene;
     std::string output;
     int frames = 1;
+    int threads = 0;  // 0: RendererConfig's default
     bool stats = false;
 };
 
@@ -48,11 +54,12 @@ struct Options {
     std::exit(2);
 }
 
-int parse_count(std::string_view flag, const char* text) {
+int parse_count(std::string_view flag, const char* text, long max) {
     char* end = nullptr;
     const long v = std::strtol(text, &end, 10);
-    if (*text == '\0' || *end != '\0' || v < 1 || v > 1000000)
-        usage_error(std::string(flag) + " expects a whole number from 1 to 1000000, got '" + text + "'");
+    if (*text == '\0' || *end != '\0' || v < 1 || v > max)
+        usage_error(std::string(flag) + " expects a whole number from 1 to " + std::to_string(max) + ", got '" +
+                    text + "'");
     return static_cast<int>(v);
 }
 
@@ -65,7 +72,8 @@ Options parse_render(int argc, char** argv) {
             return argv[++i];
         };
         if (arg == "-o" || arg == "--output") o.output = value();
-        else if (arg == "--frames") o.frames = parse_count(arg, value());
+        else if (arg == "--frames") o.frames = parse_count(arg, value(), 1000000);
+        else if (arg == "--threads") o.threads = parse_count(arg, value(), 256);
         else if (arg == "--stats") o.stats = true;
         else if (!arg.empty() && arg[0] == '-') usage_error("unknown option '" + std::string(arg) + "'");
         else if (o.scene.empty()) o.scene = arg;
@@ -78,7 +86,9 @@ Options parse_render(int argc, char** argv) {
 
 int render(const Options& o) {
     const raster::Scene scene = raster::load_scene(o.scene);
-    raster::Renderer renderer(scene.image.width, scene.image.height);
+    raster::RendererConfig config;
+    config.threads = o.threads;
+    raster::Renderer renderer(scene.image.width, scene.image.height, config);
     std::vector<double> ms;
     ms.reserve(o.frames);
     for (int f = 0; f < o.frames; ++f) {
@@ -95,6 +105,7 @@ int render(const Options& o) {
         std::printf("triangles culled  %llu\n", (unsigned long long)s.triangles_culled);
         std::printf("triangles drawn   %llu\n", (unsigned long long)s.triangles_drawn);
         std::printf("pixels shaded     %llu\n", (unsigned long long)s.pixels_shaded);
+        std::printf("threads           %d\n", renderer.threads());
         std::printf("frame ms          median %.3f  min %.3f  max %.3f  (%d frames, %dx%d)\n",
                     ms[ms.size() / 2], ms.front(), ms.back(), o.frames, scene.image.width, scene.image.height);
     }

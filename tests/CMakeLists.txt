@@ -6,6 +6,7 @@ add_executable(raster_tests
   test_obj.cpp
   test_primitives.cpp
   test_images.cpp
+  test_threads.cpp
 )
 target_include_directories(raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(raster_tests PRIVATE raster raster_math raster_build_flags doctest::doctest
@@ -14,4 +15,6 @@ target_compile_definitions(raster_tests PRIVATE
   RASTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_test(NAME unit COMMAND raster_tests)
+# The thread suite runs on its own too, so the tsan preset can run just it.
+add_test(NAME unit COMMAND raster_tests -tse=threads)
+add_test(NAME threads COMMAND raster_tests -ts=threads)

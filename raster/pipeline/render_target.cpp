@@ -13,9 +13,10 @@ void RenderTarget::resize(int width, int height) {
     depth_.assign(n, 1.0f);
 }
 
-void RenderTarget::clear(std::uint32_t rgba, float depth) {
-    std::fill(color_.begin(), color_.end(), rgba);
-    std::fill(depth_.begin(), depth_.end(), depth);
+void RenderTarget::clear(std::uint32_t rgba, float depth, int first_block_row, int last_block_row) {
+    const std::size_t first = offset(0, first_block_row), last = offset(0, last_block_row);
+    std::fill(color_.begin() + first, color_.begin() + last, rgba);
+    std::fill(depth_.begin() + first, depth_.begin() + last, depth);
 }
 
 void RenderTarget::resolve(Framebuffer& fb, int first_block_row, int last_block_row) const {

@@ -18,7 +18,8 @@ inline constexpr int block_pixels = block_size * block_size;
 class RenderTarget {
 public:
     void resize(int width, int height);
-    void clear(std::uint32_t rgba, float depth);
+    // Clears block rows [first, last); disjoint ranges may run at once.
+    void clear(std::uint32_t rgba, float depth, int first_block_row, int last_block_row);
 
     int blocks_x() const { return blocks_x_; }
     int blocks_y() const { return blocks_y_; }

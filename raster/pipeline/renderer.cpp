@@ -1,23 +1,33 @@
-// The renderer drives the stages in order: vertex transform, clipping, setup
-// and binning per draw (the front end), then per tile rasterization and
-// shading (the back end), then the resolve into the public framebuffer.
-// The back end runs when the set-up triangle buffer is full or the frame
-// ends, so per-frame memory is bounded by max_batch_triangles whatever the
-// scene's size.
+// The renderer drives the stages in order: vertex transform, assembly,
+// clipping, setup (the front end) per draw, then binning and per-tile
+// rasterization and shading (the back end), then the resolve into the public
+// framebuffer. Every stage is a parallel_for on the renderer's thread pool.
+//
+// Submission order without a serial step: a batch is a run of the frame's
+// input triangles, cut into chunks of chunk_triangles consecutive ones (a
+// chunk may span draws). Each chunk is set up by whichever worker claims it
+// into that chunk's own buffer and bins, so workers never share an output.
+// The back end gives each tile to one worker, which walks the chunks in order
+// and each chunk's list for the tile in order: every pixel sees its triangles
+// in submission order, so the image is the same for any thread count and any
+// schedule. The back end runs when a batch is full or the frame ends, so
+// per-frame memory is bounded by the batch (docs/threads.md gives the bound).
 #include "raster/renderer.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
+#include <thread>
 
-#include <glm/geometric.hpp>
-
+#include "pipeline/assemble.hpp"
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/thread_pool.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/error.hpp"
 
@@ -27,8 +37,21 @@ namespace {
 
 using namespace pipeline;
 
-// Set-up triangles buffered before the back end runs (~200 bytes each).
-constexpr std::size_t max_batch_triangles = 1u << 15;
+// Input triangles per chunk: the front end's work item. Large enough that a
+// chunk's setup (~0.3 ms) dwarfs claiming it; small enough that a 500k
+// triangle draw is hundreds of items.
+constexpr std::size_t chunk_triangles = 1024;
+// Chunks per batch: at least 32 (a 32768-triangle batch, ~6.5 MB of set-up
+// triangles, as a single thread wants), and 4 per thread so the front end
+// balances even when a batch ends mid-draw.
+constexpr std::size_t min_batch_chunks = 32;
+constexpr std::size_t chunks_per_thread = 4;
+// Vertices per vertex-transform work item, and indices per validation item.
+constexpr std::size_t vertex_range = 4096;
+constexpr std::size_t index_range = 3 * 4096;
+// Block rows per clear / resolve work item (16 pixel rows).
+constexpr int block_rows_per_item = 2;
+constexpr int max_threads = 256;
 
 std::uint32_t pack_background(const glm::vec3& c, bool srgb) {
     auto channel = [srgb](float v) {
@@ -39,34 +62,76 @@ std::uint32_t pack_background(const glm::vec3& c, bool srgb) {
     return channel(c.x) | channel(c.y) << 8 | channel(c.z) << 16 | 0xff000000u;
 }
 
-// The geometric normal from world-space positions: counter-clockwise
-// vertices (right-handed) face the viewer.
-glm::vec3 face_normal(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
-    return glm::normalize(glm::cross(b.world - a.world, c.world - a.world));
+// RendererConfig::threads resolved: the argument, else RASTER_THREADS, else
+// the hardware's thread count.
+int thread_count(int requested) {
+    if (requested < 0 || requested > max_threads)
+        throw Error("Renderer: RendererConfig::threads is " + std::to_string(requested) + ", expected 0 to " +
+                    std::to_string(max_threads) + " (0: RASTER_THREADS or the hardware's thread count)");
+    if (requested > 0) return requested;
+    if (const char* env = std::getenv("RASTER_THREADS"); env != nullptr && *env != '\0') {
+        char* end = nullptr;
+        const long v = std::strtol(env, &end, 10);
+        if (*end != '\0' || v < 1 || v > max_threads)
+            throw Error(std::string("RASTER_THREADS is '") + env + "', expected a whole number from 1 to " +
+                        std::to_string(max_threads));
+        return int(v);
+    }
+    return int(std::clamp(std::thread::hardware_concurrency(), 1u, unsigned(max_threads)));
 }
 
-bool finite(const glm::vec4& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+std::size_t items(std::size_t count, std::size_t per_item) { return (count + per_item - 1) / per_item; }
+
+void add(FrameStats& into, const FrameStats& s) {
+    into.triangles_in += s.triangles_in;
+    into.triangles_clipped += s.triangles_clipped;
+    into.triangles_culled += s.triangles_culled;
+    into.triangles_drawn += s.triangles_drawn;
+    into.pixels_shaded += s.pixels_shaded;
 }
+
+// One chunk of a batch: its set-up triangles in submission order and their
+// tile lists. Written by one worker at a time.
+struct Chunk {
+    std::vector<SetupTriangle> triangles;
+    Bins bins;
+};
+
+// Per-worker accumulators, a cache line apart so workers do not share lines.
+struct alignas(64) WorkerState {
+    FrameStats stats;
+    std::size_t first_bad_index = 0;  // index validation: the first out-of-range position seen
+};
 
 }  // namespace
 
 struct Renderer::Impl {
-    Impl(int w, int h) : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&scalar_backend()) {
+    Impl(int w, int h, int threads)
+        : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&scalar_backend()), pool(threads),
+          chunks(std::max(min_batch_chunks, chunks_per_thread * std::size_t(threads))),
+          workers(std::size_t(threads)) {
         target.resize(w, h);
-        bins.resize(w, h);
-        triangles.reserve(max_batch_triangles);
+        for (Chunk& c : chunks) {
+            c.triangles.reserve(chunk_triangles);
+            c.bins.resize(w, h);
+        }
     }
 
+    std::size_t batch_capacity() const { return chunks.size() * chunk_triangles; }
+    void check_indices(const Mesh& mesh);
+    void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade);
+    void assemble(const DrawContext& draw);
     void flush();
-    void emit(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const glm::vec3& flat_color);
+    // Runs fn(first_block_row, last_block_row) over the target's block rows.
+    template <class Fn>
+    void for_block_rows(Fn&& fn);
 
     int width, height;
     Framebuffer framebuffer;
     RenderTarget target;
-    Bins bins;
     GuardBand guard;
     const Backend* backend;
+    ThreadPool pool;
 
     FrameSetup frame;
     glm::mat4 view_projection{1.0f};
@@ -77,49 +142,106 @@ struct Renderer::Impl {
     std::vector<DrawRecord> draws;
     std::vector<std::size_t> draw_light_first;
     std::vector<ClipVertex> vertices;
-    std::vector<SetupTriangle> triangles;
+    std::vector<Chunk> chunks;
+    std::size_t batch_triangles = 0;  // input triangles in the current batch
+    std::vector<WorkerState> workers;
 };
 
-void Renderer::Impl::emit(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
-                          const glm::vec3& flat_color) {
-    if (triangles.size() == max_batch_triangles) flush();
-    SetupTriangle& t = triangles.emplace_back();
-    const auto draw = static_cast<std::uint32_t>(draws.size() - 1);
-    if (!setup_triangle(a, b, c, {width, height}, frame.options.cull, frame.options.shading, flat_color, draw, t)) {
-        triangles.pop_back();
-        ++stats.triangles_culled;
-        return;
+template <class Fn>
+void Renderer::Impl::for_block_rows(Fn&& fn) {
+    const int rows = target.blocks_y();
+    pool.parallel_for(items(std::size_t(rows), block_rows_per_item), [&](std::size_t i, int) {
+        const int first = int(i) * block_rows_per_item;
+        fn(first, std::min(rows, first + block_rows_per_item));
+    });
+}
+
+void Renderer::Impl::check_indices(const Mesh& mesh) {
+    const std::size_t vertex_count = mesh.positions.size();
+    const std::size_t none = mesh.indices.size();
+    for (WorkerState& w : workers) w.first_bad_index = none;
+    pool.parallel_for(items(mesh.indices.size(), index_range), [&](std::size_t item, int worker) {
+        const std::size_t last = std::min(mesh.indices.size(), (item + 1) * index_range);
+        for (std::size_t i = item * index_range; i < last; ++i) {
+            if (mesh.indices[i] >= vertex_count) {
+                std::size_t& first = workers[std::size_t(worker)].first_bad_index;
+                first = std::min(first, i);
+                return;
+            }
+        }
+    });
+    std::size_t bad = none;
+    for (const WorkerState& w : workers) bad = std::min(bad, w.first_bad_index);
+    if (bad != none)
+        throw Error("Renderer::draw: index " + std::to_string(bad) + " is " + std::to_string(mesh.indices[bad]) +
+                    ", expected < " + std::to_string(vertex_count));
+}
+
+void Renderer::Impl::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade) {
+    vertices.resize(mesh.positions.size());
+    const Shading shading = frame.options.shading;
+    pool.parallel_for(items(vertices.size(), vertex_range), [&](std::size_t item, int) {
+        const std::size_t first = item * vertex_range;
+        transform_vertices(mesh, xf, shading, shade, first, std::min(vertices.size(), first + vertex_range), vertices);
+    });
+}
+
+void Renderer::Impl::assemble(const DrawContext& draw) {
+    const std::size_t count = draw.mesh->triangle_count();
+    for (std::size_t done = 0; done < count;) {
+        // This round: the draw's next triangles, up to the end of the batch.
+        const std::size_t take = std::min(count - done, batch_capacity() - batch_triangles);
+        const std::size_t start = batch_triangles;
+        const std::size_t first_chunk = start / chunk_triangles;
+        const std::size_t last_chunk = (start + take - 1) / chunk_triangles;
+        pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
+            const std::size_t chunk = first_chunk + i;
+            const std::size_t lo = std::max(chunk * chunk_triangles, start);
+            const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + take);
+            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].triangles,
+                               workers[std::size_t(worker)].stats);
+        });
+        batch_triangles += take;
+        done += take;
+        if (batch_triangles == batch_capacity()) flush();
     }
-    ++stats.triangles_drawn;
-    bins.add(t, static_cast<std::uint32_t>(triangles.size() - 1));
 }
 
 void Renderer::Impl::flush() {
+    if (batch_triangles == 0) return;
     // Light spans are bound now: light_storage may have grown since each draw.
     for (std::size_t d = 0; d < draws.size(); ++d) {
         const std::size_t first = draw_light_first[d];
         const std::size_t count = (d + 1 < draws.size() ? draw_light_first[d + 1] : light_storage.size()) - first;
         draws[d].shade.lights = std::span<const ShadeLight>(light_storage.data() + first, count);
     }
-    for (int ty = 0; ty < bins.tiles_y(); ++ty) {
-        for (int tx = 0; tx < bins.tiles_x(); ++tx) {
-            const auto list = bins.tile(tx, ty);
-            if (list.empty()) continue;
-            const TileWork work{tx * tile_size, ty * tile_size,
-                                std::min(width, (tx + 1) * tile_size), std::min(height, (ty + 1) * tile_size),
-                                width, height, list, triangles.data(), draws.data(), &target};
-            stats.pixels_shaded += backend->rasterize_tile(work);
+    const std::size_t used = items(batch_triangles, chunk_triangles);
+    pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(chunks[c].triangles); });
+
+    const Bins& grid = chunks[0].bins;
+    pool.parallel_for(std::size_t(grid.tile_count()), [&](std::size_t tile, int worker) {
+        const int tx = int(tile) % grid.tiles_x(), ty = int(tile) / grid.tiles_x();
+        TileWork work{tx * tile_size, ty * tile_size,
+                      std::min(width, (tx + 1) * tile_size), std::min(height, (ty + 1) * tile_size),
+                      width, height, {}, nullptr, draws.data(), &target};
+        std::uint64_t shaded = 0;
+        for (std::size_t c = 0; c < used; ++c) {
+            work.triangles = chunks[c].bins.tile(int(tile));
+            if (work.triangles.empty()) continue;
+            work.setup = chunks[c].triangles.data();
+            shaded += backend->rasterize_tile(work);
         }
-    }
-    triangles.clear();
-    bins.clear();
+        workers[std::size_t(worker)].stats.pixels_shaded += shaded;
+    });
+    for (std::size_t c = 0; c < used; ++c) chunks[c].triangles.clear();
+    batch_triangles = 0;
 }
 
-Renderer::Renderer(int width, int height) {
+Renderer::Renderer(int width, int height, const RendererConfig& config) {
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
         throw Error("Renderer: image size " + std::to_string(width) + "x" + std::to_string(height) +
                     " is outside 1x1 to 16384x16384");
-    impl_ = std::make_unique<Impl>(width, height);
+    impl_ = std::make_unique<Impl>(width, height, thread_count(config.threads));
 }
 
 Renderer::~Renderer() = default;
@@ -130,13 +252,14 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     Impl& r = *impl_;
     r.frame = setup;
     r.view_projection = setup.camera.projection(float(r.width) / float(r.height)) * setup.camera.view();
-    r.stats = {};
     r.light_storage.clear();
     r.draws.clear();
     r.draw_light_first.clear();
-    r.triangles.clear();
-    r.bins.clear();
-    r.target.clear(pack_background(setup.background, setup.options.srgb), 1.0f);
+    for (Chunk& c : r.chunks) c.triangles.clear();
+    r.batch_triangles = 0;
+    for (WorkerState& w : r.workers) w.stats = {};
+    const std::uint32_t background = pack_background(setup.background, setup.options.srgb);
+    r.for_block_rows([&](int first, int last) { r.target.clear(background, 1.0f, first, last); });
     r.in_frame = true;
 }
 
@@ -149,67 +272,30 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     if (!mesh.normals.empty() && mesh.normals.size() != vertex_count)
         throw Error("Renderer::draw: " + std::to_string(mesh.normals.size()) + " normals for " +
                     std::to_string(vertex_count) + " positions");
-    for (std::size_t i = 0; i < mesh.indices.size(); ++i)
-        if (mesh.indices[i] >= vertex_count)
-            throw Error("Renderer::draw: index " + std::to_string(i) + " is " + std::to_string(mesh.indices[i]) +
-                        ", expected < " + std::to_string(vertex_count));
+    r.check_indices(mesh);
 
     const RenderOptions& options = r.frame.options;
     r.draw_light_first.push_back(r.light_storage.size());
     const ShadeParams shade = make_shade_params(material, r.frame.lights, r.frame.camera.eye, options, r.light_storage);
     r.draws.push_back({shade, options.shading, options.srgb});
 
-    const VertexTransform xf(model, r.view_projection);
-    transform_vertices(mesh, xf, options.shading, shade, r.vertices);
-
-    const bool has_normals = !mesh.normals.empty();
-    const bool flat = options.shading == Shading::flat;
-    ClipPolygon polygon;
-    for (std::size_t i = 0; i < mesh.indices.size(); i += 3) {
-        ++r.stats.triangles_in;
-        ClipVertex a = r.vertices[mesh.indices[i]];
-        ClipVertex b = r.vertices[mesh.indices[i + 1]];
-        ClipVertex c = r.vertices[mesh.indices[i + 2]];
-        if (!finite(a.clip) || !finite(b.clip) || !finite(c.clip)) {
-            ++r.stats.triangles_culled;
-            continue;
-        }
-        if (!has_normals && !flat) {
-            // No vertex normals: every corner takes the face normal.
-            a.normal = b.normal = c.normal = face_normal(a, b, c);
-            if (options.shading == Shading::gouraud) {
-                a.color = light_point(shade, a.world, a.normal);
-                b.color = light_point(shade, b.world, b.normal);
-                c.color = light_point(shade, c.world, c.normal);
-            }
-        }
-        const ClipResult clip = clip_triangle(a, b, c, r.guard, polygon);
-        if (clip == ClipResult::outside) {
-            ++r.stats.triangles_culled;
-            continue;
-        }
-        // Flat: lit once, with the face normal, at the centroid.
-        const glm::vec3 flat_color =
-            flat ? light_point(shade, (a.world + b.world + c.world) / 3.0f, face_normal(a, b, c)) : glm::vec3(0.0f);
-        if (clip == ClipResult::inside) {
-            r.emit(a, b, c, flat_color);
-            continue;
-        }
-        ++r.stats.triangles_clipped;
-        for (int k = 1; k + 1 < polygon.count; ++k)
-            r.emit(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], flat_color);
-    }
+    r.transform(mesh, VertexTransform(model, r.view_projection), shade);
+    r.assemble({&mesh, r.vertices, &shade, options, {r.width, r.height}, r.guard,
+                static_cast<std::uint32_t>(r.draws.size() - 1)});
 }
 
 void Renderer::end_frame() {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::end_frame: called without begin_frame()");
     r.flush();
-    r.target.resolve(r.framebuffer, 0, r.target.blocks_y());
+    r.for_block_rows([&](int first, int last) { r.target.resolve(r.framebuffer, first, last); });
+    r.stats = {};
+    for (const WorkerState& w : r.workers) add(r.stats, w.stats);
     r.in_frame = false;
 }
 
 const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
 const FrameStats& Renderer::stats() const { return impl_->stats; }
+int Renderer::threads() const { return impl_->pool.size(); }
 
 }  // namespace raster

@@ -21,10 +21,15 @@ glm::vec3 light_point(const ShadeParams& shade, const glm::vec3& position, const
 
 void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
                         const ShadeParams& shade, std::vector<ClipVertex>& out) {
-    const std::size_t count = mesh.positions.size();
+    out.resize(mesh.positions.size());
+    transform_vertices(mesh, xf, shading, shade, 0, out.size(), out);
+}
+
+void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
+                        const ShadeParams& shade, std::size_t first, std::size_t last,
+                        std::span<ClipVertex> out) {
     const bool has_normals = !mesh.normals.empty();
-    out.resize(count);
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t i = first; i < last; ++i) {
         const glm::vec4 p(mesh.positions[i], 1.0f);
         ClipVertex& v = out[i];
         v.clip = xf.view_projection * p;

@@ -4,6 +4,8 @@
 // perpendicular to surfaces under non-uniform scale.
 #pragma once
 
+#include <cstddef>
+#include <span>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -38,6 +40,13 @@ struct VertexTransform {
 // color clamped, as fixed-function OpenGL does.
 void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
                         const ShadeParams& shade, std::vector<ClipVertex>& out);
+
+// The same for vertices [first, last) only, into out[first, last) (`out`
+// already holds every vertex): ranges are independent, so they can run on
+// several threads at once.
+void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
+                        const ShadeParams& shade, std::size_t first, std::size_t last,
+                        std::span<ClipVertex> out);
 
 // Lights one point and clamps the result to [0, 1] per channel: the vertex
 // color of Gouraud shading and the face color of flat shading.

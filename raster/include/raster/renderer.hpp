@@ -51,11 +51,23 @@ struct FrameSetup {
     glm::vec3 background{0.0f};     // linear RGB; sRGB-encoded when options.srgb
 };
 
-// Owns a framebuffer and draws into it. Not thread-safe: use one renderer per
-// thread; distinct renderers share nothing.
+// How a renderer is built; the defaults suit most uses.
+struct RendererConfig {
+    // Threads that render, the calling thread included: 1 starts no worker
+    // thread at all; 0 takes the RASTER_THREADS environment variable if set,
+    // else std::thread::hardware_concurrency(). At most 256. The image is
+    // bit-identical for every count.
+    int threads = 0;
+};
+
+// Owns a framebuffer and draws into it, with its own worker threads (created
+// with the renderer, joined when it is destroyed). Not thread-safe: call one
+// renderer from one thread at a time; distinct renderers share nothing.
 class Renderer {
 public:
-    Renderer(int width, int height);
+    // Throws raster::Error for a size outside 1 to 16384, a thread count
+    // outside 0 to 256, or a RASTER_THREADS that is not a number from 1 to 256.
+    Renderer(int width, int height, const RendererConfig& config = {});
     ~Renderer();
     Renderer(Renderer&&) noexcept;
     Renderer& operator=(Renderer&&) noexcept;
@@ -71,7 +83,10 @@ public:
     void end_frame();
 
     const Framebuffer& framebuffer() const;
+    // The last finished frame's counts (summed over threads by end_frame()).
     const FrameStats& stats() const;
+    // How many threads render, the caller included (>= 1).
+    int threads() const;
 
 private:
     struct Impl;

@@ -1,0 +1,44 @@
+// The front end's per-triangle driver (stages 1-3 after the vertex
+// transform): primitive assembly from the index list, face normals for meshes
+// without vertex normals, clipping, fan triangulation of clipped polygons and
+// setup. It works on a range of one draw's triangles and touches only its
+// arguments, so ranges of one draw run on any workers at once.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pipeline/clip.hpp"
+#include "pipeline/lighting.hpp"
+#include "pipeline/setup.hpp"
+#include "pipeline/vertex.hpp"
+#include "raster/renderer.hpp"
+#include "raster/types.hpp"
+
+namespace raster::pipeline {
+
+// What assembly needs of one draw; every pointer outlives the draw's front end.
+struct DrawContext {
+    const Mesh* mesh;
+    std::span<const ClipVertex> vertices;  // mesh.positions transformed
+    const ShadeParams* shade;
+    RenderOptions options;
+    Viewport viewport;
+    GuardBand guard;
+    std::uint32_t draw;  // DrawRecord index stored in each SetupTriangle
+};
+
+// Largest number of set-up triangles one input triangle can become: a
+// polygon clipped to max_clipped_vertices corners, as a fan.
+inline constexpr std::size_t max_triangles_per_input = max_clipped_vertices - 2;
+
+// Assembles, clips and sets up triangles [first, last) of the draw,
+// appending the survivors to `out` in submission order (at most
+// max_triangles_per_input each) and counting into `stats` (every field but
+// pixels_shaded). Indices must already be checked against the vertex count.
+void assemble_triangles(const DrawContext& draw, std::size_t first, std::size_t last,
+                        std::vector<SetupTriangle>& out, FrameStats& stats);
+
+}  // namespace raster::pipeline

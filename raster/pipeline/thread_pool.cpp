@@ -1,0 +1,77 @@
+#include "pipeline/thread_pool.hpp"
+
+#include <utility>
+
+namespace raster::pipeline {
+
+ThreadPool::ThreadPool(int threads) {
+    threads_.reserve(std::size_t(threads > 1 ? threads - 1 : 0));
+    for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { worker_loop(w); });
+}
+
+ThreadPool::~ThreadPool() {
+    {
+        const std::lock_guard lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+}
+
+void ThreadPool::run(std::size_t count, void* fn, Invoke invoke) {
+    if (count == 0) return;
+    // One item, or no workers: run inline, with no synchronization at all.
+    if (threads_.empty() || count == 1) {
+        for (std::size_t i = 0; i < count; ++i) invoke(fn, i, 0);
+        return;
+    }
+    {
+        const std::lock_guard lock(mutex_);
+        fn_ = fn;
+        invoke_ = invoke;
+        count_ = count;
+        error_ = nullptr;
+        next_.store(0, std::memory_order_relaxed);
+        failed_.store(false, std::memory_order_relaxed);
+        open_ = true;
+        ++generation_;
+    }
+    wake_.notify_all();
+    work(0);
+    std::unique_lock lock(mutex_);
+    open_ = false;
+    idle_.wait(lock, [this] { return joined_ == 0; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void ThreadPool::work(int worker) {
+    while (!failed_.load(std::memory_order_relaxed)) {
+        const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
+        if (i >= count_) return;
+        try {
+            invoke_(fn_, i, worker);
+        } catch (...) {
+            const std::lock_guard lock(mutex_);
+            if (!error_) error_ = std::current_exception();
+            failed_.store(true, std::memory_order_relaxed);
+        }
+    }
+}
+
+void ThreadPool::worker_loop(int worker) {
+    std::uint64_t seen = 0;
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+        if (!open_) continue;
+        ++joined_;
+        lock.unlock();
+        work(worker);
+        lock.lock();
+        if (--joined_ == 0 && !open_) idle_.notify_one();
+    }
+}
+
+}  // namespace raster::pipeline

@@ -1,0 +1,79 @@
+// The renderer's workers: a fixed set of threads created once with the
+// renderer and joined when it is destroyed (no global pool, so distinct
+// renderers share nothing). Every stage that runs in parallel is a
+// parallel_for over independent work items; the calling thread takes part as
+// worker 0, so a pool of one thread starts no thread at all.
+//
+// Scheduling is dynamic: workers claim the next index from one atomic
+// counter, so uneven items (tiles with many triangles, chunks that clip)
+// balance themselves. Results never depend on which worker ran an item:
+// callers write each item's output into storage owned by the item, or into
+// per-worker accumulators that are summed (integers, so in any order).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+namespace raster::pipeline {
+
+class ThreadPool {
+public:
+    // `threads` >= 1 workers in all, the caller included.
+    explicit ThreadPool(int threads);
+    ~ThreadPool();
+    ThreadPool(const ThreadPool&) = delete;
+    ThreadPool& operator=(const ThreadPool&) = delete;
+
+    int size() const { return int(threads_.size()) + 1; }
+
+    // Calls fn(index, worker) once for every index in [0, count), with worker
+    // in [0, size()) and no two calls at once on one worker, and returns when
+    // all calls have returned. The first exception a call throws is rethrown
+    // here (indices not yet started are skipped). Allocates nothing: `fn` is
+    // referred to, not copied. Not reentrant: `fn` must not call
+    // parallel_for on the same pool.
+    template <class Fn>
+    void parallel_for(std::size_t count, Fn&& fn) {
+        using F = std::remove_reference_t<Fn>;
+        run(count, const_cast<void*>(static_cast<const void*>(std::addressof(fn))),
+            [](void* f, std::size_t index, int worker) { (*static_cast<F*>(f))(index, worker); });
+    }
+
+private:
+    using Invoke = void (*)(void* fn, std::size_t index, int worker);
+
+    void run(std::size_t count, void* fn, Invoke invoke);
+    void work(int worker);  // claims indices of the current job until none are left
+    void worker_loop(int worker);
+
+    std::vector<std::thread> threads_;
+
+    // The current job. Workers join it under mutex_ while it is open; the
+    // caller closes it once every index is claimed and waits for the joined
+    // workers to leave, so a worker that wakes late skips a finished job
+    // instead of delaying it (which matters with more threads than cores).
+    std::mutex mutex_;
+    std::condition_variable wake_;  // workers: a new job, or shutdown
+    std::condition_variable idle_;  // caller: the last joined worker left
+    std::uint64_t generation_ = 0;
+    bool open_ = false;
+    bool stop_ = false;
+    int joined_ = 0;
+    void* fn_ = nullptr;
+    Invoke invoke_ = nullptr;
+    std::size_t count_ = 0;
+    std::exception_ptr error_;
+
+    std::atomic<std::size_t> next_{0};  // next index to claim
+    std::atomic<bool> failed_{false};
+};
+
+}  // namespace raster::pipeline

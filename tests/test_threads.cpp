@@ -1,0 +1,226 @@
+// Threads: the pool itself, how the renderer picks its thread count, and the
+// promise that the image does not depend on it: every test scene renders bit
+// for bit the same color and depth (and the same counts) at 1, 2, 3, 8 and 17
+// threads, more threads than this machine's cores included. The renderers
+// take every other setting from the default RendererConfig, so the per-ISA
+// test runs cover each ISA. The stress test reuses renderers of several sizes
+// and thread counts over many frames of alternating scenes; CI runs this
+// suite under ThreadSanitizer (the tsan preset).
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "pipeline/thread_pool.hpp"
+#include "raster/error.hpp"
+#include "raster/renderer.hpp"
+#include "raster/scene.hpp"
+#include "thread_scenes.hpp"
+
+using raster::Renderer;
+using raster::RendererConfig;
+using raster::pipeline::ThreadPool;
+using raster::test::NamedScene;
+
+namespace {
+
+struct Snapshot {
+    std::vector<std::uint32_t> color;
+    std::vector<float> depth;
+    raster::FrameStats stats;
+};
+
+Snapshot snapshot(const Renderer& renderer) {
+    const raster::Framebuffer& fb = renderer.framebuffer();
+    const std::size_t n = std::size_t(fb.width()) * fb.height();
+    return {{fb.color(), fb.color() + n}, {fb.depth(), fb.depth() + n}, renderer.stats()};
+}
+
+RendererConfig with_threads(int threads) {
+    RendererConfig config;  // every other field (the ISA) stays the default
+    config.threads = threads;
+    return config;
+}
+
+Snapshot render(const raster::Scene& scene, int width, int height, int threads) {
+    Renderer renderer(width, height, with_threads(threads));
+    raster::draw_scene(renderer, scene);
+    return snapshot(renderer);
+}
+
+// Bit-identical color and depth (memcmp: depth compares its bits, not values)
+// and equal counts.
+void check_identical(const Snapshot& actual, const Snapshot& expected) {
+    REQUIRE(actual.color.size() == expected.color.size());
+    CHECK(std::memcmp(actual.color.data(), expected.color.data(), actual.color.size() * sizeof(std::uint32_t)) == 0);
+    CHECK(std::memcmp(actual.depth.data(), expected.depth.data(), actual.depth.size() * sizeof(float)) == 0);
+    CHECK(actual.stats.triangles_in == expected.stats.triangles_in);
+    CHECK(actual.stats.triangles_clipped == expected.stats.triangles_clipped);
+    CHECK(actual.stats.triangles_culled == expected.stats.triangles_culled);
+    CHECK(actual.stats.triangles_drawn == expected.stats.triangles_drawn);
+    CHECK(actual.stats.pixels_shaded == expected.stats.pixels_shaded);
+}
+
+// Sets an environment variable for one scope, restoring the old value.
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old;
+        if (value) setenv(name, value, 1);
+        else unsetenv(name);
+    }
+    ~ScopedEnv() {
+        if (old_) setenv(name_, old_->c_str(), 1);
+        else unsetenv(name_);
+    }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+    const char* name_;
+    std::optional<std::string> old_;
+};
+
+std::string error_of(int threads) {
+    try {
+        Renderer renderer(8, 8, with_threads(threads));
+    } catch (const raster::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_SUITE("threads") {
+    TEST_CASE("parallel_for calls every index exactly once, on workers in range, for any pool size") {
+        for (const int threads : {1, 2, 3, 8, 17}) {
+            CAPTURE(threads);
+            ThreadPool pool(threads);
+            CHECK(pool.size() == threads);
+            for (const std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(5), std::size_t(1000)}) {
+                CAPTURE(count);
+                std::vector<std::atomic<int>> calls(count);
+                std::atomic<bool> worker_in_range{true};
+                pool.parallel_for(count, [&](std::size_t i, int worker) {
+                    calls[i].fetch_add(1);
+                    if (worker < 0 || worker >= threads) worker_in_range = false;
+                });
+                int wrong = 0;
+                for (const auto& c : calls) wrong += c.load() != 1;
+                CHECK(wrong == 0);
+                CHECK(worker_in_range.load());
+            }
+        }
+    }
+
+    TEST_CASE("parallel_for never runs two items on one worker at once") {
+        ThreadPool pool(4);
+        std::vector<std::atomic<int>> inside(4);
+        std::atomic<bool> overlap{false};
+        pool.parallel_for(2000, [&](std::size_t, int worker) {
+            if (inside[std::size_t(worker)].fetch_add(1) != 0) overlap = true;
+            inside[std::size_t(worker)].fetch_sub(1);
+        });
+        CHECK_FALSE(overlap.load());
+    }
+
+    TEST_CASE("parallel_for rethrows the first exception and the pool stays usable") {
+        for (const int threads : {1, 3}) {
+            ThreadPool pool(threads);
+            CHECK_THROWS_WITH_AS(pool.parallel_for(100, [](std::size_t i, int) {
+                if (i == 42) throw std::runtime_error("item 42");
+            }), "item 42", std::runtime_error);
+            std::atomic<std::size_t> sum{0};
+            pool.parallel_for(100, [&](std::size_t i, int) { sum += i; });
+            CHECK(sum.load() == 4950);
+        }
+    }
+
+    TEST_CASE("the thread count: RendererConfig, else RASTER_THREADS, else the hardware's") {
+        {
+            const ScopedEnv env("RASTER_THREADS", "5");
+            CHECK(Renderer(8, 8, with_threads(3)).threads() == 3);
+            CHECK(Renderer(8, 8, with_threads(1)).threads() == 1);
+            CHECK(Renderer(8, 8).threads() == 5);
+        }
+        {
+            const ScopedEnv env("RASTER_THREADS", nullptr);
+            CHECK(Renderer(8, 8).threads() >= 1);
+        }
+        CHECK(error_of(-1) ==
+              "Renderer: RendererConfig::threads is -1, expected 0 to 256 (0: RASTER_THREADS or the hardware's "
+              "thread count)");
+        CHECK(error_of(257).find("RendererConfig::threads is 257") != std::string::npos);
+        for (const char* bad : {"0", "x", "4x", "-2", "300"}) {
+            CAPTURE(bad);
+            const ScopedEnv env("RASTER_THREADS", bad);
+            CHECK(error_of(0) == std::string("RASTER_THREADS is '") + bad + "', expected a whole number from 1 to 256");
+        }
+    }
+
+    TEST_CASE("every test scene is bit-identical at 1, 2, 3, 8 and 17 threads") {
+        for (const NamedScene& s : raster::test::thread_test_scenes()) {
+            CAPTURE(s.name);
+            const Snapshot reference = render(s.scene, s.scene.image.width, s.scene.image.height, 1);
+            CHECK(reference.stats.pixels_shaded > 0);
+            for (const int threads : {2, 3, 8, 17}) {
+                CAPTURE(threads);
+                check_identical(render(s.scene, s.scene.image.width, s.scene.image.height, threads), reference);
+            }
+        }
+    }
+
+    TEST_CASE("the many-batch scene does what it is built for: several batches, clipping, first drawn wins") {
+        const raster::Scene scene = raster::test::many_batches_scene(raster::Shading::flat);
+        const int w = scene.image.width, h = scene.image.height;
+        const Snapshot s = render(scene, w, h, 2);
+        // More input triangles than the largest batch (68 chunks of 1024 at 17 threads).
+        CHECK(s.stats.triangles_in > 68 * 1024);
+        CHECK(s.stats.triangles_clipped > 0);
+        // Objects 2 (red) and 3 (green) are the same plane: the second one,
+        // at equal depth, fails LESS everywhere and changes nothing, while the
+        // first one shows.
+        raster::Scene without_second = scene, without_first = scene;
+        without_second.objects.erase(without_second.objects.begin() + 3);
+        without_first.objects.erase(without_first.objects.begin() + 2);
+        CHECK(render(without_second, w, h, 2).color == s.color);
+        CHECK(render(without_first, w, h, 2).color != s.color);
+    }
+
+    TEST_CASE("stress: renderers of several sizes and thread counts, many frames of alternating scenes") {
+        struct Target {
+            int width, height, threads;
+        };
+        const Target targets[] = {{1, 1, 2}, {97, 61, 3}, {256, 144, 4}, {130, 257, 8}};
+        const std::vector<NamedScene> scenes = raster::test::thread_test_scenes();
+        // References from fresh single-threaded renderers.
+        std::vector<std::vector<Snapshot>> references;
+        for (const Target& t : targets) {
+            auto& row = references.emplace_back();
+            for (const NamedScene& s : scenes) row.push_back(render(s.scene, t.width, t.height, 1));
+        }
+        std::vector<Renderer> renderers;
+        for (const Target& t : targets) renderers.emplace_back(t.width, t.height, with_threads(t.threads));
+        int frames = 0;
+        for (int round = 0; round < 2; ++round) {
+            for (std::size_t s = 0; s < scenes.size(); ++s) {
+                for (std::size_t t = 0; t < renderers.size(); ++t) {
+                    // Shift the scene per target so consecutive frames differ.
+                    const std::size_t scene = (s + t + round) % scenes.size();
+                    CAPTURE(scenes[scene].name);
+                    CAPTURE(targets[t].width);
+                    raster::draw_scene(renderers[t], scenes[scene].scene);
+                    check_identical(snapshot(renderers[t]), references[t][scene]);
+                    ++frames;
+                }
+            }
+        }
+        CHECK(frames >= 80);
+    }
+}
