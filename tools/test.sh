@@ -6,3 +6,8 @@ bash tools/install-deps.sh
 cmake --preset release
 cmake --build --preset release
 ctest --preset release
+# The thread tests again under ThreadSanitizer (only raster_tests is built,
+# and ctest runs only the `threads` test: see the tsan presets).
+cmake --preset tsan
+cmake --build --preset tsan
+ctest --preset tsan

@@ -1,0 +1,39 @@
+// Frame time (clear, every draw, finish, resolve) at 1 and 2 threads, on a
+// warm renderer, for the two ends of the workload at 1920x1080:
+// - fill_heavy: four full-screen planes drawn back to front (every layer
+//   passes the depth test: 8.3 M fragments), per-pixel Phong, three lights;
+// - geometry_heavy: one 500x500 grid (500 000 triangles of ~4 pixels) filling
+//   the screen, where the front end (transform, setup, binning) dominates.
+// Compare the thread counts within one run; on a shared machine run with
+//   --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
+// and read the medians.
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "raster/renderer.hpp"
+#include "raster/scene.hpp"
+
+namespace {
+
+void frame(benchmark::State& state, const char* scene_file) {
+    const raster::Scene scene = raster::load_scene(std::string(RASTER_BENCH_SCENES) + "/" + scene_file);
+    raster::RendererConfig config;
+    config.threads = int(state.range(0));
+    raster::Renderer renderer(scene.image.width, scene.image.height, config);
+    raster::draw_scene(renderer, scene);  // warm: buffers reach their size
+    for (auto _ : state) {
+        raster::draw_scene(renderer, scene);
+        benchmark::DoNotOptimize(renderer.framebuffer().color());
+    }
+    state.counters["threads"] = renderer.threads();
+    state.counters["triangles"] = double(renderer.stats().triangles_in);
+    state.counters["fragments"] = double(renderer.stats().pixels_shaded);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(frame, fill_heavy, "fill_heavy.json")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame, geometry_heavy, "geometry_heavy.json")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
