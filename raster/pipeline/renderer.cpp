@@ -91,8 +91,10 @@ void add(FrameStats& into, const FrameStats& s) {
 }
 
 // One chunk of a batch: its set-up triangles in submission order and their
-// tile lists. Written by one worker at a time.
-struct Chunk {
+// tile lists. Written by one worker at a time; a cache line apart, since
+// appending writes the vector's end pointer once per triangle and neighbours
+// are set up at the same time.
+struct alignas(64) Chunk {
     std::vector<SetupTriangle> triangles;
     Bins bins;
 };
