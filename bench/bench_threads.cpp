@@ -6,7 +6,9 @@
 //   the screen, where the front end (transform, setup, binning) dominates.
 // Compare the thread counts within one run; on a shared machine run with
 //   --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
-// and read the medians.
+// and read the medians. Under load the wall-clock ratio says little: with
+// the kernel's autogroup scheduling a session gets one share of the CPUs
+// whatever its thread count.
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -33,7 +35,11 @@ void frame(benchmark::State& state, const char* scene_file) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(frame, fill_heavy, "fill_heavy.json")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(frame, geometry_heavy, "geometry_heavy.json")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Time: wall clock; CPU: every thread of the process, so CPU at 2 threads over
+// CPU at 1 is the work the threading adds (wake-ups, waiting, cache effects).
+BENCHMARK_CAPTURE(frame, fill_heavy, "fill_heavy.json")
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK_CAPTURE(frame, geometry_heavy, "geometry_heavy.json")
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();
