@@ -9,6 +9,8 @@
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -86,6 +88,12 @@ private:
     std::optional<std::string> old_;
 };
 
+// Threads of this process (Linux: one entry per thread in /proc/self/task).
+long process_threads() {
+    const auto tasks = std::filesystem::directory_iterator("/proc/self/task");
+    return long(std::distance(std::filesystem::begin(tasks), std::filesystem::end(tasks)));
+}
+
 std::string error_of(int threads) {
     try {
         Renderer renderer(8, 8, with_threads(threads));
@@ -140,6 +148,20 @@ TEST_SUITE("threads") {
             pool.parallel_for(100, [&](std::size_t i, int) { sum += i; });
             CHECK(sum.load() == 4950);
         }
+    }
+
+    TEST_CASE("a renderer of N threads starts N - 1 worker threads (none for 1) and joins them") {
+        // ThreadSanitizer starts a helper thread at the first thread
+        // creation: get that over with before counting.
+        { const ThreadPool warm(2); }
+        const long before = process_threads();
+        {
+            const Renderer one(8, 8, with_threads(1));
+            CHECK(process_threads() == before);
+            const Renderer four(8, 8, with_threads(4));
+            CHECK(process_threads() == before + 3);
+        }
+        CHECK(process_threads() == before);
     }
 
     TEST_CASE("the thread count: RendererConfig, else RASTER_THREADS, else the hardware's") {
