@@ -60,13 +60,18 @@ private:
     // caller closes it once every index is claimed and waits for the joined
     // workers to leave, so a worker that wakes late skips a finished job
     // instead of delaying it (which matters with more threads than cores).
+    // Between jobs a worker first polls generation_ for a few microseconds:
+    // a frame is dozens of back-to-back jobs, and waking a sleeping thread
+    // costs tens of microseconds on a virtual machine. Only then it sleeps,
+    // and the caller signals wake_ only if someone sleeps.
     std::mutex mutex_;
     std::condition_variable wake_;  // workers: a new job, or shutdown
     std::condition_variable idle_;  // caller: the last joined worker left
-    std::uint64_t generation_ = 0;
+    std::atomic<std::uint64_t> generation_{0};  // written under mutex_
     bool open_ = false;
     bool stop_ = false;
     int joined_ = 0;
+    int sleeping_ = 0;
     void* fn_ = nullptr;
     Invoke invoke_ = nullptr;
     std::size_t count_ = 0;
