@@ -20,6 +20,7 @@
 
 #include "pipeline/thread_pool.hpp"
 #include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
 #include "raster/renderer.hpp"
 #include "raster/scene.hpp"
 #include "thread_scenes.hpp"
@@ -184,6 +185,24 @@ TEST_SUITE("threads") {
             const ScopedEnv env("RASTER_THREADS", bad);
             CHECK(error_of(0) == std::string("RASTER_THREADS is '") + bad + "', expected a whole number from 1 to 256");
         }
+    }
+
+    TEST_CASE("stats() counts the open frame across threads and begin_frame() resets it") {
+        const raster::Mesh sphere = raster::make_sphere(1.0f, 40, 60);
+        const raster::Light light{.type = raster::LightType::ambient, .ambient = {1, 1, 1}};
+        raster::FrameSetup setup;
+        setup.lights = {&light, 1};
+        Renderer renderer(64, 64, with_threads(3));
+        renderer.begin_frame(setup);
+        renderer.draw(sphere, {}, glm::mat4(1.0f));
+        CHECK(renderer.stats().triangles_in == sphere.triangle_count());
+        renderer.draw(sphere, {}, glm::mat4(1.0f));
+        renderer.end_frame();
+        CHECK(renderer.stats().triangles_in == 2 * sphere.triangle_count());
+        CHECK(renderer.stats().pixels_shaded > 0);
+        renderer.begin_frame(setup);
+        CHECK(renderer.stats().triangles_in == 0);
+        CHECK(renderer.stats().pixels_shaded == 0);
     }
 
     TEST_CASE("every test scene is bit-identical at 1, 2, 3, 8 and 17 threads") {

@@ -137,7 +137,7 @@ struct Renderer::Impl {
 
     FrameSetup frame;
     glm::mat4 view_projection{1.0f};
-    FrameStats stats;
+    mutable FrameStats stats;  // the sum of workers[].stats, formed by stats()
     bool in_frame = false;
 
     std::vector<ShadeLight> light_storage;
@@ -291,13 +291,17 @@ void Renderer::end_frame() {
     if (!r.in_frame) throw Error("Renderer::end_frame: called without begin_frame()");
     r.flush();
     r.for_block_rows([&](int first, int last) { r.target.resolve(r.framebuffer, first, last); });
-    r.stats = {};
-    for (const WorkerState& w : r.workers) add(r.stats, w.stats);
     r.in_frame = false;
 }
 
 const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
-const FrameStats& Renderer::stats() const { return impl_->stats; }
+const FrameStats& Renderer::stats() const {
+    // No worker runs between calls, so the per-worker counts are settled.
+    const Impl& r = *impl_;
+    r.stats = {};
+    for (const WorkerState& w : r.workers) add(r.stats, w.stats);
+    return r.stats;
+}
 int Renderer::threads() const { return impl_->pool.size(); }
 
 }  // namespace raster

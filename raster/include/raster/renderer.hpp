@@ -83,7 +83,9 @@ public:
     void end_frame();
 
     const Framebuffer& framebuffer() const;
-    // The last finished frame's counts (summed over threads by end_frame()).
+    // The counts of the current frame, or of the last one after end_frame().
+    // They are summed over the threads by each call, so the referenced values
+    // are those of the latest call.
     const FrameStats& stats() const;
     // How many threads render, the caller included (>= 1).
     int threads() const;
