@@ -3,7 +3,8 @@
 // - fill_heavy: four full-screen planes drawn back to front (every layer
 //   passes the depth test: 8.3 M fragments), per-pixel Phong, three lights;
 // - geometry_heavy: one 500x500 grid (500 000 triangles of ~4 pixels) filling
-//   the screen, where the front end (transform, setup, binning) dominates.
+//   the screen, Gouraud-shaded (lit per vertex), so that the front end
+//   (transform and lighting, setup, binning) carries most of the frame.
 // Compare the thread counts within one run; on a shared machine run with
 //   --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 // and read the medians. Under load the wall-clock ratio says little: with
