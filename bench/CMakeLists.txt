@@ -7,3 +7,7 @@ add_executable(raster_bench main.cpp backend_bench.cpp frame_bench.cpp)
 target_include_directories(raster_bench PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(raster_bench PRIVATE raster raster_math raster_build_flags benchmark::benchmark)
 target_compile_definitions(raster_bench PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_threads bench_threads.cpp)
+target_link_libraries(bench_threads PRIVATE raster raster_build_flags benchmark::benchmark)
+target_compile_definitions(bench_threads PRIVATE RASTER_BENCH_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")

@@ -17,7 +17,7 @@
 namespace {
 
 constexpr const char* usage = R"(Usage:
-  raster render SCENE.json -o OUT.png [--frames N] [--stats] [--isa ISA]
+  raster render SCENE.json -o OUT.png [--frames N] [--threads N] [--isa ISA] [--stats]
   raster --help | --version
 
 Renders a scene file (see docs/scene-format.md) to a PNG.
@@ -27,12 +27,16 @@ Options:
                       nothing is written if anything fails)
   --frames N          render the frame N times (for timing) and write the last
                       (default 1)
-  --stats             print the ISA in use, triangle counts, pixels shaded and
-                      the median frame time (clear + all draws + finish) over
-                      the frames
+  --threads N         render with N threads, this one included (1 to 256;
+                      1 starts no worker thread). Default: the RASTER_THREADS
+                      environment variable, else the hardware's thread count.
+                      The image is the same for every N
   --isa ISA           scalar, sse4, avx2, avx512 or auto (default: auto, which
                       is RASTER_ISA from the environment if set, else the
                       widest ISA this CPU has); an ISA the CPU lacks is an error
+  --stats             print the ISA and thread count in use, triangle counts,
+                      pixels shaded and the median frame time (clear + all
+                      draws + finish) over the frames
   -h, --help          this text
   --version           the version and the ISA auto-detection picks
 
@@ -44,6 +48,7 @@ struct Options {
     std::string scene;
     std::string output;
     int frames = 1;
+    int threads = 0;  // 0: RendererConfig's default
     bool stats = false;
     raster::Isa isa = raster::Isa::automatic;
 };
@@ -53,11 +58,12 @@ struct Options {
     std::exit(2);
 }
 
-int parse_count(std::string_view flag, const char* text) {
+int parse_count(std::string_view flag, const char* text, long max) {
     char* end = nullptr;
     const long v = std::strtol(text, &end, 10);
-    if (*text == '\0' || *end != '\0' || v < 1 || v > 1000000)
-        usage_error(std::string(flag) + " expects a whole number from 1 to 1000000, got '" + text + "'");
+    if (*text == '\0' || *end != '\0' || v < 1 || v > max)
+        usage_error(std::string(flag) + " expects a whole number from 1 to " + std::to_string(max) + ", got '" +
+                    text + "'");
     return static_cast<int>(v);
 }
 
@@ -70,7 +76,8 @@ Options parse_render(int argc, char** argv) {
             return argv[++i];
         };
         if (arg == "-o" || arg == "--output") o.output = value();
-        else if (arg == "--frames") o.frames = parse_count(arg, value());
+        else if (arg == "--frames") o.frames = parse_count(arg, value(), 1000000);
+        else if (arg == "--threads") o.threads = parse_count(arg, value(), 256);
         else if (arg == "--stats") o.stats = true;
         else if (arg == "--isa") {
             const char* text = value();
@@ -91,7 +98,7 @@ Options parse_render(int argc, char** argv) {
 
 int render(const Options& o) {
     const raster::Scene scene = raster::load_scene(o.scene);
-    raster::Renderer renderer(scene.image.width, scene.image.height, {.isa = o.isa});
+    raster::Renderer renderer(scene.image.width, scene.image.height, {.isa = o.isa, .threads = o.threads});
     std::vector<double> ms;
     ms.reserve(o.frames);
     for (int f = 0; f < o.frames; ++f) {
@@ -109,6 +116,7 @@ int render(const Options& o) {
         std::printf("triangles culled  %llu\n", (unsigned long long)s.triangles_culled);
         std::printf("triangles drawn   %llu\n", (unsigned long long)s.triangles_drawn);
         std::printf("pixels shaded     %llu\n", (unsigned long long)s.pixels_shaded);
+        std::printf("threads           %d\n", renderer.threads());
         std::printf("frame ms          median %.3f  min %.3f  max %.3f  (%d frames, %dx%d)\n",
                     ms[ms.size() / 2], ms.front(), ms.back(), o.frames, scene.image.width, scene.image.height);
     }

@@ -8,7 +8,9 @@ add_library(raster
   pipeline/vertex.cpp
   pipeline/clip.cpp
   pipeline/setup.cpp
+  pipeline/assemble.cpp
   pipeline/bin.cpp
+  pipeline/thread_pool.cpp
   pipeline/renderer.cpp
   scene/scene_json.cpp
   scene/obj.cpp
@@ -27,7 +29,7 @@ target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCL
 target_link_libraries(raster
   PUBLIC glm::glm
   PRIVATE $<BUILD_INTERFACE:raster_math> $<BUILD_INTERFACE:raster_build_flags>
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ZLIB::ZLIB)
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ZLIB::ZLIB Threads::Threads)
 
 # The public headers: these and the two generated below are what
 # `cmake --install` copies to include/raster/ (cmake/RasterInstall.cmake).

@@ -19,6 +19,7 @@ add_executable(raster_tests
   test_lanes.cpp
   test_backends.cpp
   isa/lanes_scalar.cpp
+  test_threads.cpp
 )
 # The lane tests of each SIMD width are compiled with that ISA's flags only,
 # like the backends (raster/CMakeLists.txt).
@@ -76,3 +77,13 @@ if(TARGET raster_llvmpipe_gl)
   set_tests_properties(llvmpipe_parity PROPERTIES
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-osmesa.supp")
 endif()
+
+# The thread suite also runs on its own, so the tsan preset can run just it.
+add_test(NAME threads COMMAND raster_tests -ts=threads)
+
+# Its own executable: it replaces the global operator new to count allocations.
+add_executable(raster_alloc_tests main.cpp test_allocations.cpp)
+target_include_directories(raster_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(raster_alloc_tests PRIVATE raster raster_build_flags doctest::doctest)
+target_compile_definitions(raster_alloc_tests PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME allocations COMMAND raster_alloc_tests)

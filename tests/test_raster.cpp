@@ -58,17 +58,16 @@ public:
     }
 
     std::vector<Pixel> rasterize(const SetupTriangle& t) {
-        bins_.clear();
-        bins_.add(t, 0);
+        bins_.build(std::span(&t, 1));
         std::uint64_t shaded = 0;
         for (int ty = 0; ty < bins_.tiles_y(); ++ty)
             for (int tx = 0; tx < bins_.tiles_x(); ++tx) {
-                const auto list = bins_.tile(tx, ty);
+                const auto list = bins_.tile(ty * bins_.tiles_x() + tx);
                 if (list.empty()) continue;
                 const TileWork work{tx * tile_size, ty * tile_size, std::min(width_, (tx + 1) * tile_size),
                                     std::min(height_, (ty + 1) * tile_size), width_, height_, list, &t, &draw_,
                                     &target_};
-                shaded += scalar_backend().rasterize_tile(work);
+                shaded += backend_for(Isa::automatic).rasterize_tile(work);
             }
         std::vector<Pixel> written;
         int wrong_depth = 0;
@@ -533,14 +532,14 @@ TEST_CASE("pixels past an image edge that is not a multiple of 8 are never writt
         draw.shading = Shading::flat;
         Bins bins;
         bins.resize(image.width, image.height);
-        bins.add(t, 0);
+        bins.build(std::span(&t, 1));
         std::uint64_t shaded = 0;
         for (int ty = 0; ty < bins.tiles_y(); ++ty)
             for (int tx = 0; tx < bins.tiles_x(); ++tx) {
                 const TileWork work{tx * tile_size, ty * tile_size, std::min(image.width, (tx + 1) * tile_size),
                                     std::min(image.height, (ty + 1) * tile_size), image.width, image.height,
-                                    bins.tile(tx, ty), &t, &draw, &target};
-                shaded += scalar_backend().rasterize_tile(work);
+                                    bins.tile(ty * bins.tiles_x() + tx), &t, &draw, &target};
+                shaded += backend_for(Isa::automatic).rasterize_tile(work);
             }
         CHECK(shaded == std::uint64_t(image.width) * image.height);
         for (int y = 0; y < target.blocks_y() * block_size; ++y)

@@ -15,3 +15,8 @@ for preset in release scalar; do
   ctest --preset "$preset"
 done
 bash tools/consumer-test.sh build build-shared
+# The thread tests again under ThreadSanitizer (only raster_tests is built,
+# and ctest runs only the `threads` test: see the tsan presets).
+cmake --preset tsan
+cmake --build --preset tsan
+ctest --preset tsan

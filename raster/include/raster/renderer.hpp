@@ -74,13 +74,19 @@ RASTER_API bool isa_available(Isa isa);
 // What Isa::automatic picks with RASTER_ISA unset: the widest available ISA.
 RASTER_API Isa detected_isa();
 
-// How a renderer runs; fixed when it is created.
+// How a renderer runs; fixed when it is created. The defaults suit most uses.
 struct RendererConfig {
     Isa isa = Isa::automatic;
+    // Threads that render, the calling thread included: 1 starts no worker
+    // thread at all; 0 takes the RASTER_THREADS environment variable if set,
+    // else std::thread::hardware_concurrency(). At most 256. The image is
+    // bit-identical for every count.
+    int threads = 0;
 };
 
-// Owns a framebuffer and draws into it. A frame is begin_frame(), any number
-// of draw() calls, end_frame().
+// Owns a framebuffer and draws into it, with its own worker threads (created
+// with the renderer, joined when it is destroyed). A frame is begin_frame(),
+// any number of draw() calls, end_frame().
 //
 // Thread safety: a Renderer is used from one thread at a time (calls on one
 // renderer must not overlap); distinct renderers share nothing and may be
@@ -91,8 +97,9 @@ struct RendererConfig {
 class Renderer {
 public:
     // A width x height pixel framebuffer, both 1 to 16384. Throws
-    // raster::Error for a size outside the limits or an ISA (asked for in
-    // `config` or RASTER_ISA) that is not available.
+    // raster::Error for a size outside the limits, an ISA (asked for in
+    // `config` or RASTER_ISA) that is not available, a thread count outside
+    // 0 to 256, or a RASTER_THREADS that is not a number from 1 to 256.
     RASTER_API Renderer(int width, int height, const RendererConfig& config = {});
     RASTER_API ~Renderer();
     // Movable, not copyable. A moved-from renderer may only be destroyed or
@@ -122,9 +129,13 @@ public:
     // stays valid while the renderer (or one it was moved into) lives.
     RASTER_API const Framebuffer& framebuffer() const;
     // The counts of the current frame, or of the last one after end_frame().
+    // They are summed over the threads by each call, so the referenced values
+    // are those of the latest call.
     RASTER_API const FrameStats& stats() const;
     // The ISA chosen when the renderer was created (never automatic).
     RASTER_API Isa isa() const;
+    // How many threads render, the caller included (>= 1).
+    RASTER_API int threads() const;
 
 private:
     struct Impl;

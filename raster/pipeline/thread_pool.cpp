@@ -1,0 +1,97 @@
+#include "pipeline/thread_pool.hpp"
+
+#include <utility>
+
+namespace raster::pipeline {
+
+namespace {
+
+// Polls before a worker sleeps: 39 microseconds of pause instructions on
+// the AMD Zen 5 we measured, up to ~100 on cores whose pause is slower
+// (140 cycles on Intel Skylake).
+constexpr int spin_polls = 2000;
+
+void spin_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+}
+
+}  // namespace
+
+ThreadPool::ThreadPool(int threads) {
+    threads_.reserve(std::size_t(threads > 1 ? threads - 1 : 0));
+    for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { worker_loop(w); });
+}
+
+ThreadPool::~ThreadPool() {
+    {
+        const std::lock_guard lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+}
+
+void ThreadPool::run(std::size_t count, void* fn, Invoke invoke) {
+    if (count == 0) return;
+    // One item, or no workers: run inline, with no synchronization at all.
+    if (threads_.empty() || count == 1) {
+        for (std::size_t i = 0; i < count; ++i) invoke(fn, i, 0);
+        return;
+    }
+    {
+        const std::lock_guard lock(mutex_);
+        fn_ = fn;
+        invoke_ = invoke;
+        count_ = count;
+        error_ = nullptr;
+        next_.store(0, std::memory_order_relaxed);
+        failed_.store(false, std::memory_order_relaxed);
+        open_ = true;
+        generation_.fetch_add(1, std::memory_order_release);
+        if (sleeping_ > 0) wake_.notify_all();
+    }
+    work(0);
+    std::unique_lock lock(mutex_);
+    open_ = false;
+    idle_.wait(lock, [this] { return joined_ == 0; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void ThreadPool::work(int worker) {
+    while (!failed_.load(std::memory_order_relaxed)) {
+        const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
+        if (i >= count_) return;
+        try {
+            invoke_(fn_, i, worker);
+        } catch (...) {
+            const std::lock_guard lock(mutex_);
+            if (!error_) error_ = std::current_exception();
+            failed_.store(true, std::memory_order_relaxed);
+        }
+    }
+}
+
+void ThreadPool::worker_loop(int worker) {
+    std::uint64_t seen = 0;
+    for (;;) {
+        for (int i = 0; i < spin_polls && generation_.load(std::memory_order_acquire) == seen; ++i) spin_pause();
+        std::unique_lock lock(mutex_);
+        ++sleeping_;
+        wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_relaxed) != seen; });
+        --sleeping_;
+        if (stop_) return;
+        seen = generation_.load(std::memory_order_relaxed);
+        if (!open_) continue;
+        ++joined_;
+        lock.unlock();
+        work(worker);
+        lock.lock();
+        if (--joined_ == 0 && !open_) idle_.notify_one();
+    }
+}
+
+}  // namespace raster::pipeline
