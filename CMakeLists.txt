@@ -14,6 +14,7 @@ option(RASTER_WERROR "Treat warnings as errors" OFF)
 option(RASTER_BUILD_TESTS "Build the tests" ON)
 option(RASTER_BUILD_BENCH "Build the benchmarks" ON)
 option(RASTER_BUILD_DEMOS "Build the demos" ON)
+option(RASTER_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Warnings and floating-point rules are INTERFACE targets, never global flags.
 # -ffp-contract=off: no silent fused multiply-adds, so depth (computed with
@@ -30,6 +31,15 @@ if(RASTER_SANITIZE)
   target_link_options(raster_build_flags INTERFACE -fsanitize=${RASTER_SANITIZE})
 endif()
 
+# libFuzzer's coverage feedback must reach the library, not only the targets.
+if(RASTER_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RASTER_BUILD_FUZZERS needs clang (libFuzzer); configure with the fuzz preset "
+                        "or -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  target_compile_options(raster_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()
+
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
@@ -39,6 +49,10 @@ add_subdirectory(raster)
 add_subdirectory(cli)
 if(RASTER_BUILD_DEMOS)
   add_subdirectory(demos)
+endif()
+
+if(RASTER_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(RASTER_BUILD_TESTS)

@@ -8,7 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <new>
 #include <string>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <glm/geometric.hpp>
 
@@ -47,6 +52,26 @@ glm::vec3 face_normal(const ClipVertex& a, const ClipVertex& b, const ClipVertex
 
 bool finite(const glm::vec4& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+}
+
+// What a renderer may allocate (renderer.hpp, Limits): physical memory, and
+// the address-space limit if one is set. Linux overcommits, so past physical
+// memory an allocation would succeed and the process be killed while
+// clearing the buffers; checking first turns that into an error.
+std::uint64_t memory_available() {
+    std::uint64_t limit = UINT64_MAX;
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && page > 0) limit = std::uint64_t(pages) * std::uint64_t(page);
+    rlimit address_space{};
+    if (::getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY)
+        limit = std::min<std::uint64_t>(limit, address_space.rlim_cur);
+    return limit;
+}
+
+std::string gibibytes(std::uint64_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f GiB", double(bytes) / double(1ull << 30));
+    return text;
 }
 
 }  // namespace
@@ -116,10 +141,29 @@ void Renderer::Impl::flush() {
 }
 
 Renderer::Renderer(int width, int height) {
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
-        throw Error("Renderer: image size " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is outside 1x1 to 16384x16384");
-    impl_ = std::make_unique<Impl>(width, height);
+        throw Error("Renderer: image size " + size + " is outside 1x1 to 16384x16384");
+    const std::uint64_t needed = memory_needed(width, height);
+    const std::uint64_t available = memory_available();
+    if (needed > available)
+        throw Error("Renderer: a " + size + " image needs " + gibibytes(needed) + ", more than the " +
+                    gibibytes(available) + " this process may use (physical memory, RLIMIT_AS)");
+    try {
+        impl_ = std::make_unique<Impl>(width, height);
+    } catch (const std::bad_alloc&) {
+        throw Error("Renderer: cannot allocate " + gibibytes(needed) + " for a " + size + " image");
+    }
+}
+
+std::uint64_t Renderer::memory_needed(int width, int height) {
+    const auto ceil_div = [](std::int64_t a, std::int64_t b) { return std::uint64_t((a + b - 1) / b); };
+    const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+    const std::uint64_t blocks = ceil_div(width, block_size) * ceil_div(height, block_size);
+    const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
+    constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
+    return pixels * pixel_bytes + blocks * block_pixels * pixel_bytes + tiles * sizeof(std::vector<std::uint32_t>) +
+           max_batch_triangles * sizeof(SetupTriangle);
 }
 
 Renderer::~Renderer() = default;
@@ -144,6 +188,12 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::draw: called outside begin_frame() / end_frame()");
     const std::size_t vertex_count = mesh.positions.size();
+    if (vertex_count > max_draw_vertices)
+        throw Error("Renderer::draw: " + std::to_string(vertex_count) + " positions, expected at most " +
+                    std::to_string(max_draw_vertices));
+    if (mesh.triangle_count() > max_draw_triangles)
+        throw Error("Renderer::draw: " + std::to_string(mesh.triangle_count()) + " triangles, expected at most " +
+                    std::to_string(max_draw_triangles));
     if (mesh.indices.size() % 3 != 0)
         throw Error("Renderer::draw: index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
     if (!mesh.normals.empty() && mesh.normals.size() != vertex_count)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "math/fixed_point.hpp"
@@ -18,7 +19,9 @@ struct WindowVertex {
 };
 
 bool to_window(const ClipVertex& v, const Viewport& vp, WindowVertex& out) {
-    if (!(v.clip.w > 0.0f)) return false;
+    // An infinite w would divide every coordinate to 0: a finite-looking
+    // vertex at the image center (renderer.hpp: non-finite triangles are dropped).
+    if (!(v.clip.w > 0.0f && v.clip.w <= std::numeric_limits<float>::max())) return false;
     const float inv_w = 1.0f / v.clip.w;
     const float x = (v.clip.x * inv_w + 1.0f) * 0.5f * static_cast<float>(vp.width);
     const float y = (1.0f - v.clip.y * inv_w) * 0.5f * static_cast<float>(vp.height);

@@ -50,7 +50,7 @@ struct Viewport {
 
 // Sets up triangle (a, b, c) into `out`; returns false if it is culled by
 // facing, has zero area, covers no pixel center's bounding box inside the
-// image, or has a vertex with w <= 0 or non-finite window coordinates.
+// image, or has a vertex with w <= 0, non-finite w or non-finite window coordinates.
 // `flat_color` is used with flat shading only.
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                     const Viewport& viewport, Cull cull, Shading shading,

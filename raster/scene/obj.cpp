@@ -86,6 +86,7 @@ private:
         Tokens tokens(line);
         const std::string_view keyword = tokens.next();
         if (keyword == "v") {
+            check_records(positions_.size(), "v");
             positions_.push_back(read_vector(tokens, "3 coordinates (x y z)"));
             // An optional w (rational curves) or r g b (a common vertex-color
             // extension) may follow; neither matters here, but each must
@@ -94,6 +95,7 @@ private:
                 read_number(extra, "a number");
             }
         } else if (keyword == "vn") {
+            check_records(normals_.size(), "vn");
             const glm::vec3 normal = read_vector(tokens, "3 normal components (x y z)");
             if (const std::string_view extra = tokens.next(); !extra.empty()) {
                 fail("expected 3 normal components (x y z), got more: '" + std::string(extra) + "'");
@@ -102,7 +104,15 @@ private:
         } else if (keyword == "f") {
             read_face(tokens);
         } else if (keyword == "vt") {
+            check_records(texcoord_count_, "vt");
             ++texcoord_count_;
+        }
+    }
+
+    void check_records(std::size_t count, const char* keyword) const {
+        if (count == max_obj_records) {
+            fail(std::string("expected at most ") + std::to_string(max_obj_records) + " '" + keyword +
+                 "' records in a file, got more");
         }
     }
 
@@ -179,6 +189,12 @@ private:
     void read_face(Tokens& tokens) {
         face_.clear();
         for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
+            // Each corner past the second adds a triangle: refused before it
+            // is stored, so one endless polygon cannot exhaust memory either.
+            if (face_.size() >= 2 && corners_.size() / 3 + (face_.size() - 1) > max_obj_triangles) {
+                fail("expected at most " + std::to_string(max_obj_triangles) +
+                     " triangles in a file (after triangulating polygons), got more");
+            }
             face_.push_back(read_corner(token));
         }
         if (face_.size() < 3) {
@@ -239,7 +255,7 @@ Mesh parse_obj(const std::string& text, const std::string& file_name) {
 }
 
 Mesh load_obj(const std::filesystem::path& file) {
-    return parse_obj(scene::read_text_file(file), file.string());
+    return parse_obj(scene::read_text_file(file, max_obj_file_bytes), file.string());
 }
 
 void compute_vertex_normals(Mesh& mesh) {

@@ -87,6 +87,13 @@ public:
         switch (event) {
         case json::parse_event_t::object_start:
         case json::parse_event_t::array_start:
+            // Every level keeps its path, so depth would cost quadratic
+            // memory; no scene needs more than a few levels.
+            if (frames_.size() == std::size_t(max_scene_json_depth)) {
+                throw InputError(file_, value_path(),
+                                 "expected at most " + std::to_string(max_scene_json_depth) +
+                                     " levels of nested arrays and objects, got more");
+            }
             frames_.push_back({event == json::parse_event_t::array_start, 0, value_path(), {}, {}});
             break;
         case json::parse_event_t::object_end:
@@ -487,8 +494,24 @@ private:
         object.material_name = it->first;
         object.material = it->second;
         if (const auto transform = member(node, "transform")) object.model = read_transform(*transform);
-        object.mesh = read_mesh(required(node, "mesh", "an OBJ file path or a primitive object"));
+        const Node mesh = required(node, "mesh", "an OBJ file path or a primitive object");
+        object.mesh = read_mesh(mesh);
+        count_triangles(mesh, object.mesh->triangle_count());
         return object;
+    }
+
+    // The scene's triangle budget (scene.hpp). Primitives are counted before
+    // they are built, OBJ meshes (limited on their own) once read.
+    void check_triangle_budget(const std::string& path, std::size_t triangles) const {
+        if (triangles > max_scene_triangles - triangles_) {
+            fail(path, "expected at most " + std::to_string(max_scene_triangles) + " triangles in all objects, got " +
+                           std::to_string(triangles) + " here after " + std::to_string(triangles_) + " before");
+        }
+    }
+
+    void count_triangles(const Node& mesh, std::size_t triangles) {
+        check_triangle_budget(mesh.path, triangles);
+        triangles_ += triangles;
     }
 
     glm::mat4 read_transform(const Node& node) const {
@@ -550,18 +573,26 @@ private:
             if (value->is_number_unsigned()) return int(std::min<std::uint64_t>(value->get<std::uint64_t>(), INT_MAX));
             return int(std::clamp<std::int64_t>(value->get<std::int64_t>(), INT_MIN, INT_MAX));
         };
+        // 2 a b triangles (docs/scene-format.md), within the budget before
+        // anything is allocated; counts out of range are make_*'s to refuse.
+        const auto grid_fits = [&](int a, int b) {
+            if (a < 1 || b < 1 || a > max_segments || b > max_segments) return;
+            check_triangle_budget(node.path, 2 * std::size_t(a) * std::size_t(b));
+        };
         try {
             if (kind == "sphere") {
                 check_keys(node, {"radius", "stacks", "slices"}, "a sphere");
                 const float radius = size("radius");
                 const int stacks = count("stacks");
                 const int slices = count("slices");
+                grid_fits(stacks, slices);
                 return make_sphere(radius, stacks, slices);
             }
             if (kind == "plane") {
                 check_keys(node, {"size", "divisions"}, "a plane");
                 const float edge = size("size");
                 const int divisions = count("divisions");
+                grid_fits(divisions, divisions);
                 return make_plane(edge, divisions);
             }
             if (kind == "cube") {
@@ -573,6 +604,7 @@ private:
             const float minor = size("minor");
             const int rings = count("rings");
             const int sides = count("sides");
+            grid_fits(rings, sides);
             return make_torus(major, minor, rings, sides);
         } catch (const PrimitiveArgumentError& e) {
             // make_* names its parameters as the format does.
@@ -584,6 +616,7 @@ private:
     std::string file_;
     std::filesystem::path folder_;
     std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;
+    std::size_t triangles_ = 0;  // in the objects read so far
 };
 
 }  // namespace
@@ -607,7 +640,7 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
 }
 
 Scene load_scene(const std::filesystem::path& file) {
-    return parse_scene(scene::read_text_file(file), file);
+    return parse_scene(scene::read_text_file(file, max_scene_file_bytes), file);
 }
 
 }  // namespace raster

@@ -3,6 +3,8 @@
 // renderers of one scene draw the same triangles.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -12,14 +14,24 @@
 
 namespace raster {
 
+// Limits of the OBJ reader, so that a hostile file is refused before it costs
+// more memory than a few times its size: a file of at most 1 GiB, and at most
+// 2^24 (16,777,216) records of each kind (v, vn, vt) and triangles after
+// triangulation. A mesh at the limits takes about 1 GiB (the bunny has 1,839
+// vertices and 3,674 triangles).
+inline constexpr std::uintmax_t max_obj_file_bytes = std::uintmax_t(1) << 30;
+inline constexpr std::size_t max_obj_records = std::size_t(1) << 24;
+inline constexpr std::size_t max_obj_triangles = std::size_t(1) << 24;
+
 // Reads `v`, `vn` and `f` records (other records are skipped); polygons are
 // triangulated as fans from their first vertex; negative (relative) indices
 // are resolved. When every face gives normals, the output has one vertex per
 // distinct (position, normal) pair; otherwise (no normals, or only some faces
 // have them) it keeps one vertex per `v` record and gets smooth area-weighted
 // normals, ignoring the file's. Throws InputError("FILE", "line N", ...) for a
-// malformed record or an index out of range, InputError("FILE", "open", ...)
-// if the file cannot be read.
+// malformed record, an index out of range or a limit below passed,
+// InputError("FILE", "open", ...) if the file cannot be read or is larger
+// than max_obj_file_bytes.
 Mesh load_obj(const std::filesystem::path& file);
 Mesh parse_obj(const std::string& text, const std::string& file_name);
 

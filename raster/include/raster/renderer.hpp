@@ -21,10 +21,17 @@
 //   it, so snapped coordinates stay below 2^15 pixels and every edge function
 //   fits a 64-bit integer exactly (and a 32-bit one within an 8x8 block).
 //   Triangles with non-finite coordinates are dropped.
+// - Limits checked before any work: a draw takes at most max_draw_vertices
+//   positions and max_draw_triangles triangles; a renderer needs
+//   Renderer::memory_needed(width, height) bytes (16 per pixel, 4 GiB at
+//   16384 x 16384, plus about 7 MiB) and refuses (raster::Error) an image
+//   needing more than the machine's physical memory or the process's
+//   address-space limit (RLIMIT_AS), instead of failing or being killed later.
 // - Shading follows the lighting equation of docs/scene-format.md; colors are
 //   clamped to [0, 1] and rounded to 8 bits, sRGB-encoded first if asked.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -51,10 +58,17 @@ struct FrameSetup {
     glm::vec3 background{0.0f};     // linear RGB; sRGB-encoded when options.srgb
 };
 
+// Per draw: the transformed vertices take 52 bytes each, so at most 3.25 GiB;
+// 3 * max_draw_triangles indices fit 32 bits with room to spare.
+inline constexpr std::size_t max_draw_vertices = std::size_t(1) << 26;
+inline constexpr std::size_t max_draw_triangles = std::size_t(1) << 28;
+
 // Owns a framebuffer and draws into it. Not thread-safe: use one renderer per
 // thread; distinct renderers share nothing.
 class Renderer {
 public:
+    // Throws raster::Error if the size is outside 1 to 16384 or the memory
+    // it needs is not available (Conventions, Limits).
     Renderer(int width, int height);
     ~Renderer();
     Renderer(Renderer&&) noexcept;
@@ -63,8 +77,9 @@ public:
     // Clears color to `setup.background` and depth to 1, and fixes camera,
     // lights and options for the draws that follow.
     void begin_frame(const FrameSetup& setup);
-    // Draws a mesh with a material and model matrix. Throws raster::Error if
-    // an index is out of range or the normals do not match the positions.
+    // Draws a mesh with a material and model matrix. Throws raster::Error,
+    // before drawing anything, if an index is out of range, the normals do
+    // not match the positions or the mesh is past the draw limits.
     // The mesh may be released as soon as draw() returns.
     void draw(const Mesh& mesh, const Material& material, const glm::mat4& model);
     // Finishes every pending draw; the framebuffer is complete afterwards.
@@ -72,6 +87,10 @@ public:
 
     const Framebuffer& framebuffer() const;
     const FrameStats& stats() const;
+
+    // Bytes a renderer of this size allocates: framebuffer, render target,
+    // tile bins and the triangle batch.
+    static std::uint64_t memory_needed(int width, int height);
 
 private:
     struct Impl;

@@ -1,0 +1,74 @@
+#!/bin/sh
+# The CLI's promise about its output path (README, "The CLI"; scene format,
+# "Errors"): when the scene is refused or the image cannot be written, the
+# exit status is 1, the message says why, and nothing is left at the output
+# path (nor a temporary beside it).
+#   cli_output.sh RASTER SOURCE_DIR CASE
+# Exit 0: passed, 1: failed, 77: cannot run here (ctest reports it skipped).
+set -u
+raster=$1
+data=$2/tests/data
+case_name=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+fail() { echo "FAIL: $*"; exit 1; }
+
+# expect_refusal MESSAGE_PART OUTPUT COMMAND...: status 1, MESSAGE_PART in
+# stderr, nothing at OUTPUT and no temporary next to it.
+expect_refusal() {
+  message=$1 output=$2
+  shift 2
+  "$@" 2>"$work/stderr"
+  status=$?
+  cat "$work/stderr"
+  [ "$status" -eq 1 ] || fail "exit status $status, expected 1"
+  grep -qF -- "$message" "$work/stderr" || fail "stderr does not contain '$message'"
+  [ ! -e "$output" ] || fail "$output exists"
+  if ls "$(dirname "$output")" 2>/dev/null | grep -q '\.tmp-'; then fail "a temporary file was left behind"; fi
+  echo "ok: $case_name"
+}
+
+case $case_name in
+refused_scene)
+  # Past the scene's triangle limit: refused before anything is built.
+  expect_refusal "refused_scene.json: objects[0].mesh.sphere: expected at most 16777216 triangles" \
+    "$work/out.png" "$raster" render "$data/refused_scene.json" -o "$work/out.png" ;;
+missing_folder)
+  expect_refusal "cannot write PNG: No such file or directory" \
+    "$work/missing/out.png" "$raster" render "$data/scene_basic.json" -o "$work/missing/out.png" ;;
+output_is_folder)
+  mkdir "$work/out.png"
+  "$raster" render "$data/scene_basic.json" -o "$work/out.png" 2>"$work/stderr"
+  status=$?
+  cat "$work/stderr"
+  [ "$status" -eq 1 ] || fail "exit status $status, expected 1"
+  grep -qF "out.png: cannot write PNG" "$work/stderr" || fail "no clear message"
+  [ -d "$work/out.png" ] && [ -z "$(ls "$work/out.png")" ] || fail "the folder at the output path was changed"
+  if ls "$work" | grep -q '\.tmp-'; then fail "a temporary file was left behind"; fi
+  echo "ok: $case_name" ;;
+memory_limit)
+  # 16384 x 16384 needs 4 GiB; with 2 GiB of address space the renderer
+  # refuses before allocating (not a std::bad_alloc, not the OOM killer).
+  expect_refusal "Renderer: a 16384x16384 image needs 4.00 GiB, more than" "$work/out.png" \
+    sh -c 'ulimit -v 2097152 && exec "$0" render "$1" -o "$2"' "$raster" "$data/huge_image.json" "$work/out.png" ;;
+full_disk)
+  # A real full disk: a 8 KiB tmpfs in a private mount namespace (root and
+  # unshare needed; skipped otherwise). The 64x48 image's PNG does not fit.
+  mkdir "$work/disk"
+  unshare -m sh -c 'mount -t tmpfs -o size=8k tmpfs "$0" 2>/dev/null || exit 77
+    head -c 6000 /dev/zero > "$0/filler" || exit 77
+    "$1" render "$2" -o "$0/out.png"; status=$?
+    rm -f "$0/filler"
+    [ -e "$0/out.png" ] && { echo "FAIL: out.png exists"; exit 1; }
+    ls "$0" | grep -q "\.tmp-" && { echo "FAIL: a temporary file was left"; exit 1; }
+    [ "$status" -eq 1 ] || { echo "FAIL: exit status $status"; exit 1; }
+    exit 0' "$work/disk" "$raster" "$data/scene_basic.json" 2>"$work/stderr"
+  status=$?
+  cat "$work/stderr"
+  [ "$status" -eq 77 ] && { echo "skipped: cannot mount a tmpfs here"; exit 77; }
+  [ "$status" -eq 0 ] || fail "full disk case (status $status)"
+  grep -qF "No space left on device" "$work/stderr" || fail "stderr does not say the disk is full"
+  echo "ok: $case_name" ;;
+*) fail "unknown case $case_name" ;;
+esac

@@ -1,0 +1,144 @@
+// write_png (image_io.hpp): the file appears complete or not at all. A write
+// that fails (missing folder, a folder at the path, a file-size limit standing
+// in for a full disk: tests/cli_output.sh's full_disk case uses a real one)
+// throws raster::Error naming the file and the reason, leaves an existing
+// file at the path as it was, and leaves no temporary behind.
+#include <algorithm>
+#include <csignal>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <doctest/doctest.h>
+#include <stb/stb_image.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include "raster/error.hpp"
+#include "raster/framebuffer.hpp"
+#include "raster/image_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh folder under the system's temporary folder, removed afterwards.
+struct ScratchFolder {
+    fs::path path;
+    ScratchFolder() : path(fs::temp_directory_path() / ("raster-png-" + std::to_string(::getpid()))) {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~ScratchFolder() { fs::remove_all(path); }
+
+    // Every name in the folder, so a test can see that nothing was left.
+    std::string names() const {
+        std::string all;
+        for (const auto& entry : fs::directory_iterator(path)) all += entry.path().filename().string() + " ";
+        return all;
+    }
+};
+
+// Pixels that do not compress: a PNG of several KiB.
+raster::Framebuffer noise(int width, int height) {
+    raster::Framebuffer fb(width, height);
+    std::uint32_t state = 12345;
+    for (int i = 0; i < width * height; ++i) {
+        state = state * 1664525u + 1013904223u;
+        fb.color()[i] = state | 0xff000000u;
+    }
+    return fb;
+}
+
+std::string contents(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string error_of(const raster::Framebuffer& fb, const fs::path& file) {
+    try {
+        raster::write_png(fb, file);
+    } catch (const raster::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("write_png writes a PNG that reads back pixel for pixel") {
+    ScratchFolder folder;
+    const raster::Framebuffer fb = noise(37, 11);
+    const fs::path file = folder.path / "out.png";
+    raster::write_png(fb, file);
+    int w = 0, h = 0, channels = 0;
+    unsigned char* read = stbi_load(file.c_str(), &w, &h, &channels, 4);
+    REQUIRE(read != nullptr);
+    CHECK(w == 37);
+    CHECK(h == 11);
+    CHECK(std::equal(read, read + 37 * 11 * 4, reinterpret_cast<const unsigned char*>(fb.color())));
+    stbi_image_free(read);
+    CHECK(folder.names() == "out.png ");
+}
+
+TEST_CASE("write_png into a missing folder is a clear error and writes nothing") {
+    ScratchFolder folder;
+    const fs::path file = folder.path / "missing" / "out.png";
+    CHECK(error_of(noise(8, 8), file) == file.string() + ": cannot write PNG: No such file or directory");
+    CHECK(folder.names().empty());
+}
+
+TEST_CASE("write_png onto a folder is a clear error and leaves the folder alone") {
+    ScratchFolder folder;
+    const fs::path file = folder.path / "out.png";
+    fs::create_directory(file);
+    const std::string error = error_of(noise(8, 8), file);
+    CHECK(error.starts_with(file.string() + ": cannot write PNG: "));
+    CHECK(fs::is_directory(file));
+    CHECK(folder.names() == "out.png ");
+}
+
+TEST_CASE("write_png past a file-size limit (a disk that fills up) keeps the previous file intact") {
+    ScratchFolder folder;
+    const fs::path file = folder.path / "out.png";
+    raster::write_png(noise(4, 4), file);
+    const std::string before = contents(file);
+    // Writes past RLIMIT_FSIZE fail with EFBIG once SIGXFSZ is ignored, as
+    // writes to a full disk fail with ENOSPC: mid-file, after the open
+    // succeeded.
+    rlimit saved{};
+    REQUIRE(::getrlimit(RLIMIT_FSIZE, &saved) == 0);
+    const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = saved;
+    small.rlim_cur = 4096;
+    REQUIRE(::setrlimit(RLIMIT_FSIZE, &small) == 0);
+    const std::string error = error_of(noise(256, 256), file);
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, previous_handler);
+    CHECK(error == file.string() + ": cannot write PNG: File too large");
+    CHECK(contents(file) == before);
+    CHECK(folder.names() == "out.png ");
+}
+
+TEST_CASE("write_png into a read-only folder is a clear error") {
+    if (::geteuid() == 0) {
+        MESSAGE("skipped: root writes into read-only folders (tests/cli_output.sh covers a full disk instead)");
+        return;
+    }
+    ScratchFolder folder;
+    fs::permissions(folder.path, fs::perms::owner_read | fs::perms::owner_exec);
+    const fs::path file = folder.path / "out.png";
+    const std::string error = error_of(noise(8, 8), file);
+    fs::permissions(folder.path, fs::perms::owner_all);
+    CHECK(error == file.string() + ": cannot write PNG: Permission denied");
+    CHECK(folder.names().empty());
+}
+
+TEST_CASE("write_png of an empty framebuffer is refused") {
+    ScratchFolder folder;
+    const fs::path file = folder.path / "out.png";
+    CHECK(error_of(raster::Framebuffer(), file) == file.string() + ": cannot write PNG: the framebuffer is empty");
+    CHECK(folder.names().empty());
+}

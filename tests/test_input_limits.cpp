@@ -1,0 +1,104 @@
+// The readers' limits (scene.hpp, mesh_io.hpp): a small hostile file cannot
+// ask for unbounded memory or time. Each limit is a clear InputError naming
+// the file and place, raised before the memory is spent.
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <doctest/doctest.h>
+
+#include "input_error.hpp"
+#include "raster/mesh_io.hpp"
+#include "raster/scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string scene_with_objects(const std::string& objects) {
+    return R"({"format": 1, "image": {"width": 8, "height": 8},
+               "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+               "materials": {"m": {}}, "objects": [)" +
+           objects + "]}";
+}
+
+// A sparse file of `size` bytes: no disk space, but fstat reports the size.
+struct SparseFile {
+    fs::path path;
+    SparseFile(const std::string& name, std::uintmax_t size)
+        : path(fs::temp_directory_path() / (std::to_string(::getpid()) + "-" + name)) {
+        { std::ofstream(path.string()); }
+        fs::resize_file(path, size);
+    }
+    ~SparseFile() { fs::remove(path); }
+};
+
+}  // namespace
+
+TEST_CASE("a primitive past the scene's triangle budget is refused before it is built") {
+    // 2 x 16384 x 16384 triangles would take about 12 GiB.
+    const auto e = input_error([] {
+        raster::parse_scene(scene_with_objects(R"({"mesh": {"sphere": {"radius": 1, "stacks": 16384,
+                                                 "slices": 16384}}, "material": "m"})"),
+                            "big.json");
+    });
+    REQUIRE(e);
+    CHECK(e->file() == "big.json");
+    CHECK(e->place() == "objects[0].mesh.sphere");
+    CHECK(e->message() == "expected at most 16777216 triangles in all objects, got 536870912 here after 0 before");
+}
+
+TEST_CASE("the triangle budget is shared by all objects") {
+    // 2 x 2048 x 2048 = 2^23 triangles each: two fit exactly, a third cube does not.
+    const std::string plane = R"({"mesh": {"plane": {"size": 1, "divisions": 2048}}, "material": "m"})";
+    SUBCASE("at the limit") {
+        const raster::Scene scene = raster::parse_scene(scene_with_objects(plane + "," + plane), "s.json");
+        CHECK(scene.objects.size() == 2);
+    }
+    SUBCASE("past it") {
+        const auto e = input_error([&] {
+            raster::parse_scene(
+                scene_with_objects(plane + "," + plane + R"(, {"mesh": {"cube": {"size": 1}}, "material": "m"})"),
+                "s.json");
+        });
+        REQUIRE(e);
+        CHECK(e->place() == "objects[2].mesh");
+        CHECK(e->message() == "expected at most 16777216 triangles in all objects, got 12 here after 16777216 before");
+    }
+}
+
+TEST_CASE("JSON nested deeper than max_scene_json_depth is refused at its path") {
+    std::string deep = R"({"format": 1, "image": {"width": 8, "height": 8, "background": )";
+    for (int i = 0; i < raster::max_scene_json_depth; ++i) deep += "[";
+    const auto e = input_error([&] { raster::parse_scene(deep, "deep.json"); });
+    REQUIRE(e);
+    std::string path = "image.background";
+    for (int i = 0; i < raster::max_scene_json_depth - 2; ++i) path += "[0]";
+    CHECK(e->place() == path);
+    CHECK(e->message() == "expected at most 32 levels of nested arrays and objects, got more");
+}
+
+TEST_CASE("scene and OBJ files past their size limits are refused before being read") {
+    SUBCASE("a regular scene file") {
+        const SparseFile file("big-scene.json", raster::max_scene_file_bytes + 1);
+        const auto e = input_error([&] { raster::load_scene(file.path); });
+        REQUIRE(e);
+        CHECK(e->place() == "open");
+        CHECK(e->message() == "expected a file of at most 16777216 bytes, got 16777217 bytes");
+    }
+    SUBCASE("a regular OBJ file") {
+        const SparseFile file("big.obj", raster::max_obj_file_bytes + 1);
+        const auto e = input_error([&] { raster::load_obj(file.path); });
+        REQUIRE(e);
+        CHECK(e->message() == "expected a file of at most 1073741824 bytes, got 1073741825 bytes");
+    }
+    SUBCASE("a device that never ends is read only up to the limit") {
+        const auto e = input_error([] { raster::load_scene("/dev/zero"); });
+        REQUIRE(e);
+        CHECK(e->file() == "/dev/zero");
+        CHECK(e->message() == "expected a file of at most 16777216 bytes, got more");
+    }
+}
