@@ -16,6 +16,7 @@
 
 #include <doctest/doctest.h>
 #include <glm/vec4.hpp>
+#include <malloc.h>
 
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
@@ -268,6 +269,20 @@ TEST_CASE("a triangle grazing the near plane is drawn whole; one crossing it is 
     }
 }
 
+TEST_CASE("depth stays within [0, 1] where the plane equation rounds below 0") {
+    // Found by fuzz_geometry (fuzz/corpus/geometry/regression_depth_below_0):
+    // a triangle almost in the near plane, depth 0 at two vertices and 5e-7
+    // at the third, evaluated -5.9e-15 at pixel (15, 31), inside it. Depth is
+    // clamped to [0, 1] before the test, as D3D10 does.
+    constexpr int size = 64;
+    Stages stages(size, size);
+    CHECK(stages.draw({{at(29.31640625, 28.44140625, size, 5.0663948059082031e-07), at(15.2734375, 50.046875, size, 0.0),
+                        at(15.61328125, 22.2265625, size, 0.0)}}) > 0);
+    CHECK(stages.covered(15, 31));
+    CHECK(stages.depth(15, 31) == 0.0f);
+    stages.check_valid();
+}
+
 TEST_CASE("long slivers cover exactly the pixel centers inside them") {
     constexpr int size = 64;
     constexpr double thin = 1.0 / 256;  // one sub-pixel step either side of row 10's centers
@@ -493,6 +508,28 @@ TEST_CASE("Renderer: a draw past max_draw_vertices is refused before any work") 
                              .c_str(),
                          Error);
     renderer.end_frame();
+}
+
+TEST_CASE("Renderer: memory_needed is what a renderer allocates") {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    MESSAGE("skipped: the sanitizer's allocator does not report through mallinfo2");
+#else
+    // glibc counts heap bytes in use (uordblks) and mmapped blocks (hblkhd,
+    // where buffers this large go); the renderer's own small members and the
+    // page rounding of each block are well within 1%.
+    const auto in_use = [] {
+        const struct mallinfo2 info = ::mallinfo2();
+        return std::uint64_t(info.uordblks + info.hblkhd);
+    };
+    const std::uint64_t before = in_use();
+    const Renderer renderer(1000, 700);
+    const std::uint64_t allocated = in_use() - before;
+    const std::uint64_t needed = Renderer::memory_needed(1000, 700);
+    CAPTURE(allocated);
+    CAPTURE(needed);
+    CHECK(double(allocated) >= 0.99 * double(needed));
+    CHECK(double(allocated) <= 1.01 * double(needed));
+#endif
 }
 
 TEST_CASE("Renderer: a 16384x16384 image takes the 4 GiB it announces and draws a small triangle exactly") {

@@ -12,7 +12,8 @@
 // block are tested per pixel, in 32 bits: crossing bounds the value by
 // 7 (|a| + |b|) < 2^28 at the corner, and by 2^29 anywhere in the block.
 //
-// Depth is tested LESS before shading (early z) and written with the color.
+// Depth is clamped to [0, 1], tested LESS before shading (early z) and
+// written with the color.
 
 #include "pipeline/shade.inl"
 
@@ -77,7 +78,10 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
                     if (!any(covered)) continue;
                     const F fx = to_float(I(px) + lx) + F(t.offset_x);
                     const F fy = to_float(I(py) + ly) + F(t.offset_y);
-                    const F z = evaluate<N>(t.depth, fx, fy);
+                    // Clamped to [0, 1] (as D3D10 clamps to the viewport's
+                    // depth range): the plane, exact at the vertices, can round
+                    // a hair outside it between them (-5.9e-15 was seen).
+                    const F z = min(max(evaluate<N>(t.depth, fx, fy), F(0.0f)), F(1.0f));
                     const M pass = covered & (z < F::load(depth + k));
                     if (!any(pass)) continue;
                     store_masked(depth + k, pass, z);

@@ -6,7 +6,8 @@
 // - Window: x_w = (x_ndc + 1) / 2 * width, y_w = (1 - y_ndc) / 2 * height, so
 //   row 0 is the top of the image. Pixel (i, j) has its center at
 //   (i + 0.5, j + 0.5). Depth is z_w = (z_ndc + 1) / 2 (glDepthRange(0, 1)),
-//   stored as 32-bit float, cleared to 1, tested with LESS before shading.
+//   stored as 32-bit float, cleared to 1, clamped to [0, 1] between the
+//   vertices and tested with LESS before shading.
 // - Vertices snap to 1/256 pixel (8 subpixel bits). Coverage is decided
 //   exactly on the snapped positions with integer edge functions.
 // - Fill rule: top-left (as in D3D10 and OpenGL implementations). A pixel
