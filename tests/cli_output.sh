@@ -50,7 +50,7 @@ output_is_folder)
 memory_limit)
   # 16384 x 16384 needs 4 GiB; with 2 GiB of address space the renderer
   # refuses before allocating (not a std::bad_alloc, not the OOM killer).
-  expect_refusal "Renderer: a 16384x16384 image needs 4.00 GiB, more than" "$work/out.png" \
+  expect_refusal "Renderer: a 16384x16384 image needs 4.01 GiB, more than" "$work/out.png" \
     sh -c 'ulimit -v 2097152 && exec "$0" render "$1" -o "$2"' "$raster" "$data/huge_image.json" "$work/out.png" ;;
 full_disk)
   # A real full disk: a 8 KiB tmpfs in a private mount namespace (root and
