@@ -31,6 +31,7 @@ set(RASTER_AVX512_FLAGS -mavx512f -mavx512bw -mavx512dq -mavx512vl)
 # (std::span::begin, std::vector::data), weak symbols the linker may then
 # share with other ISAs' translation units (tests/check_isa_symbols.cmake).
 set(RASTER_ISA_OPTIMIZE $<$<CONFIG:Debug>:-O2>)
+option(RASTER_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Warnings and floating-point rules are INTERFACE targets, never global flags.
 # -ffp-contract=off: no silent fused multiply-adds, so depth (computed with
@@ -45,6 +46,15 @@ if(RASTER_SANITIZE)
   target_compile_options(raster_build_flags INTERFACE
     -fsanitize=${RASTER_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(raster_build_flags INTERFACE -fsanitize=${RASTER_SANITIZE})
+endif()
+
+# libFuzzer's coverage feedback must reach the library, not only the targets.
+if(RASTER_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RASTER_BUILD_FUZZERS needs clang (libFuzzer); configure with the fuzz preset "
+                        "or -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  target_compile_options(raster_build_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Threads REQUIRED)
@@ -65,6 +75,10 @@ if(RASTER_BUILD_BENCH)
 endif()
 
 include(cmake/RasterInstall.cmake)
+
+if(RASTER_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(RASTER_BUILD_TESTS)
   enable_testing()

@@ -20,6 +20,9 @@ add_executable(raster_tests
   test_backends.cpp
   isa/lanes_scalar.cpp
   test_threads.cpp
+  test_hostile.cpp
+  test_image_io.cpp
+  test_input_limits.cpp
 )
 # The lane tests of each SIMD width are compiled with that ISA's flags only,
 # like the backends (raster/CMakeLists.txt).
@@ -87,3 +90,15 @@ target_include_directories(raster_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/test
 target_link_libraries(raster_alloc_tests PRIVATE raster raster_build_flags doctest::doctest)
 target_compile_definitions(raster_alloc_tests PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME allocations COMMAND raster_alloc_tests)
+
+# The CLI's output path is left untouched by every failure (tests/cli_output.sh).
+set(cli_output_cases refused_scene missing_folder output_is_folder full_disk)
+# Under sanitizers the address-space limit would stop the sanitizer runtime itself.
+if(NOT RASTER_SANITIZE)
+  list(APPEND cli_output_cases memory_limit)
+endif()
+foreach(case ${cli_output_cases})
+  add_test(NAME cli_output_${case}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_output.sh $<TARGET_FILE:raster_cli> ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(cli_output_${case} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

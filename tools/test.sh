@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
 # Installs what the build needs (with Mesa's OSMesa, so the llvmpipe parity
-# test is built and registered), then builds and runs every test twice: the
-# release preset (the suite once per ISA the CPU has, and the parity test) and
-# the scalar preset (SIMD backends compiled out, RASTER_SIMD=OFF); then the
-# consumer test: install, find_package and pkg-config builds of
-# tests/consumer/ against the static release build and one shared build.
+# test is built and registered), then builds and tests, in turn:
+# - the release preset: the suite once per ISA the CPU has, the thread,
+#   allocation, demo and llvmpipe parity tests;
+# - the scalar preset (SIMD backends compiled out, RASTER_SIMD=OFF);
+# - the consumer test: install, find_package and pkg-config builds of
+#   tests/consumer/ against the static release build and one shared build;
+# - the thread tests under ThreadSanitizer (the tsan preset builds only
+#   raster_tests, and ctest runs only the `threads` test);
+# - the whole suite under ASan + UBSan (the asan preset);
+# - each libFuzzer target for a short bound (tools/fuzz.sh; run it with a
+#   larger SECONDS for a real fuzzing session).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh --llvmpipe
@@ -15,8 +21,9 @@ for preset in release scalar; do
   ctest --preset "$preset"
 done
 bash tools/consumer-test.sh build build-shared
-# The thread tests again under ThreadSanitizer (only raster_tests is built,
-# and ctest runs only the `threads` test: see the tsan presets).
-cmake --preset tsan
-cmake --build --preset tsan
-ctest --preset tsan
+for preset in tsan asan; do
+  cmake --preset "$preset"
+  cmake --build --preset "$preset"
+  ctest --preset "$preset"
+done
+bash tools/fuzz.sh "${RASTER_FUZZ_SECONDS:-60}"

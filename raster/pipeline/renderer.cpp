@@ -16,9 +16,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <new>
 #include <string>
 #include <thread>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "pipeline/assemble.hpp"
 #include "pipeline/bin.hpp"
@@ -104,6 +109,26 @@ struct alignas(64) WorkerState {
     FrameStats stats;
     std::size_t first_bad_index = 0;  // index validation: the first out-of-range position seen
 };
+
+// What a renderer may allocate (renderer.hpp, Limits): physical memory, and
+// the address-space limit if one is set. Linux overcommits, so past physical
+// memory an allocation would succeed and the process be killed while
+// clearing the buffers; checking first turns that into an error.
+std::uint64_t memory_available() {
+    std::uint64_t limit = UINT64_MAX;
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && page > 0) limit = std::uint64_t(pages) * std::uint64_t(page);
+    rlimit address_space{};
+    if (::getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY)
+        limit = std::min<std::uint64_t>(limit, address_space.rlim_cur);
+    return limit;
+}
+
+std::string gibibytes(std::uint64_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f GiB", double(bytes) / double(1ull << 30));
+    return text;
+}
 
 }  // namespace
 
@@ -240,10 +265,34 @@ void Renderer::Impl::flush() {
 }
 
 Renderer::Renderer(int width, int height, const RendererConfig& config) {
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
     if (width < 1 || height < 1 || width > 16384 || height > 16384)
-        throw Error("Renderer: image size " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is outside 1x1 to 16384x16384");
-    impl_ = std::make_unique<Impl>(width, height, thread_count(config.threads), backend_for(config.isa));
+        throw Error("Renderer: image size " + size + " is outside 1x1 to 16384x16384");
+    const int threads = thread_count(config.threads);
+    const Backend& backend = backend_for(config.isa);
+    const std::uint64_t needed = memory_needed(width, height, threads);
+    const std::uint64_t available = memory_available();
+    if (needed > available)
+        throw Error("Renderer: a " + size + " image needs " + gibibytes(needed) + ", more than the " +
+                    gibibytes(available) + " this process may use (physical memory, RLIMIT_AS)");
+    try {
+        impl_ = std::make_unique<Impl>(width, height, threads, backend);
+    } catch (const std::bad_alloc&) {
+        throw Error("Renderer: cannot allocate " + gibibytes(needed) + " for a " + size + " image");
+    }
+}
+
+std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
+    const auto ceil_div = [](std::int64_t a, std::int64_t b) { return std::uint64_t((a + b - 1) / b); };
+    const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+    const std::uint64_t blocks = ceil_div(width, block_size) * ceil_div(height, block_size);
+    const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
+    const std::uint64_t chunks = std::max(min_batch_chunks, chunks_per_thread * std::size_t(thread_count(threads)));
+    constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
+    // Per chunk: its reserved set-up triangles and its bins' tile offsets and
+    // cursors (bins.hpp); the tile entries grow with use and are not counted.
+    const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t);
+    return pixels * pixel_bytes + blocks * block_pixels * pixel_bytes + chunks * chunk_bytes;
 }
 
 Renderer::~Renderer() = default;
@@ -269,6 +318,12 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::draw: called outside begin_frame() / end_frame()");
     const std::size_t vertex_count = mesh.positions.size();
+    if (vertex_count > max_draw_vertices)
+        throw Error("Renderer::draw: " + std::to_string(vertex_count) + " positions, expected at most " +
+                    std::to_string(max_draw_vertices));
+    if (mesh.triangle_count() > max_draw_triangles)
+        throw Error("Renderer::draw: " + std::to_string(mesh.triangle_count()) + " triangles, expected at most " +
+                    std::to_string(max_draw_triangles));
     if (mesh.indices.size() % 3 != 0)
         throw Error("Renderer::draw: index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
     if (!mesh.normals.empty() && mesh.normals.size() != vertex_count)

@@ -5,6 +5,8 @@
 // may load meshes at once.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -15,6 +17,15 @@
 
 namespace raster {
 
+// Limits of the OBJ reader, so that a hostile file is refused before it costs
+// more memory than a few times its size: a file of at most 1 GiB, and at most
+// 2^24 (16,777,216) records of each kind (v, vn, vt) and triangles after
+// triangulation. A mesh at the limits takes about 1 GiB (the bunny has 1,839
+// vertices and 3,674 triangles).
+inline constexpr std::uintmax_t max_obj_file_bytes = std::uintmax_t(1) << 30;
+inline constexpr std::size_t max_obj_records = std::size_t(1) << 24;
+inline constexpr std::size_t max_obj_triangles = std::size_t(1) << 24;
+
 // Reads a Wavefront OBJ file: `v`, `vn` and `f` records (other records, such
 // as `vt`, `o`, `g`, `usemtl`, are skipped; `#` starts a comment). Polygons
 // are triangulated as fans from their first vertex; negative (relative)
@@ -23,8 +34,9 @@ namespace raster {
 // some faces have them) it keeps one vertex per `v` record and gets smooth
 // area-weighted normals (compute_vertex_normals), ignoring the file's.
 // Coordinates are taken as they are (no unit or axis conversion).
-// Throws InputError(FILE, "line N", ...) for a malformed record or an index
-// out of range, InputError(FILE, "open", ...) if the file cannot be read.
+// Throws InputError(FILE, "line N", ...) for a malformed record, an index
+// out of range or a limit above passed, InputError(FILE, "open", ...) if the
+// file cannot be read or is larger than max_obj_file_bytes.
 RASTER_API Mesh load_obj(const std::filesystem::path& file);
 // The same, from the file's text; `file_name` is used only in messages.
 RASTER_API Mesh parse_obj(const std::string& text, const std::string& file_name);

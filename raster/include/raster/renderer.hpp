@@ -6,7 +6,8 @@
 // - Window: x_w = (x_ndc + 1) / 2 * width, y_w = (1 - y_ndc) / 2 * height, so
 //   row 0 is the top of the image. Pixel (i, j) has its center at
 //   (i + 0.5, j + 0.5). Depth is z_w = (z_ndc + 1) / 2 (glDepthRange(0, 1)),
-//   stored as 32-bit float, cleared to 1, tested with LESS before shading.
+//   stored as 32-bit float, cleared to 1, clamped to [0, 1] between the
+//   vertices and tested with LESS before shading.
 // - Vertices snap to 1/256 pixel (8 subpixel bits). Coverage is decided
 //   exactly on the snapped positions with integer edge functions.
 // - Fill rule: top-left (as in D3D10 and OpenGL implementations). A pixel
@@ -21,10 +22,17 @@
 //   it, so snapped coordinates stay below 2^15 pixels and every edge function
 //   fits a 64-bit integer exactly (and a 32-bit one within an 8x8 block).
 //   Triangles with non-finite coordinates are dropped.
+// - Limits checked before any work: a draw takes at most max_draw_vertices
+//   positions and max_draw_triangles triangles; a renderer needs
+//   Renderer::memory_needed(width, height) bytes (16 per pixel, 4 GiB at
+//   16384 x 16384, plus about 7 MiB) and refuses (raster::Error) an image
+//   needing more than the machine's physical memory or the process's
+//   address-space limit (RLIMIT_AS), instead of failing or being killed later.
 // - Shading follows the lighting equation of docs/scene-format.md; colors are
 //   clamped to [0, 1] and rounded to 8 bits, sRGB-encoded first if asked.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -74,6 +82,11 @@ RASTER_API bool isa_available(Isa isa);
 // What Isa::automatic picks with RASTER_ISA unset: the widest available ISA.
 RASTER_API Isa detected_isa();
 
+// Per draw: the transformed vertices take 52 bytes each, so at most 3.25 GiB;
+// 3 * max_draw_triangles indices fit 32 bits with room to spare.
+inline constexpr std::size_t max_draw_vertices = std::size_t(1) << 26;
+inline constexpr std::size_t max_draw_triangles = std::size_t(1) << 28;
+
 // How a renderer runs; fixed when it is created. The defaults suit most uses.
 struct RendererConfig {
     Isa isa = Isa::automatic;
@@ -97,7 +110,8 @@ struct RendererConfig {
 class Renderer {
 public:
     // A width x height pixel framebuffer, both 1 to 16384. Throws
-    // raster::Error for a size outside the limits, an ISA (asked for in
+    // raster::Error for a size outside the limits, more memory needed than is
+    // available (memory_needed; Conventions, Limits), an ISA (asked for in
     // `config` or RASTER_ISA) that is not available, a thread count outside
     // 0 to 256, or a RASTER_THREADS that is not a number from 1 to 256.
     RASTER_API Renderer(int width, int height, const RendererConfig& config = {});
@@ -117,7 +131,8 @@ public:
     // Draws a mesh with a material and model matrix (object to world space),
     // between begin_frame() and end_frame(). Throws raster::Error, drawing
     // nothing, if no frame is open, the index count is not a multiple of 3,
-    // an index is out of range or there are normals but not one per position.
+    // an index is out of range, there are normals but not one per position,
+    // or the mesh is past max_draw_vertices or max_draw_triangles.
     // The mesh may be released as soon as draw() returns.
     RASTER_API void draw(const Mesh& mesh, const Material& material, const glm::mat4& model);
     // Finishes every pending draw and closes the frame; framebuffer() holds
@@ -136,6 +151,12 @@ public:
     RASTER_API Isa isa() const;
     // How many threads render, the caller included (>= 1).
     RASTER_API int threads() const;
+
+    // Bytes a renderer of this size and thread count (as RendererConfig::
+    // threads, 0 resolved the same way) allocates up front: framebuffer,
+    // render target, and per chunk of the triangle batch its set-up
+    // triangles and tile offsets. Tile lists grow with use on top of it.
+    RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0);
 
 private:
     struct Impl;
