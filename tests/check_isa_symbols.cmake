@@ -22,6 +22,11 @@ foreach(object IN LISTS objects)
     foreach(line IN LISTS lines)
       if(line MATCHES "^[0-9a-f]+ [WV] (.*)$")
         set(symbol "${CMAKE_MATCH_1}")
+        # DW.ref.* are the exception tables' pointers to the personality
+        # routine (data, identical in every TU, no instructions to merge).
+        if(symbol MATCHES "^DW\\.ref\\.")
+          continue()
+        endif()
         string(FIND "${symbol}" "isa_${isa}::" in_namespace)
         string(FIND "${symbol}" "<${width}>" at_width)
         if(in_namespace EQUAL -1 AND at_width EQUAL -1)
