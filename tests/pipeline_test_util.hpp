@@ -36,11 +36,11 @@ inline std::size_t target_index(const pipeline::RenderTarget& target, int x, int
 }
 
 inline float& target_depth(pipeline::RenderTarget& target, int x, int y) {
-    return target.depth_block(0, 0)[target_index(target, x, y)];
+    return target.depth_block_at(0, 0)[target_index(target, x, y)];
 }
 
 inline std::uint32_t& target_color(pipeline::RenderTarget& target, int x, int y) {
-    return target.color_block(0, 0)[target_index(target, x, y)];
+    return target.color_block_at(0, 0)[target_index(target, x, y)];
 }
 
 }  // namespace raster::test

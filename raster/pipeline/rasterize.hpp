@@ -27,7 +27,7 @@ struct TileWork {
     std::span<const std::uint32_t> triangles;  // indices into `setup`, in submission order
     const SetupTriangle* setup;
     const DrawRecord* draws;
-    RenderTarget* target;
+    RenderTarget* target;  // holds (at least) the tile's pixels
 };
 
 struct Backend {

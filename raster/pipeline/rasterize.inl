@@ -88,8 +88,8 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
                 // Blocks reaching past the image's right or bottom edge mask
                 // those pixels (the target is padded to whole blocks).
                 const bool clipped = px + block_size > work.width || py + block_size > work.height;
-                float* depth = work.target->depth_block(px / block_size, py / block_size);
-                std::uint32_t* color = work.target->color_block(px / block_size, py / block_size);
+                float* depth = work.target->depth_block_at(px, py);
+                std::uint32_t* color = work.target->color_block_at(px, py);
                 for (int k = first; k < last; k += N) {
                     const I lx = I::load(block_lanes.x + k);
                     const I ly = I::load(block_lanes.y + k);

@@ -3,7 +3,54 @@
 #include <algorithm>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace raster::pipeline {
+
+namespace {
+
+// Pixels go to the framebuffer with non-temporal stores where the CPU has
+// them (SSE2, every x86-64): an image is larger than the caches and is not
+// read again this frame, so a normal store's read-for-ownership of each line
+// would double the memory traffic. Both kinds of store give the same bytes.
+// Stores of 16-byte-aligned groups of 4 values stream; the rest are plain.
+template <class T>
+void stream_run(T* dst, const T* src, int count) {
+    static_assert(sizeof(T) == 4);
+    int i = 0;
+#if defined(__SSE2__)
+    for (; i < count && reinterpret_cast<std::uintptr_t>(dst + i) % 16 != 0; ++i) dst[i] = src[i];
+    for (; i + 4 <= count; i += 4)
+        _mm_stream_si128(reinterpret_cast<__m128i*>(dst + i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i)));
+#endif
+    for (; i < count; ++i) dst[i] = src[i];
+}
+
+template <class T>
+void stream_fill(T* dst, T value, int count) {
+    static_assert(sizeof(T) == 4);
+    int i = 0;
+#if defined(__SSE2__)
+    std::uint32_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    const __m128i v = _mm_set1_epi32(static_cast<int>(bits));
+    for (; i < count && reinterpret_cast<std::uintptr_t>(dst + i) % 16 != 0; ++i) dst[i] = value;
+    for (; i + 4 <= count; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(dst + i), v);
+#endif
+    for (; i < count; ++i) dst[i] = value;
+}
+
+// Non-temporal stores are weakly ordered: fence them before another thread
+// (or the caller, after the pool's barrier) reads the framebuffer.
+void stream_fence() {
+#if defined(__SSE2__)
+    _mm_sfence();
+#endif
+}
+
+}  // namespace
 
 void RenderTarget::resize(int width, int height) {
     blocks_x_ = (width + block_size - 1) / block_size;
@@ -13,26 +60,47 @@ void RenderTarget::resize(int width, int height) {
     depth_.assign(n, 1.0f);
 }
 
-void RenderTarget::clear(std::uint32_t rgba, float depth, int first_block_row, int last_block_row) {
-    const std::size_t first = offset(0, first_block_row), last = offset(0, last_block_row);
-    std::fill(color_.begin() + first, color_.begin() + last, rgba);
-    std::fill(depth_.begin() + first, depth_.begin() + last, depth);
+void RenderTarget::clear(std::uint32_t rgba, float depth) {
+    std::fill(color_.begin(), color_.end(), rgba);
+    std::fill(depth_.begin(), depth_.end(), depth);
 }
 
-void RenderTarget::resolve(Framebuffer& fb, int first_block_row, int last_block_row) const {
-    const int width = fb.width(), height = fb.height();
-    for (int by = first_block_row; by < last_block_row; ++by) {
-        const int rows = std::min(block_size, height - by * block_size);
-        for (int bx = 0; bx < blocks_x_; ++bx) {
-            const int cols = std::min(block_size, width - bx * block_size);
-            const std::size_t src = offset(bx, by);
-            for (int r = 0; r < rows; ++r) {
-                const std::size_t dst = std::size_t(by * block_size + r) * width + bx * block_size;
-                std::memcpy(fb.color() + dst, color_.data() + src + r * block_size, cols * sizeof(std::uint32_t));
-                std::memcpy(fb.depth() + dst, depth_.data() + src + r * block_size, cols * sizeof(float));
-            }
+template <class Fn>
+void RenderTarget::for_each_run(int width, int height, Fn&& fn) const {
+    const int rows = std::min(blocks_y_ * block_size, height - origin_y_);
+    const int cols = std::min(blocks_x_ * block_size, width - origin_x_);
+    for (int y = 0; y < rows; ++y) {
+        const std::size_t image = std::size_t(origin_y_ + y) * width + origin_x_;
+        for (int x = 0; x < cols; x += block_size) {
+            const std::size_t pixel = (std::size_t(y / block_size) * blocks_x_ + x / block_size) * block_pixels +
+                                      std::size_t(y % block_size) * block_size;
+            fn(pixel, image + x, std::min(block_size, cols - x));
         }
     }
+}
+
+void RenderTarget::store(Framebuffer& fb) const {
+    for_each_run(fb.width(), fb.height(), [&](std::size_t pixel, std::size_t image, int count) {
+        stream_run(fb.color() + image, color_.data() + pixel, count);
+        stream_run(fb.depth() + image, depth_.data() + pixel, count);
+    });
+    stream_fence();
+}
+
+void RenderTarget::load(const Framebuffer& fb) {
+    for_each_run(fb.width(), fb.height(), [&](std::size_t pixel, std::size_t image, int count) {
+        std::copy_n(fb.color() + image, count, color_.data() + pixel);
+        std::copy_n(fb.depth() + image, count, depth_.data() + pixel);
+    });
+}
+
+void fill_rect(Framebuffer& fb, int x0, int y0, int x1, int y1, std::uint32_t rgba, float depth) {
+    for (int y = y0; y < y1; ++y) {
+        const std::size_t row = std::size_t(y) * fb.width() + x0;
+        stream_fill(fb.color() + row, rgba, x1 - x0);
+        stream_fill(fb.depth() + row, depth, x1 - x0);
+    }
+    stream_fence();
 }
 
 }  // namespace raster::pipeline

@@ -1,8 +1,14 @@
 // Stage 6 storage: the color and depth buffers the rasterizer writes, kept
 // block-linear (8x8 pixel blocks, each 64 contiguous pixels, blocks in
-// row-major order) so one block is a few aligned SIMD loads and a 64x64 tile
-// touches 8 contiguous runs of memory. resolve() converts to the row-major
-// public Framebuffer.
+// row-major order) so one block is a few aligned SIMD loads.
+//
+// A target covers a rectangle of the image whose top-left pixel is its
+// origin. The renderer gives each worker one tile-sized target (64x64, 32 KiB
+// of color and depth, so it stays in L1/L2) and moves it from tile to tile:
+// cleared when a tile is first drawn in a frame, loaded from the framebuffer
+// when a later batch draws the tile again, stored back once the batch's
+// triangles are drawn. Each framebuffer pixel is so written once per batch
+// that touches it, with no separate clear or resolve pass over the image.
 #pragma once
 
 #include <cstdint>
@@ -17,25 +23,46 @@ inline constexpr int block_pixels = block_size * block_size;
 
 class RenderTarget {
 public:
+    // Room for width x height pixels (rounded up to whole blocks).
     void resize(int width, int height);
-    // Clears block rows [first, last); disjoint ranges may run at once.
-    void clear(std::uint32_t rgba, float depth, int first_block_row, int last_block_row);
-    void clear(std::uint32_t rgba, float depth) { clear(rgba, depth, 0, blocks_y_); }
+    // Places the target's top-left pixel at image pixel (x, y), both
+    // multiples of block_size.
+    void place(int x, int y) {
+        origin_x_ = x;
+        origin_y_ = y;
+    }
+    void clear(std::uint32_t rgba, float depth);
 
     int blocks_x() const { return blocks_x_; }
     int blocks_y() const { return blocks_y_; }
-    std::uint32_t* color_block(int bx, int by) { return color_.data() + offset(bx, by); }
-    float* depth_block(int bx, int by) { return depth_.data() + offset(bx, by); }
+    // The block holding image pixel (px, py), which must lie in the target.
+    std::uint32_t* color_block_at(int px, int py) { return color_.data() + offset(px, py); }
+    float* depth_block_at(int px, int py) { return depth_.data() + offset(px, py); }
 
-    // Copies block rows [first, last) into `fb` (same size as this target).
-    void resolve(Framebuffer& fb, int first_block_row, int last_block_row) const;
+    // Copies the target's pixels that lie in `fb` (the image) into it, and
+    // back: store() after drawing, load() before drawing over a part of the
+    // image an earlier batch drew.
+    void store(Framebuffer& fb) const;
+    void load(const Framebuffer& fb);
 
 private:
-    std::size_t offset(int bx, int by) const { return (std::size_t(by) * blocks_x_ + bx) * block_pixels; }
+    std::size_t offset(int px, int py) const {
+        const int bx = (px - origin_x_) / block_size, by = (py - origin_y_) / block_size;
+        return (std::size_t(by) * blocks_x_ + bx) * block_pixels;
+    }
+    // Calls fn(target_pixels, image_offset, count) for each row run of
+    // pixels the target shares with a width x height image.
+    template <class Fn>
+    void for_each_run(int width, int height, Fn&& fn) const;
 
     int blocks_x_ = 0, blocks_y_ = 0;
+    int origin_x_ = 0, origin_y_ = 0;
     std::vector<std::uint32_t> color_;
     std::vector<float> depth_;
 };
+
+// Sets the pixels [x0, x1) x [y0, y1) of `fb` to color `rgba` and `depth`:
+// a tile no triangle touched.
+void fill_rect(Framebuffer& fb, int x0, int y0, int x1, int y1, std::uint32_t rgba, float depth);
 
 }  // namespace raster::pipeline

@@ -12,6 +12,12 @@
 // in submission order, so the image is the same for any thread count and any
 // schedule. The back end runs when a batch is full or the frame ends, so
 // per-frame memory is bounded by the batch (docs/threads.md gives the bound).
+//
+// The back end draws a tile in its worker's own tile-sized target (see
+// render_target.hpp) and stores it into the framebuffer; tiles no triangle
+// touched in the frame are filled with the background at the end. The frame
+// so writes each pixel once (plus once per further batch that draws it),
+// and never clears or copies a whole image-sized buffer.
 #include "raster/renderer.hpp"
 
 #include <algorithm>
@@ -54,8 +60,6 @@ constexpr std::size_t chunks_per_thread = 4;
 // Vertices per vertex-transform work item, and indices per validation item.
 constexpr std::size_t vertex_range = 4096;
 constexpr std::size_t index_range = 3 * 4096;
-// Block rows per clear / resolve work item (16 pixel rows).
-constexpr int block_rows_per_item = 2;
 constexpr int max_threads = 256;
 
 std::uint32_t pack_background(const glm::vec3& c, bool srgb) {
@@ -108,6 +112,11 @@ struct alignas(64) Chunk {
 struct alignas(64) WorkerState {
     FrameStats stats;
     std::size_t first_bad_index = 0;  // index validation: the first out-of-range position seen
+    RenderTarget tile;                // the tile being drawn
+};
+
+struct TileRect {
+    int x0, y0, x1, y1;
 };
 
 // What a renderer may allocate (renderer.hpp, Limits): physical memory, and
@@ -137,11 +146,12 @@ struct Renderer::Impl {
         : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&back_end), pool(threads),
           chunks(std::max(min_batch_chunks, chunks_per_thread * std::size_t(threads))),
           workers(std::size_t(threads)) {
-        target.resize(w, h);
         for (Chunk& c : chunks) {
             c.triangles.reserve(chunk_triangles);
             c.bins.resize(w, h);
         }
+        for (WorkerState& worker : workers) worker.tile.resize(tile_size, tile_size);
+        tile_drawn.resize(std::size_t(chunks[0].bins.tile_count()));
     }
 
     std::size_t batch_capacity() const { return chunks.size() * chunk_triangles; }
@@ -149,18 +159,19 @@ struct Renderer::Impl {
     void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade);
     void assemble(const DrawContext& draw);
     void flush();
-    // Runs fn(first_block_row, last_block_row) over the target's block rows.
-    template <class Fn>
-    void for_block_rows(Fn&& fn);
+    // Fills the tiles no batch of the frame has drawn with the background.
+    void fill_undrawn_tiles();
+    // Tile `index`'s pixel rectangle, clipped to the image.
+    TileRect tile_rect(int index) const;
 
     int width, height;
     Framebuffer framebuffer;
-    RenderTarget target;
     GuardBand guard;
     const Backend* backend;
     ThreadPool pool;
 
     FrameSetup frame;
+    std::uint32_t background = 0;  // packed frame.background
     glm::mat4 view_projection{1.0f};
     mutable FrameStats stats;  // the sum of workers[].stats, formed by stats()
     bool in_frame = false;
@@ -171,15 +182,21 @@ struct Renderer::Impl {
     std::vector<ClipVertex> vertices;
     std::vector<Chunk> chunks;
     std::size_t batch_triangles = 0;  // input triangles in the current batch
+    std::vector<std::uint8_t> tile_drawn;  // per tile: the framebuffer holds this frame's pixels
     std::vector<WorkerState> workers;
 };
 
-template <class Fn>
-void Renderer::Impl::for_block_rows(Fn&& fn) {
-    const int rows = target.blocks_y();
-    pool.parallel_for(items(std::size_t(rows), block_rows_per_item), [&](std::size_t i, int) {
-        const int first = int(i) * block_rows_per_item;
-        fn(first, std::min(rows, first + block_rows_per_item));
+TileRect Renderer::Impl::tile_rect(int index) const {
+    const int tiles_x = chunks[0].bins.tiles_x();
+    const int x = index % tiles_x * tile_size, y = index / tiles_x * tile_size;
+    return {x, y, std::min(width, x + tile_size), std::min(height, y + tile_size)};
+}
+
+void Renderer::Impl::fill_undrawn_tiles() {
+    pool.parallel_for(tile_drawn.size(), [&](std::size_t tile, int) {
+        if (tile_drawn[tile]) return;
+        const TileRect r = tile_rect(int(tile));
+        fill_rect(framebuffer, r.x0, r.y0, r.x1, r.y1, background, 1.0f);
     });
 }
 
@@ -245,20 +262,26 @@ void Renderer::Impl::flush() {
     const std::size_t used = items(batch_triangles, chunk_triangles);
     pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(chunks[c].triangles); });
 
-    const Bins& grid = chunks[0].bins;
-    pool.parallel_for(std::size_t(grid.tile_count()), [&](std::size_t tile, int worker) {
-        const int tx = int(tile) % grid.tiles_x(), ty = int(tile) / grid.tiles_x();
-        TileWork work{tx * tile_size, ty * tile_size,
-                      std::min(width, (tx + 1) * tile_size), std::min(height, (ty + 1) * tile_size),
-                      width, height, {}, nullptr, draws.data(), &target};
-        std::uint64_t shaded = 0;
-        for (std::size_t c = 0; c < used; ++c) {
+    pool.parallel_for(tile_drawn.size(), [&](std::size_t tile, int worker) {
+        std::size_t c = 0;
+        while (c < used && chunks[c].bins.tile(int(tile)).empty()) ++c;
+        if (c == used) return;
+        WorkerState& state = workers[std::size_t(worker)];
+        const TileRect r = tile_rect(int(tile));
+        state.tile.place(r.x0, r.y0);
+        if (tile_drawn[tile])
+            state.tile.load(framebuffer);
+        else
+            state.tile.clear(background, 1.0f);
+        TileWork work{r.x0, r.y0, r.x1, r.y1, width, height, {}, nullptr, draws.data(), &state.tile};
+        for (; c < used; ++c) {
             work.triangles = chunks[c].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
             work.setup = chunks[c].triangles.data();
-            shaded += backend->rasterize_tile(work);
+            state.stats.pixels_shaded += backend->rasterize_tile(work);
         }
-        workers[std::size_t(worker)].stats.pixels_shaded += shaded;
+        state.tile.store(framebuffer);
+        tile_drawn[tile] = 1;
     });
     for (std::size_t c = 0; c < used; ++c) chunks[c].triangles.clear();
     batch_triangles = 0;
@@ -285,14 +308,15 @@ Renderer::Renderer(int width, int height, const RendererConfig& config) {
 std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
     const auto ceil_div = [](std::int64_t a, std::int64_t b) { return std::uint64_t((a + b - 1) / b); };
     const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
-    const std::uint64_t blocks = ceil_div(width, block_size) * ceil_div(height, block_size);
     const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
     const std::uint64_t chunks = std::max(min_batch_chunks, chunks_per_thread * std::size_t(thread_count(threads)));
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
     // Per chunk: its reserved set-up triangles and its bins' tile offsets and
     // cursors (bins.hpp); the tile entries grow with use and are not counted.
     const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t);
-    return pixels * pixel_bytes + blocks * block_pixels * pixel_bytes + chunks * chunk_bytes;
+    // Per thread: its tile target.
+    const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
+    return pixels * pixel_bytes + tiles + chunks * chunk_bytes + std::uint64_t(thread_count(threads)) * thread_bytes;
 }
 
 Renderer::~Renderer() = default;
@@ -309,8 +333,8 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     for (Chunk& c : r.chunks) c.triangles.clear();
     r.batch_triangles = 0;
     for (WorkerState& w : r.workers) w.stats = {};
-    const std::uint32_t background = pack_background(setup.background, setup.options.srgb);
-    r.for_block_rows([&](int first, int last) { r.target.clear(background, 1.0f, first, last); });
+    r.background = pack_background(setup.background, setup.options.srgb);
+    std::fill(r.tile_drawn.begin(), r.tile_drawn.end(), std::uint8_t{0});
     r.in_frame = true;
 }
 
@@ -345,7 +369,7 @@ void Renderer::end_frame() {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::end_frame: called without begin_frame()");
     r.flush();
-    r.for_block_rows([&](int first, int last) { r.target.resolve(r.framebuffer, first, last); });
+    r.fill_undrawn_tiles();
     r.in_frame = false;
 }
 

@@ -24,7 +24,7 @@
 //   Triangles with non-finite coordinates are dropped.
 // - Limits checked before any work: a draw takes at most max_draw_vertices
 //   positions and max_draw_triangles triangles; a renderer needs
-//   Renderer::memory_needed(width, height) bytes (16 per pixel, 4 GiB at
+//   Renderer::memory_needed(width, height) bytes (8 per pixel, 2 GiB at
 //   16384 x 16384, plus about 7 MiB) and refuses (raster::Error) an image
 //   needing more than the machine's physical memory or the process's
 //   address-space limit (RLIMIT_AS), instead of failing or being killed later.
