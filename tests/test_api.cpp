@@ -87,6 +87,38 @@ TEST_SUITE("api") {
         }
     }
 
+    TEST_CASE("a reused renderer's frames equal a fresh renderer's, whatever the frames before") {
+        // The background fill skips tiles that already hold the background
+        // (renderer.cpp): a frame must not see pixels of an earlier frame
+        // whether it draws over them, leaves them, or changes the background.
+        // 200 x 130: tiles of 64 leave partial tiles on the right and bottom.
+        const raster::Mesh triangle = one_triangle(2);
+        struct Frame {
+            bool draw;
+            glm::vec3 background;
+        };
+        const Frame frames[] = {{false, {0, 0, 0}}, {true, {0.2f, 0.3f, 0.4f}}, {false, {0.2f, 0.3f, 0.4f}},
+                                {false, {0.2f, 0.3f, 0.4f}}, {true, {0.2f, 0.3f, 0.4f}}, {false, {1, 0, 0}},
+                                {true, {1, 0, 0}},          {true, {0, 0, 0}}};
+        const auto render = [&](raster::Renderer& renderer, const Frame& f) {
+            raster::FrameSetup setup;
+            setup.camera.eye = {0.0f, 0.0f, 1.5f};
+            setup.lights = ambient;
+            setup.background = f.background;
+            renderer.begin_frame(setup);
+            if (f.draw) renderer.draw(triangle, {}, glm::mat4(1.0f));
+            renderer.end_frame();
+        };
+        raster::Renderer reused(200, 130);
+        for (const Frame& f : frames) {
+            render(reused, f);
+            raster::Renderer fresh(200, 130);
+            render(fresh, f);
+            CAPTURE(f.draw);
+            CHECK(same_pixels(reused.framebuffer(), fresh.framebuffer()));
+        }
+    }
+
     TEST_CASE("draw and end_frame outside a frame throw") {
         raster::Renderer renderer(8, 8);
         CHECK(error_of([&] { renderer.draw(one_triangle(2), {}, glm::mat4(1.0f)); }) ==

@@ -17,7 +17,10 @@
 // render_target.hpp) and stores it into the framebuffer; tiles no triangle
 // touched in the frame are filled with the background at the end. The frame
 // so writes each pixel once (plus once per further batch that draws it),
-// and never clears or copies a whole image-sized buffer.
+// and never clears or copies a whole image-sized buffer. A tile that already
+// holds nothing but this background (it was filled, and not drawn since) is
+// not written again: only the renderer writes its framebuffer, so the fill
+// would store the bytes that are there.
 #include "raster/renderer.hpp"
 
 #include <algorithm>
@@ -152,6 +155,7 @@ struct Renderer::Impl {
         }
         for (WorkerState& worker : workers) worker.tile.resize(tile_size, tile_size);
         tile_drawn.resize(std::size_t(chunks[0].bins.tile_count()));
+        tile_filled.assign(tile_drawn.size(), 1);
     }
 
     std::size_t batch_capacity() const { return chunks.size() * chunk_triangles; }
@@ -183,6 +187,10 @@ struct Renderer::Impl {
     std::vector<Chunk> chunks;
     std::size_t batch_triangles = 0;  // input triangles in the current batch
     std::vector<std::uint8_t> tile_drawn;  // per tile: the framebuffer holds this frame's pixels
+    // Per tile: the framebuffer's pixels there are all `filled_background`
+    // with depth 1 (a new framebuffer is color 0, depth 1).
+    std::vector<std::uint8_t> tile_filled;
+    std::uint32_t filled_background = 0;
     std::vector<WorkerState> workers;
 };
 
@@ -194,10 +202,12 @@ TileRect Renderer::Impl::tile_rect(int index) const {
 
 void Renderer::Impl::fill_undrawn_tiles() {
     pool.parallel_for(tile_drawn.size(), [&](std::size_t tile, int) {
-        if (tile_drawn[tile]) return;
+        if (tile_drawn[tile] || (tile_filled[tile] && filled_background == background)) return;
         const TileRect r = tile_rect(int(tile));
         fill_rect(framebuffer, r.x0, r.y0, r.x1, r.y1, background, 1.0f);
+        tile_filled[tile] = 1;
     });
+    filled_background = background;
 }
 
 void Renderer::Impl::check_indices(const Mesh& mesh) {
@@ -282,6 +292,7 @@ void Renderer::Impl::flush() {
         }
         state.tile.store(framebuffer);
         tile_drawn[tile] = 1;
+        tile_filled[tile] = 0;
     });
     for (std::size_t c = 0; c < used; ++c) chunks[c].triangles.clear();
     batch_triangles = 0;
