@@ -21,9 +21,9 @@ add_library(raster
 add_library(Raster::raster ALIAS raster)
 # The public headers use C++20 (std::span).
 target_compile_features(raster PUBLIC cxx_std_20)
-target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCLUDE_DIR})
+target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Only glm is part of the interface (the public headers use its types).
-# nlohmann_json, stb and our own helpers are header-only and compiled into the
+# nlohmann_json and our own helpers are header-only and compiled into the
 # library; BUILD_INTERFACE keeps them out of the installed target, where a
 # static library would otherwise list them as $<LINK_ONLY:...> dependencies.
 target_link_libraries(raster
