@@ -87,6 +87,31 @@ TEST_SUITE("api") {
         }
     }
 
+    TEST_CASE("Framebuffer is a value: copies are independent, moves leave an empty one") {
+        // 600 x 500: 2.4 MB, past the size that takes huge-page-aligned storage.
+        for (const auto& [w, h] : {std::pair{3, 2}, std::pair{600, 500}}) {
+            CAPTURE(w);
+            raster::Framebuffer a(w, h);
+            a.clear(0x11223344u, 0.25f);
+            a.color()[w * h - 1] = 7u;
+            raster::Framebuffer b = a;
+            CHECK(same_pixels(a, b));
+            b.color()[0] = 9u;
+            CHECK(a.color()[0] == 0x11223344u);
+            CHECK(a.depth()[w * h - 1] == 0.25f);
+            raster::Framebuffer c = std::move(b);
+            CHECK(b.width() == 0);
+            CHECK(b.color() == nullptr);
+            CHECK(c.pixel(0, 0) == 9u);
+            CHECK(c.pixel(w - 1, h - 1) == 7u);
+            c = a;
+            CHECK(same_pixels(c, a));
+            b = std::move(c);
+            CHECK(same_pixels(b, a));
+            CHECK(raster::Framebuffer::memory_needed(w, h) >= std::uint64_t(w) * h * 8);
+        }
+    }
+
     TEST_CASE("a reused renderer's frames equal a fresh renderer's, whatever the frames before") {
         // The background fill skips tiles that already hold the background
         // (renderer.cpp): a frame must not see pixels of an earlier frame

@@ -1,7 +1,13 @@
 #include "raster/framebuffer.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <new>
 #include <string>
+#include <utility>
+
+#include <sys/mman.h>
 
 #include "raster/error.hpp"
 
@@ -9,23 +15,85 @@ namespace raster {
 
 namespace {
 
-// Checked before the vectors are sized: a negative int would become a huge
-// size_t and fail as std::length_error, outside the error model (error.hpp).
+// Checked before sizing the block: a negative int would become a huge
+// size_t and fail as std::bad_alloc, outside the error model (error.hpp).
 int checked_side(int side, const char* name) {
     if (side < 0) throw Error("Framebuffer: " + std::string(name) + " is " + std::to_string(side) + ", expected >= 0");
     return side;
 }
 
+// A block of 2 MiB or more is placed on 2 MiB boundaries and offered to the
+// kernel as transparent huge pages (madvise; where THP is off the hint is
+// ignored). A fresh 4 KiB page costs a fault on first touch, and on the
+// virtual machines this was measured on 512 faults cost about 10 ms, longer
+// than drawing a 512x512 frame; one 2 MiB page costs one fault.
+constexpr std::size_t huge_page = std::size_t(2) << 20;
+
+std::size_t plane_bytes(int width, int height) { return std::size_t(width) * std::size_t(height) * 4; }
+
+std::size_t block_bytes(std::size_t pixels_bytes) {
+    if (pixels_bytes < huge_page) return pixels_bytes;
+    return (pixels_bytes + huge_page - 1) / huge_page * huge_page + huge_page;
+}
+
 }  // namespace
 
+std::uint64_t Framebuffer::memory_needed(int width, int height) {
+    return block_bytes(2 * plane_bytes(width, height));
+}
+
+void Framebuffer::allocate() {
+    const std::size_t plane = plane_bytes(width_, height_);
+    if (plane == 0) return;
+    const std::size_t bytes = block_bytes(2 * plane);
+    block_ = std::malloc(bytes);
+    if (block_ == nullptr) throw std::bad_alloc();
+    auto* pixels = static_cast<unsigned char*>(block_);
+    if (bytes != 2 * plane) {
+        const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(pixels);
+        pixels += (huge_page - at % huge_page) % huge_page;
+        ::madvise(pixels, bytes - huge_page, MADV_HUGEPAGE);
+    }
+    // malloc'd storage holds the uint32 and float arrays implicitly (C++20
+    // implicit object creation), the depth plane right after the color plane.
+    color_ = reinterpret_cast<std::uint32_t*>(pixels);
+    depth_ = reinterpret_cast<float*>(pixels + plane);
+}
+
 Framebuffer::Framebuffer(int width, int height)
-    : width_(checked_side(width, "width")), height_(checked_side(height, "height")),
-      color_(std::size_t(width) * height, 0u),
-      depth_(std::size_t(width) * height, 1.0f) {}
+    : width_(checked_side(width, "width")), height_(checked_side(height, "height")) {
+    allocate();
+    clear(0u, 1.0f);
+}
+
+Framebuffer::Framebuffer(const Framebuffer& other) : width_(other.width_), height_(other.height_) {
+    allocate();
+    const std::size_t plane = plane_bytes(width_, height_);
+    if (plane == 0) return;
+    std::memcpy(color_, other.color_, plane);
+    std::memcpy(depth_, other.depth_, plane);
+}
+
+Framebuffer::Framebuffer(Framebuffer&& other) noexcept
+    : width_(std::exchange(other.width_, 0)), height_(std::exchange(other.height_, 0)),
+      block_(std::exchange(other.block_, nullptr)), color_(std::exchange(other.color_, nullptr)),
+      depth_(std::exchange(other.depth_, nullptr)) {}
+
+Framebuffer& Framebuffer::operator=(Framebuffer other) noexcept {
+    std::swap(width_, other.width_);
+    std::swap(height_, other.height_);
+    std::swap(block_, other.block_);
+    std::swap(color_, other.color_);
+    std::swap(depth_, other.depth_);
+    return *this;
+}
+
+Framebuffer::~Framebuffer() { std::free(block_); }
 
 void Framebuffer::clear(std::uint32_t rgba, float depth) {
-    std::fill(color_.begin(), color_.end(), rgba);
-    std::fill(depth_.begin(), depth_.end(), depth);
+    const std::size_t n = std::size_t(width_) * std::size_t(height_);
+    std::fill_n(color_, n, rgba);
+    std::fill_n(depth_, n, depth);
 }
 
 }  // namespace raster

@@ -318,16 +318,16 @@ Renderer::Renderer(int width, int height, const RendererConfig& config) {
 
 std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
     const auto ceil_div = [](std::int64_t a, std::int64_t b) { return std::uint64_t((a + b - 1) / b); };
-    const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
     const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
     const std::uint64_t chunks = std::max(min_batch_chunks, chunks_per_thread * std::size_t(thread_count(threads)));
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
     // Per chunk: its reserved set-up triangles and its bins' tile offsets and
     // cursors (bins.hpp); the tile entries grow with use and are not counted.
     const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t);
-    // Per thread: its tile target.
+    // Per thread: its tile target. Per tile: two state bytes.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
-    return pixels * pixel_bytes + tiles + chunks * chunk_bytes + std::uint64_t(thread_count(threads)) * thread_bytes;
+    return Framebuffer::memory_needed(width, height) + 2 * tiles + chunks * chunk_bytes +
+           std::uint64_t(thread_count(threads)) * thread_bytes;
 }
 
 Renderer::~Renderer() = default;

@@ -4,7 +4,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include "raster/export.hpp"
 
@@ -19,6 +18,14 @@ public:
     // Color 0 (transparent black), depth 1. Throws raster::Error if width or
     // height is negative.
     Framebuffer(int width, int height);
+    Framebuffer(const Framebuffer& other);
+    Framebuffer(Framebuffer&& other) noexcept;
+    Framebuffer& operator=(Framebuffer other) noexcept;
+    ~Framebuffer();
+
+    // The bytes a width x height framebuffer allocates (8 a pixel, rounded
+    // up to whole 2 MiB pages plus one for alignment when 2 MiB or more).
+    static std::uint64_t memory_needed(int width, int height);
 
     // In pixels.
     int width() const { return width_; }
@@ -29,12 +36,12 @@ public:
     // (bytes R, G, B, A in memory on a little-endian machine). The renderer
     // writes A = 255 and R, G, B as 8-bit values, sRGB-encoded when
     // RenderOptions::srgb, linear otherwise.
-    const std::uint32_t* color() const { return color_.data(); }
-    std::uint32_t* color() { return color_.data(); }
+    const std::uint32_t* color() const { return color_; }
+    std::uint32_t* color() { return color_; }
     // width() * height() window-space depths in [0, 1] in the same order:
     // 0 at the near plane, 1 at the far plane and where nothing was drawn.
-    const float* depth() const { return depth_.data(); }
-    float* depth() { return depth_.data(); }
+    const float* depth() const { return depth_; }
+    float* depth() { return depth_; }
 
     // The packed color of pixel (x, y). Precondition (not checked):
     // 0 <= x < width(), 0 <= y < height().
@@ -44,10 +51,14 @@ public:
     void clear(std::uint32_t rgba, float depth = 1.0f);
 
 private:
+    void allocate();  // for width_ x height_, contents unset
+
     int width_ = 0;
     int height_ = 0;
-    std::vector<std::uint32_t> color_;
-    std::vector<float> depth_;
+    // One block holds both planes, color then depth (framebuffer.cpp).
+    void* block_ = nullptr;
+    std::uint32_t* color_ = nullptr;
+    float* depth_ = nullptr;
 };
 
 }  // namespace raster
