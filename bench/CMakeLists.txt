@@ -1,8 +1,8 @@
 # Google Benchmark: shading and rasterization throughput of each backend and
-# whole frames of the test scenes (README, "Performance").
+# whole frames of the test scenes, PNG writing (README, "Performance").
 find_package(benchmark REQUIRED)
 
-add_executable(raster_bench main.cpp backend_bench.cpp frame_bench.cpp)
+add_executable(raster_bench main.cpp backend_bench.cpp frame_bench.cpp png_bench.cpp)
 # pipeline_test_util.hpp (window-space vertices) is shared with the tests.
 target_include_directories(raster_bench PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(raster_bench PRIVATE raster raster_math raster_build_flags benchmark::benchmark)

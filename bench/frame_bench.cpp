@@ -1,4 +1,4 @@
-// Whole frames (clear, every draw, resolve) of each test scene and the demo
+// Whole frames (begin_frame, every draw, end_frame) of each test scene and the demo
 // scene at 1920x1080, one thread, per ISA. Times are the benchmark thread's
 // CPU time, steadier than wall time on a shared machine; a multi-threaded
 // renderer would need UseRealTime().

@@ -10,11 +10,14 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <doctest/doctest.h>
+
 #include <stb/stb_image.h>
 #include <sys/resource.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
@@ -81,6 +84,35 @@ TEST_CASE("write_png writes a PNG that reads back pixel for pixel") {
     CHECK(std::equal(read, read + 37 * 11 * 4, reinterpret_cast<const unsigned char*>(fb.color())));
     stbi_image_free(read);
     CHECK(folder.names() == "out.png ");
+}
+
+TEST_CASE("write_png of a large image (deflated in parts on several threads) reads back pixel for pixel") {
+    // 1.2 MiB of rows: parts of at least 256 KiB, one per core (png.cpp).
+    ScratchFolder folder;
+    const raster::Framebuffer fb = noise(640, 480);
+    const fs::path file = folder.path / "large.png";
+    raster::write_png(fb, file);
+    int w = 0, h = 0, channels = 0;
+    unsigned char* read = stbi_load(file.c_str(), &w, &h, &channels, 4);
+    REQUIRE(read != nullptr);
+    CHECK(w == 640);
+    CHECK(h == 480);
+    CHECK(std::equal(read, read + 640 * 480 * 4, reinterpret_cast<const unsigned char*>(fb.color())));
+    stbi_image_free(read);
+    // stb_image does not check the zlib stream's Adler-32 (combined from the
+    // parts'); zlib does.
+    const std::string png = contents(file);
+    std::string stream;
+    for (std::size_t at = 8; at + 12 <= png.size();) {
+        const auto byte = [&](std::size_t i) { return std::uint32_t(static_cast<unsigned char>(png[i])); };
+        const std::uint32_t length = byte(at) << 24 | byte(at + 1) << 16 | byte(at + 2) << 8 | byte(at + 3);
+        if (png.compare(at + 4, 4, "IDAT") == 0) stream += png.substr(at + 8, length);
+        at += 12 + length;
+    }
+    std::vector<unsigned char> rows(480 * (640 * 4 + 1));
+    uLongf size = uLongf(rows.size());
+    CHECK(uncompress(rows.data(), &size, reinterpret_cast<const Bytef*>(stream.data()), uLong(stream.size())) == Z_OK);
+    CHECK(size == rows.size());
 }
 
 TEST_CASE("write_png into a missing folder is a clear error and writes nothing") {

@@ -1,14 +1,16 @@
 // PNG output (ISO/IEC 15948): the signature, IHDR, the filtered rows as one
-// zlib stream cut into IDAT chunks, IEND. Encoded row by row straight into
-// the file, so writing holds one row and one chunk (256 KiB) in memory, not
-// copies of the image: a fresh buffer costs a page fault per 4 KiB, which
-// made stb_image_write's in-memory encoder (filtered image, deflate output,
-// PNG buffer) most of a small render's process time. The bytes go through a
+// zlib stream in IDAT chunks, IEND. Rows are filtered one at a time into a
+// row buffer and deflated; only the compressed data is held (a few percent
+// to a fifth of the pixels, for renders), not copies of the image: a fresh
+// buffer costs a page fault per 4 KiB, which made stb_image_write's in-memory
+// encoder (filtered image, deflate output, PNG buffer) with its filter
+// search most of a small render's process time. The bytes go through a
 // std::FILE we own so that every failed write, flush and close is seen (a
 // full disk shows up at any of them), into a temporary file renamed over
 // `file` only once complete (image_io.hpp).
 #include "raster/image_io.hpp"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
@@ -18,7 +20,9 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <new>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -30,7 +34,7 @@
 namespace raster {
 namespace {
 
-constexpr std::size_t chunk_bytes = 256 * 1024;  // IDAT payload
+constexpr std::size_t chunk_bytes = 256 * 1024;  // deflate output grows by this much
 
 class PngStream {
 public:
@@ -64,50 +68,110 @@ private:
     int error_ = 0;  // errno of the first failed write
 };
 
-// The zlib stream of the filtered rows, as IDAT chunks. Every row uses
-// filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2),
-// which flattens the background and smooth shading to runs of zeros that
-// deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
-// 512x512 bunny: 141 KB against 135 KB for stb's per-row choice among the
-// five filters, in a third of the time. Returns false if zlib fails (memory).
-bool write_image_data(PngStream& out, const Framebuffer& fb) {
+// Filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2) for
+// every row: it flattens the background and smooth shading to runs of zeros
+// that deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
+// 512x512 bunny: 141 KB against 135 KB for stb_image_write's per-row choice
+// among the five filters, in a third of the time.
+void filter_row(const Framebuffer& fb, int y, std::vector<unsigned char>& row) {
     const std::size_t row_bytes = std::size_t(fb.width()) * 4;
-    const auto* pixels = reinterpret_cast<const unsigned char*>(fb.color());
-    std::vector<unsigned char> row(row_bytes + 1);
-    std::vector<unsigned char> chunk(chunk_bytes);
+    const auto* line = reinterpret_cast<const unsigned char*>(fb.color()) + std::size_t(y) * row_bytes;
+    row[0] = 2;
+    if (y == 0) {
+        std::memcpy(row.data() + 1, line, row_bytes);  // above the first row is zero
+        return;
+    }
+    const unsigned char* above = line - row_bytes;
+    for (std::size_t i = 0; i < row_bytes; ++i) row[i + 1] = static_cast<unsigned char>(line[i] - above[i]);
+}
+
+// Rows [first, last) of the image data, deflated on their own.
+struct Part {
+    int first = 0, last = 0;
+    std::vector<unsigned char> deflated;  // raw deflate blocks
+    uLong adler = 1;                      // Adler-32 of the filtered rows
+    bool ok = false;
+};
+
+// Compresses a part as raw deflate (no zlib header or trailer) ending on a
+// byte boundary: with Z_SYNC_FLUSH the stream goes on in the next part's
+// blocks, and the last part ends with the final block (Z_FINISH). Each part
+// starts with an empty window, so parts compress a little worse than one
+// stream; they are large (a quarter megabyte of rows or more).
+void deflate_part(const Framebuffer& fb, bool final, Part& part) try {
+    std::vector<unsigned char> row(std::size_t(fb.width()) * 4 + 1);
     z_stream z{};
-    if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK) return false;
-    z.next_out = chunk.data();
-    z.avail_out = uInt(chunk.size());
-    bool ok = true;
+    if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return;
+    part.ok = true;
     const auto drain = [&](int flush) {
-        for (;;) {
+        do {
+            if (z.avail_out == 0) {
+                const std::size_t used = part.deflated.size();
+                part.deflated.resize(used + chunk_bytes);
+                z.next_out = part.deflated.data() + used;
+                z.avail_out = uInt(chunk_bytes);
+            }
             const int status = deflate(&z, flush);
             if (status == Z_STREAM_ERROR) return false;
-            if (z.avail_out == 0 || status == Z_STREAM_END) {
-                out.chunk("IDAT", chunk.data(), chunk.size() - z.avail_out);
-                z.next_out = chunk.data();
-                z.avail_out = uInt(chunk.size());
-            }
-            if (status == Z_STREAM_END || (flush == Z_NO_FLUSH && z.avail_in == 0)) return true;
-        }
+            if (status == Z_STREAM_END) return true;
+        } while (z.avail_out == 0 || z.avail_in > 0);
+        return flush == Z_NO_FLUSH || flush == Z_SYNC_FLUSH;
     };
-    row[0] = 2;  // Up
-    for (int y = 0; y < fb.height() && ok; ++y) {
-        const unsigned char* line = pixels + std::size_t(y) * row_bytes;
-        if (y == 0) {
-            std::memcpy(row.data() + 1, line, row_bytes);  // above the first row is zero
-        } else {
-            const unsigned char* above = line - row_bytes;
-            for (std::size_t i = 0; i < row_bytes; ++i) row[i + 1] = static_cast<unsigned char>(line[i] - above[i]);
-        }
+    for (int y = part.first; y < part.last && part.ok; ++y) {
+        filter_row(fb, y, row);
+        part.adler = adler32(part.adler, row.data(), uInt(row.size()));
         z.next_in = row.data();
         z.avail_in = uInt(row.size());
-        ok = drain(Z_NO_FLUSH);
+        part.ok = drain(Z_NO_FLUSH);
     }
-    ok = ok && drain(Z_FINISH);
+    part.ok = part.ok && drain(final ? Z_FINISH : Z_SYNC_FLUSH);
+    part.deflated.resize(part.deflated.size() - z.avail_out);
     deflateEnd(&z);
-    return ok;
+} catch (const std::bad_alloc&) {
+    part.ok = false;
+}
+
+// The zlib stream (RFC 1950) of the filtered rows as IDAT chunks, its parts
+// deflated on up to one thread per core (a 1080p image is 8 MiB of rows,
+// 25 ms for one core to deflate) and joined: header, each part's blocks, the
+// Adler-32 of the whole combined from the parts'. Returns false if zlib or
+// an allocation fails.
+bool write_image_data(PngStream& out, const Framebuffer& fb) {
+    const std::uint64_t bytes = std::uint64_t(fb.height()) * (std::uint64_t(fb.width()) * 4 + 1);
+    constexpr std::uint64_t min_part_bytes = 256 * 1024;
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const int count = int(std::clamp<std::uint64_t>(bytes / min_part_bytes, 1, std::min(cores, 8u)));
+    std::vector<Part> parts(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+        parts[std::size_t(i)].first = int(std::int64_t(fb.height()) * i / count);
+        parts[std::size_t(i)].last = int(std::int64_t(fb.height()) * (i + 1) / count);
+    }
+    std::vector<std::thread> helpers;
+    try {
+        for (int i = 1; i < count; ++i)
+            helpers.emplace_back(deflate_part, std::cref(fb), i == count - 1, std::ref(parts[std::size_t(i)]));
+    } catch (const std::system_error&) {
+        // No thread to be had: the caller deflates the rest below.
+    }
+    deflate_part(fb, count == 1, parts[0]);
+    for (std::thread& t : helpers) t.join();
+    for (std::size_t i = helpers.size() + 1; i < parts.size(); ++i) deflate_part(fb, i + 1 == parts.size(), parts[i]);
+
+    uLong adler = parts[0].adler;
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+        const std::uint64_t length = std::uint64_t(parts[i].last - parts[i].first) * (std::uint64_t(fb.width()) * 4 + 1);
+        adler = adler32_combine(adler, parts[i].adler, z_off_t(length));
+    }
+    for (const Part& part : parts)
+        if (!part.ok) return false;
+    // CMF 0x78: deflate, 32 KiB window; FLG 0x01: fastest level, no
+    // dictionary, and CMF * 256 + FLG a multiple of 31.
+    static constexpr unsigned char zlib_header[] = {0x78, 0x01};
+    out.chunk("IDAT", zlib_header, sizeof zlib_header);
+    for (const Part& part : parts) out.chunk("IDAT", part.deflated.data(), part.deflated.size());
+    const std::array<unsigned char, 4> trailer = PngStream::big_endian(std::uint32_t(adler));
+    out.chunk("IDAT", trailer.data(), trailer.size());
+    return true;
 }
 
 }  // namespace
