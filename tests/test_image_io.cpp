@@ -71,36 +71,20 @@ std::string error_of(const raster::Framebuffer& fb, const fs::path& file) {
 
 }  // namespace
 
-TEST_CASE("write_png writes a PNG that reads back pixel for pixel") {
-    ScratchFolder folder;
-    const raster::Framebuffer fb = noise(37, 11);
-    const fs::path file = folder.path / "out.png";
-    raster::write_png(fb, file);
-    int w = 0, h = 0, channels = 0;
-    unsigned char* read = stbi_load(file.c_str(), &w, &h, &channels, 4);
-    REQUIRE(read != nullptr);
-    CHECK(w == 37);
-    CHECK(h == 11);
-    CHECK(std::equal(read, read + 37 * 11 * 4, reinterpret_cast<const unsigned char*>(fb.color())));
-    stbi_image_free(read);
-    CHECK(folder.names() == "out.png ");
-}
+namespace {
 
-TEST_CASE("write_png of a large image (deflated in parts on several threads) reads back pixel for pixel") {
-    // 1.2 MiB of rows: parts of at least 256 KiB, one per core (png.cpp).
-    ScratchFolder folder;
-    const raster::Framebuffer fb = noise(640, 480);
-    const fs::path file = folder.path / "large.png";
+// Writes `fb` as a PNG and checks it: stb_image reads back the same pixels,
+// and zlib, which (unlike stb_image) checks the stream's Adler-32, inflates
+// the IDAT data to the filtered rows' size.
+void check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
     raster::write_png(fb, file);
     int w = 0, h = 0, channels = 0;
     unsigned char* read = stbi_load(file.c_str(), &w, &h, &channels, 4);
     REQUIRE(read != nullptr);
-    CHECK(w == 640);
-    CHECK(h == 480);
-    CHECK(std::equal(read, read + 640 * 480 * 4, reinterpret_cast<const unsigned char*>(fb.color())));
+    CHECK(w == fb.width());
+    CHECK(h == fb.height());
+    CHECK(std::equal(read, read + std::size_t(w) * h * 4, reinterpret_cast<const unsigned char*>(fb.color())));
     stbi_image_free(read);
-    // stb_image does not check the zlib stream's Adler-32 (combined from the
-    // parts'); zlib does.
     const std::string png = contents(file);
     std::string stream;
     for (std::size_t at = 8; at + 12 <= png.size();) {
@@ -109,10 +93,24 @@ TEST_CASE("write_png of a large image (deflated in parts on several threads) rea
         if (png.compare(at + 4, 4, "IDAT") == 0) stream += png.substr(at + 8, length);
         at += 12 + length;
     }
-    std::vector<unsigned char> rows(480 * (640 * 4 + 1));
+    std::vector<unsigned char> rows(std::size_t(fb.height()) * (std::size_t(fb.width()) * 4 + 1));
     uLongf size = uLongf(rows.size());
     CHECK(uncompress(rows.data(), &size, reinterpret_cast<const Bytef*>(stream.data()), uLong(stream.size())) == Z_OK);
     CHECK(size == rows.size());
+}
+
+}  // namespace
+
+TEST_CASE("write_png writes a PNG that reads back pixel for pixel") {
+    ScratchFolder folder;
+    check_round_trip(noise(37, 11), folder.path / "out.png");
+    CHECK(folder.names() == "out.png ");
+}
+
+TEST_CASE("write_png of a large image (deflated in parts on several threads) reads back pixel for pixel") {
+    // 1.2 MiB of rows: parts of at least 256 KiB, one per core (png.cpp).
+    ScratchFolder folder;
+    check_round_trip(noise(640, 480), folder.path / "large.png");
 }
 
 TEST_CASE("write_png into a missing folder is a clear error and writes nothing") {
