@@ -73,9 +73,10 @@ std::string error_of(const raster::Framebuffer& fb, const fs::path& file) {
 
 namespace {
 
-// Writes `fb` as a PNG and checks it: stb_image reads back the same pixels,
-// and zlib, which (unlike stb_image) checks the stream's Adler-32, inflates
-// the IDAT data to the filtered rows' size.
+// Writes `fb` as a PNG and checks it: RGB if every pixel is opaque, else
+// RGBA; stb_image reads back the same pixels; and zlib, which (unlike
+// stb_image) checks the stream's Adler-32, inflates the IDAT data to the
+// filtered rows' size.
 void check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
     raster::write_png(fb, file);
     int w = 0, h = 0, channels = 0;
@@ -86,6 +87,11 @@ void check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
     CHECK(std::equal(read, read + std::size_t(w) * h * 4, reinterpret_cast<const unsigned char*>(fb.color())));
     stbi_image_free(read);
     const std::string png = contents(file);
+    const bool opaque = std::all_of(fb.color(), fb.color() + std::size_t(fb.width()) * fb.height(),
+                                    [](std::uint32_t p) { return p >> 24 == 0xff; });
+    REQUIRE(png.size() > 25);
+    CHECK(int(png[25]) == (opaque ? 2 : 6));  // IHDR's color type
+    const std::size_t png_channels = opaque ? 3 : 4;
     std::string stream;
     for (std::size_t at = 8; at + 12 <= png.size();) {
         const auto byte = [&](std::size_t i) { return std::uint32_t(static_cast<unsigned char>(png[i])); };
@@ -93,7 +99,7 @@ void check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
         if (png.compare(at + 4, 4, "IDAT") == 0) stream += png.substr(at + 8, length);
         at += 12 + length;
     }
-    std::vector<unsigned char> rows(std::size_t(fb.height()) * (std::size_t(fb.width()) * 4 + 1));
+    std::vector<unsigned char> rows(std::size_t(fb.height()) * (std::size_t(fb.width()) * png_channels + 1));
     uLongf size = uLongf(rows.size());
     CHECK(uncompress(rows.data(), &size, reinterpret_cast<const Bytef*>(stream.data()), uLong(stream.size())) == Z_OK);
     CHECK(size == rows.size());
@@ -105,6 +111,9 @@ TEST_CASE("write_png writes a PNG that reads back pixel for pixel") {
     ScratchFolder folder;
     check_round_trip(noise(37, 11), folder.path / "out.png");
     CHECK(folder.names() == "out.png ");
+    raster::Framebuffer translucent = noise(37, 11);
+    translucent.color()[5] &= 0x7fffffffu;
+    check_round_trip(translucent, folder.path / "translucent.png");
 }
 
 TEST_CASE("write_png of a large image (deflated in parts on several threads) reads back pixel for pixel") {

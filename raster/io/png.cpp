@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <bit>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
@@ -68,21 +67,48 @@ private:
     int error_ = 0;  // errno of the first failed write
 };
 
+// The image as PNG rows: RGB (color type 2) when every pixel is opaque, as
+// a render's are, else RGBA (type 6). Dropping a constant alpha byte is a
+// quarter less data to filter and deflate, which is most of writing a file.
+struct Image {
+    const Framebuffer& fb;
+    int channels;  // 3 or 4
+
+    explicit Image(const Framebuffer& framebuffer) : fb(framebuffer), channels(opaque(framebuffer) ? 3 : 4) {}
+
+    static bool opaque(const Framebuffer& fb) {
+        const std::uint32_t* p = fb.color();
+        std::uint32_t alpha = 0xff000000u;
+        for (std::size_t i = 0, n = std::size_t(fb.width()) * std::size_t(fb.height()); i < n; ++i) alpha &= p[i];
+        return alpha == 0xff000000u;
+    }
+    // A row's bytes: the filter type, then the pixels.
+    std::uint64_t row_bytes() const { return std::uint64_t(fb.width()) * std::uint64_t(channels) + 1; }
+};
+
 // Filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2) for
 // every row: it flattens the background and smooth shading to runs of zeros
 // that deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
 // 512x512 bunny: 141 KB against 135 KB for stb_image_write's per-row choice
 // among the five filters, in a third of the time.
-void filter_row(const Framebuffer& fb, int y, std::vector<unsigned char>& row) {
-    const std::size_t row_bytes = std::size_t(fb.width()) * 4;
-    const auto* line = reinterpret_cast<const unsigned char*>(fb.color()) + std::size_t(y) * row_bytes;
+void filter_row(const Image& image, int y, std::vector<unsigned char>& row) {
+    const int width = image.fb.width();
+    const std::uint32_t* line = image.fb.color() + std::size_t(y) * std::size_t(width);
     row[0] = 2;
-    if (y == 0) {
-        std::memcpy(row.data() + 1, line, row_bytes);  // above the first row is zero
+    unsigned char* out = row.data() + 1;
+    // Above the first row is zero.
+    const auto above = [&](int x) { return y == 0 ? 0u : line[x - std::ptrdiff_t(width)]; };
+    if (image.channels == 4) {
+        for (int x = 0; x < width; ++x) {
+            const std::uint32_t a = above(x), p = line[x];
+            for (int c = 0; c < 4; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
+        }
         return;
     }
-    const unsigned char* above = line - row_bytes;
-    for (std::size_t i = 0; i < row_bytes; ++i) row[i + 1] = static_cast<unsigned char>(line[i] - above[i]);
+    for (int x = 0; x < width; ++x) {
+        const std::uint32_t a = above(x), p = line[x];
+        for (int c = 0; c < 3; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
+    }
 }
 
 // Rows [first, last) of the image data, deflated on their own.
@@ -98,8 +124,8 @@ struct Part {
 // blocks, and the last part ends with the final block (Z_FINISH). Each part
 // starts with an empty window, so parts compress a little worse than one
 // stream; they are large (a quarter megabyte of rows or more).
-void deflate_part(const Framebuffer& fb, bool final, Part& part) try {
-    std::vector<unsigned char> row(std::size_t(fb.width()) * 4 + 1);
+void deflate_part(const Image& image, bool final, Part& part) try {
+    std::vector<unsigned char> row(image.row_bytes());
     z_stream z{};
     if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return;
     part.ok = true;
@@ -118,7 +144,7 @@ void deflate_part(const Framebuffer& fb, bool final, Part& part) try {
         return flush == Z_NO_FLUSH || flush == Z_SYNC_FLUSH;
     };
     for (int y = part.first; y < part.last && part.ok; ++y) {
-        filter_row(fb, y, row);
+        filter_row(image, y, row);
         part.adler = adler32(part.adler, row.data(), uInt(row.size()));
         z.next_in = row.data();
         z.avail_in = uInt(row.size());
@@ -136,30 +162,31 @@ void deflate_part(const Framebuffer& fb, bool final, Part& part) try {
 // 25 ms for one core to deflate) and joined: header, each part's blocks, the
 // Adler-32 of the whole combined from the parts'. Returns false if zlib or
 // an allocation fails.
-bool write_image_data(PngStream& out, const Framebuffer& fb) {
-    const std::uint64_t bytes = std::uint64_t(fb.height()) * (std::uint64_t(fb.width()) * 4 + 1);
+bool write_image_data(PngStream& out, const Image& image) {
+    const int height = image.fb.height();
+    const std::uint64_t bytes = std::uint64_t(height) * image.row_bytes();
     constexpr std::uint64_t min_part_bytes = 256 * 1024;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const int count = int(std::clamp<std::uint64_t>(bytes / min_part_bytes, 1, std::min(cores, 8u)));
     std::vector<Part> parts(static_cast<std::size_t>(count));
     for (int i = 0; i < count; ++i) {
-        parts[std::size_t(i)].first = int(std::int64_t(fb.height()) * i / count);
-        parts[std::size_t(i)].last = int(std::int64_t(fb.height()) * (i + 1) / count);
+        parts[std::size_t(i)].first = int(std::int64_t(height) * i / count);
+        parts[std::size_t(i)].last = int(std::int64_t(height) * (i + 1) / count);
     }
     std::vector<std::thread> helpers;
     try {
         for (int i = 1; i < count; ++i)
-            helpers.emplace_back(deflate_part, std::cref(fb), i == count - 1, std::ref(parts[std::size_t(i)]));
+            helpers.emplace_back(deflate_part, std::cref(image), i == count - 1, std::ref(parts[std::size_t(i)]));
     } catch (const std::system_error&) {
         // No thread to be had: the caller deflates the rest below.
     }
-    deflate_part(fb, count == 1, parts[0]);
+    deflate_part(image, count == 1, parts[0]);
     for (std::thread& t : helpers) t.join();
-    for (std::size_t i = helpers.size() + 1; i < parts.size(); ++i) deflate_part(fb, i + 1 == parts.size(), parts[i]);
+    for (std::size_t i = helpers.size() + 1; i < parts.size(); ++i) deflate_part(image, i + 1 == parts.size(), parts[i]);
 
     uLong adler = parts[0].adler;
     for (std::size_t i = 1; i < parts.size(); ++i) {
-        const std::uint64_t length = std::uint64_t(parts[i].last - parts[i].first) * (std::uint64_t(fb.width()) * 4 + 1);
+        const std::uint64_t length = std::uint64_t(parts[i].last - parts[i].first) * image.row_bytes();
         adler = adler32_combine(adler, parts[i].adler, z_off_t(length));
     }
     for (const Part& part : parts)
@@ -185,9 +212,6 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     if (width <= 0 || height <= 0) throw failure("the framebuffer is empty");
     // zlib takes a row (4 bytes a pixel and the filter byte) as one uInt.
     if (std::uint64_t(width) * 4 + 1 > UINT_MAX) throw failure("the image is too large");
-    // Framebuffer pixels are R | G << 8 | B << 16 | A << 24, which is the byte
-    // order R, G, B, A of a PNG pixel only on a little-endian machine.
-    static_assert(std::endian::native == std::endian::little, "write_png encodes the color buffer's bytes");
 
     // Unique within the process (counter) and across processes (pid), so that
     // concurrent writers of one file never share a temporary.
@@ -203,13 +227,14 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     PngStream out(stream);
     static constexpr unsigned char signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     out.bytes(signature, sizeof signature);
-    // Width, height, bit depth 8, color type 6 (RGBA), deflate, adaptive
-    // filtering, no interlace.
-    unsigned char header[13] = {0, 0, 0, 0, 0, 0, 0, 0, 8, 6, 0, 0, 0};
+    // Width, height, bit depth 8, color type 2 (RGB) or 6 (RGBA), deflate,
+    // adaptive filtering, no interlace.
+    const Image image(framebuffer);
+    unsigned char header[13] = {0, 0, 0, 0, 0, 0, 0, 0, 8, static_cast<unsigned char>(image.channels == 3 ? 2 : 6), 0, 0, 0};
     std::memcpy(header, PngStream::big_endian(std::uint32_t(width)).data(), 4);
     std::memcpy(header + 4, PngStream::big_endian(std::uint32_t(height)).data(), 4);
     out.chunk("IHDR", header, sizeof header);
-    const bool encoded = write_image_data(out, framebuffer);
+    const bool encoded = write_image_data(out, image);
     out.chunk("IEND", nullptr, 0);
     std::string reason;
     if (out.error() != 0) {

@@ -10,7 +10,8 @@ namespace raster {
 
 class Framebuffer;
 
-// Writes the color buffer as an 8-bit RGBA PNG (the bytes as they are, no
+// Writes the color buffer as an 8-bit PNG, RGB if every alpha is 255 (as a
+// renderer's are) and RGBA otherwise (the bytes as they are, no
 // color conversion), top row first; depth is not written. The file is written
 // to a temporary name in the same folder and renamed into place, so a failure
 // never leaves a partial file at `file` and an existing `file` is replaced
