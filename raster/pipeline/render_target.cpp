@@ -15,17 +15,22 @@ namespace {
 // them (SSE2, every x86-64): an image is larger than the caches and is not
 // read again this frame, so a normal store's read-for-ownership of each line
 // would double the memory traffic. Both kinds of store give the same bytes.
-// Stores of 16-byte-aligned groups of 4 values stream; the rest are plain.
+// A block row (8 pixels, 32 bytes) streams when it starts 16-byte aligned,
+// as every one does when the image width is a multiple of 4; the rest (the
+// image's right edge, odd widths) are plain copies.
 template <class T>
 void stream_run(T* dst, const T* src, int count) {
-    static_assert(sizeof(T) == 4);
-    int i = 0;
+    static_assert(sizeof(T) == 4 && block_size == 8);
 #if defined(__SSE2__)
-    for (; i < count && reinterpret_cast<std::uintptr_t>(dst + i) % 16 != 0; ++i) dst[i] = src[i];
-    for (; i + 4 <= count; i += 4)
-        _mm_stream_si128(reinterpret_cast<__m128i*>(dst + i), _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i)));
+    if (count == block_size && reinterpret_cast<std::uintptr_t>(dst) % 16 == 0) {
+        const auto* from = reinterpret_cast<const __m128i*>(src);
+        auto* to = reinterpret_cast<__m128i*>(dst);
+        _mm_stream_si128(to, _mm_loadu_si128(from));
+        _mm_stream_si128(to + 1, _mm_loadu_si128(from + 1));
+        return;
+    }
 #endif
-    for (; i < count; ++i) dst[i] = src[i];
+    std::copy_n(src, count, dst);
 }
 
 template <class T>
