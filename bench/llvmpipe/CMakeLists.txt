@@ -23,3 +23,5 @@ target_link_libraries(raster_llvmpipe_gl PUBLIC raster PRIVATE PkgConfig::OSMESA
 add_executable(raster_llvmpipe main.cpp)
 set_target_properties(raster_llvmpipe PROPERTIES OUTPUT_NAME raster-llvmpipe)
 target_link_libraries(raster_llvmpipe PRIVATE raster_llvmpipe_gl raster_build_flags)
+# cli/command_line.hpp: the command line shared with `raster render`.
+target_include_directories(raster_llvmpipe PRIVATE ${PROJECT_SOURCE_DIR}/cli)
