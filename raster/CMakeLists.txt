@@ -6,6 +6,7 @@ add_library(raster
   pipeline/dispatch.cpp
   pipeline/framebuffer.cpp
   pipeline/vertex.cpp
+  pipeline/project.cpp
   pipeline/clip.cpp
   pipeline/setup.cpp
   pipeline/assemble.cpp

@@ -1,7 +1,5 @@
 #include "pipeline/assemble.hpp"
 
-#include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace raster::pipeline {
@@ -14,64 +12,96 @@ glm::vec3 face_normal(const ClipVertex& a, const ClipVertex& b, const ClipVertex
     return glm::normalize(glm::cross(b.world - a.world, c.world - a.world));
 }
 
-bool finite(const glm::vec4& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+// The triangle's corners as clipping and setup see them: the transformed
+// vertices themselves, or, for a mesh without vertex normals, copies in
+// `scratch` that take the face normal (and are lit with it for Gouraud).
+TriangleSources corners(const DrawContext& d, const std::uint32_t* index, ClipVertex (&scratch)[3]) {
+    const ClipVertex& a = d.vertices[index[0]];
+    const ClipVertex& b = d.vertices[index[1]];
+    const ClipVertex& c = d.vertices[index[2]];
+    const Shading shading = d.options.shading;
+    if (!d.mesh->normals.empty() || shading == Shading::flat) return {{&a, &b, &c}};
+    const glm::vec3 n = face_normal(a, b, c);
+    scratch[0] = a;
+    scratch[1] = b;
+    scratch[2] = c;
+    for (ClipVertex& v : scratch) {
+        v.normal = n;
+        if (shading == Shading::gouraud) v.color = light_point(*d.shade, v.world, v.normal);
+    }
+    return {{&scratch[0], &scratch[1], &scratch[2]}};
 }
 
-void emit(const DrawContext& d, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
-          const glm::vec3& flat_color, std::vector<SetupTriangle>& out, FrameStats& stats) {
-    SetupTriangle& t = out.emplace_back();
-    if (!setup_triangle(a, b, c, d.viewport, d.options.cull, d.options.shading, flat_color, d.draw, t)) {
-        out.pop_back();
+// Flat shading: lit once, with the face normal, at the centroid.
+glm::vec3 flat_color(const DrawContext& d, const TriangleSources& s) {
+    if (d.options.shading != Shading::flat) return glm::vec3(0.0f);
+    const ClipVertex& a = *s.corner[0];
+    const ClipVertex& b = *s.corner[1];
+    const ClipVertex& c = *s.corner[2];
+    return light_point(*d.shade, (a.world + b.world + c.world) / 3.0f, face_normal(a, b, c));
+}
+
+// A triangle no plane cuts, from its corners' projections: the cheap
+// rejections first, so a culled triangle never touches its attributes.
+void emit_unclipped(const DrawContext& d, const std::uint32_t* index, std::vector<SetupTriangle>& out,
+                    FrameStats& stats) {
+    const ProjectedVertex& a = d.projected[index[0]];
+    const ProjectedVertex& b = d.projected[index[1]];
+    const ProjectedVertex& c = d.projected[index[2]];
+    SetupTriangle t;
+    std::int64_t area = 0;
+    if ((a.code | b.code | c.code) & vertex_no_window ||
+        !place_triangle(a.window, b.window, c.window, d.viewport, d.options.cull, area, t)) {
         ++stats.triangles_culled;
         return;
     }
+    ClipVertex scratch[3];
+    const TriangleSources sources = corners(d, index, scratch);
+    finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, flat_color(d, sources), d.draw, t);
+    out.push_back(t);
     ++stats.triangles_drawn;
+}
+
+void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon& polygon,
+                  std::vector<SetupTriangle>& out, FrameStats& stats) {
+    ++stats.triangles_clipped;
+    ClipVertex scratch[3];
+    const TriangleSources s = corners(d, index, scratch);
+    clip_polygon(*s.corner[0], *s.corner[1], *s.corner[2], d.projected[index[0]].code, d.projected[index[1]].code,
+                 d.projected[index[2]].code, d.guard, polygon);
+    const glm::vec3 color = flat_color(d, s);
+    for (int k = 1; k + 1 < polygon.count; ++k) {
+        SetupTriangle t;
+        if (!setup_triangle(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], d.viewport,
+                            d.options.cull, d.options.shading, color, d.draw, t)) {
+            ++stats.triangles_culled;
+            continue;
+        }
+        out.push_back(t);
+        ++stats.triangles_drawn;
+    }
 }
 
 }  // namespace
 
 void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last,
                         std::vector<SetupTriangle>& out, FrameStats& stats) {
-    const std::vector<std::uint32_t>& indices = d.mesh->indices;
-    const ShadeParams& shade = *d.shade;
-    const Shading shading = d.options.shading;
-    const bool has_normals = !d.mesh->normals.empty();
-    const bool flat = shading == Shading::flat;
+    const std::uint32_t* indices = d.mesh->indices.data();
     ClipPolygon polygon;
+    stats.triangles_in += last - first;
     for (std::size_t i = first * 3; i < last * 3; i += 3) {
-        ++stats.triangles_in;
-        ClipVertex a = d.vertices[indices[i]];
-        ClipVertex b = d.vertices[indices[i + 1]];
-        ClipVertex c = d.vertices[indices[i + 2]];
-        if (!finite(a.clip) || !finite(b.clip) || !finite(c.clip)) {
+        const std::uint32_t* index = indices + i;
+        const std::uint32_t ca = d.projected[index[0]].code, cb = d.projected[index[1]].code,
+                            cc = d.projected[index[2]].code;
+        if ((ca | cb | cc) & vertex_not_finite) {
             ++stats.triangles_culled;
             continue;
         }
-        if (!has_normals && !flat) {
-            // No vertex normals: every corner takes the face normal.
-            a.normal = b.normal = c.normal = face_normal(a, b, c);
-            if (shading == Shading::gouraud) {
-                a.color = light_point(shade, a.world, a.normal);
-                b.color = light_point(shade, b.world, b.normal);
-                c.color = light_point(shade, c.world, c.normal);
-            }
+        switch (classify(ca, cb, cc)) {
+            case ClipResult::outside: ++stats.triangles_culled; break;
+            case ClipResult::inside: emit_unclipped(d, index, out, stats); break;
+            case ClipResult::clipped: emit_clipped(d, index, polygon, out, stats); break;
         }
-        const ClipResult clip = clip_triangle(a, b, c, d.guard, polygon);
-        if (clip == ClipResult::outside) {
-            ++stats.triangles_culled;
-            continue;
-        }
-        // Flat: lit once, with the face normal, at the centroid.
-        const glm::vec3 flat_color =
-            flat ? light_point(shade, (a.world + b.world + c.world) / 3.0f, face_normal(a, b, c)) : glm::vec3(0.0f);
-        if (clip == ClipResult::inside) {
-            emit(d, a, b, c, flat_color, out, stats);
-            continue;
-        }
-        ++stats.triangles_clipped;
-        for (int k = 1; k + 1 < polygon.count; ++k)
-            emit(d, polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], flat_color, out, stats);
     }
 }
 

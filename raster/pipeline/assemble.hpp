@@ -12,6 +12,7 @@
 
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/project.hpp"
 #include "pipeline/setup.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/renderer.hpp"
@@ -23,6 +24,7 @@ namespace raster::pipeline {
 struct DrawContext {
     const Mesh* mesh;
     std::span<const ClipVertex> vertices;  // mesh.positions transformed
+    std::span<const ProjectedVertex> projected;  // vertices projected
     const ShadeParams* shade;
     RenderOptions options;
     Viewport viewport;

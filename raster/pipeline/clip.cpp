@@ -8,9 +8,9 @@ namespace {
 
 enum Plane : int { near_plane, far_plane, left, right, bottom, top, plane_count };
 
-// Bits 0-5: outside a clipping plane (near, far, guard band). Bits 6-9:
-// outside a frustum side, used only to reject what can never be visible.
-constexpr std::uint32_t clip_bits = (1u << plane_count) - 1;
+// Bits 0-5 of an outcode: outside a clipping plane. Bits 6-9: outside a
+// frustum side, used only to reject what can never be visible.
+static_assert(outcode_clip_bits == (1u << plane_count) - 1);
 
 // Signed distances and intersections are computed in double: a vertex far
 // outside one plane (clip coordinates are unrestricted) is often the inside
@@ -27,17 +27,6 @@ double distance(const glm::vec4& v, int plane, const GuardBand& g) {
         case bottom: return y + g.y * w;
         default: return g.y * w - y;
     }
-}
-
-std::uint32_t outcode(const glm::vec4& v, const GuardBand& g) {
-    std::uint32_t code = 0;
-    for (int p = 0; p < plane_count; ++p)
-        if (distance(v, p, g) < 0.0) code |= 1u << p;
-    if (v.x < -v.w) code |= 1u << 6;
-    if (v.x > v.w) code |= 1u << 7;
-    if (v.y < -v.w) code |= 1u << 8;
-    if (v.y > v.w) code |= 1u << 9;
-    return code;
 }
 
 template <glm::length_t L>
@@ -63,13 +52,28 @@ ClipVertex intersect(const ClipVertex& a, double da, const ClipVertex& b, double
 GuardBand::GuardBand(int width, int height)
     : x(2.0f * 16384.0f / static_cast<float>(width)), y(2.0f * 16384.0f / static_cast<float>(height)) {}
 
+std::uint32_t outcode(const glm::vec4& v, const GuardBand& g) {
+    std::uint32_t code = 0;
+    for (int p = 0; p < plane_count; ++p)
+        if (distance(v, p, g) < 0.0) code |= 1u << p;
+    if (v.x < -v.w) code |= 1u << 6;
+    if (v.x > v.w) code |= 1u << 7;
+    if (v.y < -v.w) code |= 1u << 8;
+    if (v.y > v.w) code |= 1u << 9;
+    return code;
+}
+
 ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                          const GuardBand& guard, ClipPolygon& polygon) {
     const std::uint32_t ca = outcode(a.clip, guard), cb = outcode(b.clip, guard), cc = outcode(c.clip, guard);
-    if (ca & cb & cc) return ClipResult::outside;
-    const std::uint32_t cut = (ca | cb | cc) & clip_bits;
-    if (!cut) return ClipResult::inside;
+    const ClipResult result = classify(ca, cb, cc);
+    if (result == ClipResult::clipped) clip_polygon(a, b, c, ca, cb, cc, guard, polygon);
+    return result;
+}
 
+void clip_polygon(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, std::uint32_t code_a,
+                  std::uint32_t code_b, std::uint32_t code_c, const GuardBand& guard, ClipPolygon& polygon) {
+    const std::uint32_t cut = (code_a | code_b | code_c) & outcode_clip_bits;
     ClipPolygon scratch;
     ClipPolygon* in = &polygon;
     ClipPolygon* out = &scratch;
@@ -91,11 +95,10 @@ ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVer
         std::swap(in, out);
         if (in->count < 3) {
             polygon.count = 0;
-            return ClipResult::clipped;
+            return;
         }
     }
     if (in != &polygon) polygon = *in;
-    return ClipResult::clipped;
 }
 
 }  // namespace raster::pipeline

@@ -37,6 +37,24 @@ enum class ClipResult : std::uint8_t {
     clipped,  // `polygon` holds the clipped polygon, possibly empty
 };
 
+// Which planes a clip-space point is outside of: bits 0-5 the clipping planes
+// (near, far, guard band), bits 6-9 the frustum sides. A pure function of the
+// point, so it can be computed once per mesh vertex (project.hpp).
+std::uint32_t outcode(const glm::vec4& clip, const GuardBand& guard);
+
+// The outcode bits of the planes that clip (near, far, guard band).
+inline constexpr std::uint32_t outcode_clip_bits = 0x3f;
+
+// Classifies a triangle by its corners' outcodes, as clip_triangle does.
+inline ClipResult classify(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    if (a & b & c) return ClipResult::outside;
+    return ((a | b | c) & outcode_clip_bits) ? ClipResult::clipped : ClipResult::inside;
+}
+
+// Clips a triangle that classify() reported as clipped into `polygon`.
+void clip_polygon(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, std::uint32_t code_a,
+                  std::uint32_t code_b, std::uint32_t code_c, const GuardBand& guard, ClipPolygon& polygon);
+
 // Classifies a triangle and, when a plane cuts it, clips it into `polygon`.
 // A triangle entirely outside one frustum side plane (|x| > w, not just the
 // guard band) is reported as outside as well.

@@ -29,6 +29,7 @@
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/project.hpp"
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
@@ -169,6 +170,7 @@ struct Renderer::Impl {
     std::vector<DrawRecord> draws;
     std::vector<std::size_t> draw_light_first;
     std::vector<ClipVertex> vertices;
+    std::vector<ProjectedVertex> projected;  // vertices' outcodes and window positions
     std::vector<Chunk> chunks;
     std::size_t batch_triangles = 0;  // input triangles in the current batch
     std::vector<WorkerState> workers;
@@ -206,10 +208,13 @@ void Renderer::Impl::check_indices(const Mesh& mesh) {
 
 void Renderer::Impl::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade) {
     vertices.resize(mesh.positions.size());
+    projected.resize(mesh.positions.size());
     const Shading shading = frame.options.shading;
     pool.parallel_for(items(vertices.size(), vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
-        transform_vertices(mesh, xf, shading, shade, first, std::min(vertices.size(), first + vertex_range), vertices);
+        const std::size_t last = std::min(vertices.size(), first + vertex_range);
+        transform_vertices(mesh, xf, shading, shade, first, last, vertices);
+        project_vertices(vertices, {width, height}, guard, first, last, projected);
     });
 }
 
@@ -337,7 +342,7 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     r.draws.push_back({shade, options.shading, options.srgb});
 
     r.transform(mesh, VertexTransform(model, r.view_projection), shade);
-    r.assemble({&mesh, r.vertices, &shade, options, {r.width, r.height}, r.guard,
+    r.assemble({&mesh, r.vertices, r.projected, &shade, options, {r.width, r.height}, r.guard,
                 static_cast<std::uint32_t>(r.draws.size() - 1)});
 }
 

@@ -4,8 +4,10 @@
 // perspective-correct barycentrics.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
+#include "math/fixed_point.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/types.hpp"
 
@@ -47,6 +49,54 @@ struct SetupTriangle {
 struct Viewport {
     int width, height;
 };
+
+// A vertex after the perspective divide and viewport transform.
+struct WindowVertex {
+    std::int32_t x, y;  // snapped, 1/256 pixel
+    float z;            // window depth, clamped to [0, 1]
+    float inv_w;
+};
+
+// The window position of clip-space point `clip`; false if w <= 0, w or z is
+// not finite, or |x| or |y| reaches 2^15 pixels (fixed_point.hpp). A pure
+// function of `clip`, so computing it once per mesh vertex (project.hpp)
+// gives the very bits setup would compute per corner.
+bool to_window(const glm::vec4& clip, const Viewport& viewport, WindowVertex& out);
+
+// Setup's first half, on window positions alone, so most rejected triangles
+// cost no more than this: facing, zero area and the pixel-center bounding
+// box. Returns false if culled; else writes out's bounds and returns the
+// doubled area, negative when the triangle is front-facing, which
+// finish_setup then sets up as (a, c, b) so its edges are positive inside.
+// Inline: it runs for every input triangle, most of which it rejects.
+inline bool place_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                           const Viewport& viewport, Cull cull, std::int64_t& area, SetupTriangle& out) {
+    area = std::int64_t(b.x - a.x) * (c.y - a.y) - std::int64_t(c.x - a.x) * (b.y - a.y);
+    // Counter-clockwise in NDC (y up) is clockwise on screen (y down): area < 0.
+    const bool front = area < 0;
+    if (area == 0 || (cull == Cull::back && !front) || (cull == Cull::front && front)) return false;
+
+    // Bounding box of the pixel centers (256 px + 128) inside the triangle's extent.
+    const std::int32_t min_x = std::min({a.x, b.x, c.x}), max_x = std::max({a.x, b.x, c.x});
+    const std::int32_t min_y = std::min({a.y, b.y, c.y}), max_y = std::max({a.y, b.y, c.y});
+    out.min_x = std::max<std::int32_t>(0, static_cast<std::int32_t>(fixed::floor_to_pixel(min_x - fixed::half + fixed::one - 1)));
+    out.min_y = std::max<std::int32_t>(0, static_cast<std::int32_t>(fixed::floor_to_pixel(min_y - fixed::half + fixed::one - 1)));
+    out.max_x = std::min<std::int32_t>(viewport.width - 1, static_cast<std::int32_t>(fixed::floor_to_pixel(max_x - fixed::half)));
+    out.max_y = std::min<std::int32_t>(viewport.height - 1, static_cast<std::int32_t>(fixed::floor_to_pixel(max_y - fixed::half)));
+    return out.min_x <= out.max_x && out.min_y <= out.max_y;
+}
+
+// The attributes of a triangle's corners, in its input order.
+struct TriangleSources {
+    const ClipVertex* corner[3];
+};
+
+// Setup's second half for a triangle place_triangle accepted with `area`:
+// edge functions, plane equations and attributes. `flat_color` is used with
+// flat shading only.
+void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                  const TriangleSources& sources, std::int64_t area, Shading shading,
+                  const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out);
 
 // Sets up triangle (a, b, c) into `out`; returns false if it is culled by
 // facing, has zero area, covers no pixel center's bounding box inside the
