@@ -11,6 +11,7 @@ add_executable(raster_tests
   test_transform.cpp
   test_clip.cpp
   test_setup.cpp
+  test_project.cpp
   test_raster.cpp
   test_lighting.cpp
   test_oracle.cpp
