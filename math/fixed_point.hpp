@@ -6,7 +6,7 @@
 // a pixel center a product sum below 2^49: exact in int64.
 #pragma once
 
-#include <cmath>
+#include <cfloat>
 #include <cstdint>
 
 namespace raster::fixed {
@@ -17,9 +17,17 @@ inline constexpr std::int32_t half = one / 2;             // a pixel center's of
 inline constexpr float max_coordinate = 32768.0f;         // 2^15 pixels, exclusive
 
 // Round-to-nearest-even snap of a window coordinate; the caller guarantees
-// |x| < max_coordinate.
+// |x| < max_coordinate. It is std::nearbyint of x * 256, without the libm
+// call (setup snaps two coordinates per vertex): adding 1.5 * 2^52 leaves a
+// double with no fraction bits, so the addition rounds |x * 256| < 2^23 to
+// an integer in the current mode, and subtracting it again is exact. That
+// needs double arithmetic evaluated as written (no x87 excess precision; the
+// build never enables -ffast-math, which could fold the two away).
 inline std::int32_t snap(float x) {
-    return static_cast<std::int32_t>(std::nearbyint(static_cast<double>(x) * one));
+    static_assert(FLT_EVAL_METHOD == 0, "snap's rounding trick needs doubles evaluated in double");
+    constexpr double shifter = 6755399441055744.0;  // 1.5 * 2^52
+    const double scaled = static_cast<double>(x) * one;
+    return static_cast<std::int32_t>((scaled + shifter) - shifter);
 }
 
 inline float to_float(std::int64_t v) { return static_cast<float>(static_cast<double>(v) / one); }

@@ -140,6 +140,17 @@ TEST_CASE("fixed::snap rounds to the nearest 1/256 pixel, ties to even") {
     CHECK(fixed::snap(12345.6789f) == 3160494);
     CHECK(fixed::snap(-16384.25f) == -4194368);
     CHECK(fixed::snap(32767.99f) == std::int32_t(std::nearbyint(32767.99f * 256.0)));
+    // std::nearbyint on every tie and on random coordinates over the whole range.
+    for (int k = -(1 << 16); k < (1 << 16); ++k) {
+        const float tie = (float(k) + 0.5f) / 256.0f;
+        REQUIRE(fixed::snap(tie) == std::int32_t(std::nearbyint(double(tie) * 256.0)));
+    }
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> coordinate(-32767.99f, 32767.99f);
+    for (int i = 0; i < 100000; ++i) {
+        const float x = coordinate(rng);
+        REQUIRE(fixed::snap(x) == std::int32_t(std::nearbyint(double(x) * 256.0)));
+    }
 
     CHECK(fixed::floor_to_pixel(255) == 0);
     CHECK(fixed::floor_to_pixel(256) == 1);
