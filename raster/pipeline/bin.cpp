@@ -4,17 +4,6 @@
 
 namespace raster::pipeline {
 
-namespace {
-
-// Calls fn(tile index) for every tile the triangle's pixel bounds touch.
-template <class Fn>
-void for_each_tile(const SetupTriangle& t, int tiles_x, Fn&& fn) {
-    for (int ty = t.min_y / tile_size; ty <= t.max_y / tile_size; ++ty)
-        for (int tx = t.min_x / tile_size; tx <= t.max_x / tile_size; ++tx) fn(ty * tiles_x + tx);
-}
-
-}  // namespace
-
 void Bins::resize(int width, int height) {
     tiles_x_ = (width + tile_size - 1) / tile_size;
     tiles_y_ = (height + tile_size - 1) / tile_size;
@@ -24,7 +13,16 @@ void Bins::resize(int width, int height) {
 
 void Bins::build(std::span<const SetupTriangle> triangles) {
     std::fill(cursor_.begin(), cursor_.end(), 0u);
-    for (const SetupTriangle& t : triangles) for_each_tile(t, tiles_x_, [&](int tile) { ++cursor_[tile]; });
+    if (rects_.size() < triangles.size()) rects_.resize(triangles.size());
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+        const SetupTriangle& t = triangles[i];
+        // Bounds are clamped to the image (setup.hpp), so never negative.
+        const TileRect r{std::uint16_t(unsigned(t.min_x) / tile_size), std::uint16_t(unsigned(t.min_y) / tile_size),
+                         std::uint16_t(unsigned(t.max_x) / tile_size), std::uint16_t(unsigned(t.max_y) / tile_size)};
+        rects_[i] = r;
+        for (int ty = r.y0; ty <= r.y1; ++ty)
+            for (int tx = r.x0; tx <= r.x1; ++tx) ++cursor_[std::size_t(ty * tiles_x_ + tx)];
+    }
     std::uint32_t total = 0;
     for (int tile = 0; tile < tile_count(); ++tile) {
         starts_[tile] = total;
@@ -33,8 +31,11 @@ void Bins::build(std::span<const SetupTriangle> triangles) {
     }
     starts_[tile_count()] = total;
     if (entries_.size() < total) entries_.resize(total);
-    for (std::uint32_t i = 0; i < triangles.size(); ++i)
-        for_each_tile(triangles[i], tiles_x_, [&](int tile) { entries_[cursor_[tile]++] = i; });
+    for (std::uint32_t i = 0; i < triangles.size(); ++i) {
+        const TileRect r = rects_[i];
+        for (int ty = r.y0; ty <= r.y1; ++ty)
+            for (int tx = r.x0; tx <= r.x1; ++tx) entries_[cursor_[std::size_t(ty * tiles_x_ + tx)]++] = i;
+    }
 }
 
 }  // namespace raster::pipeline

@@ -42,6 +42,13 @@ private:
     std::vector<std::uint32_t> starts_;   // tile_count() + 1 offsets into entries_
     std::vector<std::uint32_t> cursor_;   // per tile, while filling
     std::vector<std::uint32_t> entries_;  // grows, never shrinks
+
+    // A triangle's tiles, inclusive: the second pass reads these, 8 bytes a
+    // triangle, instead of the set-up triangles' bounds at a 200-byte stride.
+    struct TileRect {
+        std::uint16_t x0, y0, x1, y1;  // at most 16384 / tile_size = 256 tiles a side
+    };
+    std::vector<TileRect> rects_;  // per triangle; grows, never shrinks
 };
 
 }  // namespace raster::pipeline
