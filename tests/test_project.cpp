@@ -3,11 +3,14 @@
 // be bit for bit what clipping and setup compute per corner, and assembling
 // a draw from the projected vertices must give exactly the set-up triangles
 // and counts of the per-corner path (clip_triangle, then setup_triangle on
-// each corner or each fan triangle), which the test restates as reference.
+// each corner or each fan triangle), which the test restates as reference,
+// and bins listing them as binning the finished triangles does.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -15,6 +18,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "pipeline/assemble.hpp"
+#include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
 #include "pipeline/project.hpp"
@@ -28,7 +32,7 @@ using namespace raster::pipeline;
 
 namespace {
 
-constexpr int width = 64, height = 48;
+constexpr int width = 200, height = 150;  // 4 x 3 tiles
 constexpr float inf = std::numeric_limits<float>::infinity();
 constexpr float nan = std::numeric_limits<float>::quiet_NaN();
 
@@ -209,9 +213,14 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                 std::vector<SetupTriangle> expected, actual;
                 FrameStats expected_stats, actual_stats;
                 reference_assemble(draw, expected, expected_stats);
-                // In two ranges, as two chunks would assemble them.
-                assemble_triangles(draw, 0, 700, actual, actual_stats);
-                assemble_triangles(draw, 700, mesh.triangle_count(), actual, actual_stats);
+                // In two ranges, as two draws would add to one chunk.
+                Bins bins, expected_bins;
+                bins.resize(width, height);
+                expected_bins.resize(width, height);
+                assemble_triangles(draw, 0, 700, actual, bins, actual_stats);
+                assemble_triangles(draw, 700, mesh.triangle_count(), actual, bins, actual_stats);
+                bins.build();
+                expected_bins.build(expected);
 
                 CHECK(actual_stats.triangles_in == expected_stats.triangles_in);
                 CHECK(actual_stats.triangles_clipped == expected_stats.triangles_clipped);
@@ -225,6 +234,12 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                 int differing = 0;
                 for (std::size_t i = 0; i < actual.size(); ++i) differing += !same_setup(actual[i], expected[i], shading);
                 CHECK(differing == 0);
+                // The bins assembly fills as it goes list what binning the
+                // finished triangles lists.
+                for (int tile = 0; tile < bins.tile_count(); ++tile) {
+                    const std::span<const std::uint32_t> got = bins.tile(tile), want = expected_bins.tile(tile);
+                    CHECK(std::equal(got.begin(), got.end(), want.begin(), want.end()));
+                }
             }
         }
     }

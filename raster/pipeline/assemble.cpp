@@ -44,7 +44,7 @@ glm::vec3 flat_color(const DrawContext& d, const TriangleSources& s) {
 // A triangle no plane cuts, from its corners' projections: the cheap
 // rejections first, so a culled triangle never touches its attributes.
 void emit_unclipped(const DrawContext& d, const std::uint32_t* index, std::vector<SetupTriangle>& out,
-                    FrameStats& stats) {
+                    Bins& bins, FrameStats& stats) {
     const ProjectedVertex& a = d.projected[index[0]];
     const ProjectedVertex& b = d.projected[index[1]];
     const ProjectedVertex& c = d.projected[index[2]];
@@ -59,11 +59,12 @@ void emit_unclipped(const DrawContext& d, const std::uint32_t* index, std::vecto
     const TriangleSources sources = corners(d, index, scratch);
     finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, flat_color(d, sources), d.draw, t);
     out.push_back(t);
+    bins.add(t);
     ++stats.triangles_drawn;
 }
 
 void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon& polygon,
-                  std::vector<SetupTriangle>& out, FrameStats& stats) {
+                  std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats) {
     ++stats.triangles_clipped;
     ClipVertex scratch[3];
     const TriangleSources s = corners(d, index, scratch);
@@ -78,6 +79,7 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
             continue;
         }
         out.push_back(t);
+        bins.add(t);
         ++stats.triangles_drawn;
     }
 }
@@ -85,7 +87,7 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
 }  // namespace
 
 void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last,
-                        std::vector<SetupTriangle>& out, FrameStats& stats) {
+                        std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats) {
     const std::uint32_t* indices = d.mesh->indices.data();
     ClipPolygon polygon;
     stats.triangles_in += last - first;
@@ -99,8 +101,8 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
         }
         switch (classify(ca, cb, cc)) {
             case ClipResult::outside: ++stats.triangles_culled; break;
-            case ClipResult::inside: emit_unclipped(d, index, out, stats); break;
-            case ClipResult::clipped: emit_clipped(d, index, polygon, out, stats); break;
+            case ClipResult::inside: emit_unclipped(d, index, out, bins, stats); break;
+            case ClipResult::clipped: emit_clipped(d, index, polygon, out, bins, stats); break;
         }
     }
 }

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
 #include "pipeline/project.hpp"
@@ -38,9 +39,10 @@ inline constexpr std::size_t max_triangles_per_input = max_clipped_vertices - 2;
 
 // Assembles, clips and sets up triangles [first, last) of the draw,
 // appending the survivors to `out` in submission order (at most
-// max_triangles_per_input each) and counting into `stats` (every field but
-// pixels_shaded). Indices must already be checked against the vertex count.
+// max_triangles_per_input each) and adding each to `bins` (which indexes
+// `out`), and counting into `stats` (every field but pixels_shaded). Indices
+// must already be checked against the vertex count.
 void assemble_triangles(const DrawContext& draw, std::size_t first, std::size_t last,
-                        std::vector<SetupTriangle>& out, FrameStats& stats);
+                        std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats);
 
 }  // namespace raster::pipeline

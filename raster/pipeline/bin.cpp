@@ -11,18 +11,17 @@ void Bins::resize(int width, int height) {
     cursor_.assign(std::size_t(tile_count()), 0u);
 }
 
-void Bins::build(std::span<const SetupTriangle> triangles) {
+void Bins::clear() {
     std::fill(cursor_.begin(), cursor_.end(), 0u);
-    if (rects_.size() < triangles.size()) rects_.resize(triangles.size());
-    for (std::size_t i = 0; i < triangles.size(); ++i) {
-        const SetupTriangle& t = triangles[i];
-        // Bounds are clamped to the image (setup.hpp), so never negative.
-        const TileRect r{std::uint16_t(unsigned(t.min_x) / tile_size), std::uint16_t(unsigned(t.min_y) / tile_size),
-                         std::uint16_t(unsigned(t.max_x) / tile_size), std::uint16_t(unsigned(t.max_y) / tile_size)};
-        rects_[i] = r;
-        for (int ty = r.y0; ty <= r.y1; ++ty)
-            for (int tx = r.x0; tx <= r.x1; ++tx) ++cursor_[std::size_t(ty * tiles_x_ + tx)];
-    }
+    added_ = 0;
+}
+
+void Bins::grow() {
+    // Geometric, until it holds the most triangles a chunk has had.
+    rects_.resize(std::max<std::size_t>(64, 2 * rects_.size()));
+}
+
+void Bins::build() {
     std::uint32_t total = 0;
     for (int tile = 0; tile < tile_count(); ++tile) {
         starts_[tile] = total;
@@ -31,11 +30,17 @@ void Bins::build(std::span<const SetupTriangle> triangles) {
     }
     starts_[tile_count()] = total;
     if (entries_.size() < total) entries_.resize(total);
-    for (std::uint32_t i = 0; i < triangles.size(); ++i) {
+    for (std::uint32_t i = 0; i < added_; ++i) {
         const TileRect r = rects_[i];
         for (int ty = r.y0; ty <= r.y1; ++ty)
             for (int tx = r.x0; tx <= r.x1; ++tx) entries_[cursor_[std::size_t(ty * tiles_x_ + tx)]++] = i;
     }
+}
+
+void Bins::build(std::span<const SetupTriangle> triangles) {
+    clear();
+    for (const SetupTriangle& t : triangles) add(t);
+    build();
 }
 
 }  // namespace raster::pipeline

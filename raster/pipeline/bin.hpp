@@ -4,10 +4,11 @@
 // while still applying its triangles in order: the image does not depend on
 // the order tiles are processed in.
 //
-// One Bins indexes one chunk of set-up triangles (see renderer.cpp): the
-// lists are built in one pass after the chunk is complete, as a counting sort
-// by tile into one flat array (compressed rows), which keeps each list in
-// triangle order and needs no per-tile vector. 64 pixels: a tile's color and
+// One Bins indexes one chunk of set-up triangles (see renderer.cpp): each
+// triangle's tiles are counted as it is set up, and the lists are built in
+// one pass after the chunk is complete, as a counting sort by tile into one
+// flat array (compressed rows), which keeps each list in triangle order and
+// needs no per-tile vector. 64 pixels: a tile's color and
 // depth (32 KiB) fit in L1/L2, and a 1080p frame still has 510 tiles to
 // balance across threads.
 #pragma once
@@ -25,8 +26,25 @@ inline constexpr int tile_size = 64;  // pixels; a multiple of the 8x8 block
 class Bins {
 public:
     void resize(int width, int height);
-    // Lists triangles[i] under every tile its bounds touch, for i in order.
+    // Forgets every triangle added.
+    void clear();
+    // Counts the next triangle under every tile its bounds touch. Setup calls
+    // it as it writes each triangle (assemble.hpp), while the bounds are in
+    // cache.
+    // Inline: it runs for every set-up triangle.
+    void add(const SetupTriangle& t) {
+        if (added_ == rects_.size()) grow();
+        // Bounds are clamped to the image (setup.hpp), so never negative.
+        const TileRect r{std::uint16_t(unsigned(t.min_x) / tile_size), std::uint16_t(unsigned(t.min_y) / tile_size),
+                         std::uint16_t(unsigned(t.max_x) / tile_size), std::uint16_t(unsigned(t.max_y) / tile_size)};
+        rects_[added_++] = r;
+        for (int ty = r.y0; ty <= r.y1; ++ty)
+            for (int tx = r.x0; tx <= r.x1; ++tx) ++cursor_[std::size_t(ty * tiles_x_ + tx)];
+    }
+    // Lists the i-th triangle added under every tile it touches, for i in order.
     // Reuses its storage: no allocation once it has held as many entries.
+    void build();
+    // clear(), add() for each of `triangles`, build().
     void build(std::span<const SetupTriangle> triangles);
 
     int tiles_x() const { return tiles_x_; }
@@ -38,17 +56,20 @@ public:
     }
 
 private:
+    void grow();
+
     int tiles_x_ = 0, tiles_y_ = 0;
     std::vector<std::uint32_t> starts_;   // tile_count() + 1 offsets into entries_
     std::vector<std::uint32_t> cursor_;   // per tile, while filling
     std::vector<std::uint32_t> entries_;  // grows, never shrinks
 
-    // A triangle's tiles, inclusive: the second pass reads these, 8 bytes a
+    // A triangle's tiles, inclusive: build() reads these, 8 bytes a
     // triangle, instead of the set-up triangles' bounds at a 200-byte stride.
     struct TileRect {
         std::uint16_t x0, y0, x1, y1;  // at most 16384 / tile_size = 256 tiles a side
     };
-    std::vector<TileRect> rects_;  // per triangle; grows, never shrinks
+    std::vector<TileRect> rects_;  // per triangle added; grows, never shrinks
+    std::size_t added_ = 0;
 };
 
 }  // namespace raster::pipeline

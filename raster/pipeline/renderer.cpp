@@ -231,7 +231,7 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
             const std::size_t lo = std::max(chunk * chunk_triangles, start);
             const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + take);
             assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].triangles,
-                               workers[std::size_t(worker)].stats);
+                               chunks[chunk].bins, workers[std::size_t(worker)].stats);
         });
         batch_triangles += take;
         done += take;
@@ -248,7 +248,7 @@ void Renderer::Impl::flush() {
         draws[d].shade.lights = std::span<const ShadeLight>(light_storage.data() + first, count);
     }
     const std::size_t used = items(batch_triangles, chunk_triangles);
-    pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(chunks[c].triangles); });
+    pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(); });
 
     const Bins& grid = chunks[0].bins;
     pool.parallel_for(std::size_t(grid.tile_count()), [&](std::size_t tile, int worker) {
@@ -265,7 +265,10 @@ void Renderer::Impl::flush() {
         }
         workers[std::size_t(worker)].stats.pixels_shaded += shaded;
     });
-    for (std::size_t c = 0; c < used; ++c) chunks[c].triangles.clear();
+    for (std::size_t c = 0; c < used; ++c) {
+        chunks[c].triangles.clear();
+        chunks[c].bins.clear();
+    }
     batch_triangles = 0;
 }
 
@@ -311,7 +314,10 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     r.light_storage.clear();
     r.draws.clear();
     r.draw_light_first.clear();
-    for (Chunk& c : r.chunks) c.triangles.clear();
+    for (Chunk& c : r.chunks) {
+        c.triangles.clear();
+        c.bins.clear();
+    }
     r.batch_triangles = 0;
     for (WorkerState& w : r.workers) w.stats = {};
     const std::uint32_t background = pack_background(setup.background, setup.options.srgb);
