@@ -38,6 +38,7 @@
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/project.hpp"
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
@@ -184,6 +185,7 @@ struct Renderer::Impl {
     std::vector<DrawRecord> draws;
     std::vector<std::size_t> draw_light_first;
     std::vector<ClipVertex> vertices;
+    std::vector<ProjectedVertex> projected;  // vertices' outcodes and window positions
     std::vector<Chunk> chunks;
     std::size_t batch_triangles = 0;  // input triangles in the current batch
     std::vector<std::uint8_t> tile_drawn;  // per tile: the framebuffer holds this frame's pixels
@@ -233,10 +235,13 @@ void Renderer::Impl::check_indices(const Mesh& mesh) {
 
 void Renderer::Impl::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade) {
     vertices.resize(mesh.positions.size());
+    projected.resize(mesh.positions.size());
     const Shading shading = frame.options.shading;
     pool.parallel_for(items(vertices.size(), vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
-        transform_vertices(mesh, xf, shading, shade, first, std::min(vertices.size(), first + vertex_range), vertices);
+        const std::size_t last = std::min(vertices.size(), first + vertex_range);
+        transform_vertices(mesh, xf, shading, shade, first, last, vertices);
+        project_vertices(vertices, {width, height}, guard, first, last, projected);
     });
 }
 
@@ -253,7 +258,7 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
             const std::size_t lo = std::max(chunk * chunk_triangles, start);
             const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + take);
             assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].triangles,
-                               workers[std::size_t(worker)].stats);
+                               chunks[chunk].bins, workers[std::size_t(worker)].stats);
         });
         batch_triangles += take;
         done += take;
@@ -270,7 +275,7 @@ void Renderer::Impl::flush() {
         draws[d].shade.lights = std::span<const ShadeLight>(light_storage.data() + first, count);
     }
     const std::size_t used = items(batch_triangles, chunk_triangles);
-    pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(chunks[c].triangles); });
+    pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(); });
 
     pool.parallel_for(tile_drawn.size(), [&](std::size_t tile, int worker) {
         std::size_t c = 0;
@@ -294,7 +299,10 @@ void Renderer::Impl::flush() {
         tile_drawn[tile] = 1;
         tile_filled[tile] = 0;
     });
-    for (std::size_t c = 0; c < used; ++c) chunks[c].triangles.clear();
+    for (std::size_t c = 0; c < used; ++c) {
+        chunks[c].triangles.clear();
+        chunks[c].bins.clear();
+    }
     batch_triangles = 0;
 }
 
@@ -341,7 +349,10 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     r.light_storage.clear();
     r.draws.clear();
     r.draw_light_first.clear();
-    for (Chunk& c : r.chunks) c.triangles.clear();
+    for (Chunk& c : r.chunks) {
+        c.triangles.clear();
+        c.bins.clear();
+    }
     r.batch_triangles = 0;
     for (WorkerState& w : r.workers) w.stats = {};
     r.background = pack_background(setup.background, setup.options.srgb);
@@ -372,7 +383,7 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     r.draws.push_back({shade, options.shading, options.srgb});
 
     r.transform(mesh, VertexTransform(model, r.view_projection), shade);
-    r.assemble({&mesh, r.vertices, &shade, options, {r.width, r.height}, r.guard,
+    r.assemble({&mesh, r.vertices, r.projected, &shade, options, {r.width, r.height}, r.guard,
                 static_cast<std::uint32_t>(r.draws.size() - 1)});
 }
 
