@@ -25,7 +25,7 @@ namespace raster::simd {
 // fused, 2^-22.8 on AVX2, 2^-24.0 from AVX-512's 2^-14 estimate).
 template <int N>
     requires(N > 1)
-vfloat<N> rcp(vfloat<N> a) {
+[[gnu::always_inline]] inline vfloat<N> rcp(vfloat<N> a) {
     using F = vfloat<N>;
     const F x = rcp_estimate(a);
     return madd(x, madd(-a, x, F(1.0f)), x);
@@ -36,7 +36,7 @@ vfloat<N> rcp(vfloat<N> a) {
 // on SSE4.1 and AVX2, 2^-22.7 on AVX-512).
 template <int N>
     requires(N > 1)
-vfloat<N> rsqrt(vfloat<N> a) {
+[[gnu::always_inline]] inline vfloat<N> rsqrt(vfloat<N> a) {
     using F = vfloat<N>;
     const F y = rsqrt_estimate(a);
     return y * madd(F(-0.5f) * a * y, y, F(1.5f));
@@ -50,7 +50,7 @@ vfloat<N> rsqrt(vfloat<N> a) {
 // result is 0; x is clamped at 127.
 template <int N>
     requires(N > 1)
-vfloat<N> exp2(vfloat<N> x) {
+[[gnu::always_inline]] inline vfloat<N> exp2(vfloat<N> x) {
     using F = vfloat<N>;
     using I = vint<N>;
     const F xc = min(max(x, F(-126.0f)), F(127.0f));
@@ -76,7 +76,7 @@ vfloat<N> exp2(vfloat<N> x) {
 // (|log2 x| + 1) on every width, the rounding of the result).
 template <int N>
     requires(N > 1)
-vfloat<N> log2(vfloat<N> x) {
+[[gnu::always_inline]] inline vfloat<N> log2(vfloat<N> x) {
     using F = vfloat<N>;
     using I = vint<N>;
     const I b = as_int(x);
@@ -111,7 +111,7 @@ vfloat<N> log2(vfloat<N> x) {
 // (measured for a in [0, 1], b in [0, 256]: 2.1e-6).
 template <int N>
     requires(N > 1)
-vfloat<N> pow(vfloat<N> a, vfloat<N> b) {
+[[gnu::always_inline]] inline vfloat<N> pow(vfloat<N> a, vfloat<N> b) {
     using F = vfloat<N>;
     const F r = exp2(b * log2(a));
     const F at_zero = select(b == F(0.0f), F(1.0f), F(0.0f));

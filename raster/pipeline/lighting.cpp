@@ -14,6 +14,7 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
     sp.base = material.emission;
     sp.eye = eye;
     sp.shininess = material.shininess;
+    sp.specular_floor = material.shininess > 0.0f ? std::exp2(-24.0f / material.shininess) : -1.0f;
     sp.reflection = options.reflection;
     sp.two_sided = options.two_sided;
     const std::size_t first = storage.size();
@@ -34,6 +35,7 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
         s.attenuation = light.attenuation;
         s.cos_cutoff = std::cos(glm::radians(light.cutoff_deg));
         s.exponent = light.exponent;
+        s.has_ambient = s.ka != glm::vec3(0.0f);
         s.has_specular = specular && s.ks != glm::vec3(0.0f);
         storage.push_back(s);
     }

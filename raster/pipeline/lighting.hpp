@@ -34,6 +34,7 @@ struct ShadeLight {
     glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
     float cos_cutoff = -1.0f;
     float exponent = 0.0f;
+    bool has_ambient = false;   // ka != 0
     bool has_specular = false;
 };
 
@@ -42,6 +43,9 @@ struct ShadeParams {
     glm::vec3 base{0.0f};  // emission + R_a * (sum of ambient light colors)
     glm::vec3 eye{0.0f};
     float shininess = 32.0f;
+    // 2^(-24 / shininess): spec_base at or below it gives spec <= 2^-24
+    // (-1 for shininess 0, where spec is 1 for every spec_base >= 0).
+    float specular_floor = -1.0f;
     Reflection reflection = Reflection::phong;
     bool two_sided = false;
     std::span<const ShadeLight> lights;
@@ -69,33 +73,45 @@ template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot
 template <class F> inline F saturate(F x) { return select(x > F(0.0f), min(x, F(1.0f)), F(0.0f)); }
 
 // Lights one lane-set of surface points. `n` and `v` are unit vectors (v from
-// the surface to the eye); `p` is the world position. Returns unclamped RGB.
+// the surface to the eye); `p` is the world position. Returns unclamped RGB;
+// only the lanes in `live` (the covered pixels) need be right.
+//
+// A light's work stops as soon as it can add nothing to a live lane, which is
+// exact: a lane strictly outside a spot's cone has s = 0, and one with n.l <= 0
+// has diffuse and specular 0 (so with no ambient term of its own the light
+// adds 0). Both tests count a NaN lane (a light exactly at the surface) as
+// lit, so its NaN reaches the color as in the per-lane formula. The only
+// lane-sets that differ are those where f is infinite (0 * inf); there the
+// per-lane formula gives NaN, i.e. black, which no renderer means.
+// Wider than 1 lane, the specular power is also skipped where every live lane
+// has spec_base <= specular_floor, i.e. spec < 2^-24: below what one 8-bit
+// step can see, and below the range where fast pow is accurate at all
+// (math/fast_math.hpp). The scalar reference always evaluates it.
 template <int N>
 V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vfloat<N>>& p,
-                                      const V3<simd::vfloat<N>>& n, const V3<simd::vfloat<N>>& v) {
+                                      const V3<simd::vfloat<N>>& n, const V3<simd::vfloat<N>>& v,
+                                      simd::vbool<N> live = simd::vbool<N>(true)) {
     using F = simd::vfloat<N>;
     const F zero(0.0f), one(1.0f);
     V3<F> color = splat<F>(sp.base);
     for (const ShadeLight& light : sp.lights) {
         V3<F> l;
-        F scale = one;  // f * s
+        F d = zero, d2 = zero;
         if (light.type == LightType::directional) {
             l = splat<F>(light.to_light);
         } else {
             const V3<F> to_light = splat<F>(light.position) - p;
-            const F d2 = dot(to_light, to_light);
+            d2 = dot(to_light, to_light);
             const F inv_d = rsqrt(d2);
-            const F d = d2 * inv_d;
+            d = d2 * inv_d;
             l = to_light * inv_d;
-            const glm::vec3& k = light.attenuation;
-            scale = rcp(F(k.x) + d * F(k.y) + d2 * F(k.z));
-            if (light.type == LightType::spot) {
-                // Inside the cone (angle between -l and the axis <= cutoff) the
-                // factor is max(0, -l.s)^exponent; outside it is 0.
-                const F cos_angle = -dot(l, splat<F>(light.spot_direction));
-                const F falloff = pow(max(cos_angle, zero), F(light.exponent));
-                scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
-            }
+        }
+        // Inside the cone (angle between -l and the axis <= cutoff) the spot
+        // factor is max(0, -l.s)^exponent; outside it is 0.
+        F cos_angle = zero;
+        if (light.type == LightType::spot) {
+            cos_angle = -dot(l, splat<F>(light.spot_direction));
+            if (!any(andnot(cos_angle < F(light.cos_cutoff), live))) continue;
         }
         F n_dot_l = dot(n, l);
         V3<F> nn = n;
@@ -105,9 +121,20 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
             nn = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
             n_dot_l = abs(n_dot_l);
         }
+        const auto lit = andnot(n_dot_l <= zero, live);
+        if (!light.has_ambient && !any(lit)) continue;
+        F scale = one;  // f * s
+        if (light.type != LightType::directional) {
+            const glm::vec3& k = light.attenuation;
+            scale = rcp(F(k.x) + d * F(k.y) + d2 * F(k.z));
+        }
+        if (light.type == LightType::spot) {
+            const F falloff = pow(max(cos_angle, zero), F(light.exponent));
+            scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
+        }
         const F diffuse = max(n_dot_l, zero);
         V3<F> term = splat<F>(light.ka) + splat<F>(light.kd) * diffuse;
-        if (light.has_specular) {
+        if (light.has_specular && any(lit)) {
             F spec_base;
             if (sp.reflection == Reflection::phong) {
                 // r = 2 (n.l) n - l, the mirror of l about n.
@@ -117,8 +144,10 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
                 const V3<F> h = normalize(l + v);
                 spec_base = max(dot(nn, h), zero);
             }
-            const F spec = select(n_dot_l > zero, pow(spec_base, F(sp.shininess)), zero);
-            term = term + splat<F>(light.ks) * spec;
+            if (N == 1 || any(lit & (spec_base > F(sp.specular_floor)))) {
+                const F spec = select(n_dot_l > zero, pow(spec_base, F(sp.shininess)), zero);
+                term = term + splat<F>(light.ks) * spec;
+            }
         }
         color = color + term * scale;
     }

@@ -109,7 +109,7 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
                     const M pass = covered & (z < F::load(depth + k));
                     if (!any(pass)) continue;
                     store_masked(depth + k, pass, z);
-                    store_masked(color + k, pass, shade_fragments<N>(t, draw, fx, fy));
+                    store_masked(color + k, pass, shade_fragments<N>(t, draw, fx, fy, pass));
                     shaded += popcount_mask(bits(pass));
                 }
             }

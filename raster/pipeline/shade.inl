@@ -2,7 +2,9 @@
 // (the face color from setup), Gouraud (vertex colors interpolated
 // perspective-correctly) or Phong (world position and normal interpolated
 // perspective-correctly, the normal renormalized, lit per pixel). Returns
-// packed RGBA8. Included by rasterize.inl inside an ISA's namespace.
+// packed RGBA8 for the lanes in `live` (the others are don't-cares, which lets
+// the lighting skip work no live lane needs). Included by rasterize.inl inside
+// an ISA's namespace.
 
 // Perspective-correct barycentrics of v1 and v2: b_i = (b_i/w)(x, y) / (1/w)(x, y),
 // both numerator and denominator affine in screen space.
@@ -57,7 +59,7 @@ simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
 
 template <int N>
 simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd::vfloat<N> fx,
-                              simd::vfloat<N> fy) {
+                              simd::vfloat<N> fy, simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const float* a = t.attributes;
     if (d.shading == Shading::flat) return pack_rgba8<N>(V3<F>{F(a[0]), F(a[1]), F(a[2])}, d.srgb);
@@ -66,5 +68,5 @@ simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd:
     const V3<F> p = interpolate<N>(a, b);
     const V3<F> n = normalize(interpolate<N>(a + 9, b));
     const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
-    return pack_rgba8<N>(evaluate_lighting<N>(d.shade, p, n, v), d.srgb);
+    return pack_rgba8<N>(evaluate_lighting<N>(d.shade, p, n, v, live), d.srgb);
 }
