@@ -118,4 +118,23 @@ template <int N>
     return select(a > F(0.0f), r, select(a == F(0.0f), at_zero, a));
 }
 
+// a^e for an integer e >= 0 by binary powering (Knuth, TAOCP vol. 2,
+// 4.6.3): about log2(e) squarings and one product per set bit of e, a few
+// multiplies where pow takes two polynomials. Each squaring doubles the
+// relative error it is given and adds one rounding, so the result is within
+// (e - 1) 2^-24 of a^e (1.5e-5 at e = 256) while no partial power leaves the
+// normal range; exact at e = 0 (1, also for a NaN a), e = 1 and a = 0 or 1.
+// The callers keep a^e >= 2^-24 (lighting.hpp), so that it never does.
+template <int N>
+    requires(N > 1)
+[[gnu::always_inline]] inline vfloat<N> powi(vfloat<N> a, unsigned e) {
+    vfloat<N> result(1.0f);
+    for (;;) {
+        if (e & 1u) result = result * a;
+        e >>= 1;
+        if (e == 0) return result;
+        a = a * a;
+    }
+}
+
 }  // namespace raster::simd

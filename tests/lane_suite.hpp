@@ -11,7 +11,7 @@ namespace raster::test {
 
 enum class LaneOp {
     add, sub, mul, div, neg, min, max, abs, sqrt, madd, select, store_masked,
-    rcp_estimate, rsqrt_estimate, rcp, rsqrt, exp2, log2, pow,
+    rcp_estimate, rsqrt_estimate, rcp, rsqrt, exp2, log2, pow, powi,
     lt, le, gt, ge, eq, mask_and, mask_or, mask_andnot, reductions,
     iadd, isub, imul, ior, iand, shl, sra, ige, ilt, istore_masked,
     to_float, round_to_int, as_int, as_float,
@@ -20,6 +20,7 @@ enum class LaneOp {
 // n lanes of inputs (n a multiple of 16) and outputs; a mask result is
 // stored as 0 or 1 per lane in i_out. `reductions` writes any, all and bits
 // of a < b for lane group g (N lanes) to i_out[3g], [3g + 1], [3g + 2].
+// `powi` raises a to the exponent i[k] of its lane group's first lane k.
 struct LaneArgs {
     const float *a, *b, *c;
     const std::int32_t *i, *j;

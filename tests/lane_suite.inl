@@ -41,6 +41,7 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
         case LaneOp::exp2: exp2(a).store(fo); break;
         case LaneOp::log2: log2(a).store(fo); break;
         case LaneOp::pow: pow(a, b).store(fo); break;
+        case LaneOp::powi: powi(a, unsigned(x.i[k])).store(fo); break;
         case LaneOp::lt: put_mask(a < b); break;
         case LaneOp::le: put_mask(a <= b); break;
         case LaneOp::gt: put_mask(a > b); break;

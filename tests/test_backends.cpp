@@ -84,14 +84,15 @@ TEST_SUITE("backends") {
         const Backend& candidate = backend_for(isa);
 
         // One draw per shading mode; Phong lights cover every light type and
-        // both reflection models, sRGB on for half of them.
+        // both reflection models, sRGB on for half of them. The shininess is
+        // an integer (powi) and the spot exponent not (pow).
         const Light lights[] = {
             {.type = LightType::ambient, .ambient = {0.1f, 0.1f, 0.1f}},
             {.type = LightType::directional, .direction = {-1, -2, -1}, .diffuse = {0.6f, 0.5f, 0.4f}, .specular = {1, 1, 1}},
             {.type = LightType::point, .position = {1, 2, 3}, .diffuse = {0.8f, 0.8f, 0.9f}, .specular = {1, 1, 1},
              .attenuation = {1.0f, 0.1f, 0.02f}},
             {.type = LightType::spot, .position = {-2, 1, 2}, .direction = {1, -0.5f, -1}, .diffuse = {0.5f, 0.9f, 0.5f},
-             .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 8.0f},
+             .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 7.5f},
         };
         const Material material{.diffuse = {0.8f, 0.5f, 0.3f}, .specular = {0.6f, 0.6f, 0.6f}, .shininess = 40.0f};
         std::vector<ShadeLight> storage;

@@ -1,7 +1,7 @@
 // Lane types and fast math (math/simd/, math/fast_math.hpp), for the ISA
 // under test (RASTER_ISA, see tests/isa_under_test.hpp) against width 1:
 // IEEE-exact operations must give the scalar bits, madd and the hardware
-// estimates their documented error, and rcp, rsqrt, exp2, log2 and pow are
+// estimates their documented error, and rcp, rsqrt, exp2, log2, pow and powi are
 // measured against the double-precision std functions over their whole
 // domains, the maximum error reported with MESSAGE.
 #include <bit>
@@ -264,5 +264,47 @@ TEST_SUITE("lanes") {
         CHECK(pow.f[4] == 0.0f);
         CHECK(worst_pow <= 2e-5);
         CHECK(worst_tiny <= std::ldexp(1.0, -24));
+    }
+
+    TEST_CASE("powi is within (e - 1) 2^-24 of a^e where a^e >= 2^-24, exact at e = 0, e = 1, a = 0 and a = 1") {
+        const Isa isa = isa_under_test();
+        CAPTURE(isa_name(isa));
+        const LaneApply simd = apply_for(isa);
+        std::mt19937 rng(12);
+        // Every exponent in [0, 256], 16 lanes (one group of every width)
+        // each; a from 2^(-24 / e), where a^e = 2^-24, to a little above 1
+        // (a unit-vector dot product rounded up).
+        Inputs in = any_inputs(13);
+        for (int k = 0; k < lanes; ++k) {
+            const int e = (k / 16) % 257;
+            const double low = e > 0 ? std::exp2(-24.0 / e) : 0.0;
+            in.i[k] = e;
+            in.a[k] = float(low + (1.0000005 - low) * double(rng() % (1u << 24)) / double(1 << 24));
+        }
+        const int special = 16 * 257;  // a group per exponent 0, 1, 2 and 7 with the exact cases
+        for (int g = 0; g < 4; ++g) {
+            const int e = g < 3 ? g : 7;
+            const float a[] = {0.0f, 1.0f, NAN, INFINITY};
+            for (int l = 0; l < 16; ++l) in.i[special + 16 * g + l] = e, in.a[special + 16 * g + l] = a[l % 4];
+        }
+        const Outputs got = run(simd, LaneOp::powi, in);
+        double worst = 0.0;  // the relative error in units of (e - 1) 2^-24
+        int bad = 0, exact_bad = 0;
+        for (int k = 0; k < special; ++k) {
+            const int e = in.i[k];
+            const double err = relative_error(got.f[k], std::pow(double(in.a[k]), e));
+            if (e <= 1) exact_bad += err != 0.0;
+            else worst = std::max(worst, err / std::ldexp(double(e - 1), -24));
+            bad += !(err <= std::ldexp(std::max(e - 1, 0), -24));
+        }
+        for (int k = special; k < special + 64; ++k) {
+            const int e = in.i[k];
+            const float a = in.a[k];
+            const float want = e == 0 ? 1.0f : std::isnan(a) ? NAN : a == 0.0f ? 0.0f : a == 1.0f ? 1.0f : INFINITY;
+            exact_bad += !same(got.f[k], want);
+        }
+        MESSAGE(isa_name(isa) << " powi: max relative error " << worst << " (e - 1) 2^-24 for e in [2, 256]");
+        CHECK(bad == 0);
+        CHECK(exact_bad == 0);
     }
 }

@@ -274,22 +274,41 @@ TEST_CASE("make_shade_params folds the material into each light") {
     CHECK(p.lights.data() == storage.data() + 2);
     CHECK(p.base == m.emission + m.ambient * 0.5f);
     CHECK(p.eye == glm::vec3(1, 2, 3));
-    CHECK(p.shininess == 10.0f);
+    CHECK(p.specular.exponent == 10.0f);
     const ShadeLight& dir = p.lights[0];
     CHECK(dir.to_light == glm::vec3(0, 0, 1));
     CHECK(dir.ka == m.ambient * 0.5f);
     CHECK(dir.kd == m.diffuse * glm::vec3(1, 0.5f, 0.25f));
     CHECK(dir.ks == m.specular);
     CHECK(dir.has_specular);
+    CHECK(dir.has_ambient);
     const ShadeLight& s = p.lights[1];
+    CHECK_FALSE(s.has_ambient);
     CHECK(s.spot_direction == glm::vec3(0, -1, 0));
     CHECK(s.cos_cutoff == doctest::Approx(0.5));
-    CHECK(s.exponent == 3.0f);
+    CHECK(s.spot.exponent == 3.0f);
     // A material without specular color skips the term.
     Material matte = m;
     matte.specular = glm::vec3(0.0f);
     std::vector<ShadeLight> storage2;
     CHECK_FALSE(make_shade_params(matte, lights, {}, {}, storage2).lights[0].has_specular);
+}
+
+TEST_CASE("make_power_term: the 2^-24 floor, and the integer exponents powi takes") {
+    const PowerTerm shiny = make_power_term(40.0f);
+    CHECK(shiny.exponent == 40.0f);
+    CHECK(std::pow(double(shiny.floor), 40.0) == doctest::Approx(std::ldexp(1.0, -24)).epsilon(1e-5));
+    CHECK(shiny.integer == 40);
+    const PowerTerm half = make_power_term(2.5f);
+    CHECK(std::pow(double(half.floor), 2.5) == doctest::Approx(std::ldexp(1.0, -24)).epsilon(1e-5));
+    CHECK(half.integer == -1);
+    // x^0 = 1 for every x >= 0: no floor.
+    const PowerTerm flat = make_power_term(0.0f);
+    CHECK(flat.floor < 0.0f);
+    CHECK(flat.integer == 0);
+    CHECK(make_power_term(256.0f).integer == 256);
+    CHECK(make_power_term(257.0f).integer == -1);
+    CHECK(make_power_term(INFINITY).integer == -1);
 }
 
 TEST_CASE("lighting: results are clamped to [0, 1] only when written") {

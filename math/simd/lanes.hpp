@@ -10,8 +10,9 @@
 //   madd(a, b, c) = a * b + c, fused where the ISA has FMA (so it may differ
 //   from a separate multiply and add in the last bit: never used for depth);
 //   rcp_estimate, rsqrt_estimate (the hardware estimates);
-//   rcp, rsqrt, pow, exp2, log2: exact at width 1, from math/fast_math.hpp
-//   (estimate + Newton step, polynomials) at the wider widths;
+//   rcp, rsqrt, pow, powi(a, unsigned e), exp2, log2: exact at width 1,
+//   from math/fast_math.hpp (estimate + Newton step, polynomials, binary
+//   powering) at the wider widths;
 //   comparisons < <= > >= == returning vbool (false on NaN, as in C++);
 //   i + j, i - j, i * j (low 32 bits), i | j, i & j, i << s, i >> s
 //   (arithmetic); i >= j, i < j;

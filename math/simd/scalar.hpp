@@ -59,6 +59,7 @@ template <> struct vfloat<1> {
     friend vfloat rcp(vfloat a) { return 1.0f / a.v; }
     friend vfloat rsqrt(vfloat a) { return 1.0f / std::sqrt(a.v); }
     friend vfloat pow(vfloat a, vfloat b) { return std::pow(a.v, b.v); }
+    friend vfloat powi(vfloat a, unsigned e) { return std::pow(a.v, float(e)); }
     friend vfloat exp2(vfloat a) { return std::exp2(a.v); }
     friend vfloat log2(vfloat a) { return std::log2(a.v); }
     friend vfloat select(vbool<1> m, vfloat a, vfloat b) { return m.v ? a : b; }

@@ -7,14 +7,21 @@
 
 namespace raster::pipeline {
 
+PowerTerm make_power_term(float exponent) {
+    PowerTerm p{.exponent = exponent, .floor = -1.0f, .integer = -1};
+    if (exponent > 0.0f) p.floor = std::exp2(-24.0f / exponent);
+    // powi's error bound, (e - 1) 2^-24, stays within pow's up to e = 256.
+    if (exponent >= 0.0f && exponent <= 256.0f && exponent == std::floor(exponent)) p.integer = int(exponent);
+    return p;
+}
+
 ShadeParams make_shade_params(const Material& material, std::span<const Light> lights,
                               const glm::vec3& eye, const RenderOptions& options,
                               std::vector<ShadeLight>& storage) {
     ShadeParams sp;
     sp.base = material.emission;
     sp.eye = eye;
-    sp.shininess = material.shininess;
-    sp.specular_floor = material.shininess > 0.0f ? std::exp2(-24.0f / material.shininess) : -1.0f;
+    sp.specular = make_power_term(material.shininess);
     sp.reflection = options.reflection;
     sp.two_sided = options.two_sided;
     const std::size_t first = storage.size();
@@ -34,7 +41,7 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
         s.ks = material.specular * light.specular;
         s.attenuation = light.attenuation;
         s.cos_cutoff = std::cos(glm::radians(light.cutoff_deg));
-        s.exponent = light.exponent;
+        s.spot = make_power_term(light.exponent);
         s.has_ambient = s.ka != glm::vec3(0.0f);
         s.has_specular = specular && s.ks != glm::vec3(0.0f);
         storage.push_back(s);

@@ -23,6 +23,21 @@
 
 namespace raster::pipeline {
 
+// x^exponent for the specular and spot terms, x >= 0. Wider than 1 lane it
+// is 0 where x <= floor, i.e. where x^exponent <= 2^-24: below what one 8-bit
+// step can see (a color channel is <= 1 before it is scaled to 255) and below
+// the range where fast pow is accurate at all (math/fast_math.hpp). That
+// lets powi start from x >= floor, so no partial power is subnormal, and a
+// lane-set with every live x <= floor skip the power. The scalar reference
+// is std::pow everywhere.
+struct PowerTerm {
+    float exponent = 0.0f;
+    float floor = -1.0f;  // 2^(-24 / exponent); -1 for exponent 0 (x^0 = 1)
+    int integer = 0;      // the exponent if it is an integer in [0, 256] (powi), else -1
+};
+
+PowerTerm make_power_term(float exponent);
+
 // One non-ambient light with the material's colors folded in (built once per
 // draw, so the per-pixel loop multiplies nothing it does not have to).
 struct ShadeLight {
@@ -33,7 +48,7 @@ struct ShadeLight {
     glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f};  // R_a*A_i, R_d*D_i, R_s*S_i
     glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
     float cos_cutoff = -1.0f;
-    float exponent = 0.0f;
+    PowerTerm spot;  // the spot exponent
     bool has_ambient = false;   // ka != 0
     bool has_specular = false;
 };
@@ -42,10 +57,7 @@ struct ShadeLight {
 struct ShadeParams {
     glm::vec3 base{0.0f};  // emission + R_a * (sum of ambient light colors)
     glm::vec3 eye{0.0f};
-    float shininess = 32.0f;
-    // 2^(-24 / shininess): spec_base at or below it gives spec <= 2^-24
-    // (-1 for shininess 0, where spec is 1 for every spec_base >= 0).
-    float specular_floor = -1.0f;
+    PowerTerm specular;  // the shininess
     Reflection reflection = Reflection::phong;
     bool two_sided = false;
     std::span<const ShadeLight> lights;
@@ -72,6 +84,17 @@ template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot
 // Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0.
 template <class F> inline F saturate(F x) { return select(x > F(0.0f), min(x, F(1.0f)), F(0.0f)); }
 
+template <int N>
+simd::vfloat<N> power(simd::vfloat<N> x, const PowerTerm& p) {
+    using F = simd::vfloat<N>;
+    if constexpr (N == 1) {
+        return pow(x, F(p.exponent));
+    } else {
+        const F y = p.integer >= 0 ? powi(max(x, F(p.floor)), unsigned(p.integer)) : pow(x, F(p.exponent));
+        return select(x > F(p.floor), y, F(0.0f));
+    }
+}
+
 // Lights one lane-set of surface points. `n` and `v` are unit vectors (v from
 // the surface to the eye); `p` is the world position. Returns unclamped RGB;
 // only the lanes in `live` (the covered pixels) need be right.
@@ -83,10 +106,8 @@ template <class F> inline F saturate(F x) { return select(x > F(0.0f), min(x, F(
 // lit, so its NaN reaches the color as in the per-lane formula. The only
 // lane-sets that differ are those where f is infinite (0 * inf); there the
 // per-lane formula gives NaN, i.e. black, which no renderer means.
-// Wider than 1 lane, the specular power is also skipped where every live lane
-// has spec_base <= specular_floor, i.e. spec < 2^-24: below what one 8-bit
-// step can see, and below the range where fast pow is accurate at all
-// (math/fast_math.hpp). The scalar reference always evaluates it.
+// Wider than 1 lane the specular power is skipped, also exactly, where every
+// live lane has spec_base <= its floor (PowerTerm).
 template <int N>
 V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vfloat<N>>& p,
                                       const V3<simd::vfloat<N>>& n, const V3<simd::vfloat<N>>& v,
@@ -129,7 +150,7 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
             scale = rcp(F(k.x) + d * F(k.y) + d2 * F(k.z));
         }
         if (light.type == LightType::spot) {
-            const F falloff = pow(max(cos_angle, zero), F(light.exponent));
+            const F falloff = power<N>(max(cos_angle, zero), light.spot);
             scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
         }
         const F diffuse = max(n_dot_l, zero);
@@ -144,8 +165,8 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
                 const V3<F> h = normalize(l + v);
                 spec_base = max(dot(nn, h), zero);
             }
-            if (N == 1 || any(lit & (spec_base > F(sp.specular_floor)))) {
-                const F spec = select(n_dot_l > zero, pow(spec_base, F(sp.shininess)), zero);
+            if (N == 1 || any(lit & (spec_base > F(sp.specular.floor)))) {
+                const F spec = select(n_dot_l > zero, power<N>(spec_base, sp.specular), zero);
                 term = term + splat<F>(light.ks) * spec;
             }
         }
