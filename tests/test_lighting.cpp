@@ -294,6 +294,15 @@ TEST_CASE("make_shade_params folds the material into each light") {
     CHECK_FALSE(make_shade_params(matte, lights, {}, {}, storage2).lights[0].has_specular);
 }
 
+TEST_CASE("saturate clamps to [0, 1] and makes NaN 0") {
+    CHECK(saturate(F(0.25f)).v == 0.25f);
+    CHECK(saturate(F(2.0f)).v == 1.0f);
+    CHECK(saturate(F(-1.0f)).v == 0.0f);
+    CHECK_FALSE(std::signbit(saturate(F(-0.0f)).v));
+    CHECK(saturate(F(NAN)).v == 0.0f);
+    CHECK(saturate(F(INFINITY)).v == 1.0f);
+}
+
 TEST_CASE("make_power_term: the 2^-24 floor, and the integer exponents powi takes") {
     const PowerTerm shiny = make_power_term(40.0f);
     CHECK(shiny.exponent == 40.0f);

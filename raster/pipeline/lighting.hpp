@@ -81,8 +81,10 @@ template <class F> inline V3<F> operator*(const V3<F>& a, F s) { return {a.x * s
 template <class F> inline F dot(const V3<F>& a, const V3<F>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 template <class F> inline V3<F> splat(const glm::vec3& v) { return {F(v.x), F(v.y), F(v.z)}; }
 template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot(a, a)); }
-// Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0.
-template <class F> inline F saturate(F x) { return select(x > F(0.0f), min(x, F(1.0f)), F(0.0f)); }
+// Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0:
+// min and max return their second operand on NaN (lanes.hpp), so min(1, NaN)
+// passes the NaN on and max(NaN, 0) makes it 0.
+template <class F> inline F saturate(F x) { return max(min(F(1.0f), x), F(0.0f)); }
 
 template <int N>
 simd::vfloat<N> power(simd::vfloat<N> x, const PowerTerm& p) {
