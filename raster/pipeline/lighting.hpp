@@ -78,7 +78,12 @@ struct V3 {
 template <class F> inline V3<F> operator+(const V3<F>& a, const V3<F>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 template <class F> inline V3<F> operator-(const V3<F>& a, const V3<F>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 template <class F> inline V3<F> operator*(const V3<F>& a, F s) { return {a.x * s, a.y * s, a.z * s}; }
-template <class F> inline F dot(const V3<F>& a, const V3<F>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// The sums of products go through madd: fused on FMA ISAs (one rounding, one
+// instruction, where shading may differ from scalar in the last bit; never
+// depth, lanes.hpp), and at width 1 the same a * b + c, in the same order,
+// as written out.
+template <class F> inline F dot(const V3<F>& a, const V3<F>& b) { return madd(a.z, b.z, madd(a.y, b.y, a.x * b.x)); }
+template <class F> inline V3<F> madd(const V3<F>& a, F s, const V3<F>& c) { return {madd(a.x, s, c.x), madd(a.y, s, c.y), madd(a.z, s, c.z)}; }
 template <class F> inline V3<F> splat(const glm::vec3& v) { return {F(v.x), F(v.y), F(v.z)}; }
 template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot(a, a)); }
 // Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0:
@@ -149,14 +154,14 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
         F scale = one;  // f * s
         if (light.type != LightType::directional) {
             const glm::vec3& k = light.attenuation;
-            scale = rcp(F(k.x) + d * F(k.y) + d2 * F(k.z));
+            scale = rcp(madd(d2, F(k.z), madd(d, F(k.y), F(k.x))));
         }
         if (light.type == LightType::spot) {
             const F falloff = power<N>(max(cos_angle, zero), light.spot);
             scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
         }
         const F diffuse = max(n_dot_l, zero);
-        V3<F> term = splat<F>(light.ka) + splat<F>(light.kd) * diffuse;
+        V3<F> term = madd(splat<F>(light.kd), diffuse, splat<F>(light.ka));
         if (light.has_specular && any(lit)) {
             F spec_base;
             if (sp.reflection == Reflection::phong) {
@@ -169,10 +174,10 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
             }
             if (N == 1 || any(lit & (spec_base > F(sp.specular.floor)))) {
                 const F spec = select(n_dot_l > zero, power<N>(spec_base, sp.specular), zero);
-                term = term + splat<F>(light.ks) * spec;
+                term = madd(splat<F>(light.ks), spec, term);
             }
         }
-        color = color + term * scale;
+        color = madd(term, scale, color);
     }
     return color;
 }

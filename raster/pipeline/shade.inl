@@ -25,13 +25,14 @@ Barycentrics<N> perspective_barycentrics(const SetupTriangle& t, simd::vfloat<N>
     return {evaluate<N>(t.bary1_w, fx, fy) * w, evaluate<N>(t.bary2_w, fx, fy) * w};
 }
 
-// a0 + b1 (a1 - a0) + b2 (a2 - a0) from the attribute slots at `slot`.
+// a0 + b1 (a1 - a0) + b2 (a2 - a0) from the attribute slots at `slot`
+// (madd: colors, not depth, may take the fused rounding; lighting.hpp).
 template <int N>
 V3<simd::vfloat<N>> interpolate(const float* slot, const Barycentrics<N>& b) {
     using F = simd::vfloat<N>;
-    return {F(slot[0]) + b.b1 * F(slot[3]) + b.b2 * F(slot[6]),
-            F(slot[1]) + b.b1 * F(slot[4]) + b.b2 * F(slot[7]),
-            F(slot[2]) + b.b1 * F(slot[5]) + b.b2 * F(slot[8])};
+    return {madd(b.b2, F(slot[6]), madd(b.b1, F(slot[3]), F(slot[0]))),
+            madd(b.b2, F(slot[7]), madd(b.b1, F(slot[4]), F(slot[1]))),
+            madd(b.b2, F(slot[8]), madd(b.b1, F(slot[5]), F(slot[2])))};
 }
 
 // IEC 61966-2-1 sRGB transfer curve.
