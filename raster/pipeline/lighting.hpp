@@ -24,12 +24,12 @@
 namespace raster::pipeline {
 
 // x^exponent for the specular and spot terms, x >= 0. Wider than 1 lane it
-// is 0 where x <= floor, i.e. where x^exponent <= 2^-24: below what one 8-bit
-// step can see (a color channel is <= 1 before it is scaled to 255) and below
+// is 0 where x <= floor, i.e. where x^exponent <= 2^-24: times the light's
+// colors, far below one 8-bit step (1/255 of a channel's [0, 1]), and below
 // the range where fast pow is accurate at all (math/fast_math.hpp). That
 // lets powi start from x >= floor, so no partial power is subnormal, and a
-// lane-set with every live x <= floor skip the power. The scalar reference
-// is std::pow everywhere.
+// lane-set whose live lanes all have x <= floor skips the power. The scalar
+// reference is std::pow everywhere.
 struct PowerTerm {
     float exponent = 0.0f;
     float floor = -1.0f;  // 2^(-24 / exponent); -1 for exponent 0 (x^0 = 1)
