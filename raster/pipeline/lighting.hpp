@@ -92,7 +92,7 @@ template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot
 template <class F> inline F saturate(F x) { return max(min(F(1.0f), x), F(0.0f)); }
 
 template <int N>
-simd::vfloat<N> power(simd::vfloat<N> x, const PowerTerm& p) {
+[[gnu::always_inline]] inline simd::vfloat<N> power(simd::vfloat<N> x, const PowerTerm& p) {
     using F = simd::vfloat<N>;
     if constexpr (N == 1) {
         return pow(x, F(p.exponent));
