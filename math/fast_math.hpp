@@ -25,7 +25,7 @@ namespace raster::simd {
 // fused, 2^-22.8 on AVX2, 2^-24.0 from AVX-512's 2^-14 estimate).
 template <int N>
     requires(N > 1)
-vfloat<N> rcp(vfloat<N> a) {
+[[gnu::always_inline]] inline vfloat<N> rcp(vfloat<N> a) {
     using F = vfloat<N>;
     const F x = rcp_estimate(a);
     return madd(x, madd(-a, x, F(1.0f)), x);
@@ -36,7 +36,7 @@ vfloat<N> rcp(vfloat<N> a) {
 // on SSE4.1 and AVX2, 2^-22.7 on AVX-512).
 template <int N>
     requires(N > 1)
-vfloat<N> rsqrt(vfloat<N> a) {
+[[gnu::always_inline]] inline vfloat<N> rsqrt(vfloat<N> a) {
     using F = vfloat<N>;
     const F y = rsqrt_estimate(a);
     return y * madd(F(-0.5f) * a * y, y, F(1.5f));
@@ -50,7 +50,7 @@ vfloat<N> rsqrt(vfloat<N> a) {
 // result is 0; x is clamped at 127.
 template <int N>
     requires(N > 1)
-vfloat<N> exp2(vfloat<N> x) {
+[[gnu::always_inline]] inline vfloat<N> exp2(vfloat<N> x) {
     using F = vfloat<N>;
     using I = vint<N>;
     const F xc = min(max(x, F(-126.0f)), F(127.0f));
@@ -76,7 +76,7 @@ vfloat<N> exp2(vfloat<N> x) {
 // (|log2 x| + 1) on every width, the rounding of the result).
 template <int N>
     requires(N > 1)
-vfloat<N> log2(vfloat<N> x) {
+[[gnu::always_inline]] inline vfloat<N> log2(vfloat<N> x) {
     using F = vfloat<N>;
     using I = vint<N>;
     const I b = as_int(x);
@@ -111,11 +111,30 @@ vfloat<N> log2(vfloat<N> x) {
 // (measured for a in [0, 1], b in [0, 256]: 2.1e-6).
 template <int N>
     requires(N > 1)
-vfloat<N> pow(vfloat<N> a, vfloat<N> b) {
+[[gnu::always_inline]] inline vfloat<N> pow(vfloat<N> a, vfloat<N> b) {
     using F = vfloat<N>;
     const F r = exp2(b * log2(a));
     const F at_zero = select(b == F(0.0f), F(1.0f), F(0.0f));
     return select(a > F(0.0f), r, select(a == F(0.0f), at_zero, a));
+}
+
+// a^e for an integer e >= 0 by binary powering (Knuth, TAOCP vol. 2,
+// 4.6.3): about log2(e) squarings and one product per set bit of e, a few
+// multiplies where pow takes two polynomials. Each squaring doubles the
+// relative error it is given and adds one rounding, so the result is within
+// (e - 1) 2^-24 of a^e (1.5e-5 at e = 256) while no partial power leaves the
+// normal range; exact at e = 0 (1, also for a NaN a), e = 1 and a = 0 or 1.
+// The callers keep a^e >= 2^-24 (lighting.hpp), so that it never does.
+template <int N>
+    requires(N > 1)
+[[gnu::always_inline]] inline vfloat<N> powi(vfloat<N> a, unsigned e) {
+    vfloat<N> result(1.0f);
+    for (;;) {
+        if (e & 1u) result = result * a;
+        e >>= 1;
+        if (e == 0) return result;
+        a = a * a;
+    }
 }
 
 }  // namespace raster::simd

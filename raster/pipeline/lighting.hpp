@@ -23,6 +23,21 @@
 
 namespace raster::pipeline {
 
+// x^exponent for the specular and spot terms, x >= 0. Wider than 1 lane it
+// is 0 where x <= floor, i.e. where x^exponent <= 2^-24: times the light's
+// colors, far below one 8-bit step (1/255 of a channel's [0, 1]), and below
+// the range where fast pow is accurate at all (math/fast_math.hpp). That
+// lets powi start from x >= floor, so no partial power is subnormal, and a
+// lane-set whose live lanes all have x <= floor skips the power. The scalar
+// reference is std::pow everywhere.
+struct PowerTerm {
+    float exponent = 0.0f;
+    float floor = -1.0f;  // 2^(-24 / exponent); -1 for exponent 0 (x^0 = 1)
+    int integer = 0;      // the exponent if it is an integer in [0, 256] (powi), else -1
+};
+
+PowerTerm make_power_term(float exponent);
+
 // One non-ambient light with the material's colors folded in (built once per
 // draw, so the per-pixel loop multiplies nothing it does not have to).
 struct ShadeLight {
@@ -33,7 +48,8 @@ struct ShadeLight {
     glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f};  // R_a*A_i, R_d*D_i, R_s*S_i
     glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
     float cos_cutoff = -1.0f;
-    float exponent = 0.0f;
+    PowerTerm spot;  // the spot exponent
+    bool has_ambient = false;   // ka != 0
     bool has_specular = false;
 };
 
@@ -41,7 +57,7 @@ struct ShadeLight {
 struct ShadeParams {
     glm::vec3 base{0.0f};  // emission + R_a * (sum of ambient light colors)
     glm::vec3 eye{0.0f};
-    float shininess = 32.0f;
+    PowerTerm specular;  // the shininess
     Reflection reflection = Reflection::phong;
     bool two_sided = false;
     std::span<const ShadeLight> lights;
@@ -62,40 +78,68 @@ struct V3 {
 template <class F> inline V3<F> operator+(const V3<F>& a, const V3<F>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 template <class F> inline V3<F> operator-(const V3<F>& a, const V3<F>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 template <class F> inline V3<F> operator*(const V3<F>& a, F s) { return {a.x * s, a.y * s, a.z * s}; }
-template <class F> inline F dot(const V3<F>& a, const V3<F>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// The sums of products go through madd: fused on FMA ISAs (one rounding, one
+// instruction, where shading may differ from scalar in the last bit; never
+// depth, lanes.hpp), and at width 1 the same a * b + c, in the same order,
+// as written out.
+template <class F> inline F dot(const V3<F>& a, const V3<F>& b) { return madd(a.z, b.z, madd(a.y, b.y, a.x * b.x)); }
+template <class F> inline V3<F> madd(const V3<F>& a, F s, const V3<F>& c) { return {madd(a.x, s, c.x), madd(a.y, s, c.y), madd(a.z, s, c.z)}; }
 template <class F> inline V3<F> splat(const glm::vec3& v) { return {F(v.x), F(v.y), F(v.z)}; }
 template <class F> inline V3<F> normalize(const V3<F>& a) { return a * rsqrt(dot(a, a)); }
-// Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0.
-template <class F> inline F saturate(F x) { return select(x > F(0.0f), min(x, F(1.0f)), F(0.0f)); }
+// Clamp to [0, 1] with NaN (a light exactly at the surface, l + v = 0) to 0:
+// min and max return their second operand on NaN (lanes.hpp), so min(1, NaN)
+// passes the NaN on and max(NaN, 0) makes it 0.
+template <class F> inline F saturate(F x) { return max(min(F(1.0f), x), F(0.0f)); }
+
+template <int N>
+[[gnu::always_inline]] inline simd::vfloat<N> power(simd::vfloat<N> x, const PowerTerm& p) {
+    using F = simd::vfloat<N>;
+    if constexpr (N == 1) {
+        return pow(x, F(p.exponent));
+    } else {
+        const F y = p.integer >= 0 ? powi(max(x, F(p.floor)), unsigned(p.integer)) : pow(x, F(p.exponent));
+        return select(x > F(p.floor), y, F(0.0f));
+    }
+}
 
 // Lights one lane-set of surface points. `n` and `v` are unit vectors (v from
-// the surface to the eye); `p` is the world position. Returns unclamped RGB.
+// the surface to the eye); `p` is the world position. Returns unclamped RGB;
+// only the lanes in `live` (the covered pixels) need be right.
+//
+// A light's work stops as soon as it can add nothing to a live lane, which is
+// exact: a lane strictly outside a spot's cone has s = 0, and one with n.l <= 0
+// has diffuse and specular 0 (so with no ambient term of its own the light
+// adds 0). Both tests count a NaN lane (a light exactly at the surface) as
+// lit, so its NaN reaches the color as in the per-lane formula. The only
+// lane-sets that differ are those where f is infinite (0 * inf); there the
+// per-lane formula gives NaN, i.e. black, which no renderer means.
+// Wider than 1 lane the specular power is skipped, also exactly, where every
+// live lane has spec_base <= its floor (PowerTerm).
 template <int N>
 V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vfloat<N>>& p,
-                                      const V3<simd::vfloat<N>>& n, const V3<simd::vfloat<N>>& v) {
+                                      const V3<simd::vfloat<N>>& n, const V3<simd::vfloat<N>>& v,
+                                      simd::vbool<N> live = simd::vbool<N>(true)) {
     using F = simd::vfloat<N>;
     const F zero(0.0f), one(1.0f);
     V3<F> color = splat<F>(sp.base);
     for (const ShadeLight& light : sp.lights) {
         V3<F> l;
-        F scale = one;  // f * s
+        F d = zero, d2 = zero;
         if (light.type == LightType::directional) {
             l = splat<F>(light.to_light);
         } else {
             const V3<F> to_light = splat<F>(light.position) - p;
-            const F d2 = dot(to_light, to_light);
+            d2 = dot(to_light, to_light);
             const F inv_d = rsqrt(d2);
-            const F d = d2 * inv_d;
+            d = d2 * inv_d;
             l = to_light * inv_d;
-            const glm::vec3& k = light.attenuation;
-            scale = rcp(F(k.x) + d * F(k.y) + d2 * F(k.z));
-            if (light.type == LightType::spot) {
-                // Inside the cone (angle between -l and the axis <= cutoff) the
-                // factor is max(0, -l.s)^exponent; outside it is 0.
-                const F cos_angle = -dot(l, splat<F>(light.spot_direction));
-                const F falloff = pow(max(cos_angle, zero), F(light.exponent));
-                scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
-            }
+        }
+        // Inside the cone (angle between -l and the axis <= cutoff) the spot
+        // factor is max(0, -l.s)^exponent; outside it is 0.
+        F cos_angle = zero;
+        if (light.type == LightType::spot) {
+            cos_angle = -dot(l, splat<F>(light.spot_direction));
+            if (!any(andnot(cos_angle < F(light.cos_cutoff), live))) continue;
         }
         F n_dot_l = dot(n, l);
         V3<F> nn = n;
@@ -105,9 +149,20 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
             nn = {select(back, -n.x, n.x), select(back, -n.y, n.y), select(back, -n.z, n.z)};
             n_dot_l = abs(n_dot_l);
         }
+        const auto lit = andnot(n_dot_l <= zero, live);
+        if (!light.has_ambient && !any(lit)) continue;
+        F scale = one;  // f * s
+        if (light.type != LightType::directional) {
+            const glm::vec3& k = light.attenuation;
+            scale = rcp(madd(d2, F(k.z), madd(d, F(k.y), F(k.x))));
+        }
+        if (light.type == LightType::spot) {
+            const F falloff = power<N>(max(cos_angle, zero), light.spot);
+            scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
+        }
         const F diffuse = max(n_dot_l, zero);
-        V3<F> term = splat<F>(light.ka) + splat<F>(light.kd) * diffuse;
-        if (light.has_specular) {
+        V3<F> term = madd(splat<F>(light.kd), diffuse, splat<F>(light.ka));
+        if (light.has_specular && any(lit)) {
             F spec_base;
             if (sp.reflection == Reflection::phong) {
                 // r = 2 (n.l) n - l, the mirror of l about n.
@@ -117,10 +172,12 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, const V3<simd::vflo
                 const V3<F> h = normalize(l + v);
                 spec_base = max(dot(nn, h), zero);
             }
-            const F spec = select(n_dot_l > zero, pow(spec_base, F(sp.shininess)), zero);
-            term = term + splat<F>(light.ks) * spec;
+            if (N == 1 || any(lit & (spec_base > F(sp.specular.floor)))) {
+                const F spec = select(n_dot_l > zero, power<N>(spec_base, sp.specular), zero);
+                term = madd(splat<F>(light.ks), spec, term);
+            }
         }
-        color = color + term * scale;
+        color = madd(term, scale, color);
     }
     return color;
 }

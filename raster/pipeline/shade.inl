@@ -2,7 +2,9 @@
 // (the face color from setup), Gouraud (vertex colors interpolated
 // perspective-correctly) or Phong (world position and normal interpolated
 // perspective-correctly, the normal renormalized, lit per pixel). Returns
-// packed RGBA8. Included by rasterize.inl inside an ISA's namespace.
+// packed RGBA8 for the lanes in `live` (the others are don't-cares, which lets
+// the lighting skip work no live lane needs). Included by rasterize.inl inside
+// an ISA's namespace.
 
 // Perspective-correct barycentrics of v1 and v2: b_i = (b_i/w)(x, y) / (1/w)(x, y),
 // both numerator and denominator affine in screen space.
@@ -23,13 +25,14 @@ Barycentrics<N> perspective_barycentrics(const SetupTriangle& t, simd::vfloat<N>
     return {evaluate<N>(t.bary1_w, fx, fy) * w, evaluate<N>(t.bary2_w, fx, fy) * w};
 }
 
-// a0 + b1 (a1 - a0) + b2 (a2 - a0) from the attribute slots at `slot`.
+// a0 + b1 (a1 - a0) + b2 (a2 - a0) from the attribute slots at `slot`
+// (madd: colors, not depth, may take the fused rounding; lighting.hpp).
 template <int N>
 V3<simd::vfloat<N>> interpolate(const float* slot, const Barycentrics<N>& b) {
     using F = simd::vfloat<N>;
-    return {F(slot[0]) + b.b1 * F(slot[3]) + b.b2 * F(slot[6]),
-            F(slot[1]) + b.b1 * F(slot[4]) + b.b2 * F(slot[7]),
-            F(slot[2]) + b.b1 * F(slot[5]) + b.b2 * F(slot[8])};
+    return {madd(b.b2, F(slot[6]), madd(b.b1, F(slot[3]), F(slot[0]))),
+            madd(b.b2, F(slot[7]), madd(b.b1, F(slot[4]), F(slot[1]))),
+            madd(b.b2, F(slot[8]), madd(b.b1, F(slot[5]), F(slot[2])))};
 }
 
 // IEC 61966-2-1 sRGB transfer curve.
@@ -57,7 +60,7 @@ simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
 
 template <int N>
 simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd::vfloat<N> fx,
-                              simd::vfloat<N> fy) {
+                              simd::vfloat<N> fy, simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const float* a = t.attributes;
     if (d.shading == Shading::flat) return pack_rgba8<N>(V3<F>{F(a[0]), F(a[1]), F(a[2])}, d.srgb);
@@ -66,5 +69,5 @@ simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd:
     const V3<F> p = interpolate<N>(a, b);
     const V3<F> n = normalize(interpolate<N>(a + 9, b));
     const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
-    return pack_rgba8<N>(evaluate_lighting<N>(d.shade, p, n, v), d.srgb);
+    return pack_rgba8<N>(evaluate_lighting<N>(d.shade, p, n, v, live), d.srgb);
 }
