@@ -45,7 +45,7 @@ simd::vfloat<N> srgb_encode(simd::vfloat<N> c) {
 
 // Clamps to [0, 1], optionally sRGB-encodes and rounds to 8 bits, alpha 255.
 template <int N>
-simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
+[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
     using F = simd::vfloat<N>;
     F r = saturate(color.x), g = saturate(color.y), b = saturate(color.z);
     if (srgb) {
@@ -59,7 +59,7 @@ simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
 }
 
 template <int N>
-simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd::vfloat<N> fx,
+[[gnu::always_inline]] inline simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd::vfloat<N> fx,
                               simd::vfloat<N> fy, simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const float* a = t.attributes;
