@@ -1,7 +1,8 @@
-// Whole frames (begin_frame, every draw, end_frame) of each test scene and the demo
-// scene at 1920x1080, one thread, per ISA. Times are the benchmark thread's
-// CPU time, steadier than wall time on a shared machine; a multi-threaded
-// renderer would need UseRealTime().
+// Whole frames (begin_frame, every draw, end_frame) of each test scene and
+// the demo scene at 1920x1080, per ISA, on one thread
+// (RendererConfig::threads = 1): times are the benchmark thread's CPU time,
+// steadier than wall time on a shared machine, which would miss the work of
+// any worker thread (bench_threads times threads, in wall time).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,7 +31,7 @@ void register_frame_benchmarks() {
                 Scene scene = load_scene(path);
                 scene.image.width = 1920;
                 scene.image.height = 1080;
-                Renderer renderer(1920, 1080, {.isa = isa});
+                Renderer renderer(1920, 1080, {.isa = isa, .threads = 1});
                 for (auto _ : state) {
                     draw_scene(renderer, scene);
                     benchmark::DoNotOptimize(renderer.framebuffer().color());
