@@ -4,8 +4,10 @@
 // distinct renderers independent).
 #include <doctest/doctest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <thread>
 #include <vector>
@@ -110,6 +112,8 @@ TEST_SUITE("api") {
             CHECK(same_pixels(b, a));
             CHECK(raster::Framebuffer::memory_needed(w, h) >= std::uint64_t(w) * h * 8);
         }
+        // Sides whose byte count would wrap a size_t fail as an allocation.
+        CHECK_THROWS_AS(raster::Framebuffer(INT32_MAX, INT32_MAX), std::bad_alloc);
     }
 
     TEST_CASE("a reused renderer's frames equal a fresh renderer's, whatever the frames before") {

@@ -1,6 +1,7 @@
 #include "raster/framebuffer.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <new>
@@ -43,6 +44,9 @@ std::uint64_t Framebuffer::memory_needed(int width, int height) {
 }
 
 void Framebuffer::allocate() {
+    // Two planes of 4-byte pixels and the huge-page rounding must fit a
+    // size_t: past that the sizes would wrap (2^31 x 2^31 sides do).
+    if (std::uint64_t(width_) * std::uint64_t(height_) > (SIZE_MAX - 2 * huge_page) / 8) throw std::bad_alloc();
     const std::size_t plane = plane_bytes(width_, height_);
     if (plane == 0) return;
     const std::size_t bytes = block_bytes(2 * plane);
