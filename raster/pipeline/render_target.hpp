@@ -32,6 +32,8 @@ public:
         origin_y_ = y;
     }
     void clear(std::uint32_t rgba, float depth);
+    // Depth only: store() gives the color of pixels left at depth 1.
+    void clear_depth(float depth);
 
     int blocks_x() const { return blocks_x_; }
     int blocks_y() const { return blocks_y_; }
@@ -41,8 +43,11 @@ public:
 
     // Copies the target's pixels that lie in `fb` (the image) into it, and
     // back: store() after drawing, load() before drawing over a part of the
-    // image an earlier batch drew.
-    void store(Framebuffer& fb) const;
+    // image an earlier batch drew. store() writes `background` for every
+    // pixel whose depth is 1: a fragment passes the depth test only if it is
+    // less than what is there, so no triangle has drawn such a pixel since
+    // the depth was cleared to 1, and its color need never be cleared.
+    void store(Framebuffer& fb, std::uint32_t background) const;
     void load(const Framebuffer& fb);
 
 private:

@@ -287,7 +287,7 @@ void Renderer::Impl::flush() {
         if (tile_drawn[tile])
             state.tile.load(framebuffer);
         else
-            state.tile.clear(background, 1.0f);
+            state.tile.clear_depth(1.0f);
         TileWork work{r.x0, r.y0, r.x1, r.y1, width, height, {}, nullptr, draws.data(), &state.tile};
         for (; c < used; ++c) {
             work.triangles = chunks[c].bins.tile(int(tile));
@@ -295,7 +295,7 @@ void Renderer::Impl::flush() {
             work.setup = chunks[c].triangles.data();
             state.stats.pixels_shaded += backend->rasterize_tile(work);
         }
-        state.tile.store(framebuffer);
+        state.tile.store(framebuffer, background);
         tile_drawn[tile] = 1;
         tile_filled[tile] = 0;
     });
