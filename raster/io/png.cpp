@@ -91,24 +91,23 @@ struct Image {
 // that deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
 // 512x512 bunny: 141 KB against 135 KB for stb_image_write's per-row choice
 // among the five filters, in a third of the time.
+template <int Channels>
+void filter_pixels(const std::uint32_t* line, const std::uint32_t* above, int width, unsigned char* out) {
+    for (int x = 0; x < width; ++x) {
+        const std::uint32_t p = line[x], a = above != nullptr ? above[x] : 0u;  // above the first row is zero
+        for (int c = 0; c < Channels; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
+    }
+}
+
 void filter_row(const Image& image, int y, std::vector<unsigned char>& row) {
     const int width = image.fb.width();
     const std::uint32_t* line = image.fb.color() + std::size_t(y) * std::size_t(width);
+    const std::uint32_t* above = y == 0 ? nullptr : line - width;
     row[0] = 2;
-    unsigned char* out = row.data() + 1;
-    // Above the first row is zero.
-    const auto above = [&](int x) { return y == 0 ? 0u : line[x - std::ptrdiff_t(width)]; };
-    if (image.channels == 4) {
-        for (int x = 0; x < width; ++x) {
-            const std::uint32_t a = above(x), p = line[x];
-            for (int c = 0; c < 4; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
-        }
-        return;
-    }
-    for (int x = 0; x < width; ++x) {
-        const std::uint32_t a = above(x), p = line[x];
-        for (int c = 0; c < 3; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
-    }
+    if (image.channels == 4)
+        filter_pixels<4>(line, above, width, row.data() + 1);
+    else
+        filter_pixels<3>(line, above, width, row.data() + 1);
 }
 
 // Rows [first, last) of the image data, deflated on their own.
