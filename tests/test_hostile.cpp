@@ -510,7 +510,7 @@ TEST_CASE("Renderer: a draw past max_draw_vertices is refused before any work") 
     renderer.end_frame();
 }
 
-TEST_CASE("Renderer: memory_needed is what a renderer allocates") {
+TEST_CASE("Renderer: memory_needed is what a renderer allocates once its triangle batch has been used") {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
     MESSAGE("skipped: the sanitizer's allocator does not report through mallinfo2");
 #else
@@ -522,13 +522,32 @@ TEST_CASE("Renderer: memory_needed is what a renderer allocates") {
         return std::uint64_t(info.uordblks + info.hblkhd);
     };
     const std::uint64_t before = in_use();
-    const Renderer renderer(1000, 700);
-    const std::uint64_t allocated = in_use() - before;
-    const std::uint64_t needed = Renderer::memory_needed(1000, 700);
-    CAPTURE(allocated);
+    Renderer renderer(1000, 700, {.threads = 1});
+    const std::uint64_t needed = Renderer::memory_needed(1000, 700, 1);
+    const std::uint64_t constructed = in_use() - before;
+    CAPTURE(constructed);
     CAPTURE(needed);
+    // Each chunk's set-up triangles are reserved on the chunk's first use.
+    CHECK(constructed < needed);
+    CHECK(double(constructed) >= 0.5 * double(needed));
+
+    // A batch is 32 chunks of 1024 triangles at one thread (renderer.cpp): a
+    // frame of that many small triangles, each in one tile, uses every chunk.
+    constexpr std::size_t batch = 32 * 1024;
+    Mesh mesh = triangles({{-0.01f, -0.01f, -2}, {0.01f, -0.01f, -2}, {0, 0.01f, -2}});
+    mesh.indices.resize(3 * batch);
+    for (std::size_t i = 0; i < mesh.indices.size(); ++i) mesh.indices[i] = std::uint32_t(i % 3);
+    const std::uint64_t mesh_bytes = in_use() - before - constructed;
+    renderer.begin_frame(look_down_z());
+    renderer.draw(mesh, {}, glm::mat4(1.0f));
+    renderer.end_frame();
+    REQUIRE(renderer.stats().triangles_drawn == batch);
+    // On top of memory_needed, the tile lists grow with use: an entry and a
+    // tile rectangle, 12 bytes, per triangle in one tile (bin.hpp).
+    const std::uint64_t allocated = in_use() - before - mesh_bytes;
+    CAPTURE(allocated);
     CHECK(double(allocated) >= 0.99 * double(needed));
-    CHECK(double(allocated) <= 1.01 * double(needed));
+    CHECK(double(allocated) <= 1.01 * double(needed + 12 * batch));
 #endif
 }
 

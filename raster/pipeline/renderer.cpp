@@ -150,10 +150,7 @@ struct Renderer::Impl {
         : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&back_end), pool(threads),
           chunks(std::max(min_batch_chunks, chunks_per_thread * std::size_t(threads))),
           workers(std::size_t(threads)) {
-        for (Chunk& c : chunks) {
-            c.triangles.reserve(chunk_triangles);
-            c.bins.resize(w, h);
-        }
+        for (Chunk& c : chunks) c.bins.resize(w, h);
         for (WorkerState& worker : workers) worker.tile.resize(tile_size, tile_size);
         tile_drawn.resize(std::size_t(chunks[0].bins.tile_count()));
         tile_filled.assign(tile_drawn.size(), 1);
@@ -257,6 +254,10 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
             const std::size_t chunk = first_chunk + i;
             const std::size_t lo = std::max(chunk * chunk_triangles, start);
             const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + take);
+            // Reserved on a chunk's first use, not up front: a small scene
+            // leaves most chunks unused, and each reservation is a separate
+            // mapping (about 200 KiB) to create, fault in and unmap.
+            if (chunks[chunk].triangles.capacity() == 0) chunks[chunk].triangles.reserve(chunk_triangles);
             assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].triangles,
                                chunks[chunk].bins, workers[std::size_t(worker)].stats);
         });
@@ -329,7 +330,7 @@ std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
     const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
     const std::uint64_t chunks = std::max(min_batch_chunks, chunks_per_thread * std::size_t(thread_count(threads)));
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
-    // Per chunk: its reserved set-up triangles and its bins' tile offsets and
+    // Per chunk: its set-up triangles (reserved on first use) and its bins' tile offsets and
     // cursors (bins.hpp); the tile entries grow with use and are not counted.
     const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t);
     // Per thread: its tile target. Per tile: two state bytes.

@@ -2,6 +2,7 @@
 // work on one string and report errors by line.
 #pragma once
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -32,16 +33,27 @@ inline std::string read_text_file(const std::filesystem::path& file, std::uintma
     errno = 0;
     const std::unique_ptr<std::FILE, int (*)(std::FILE*)> stream(std::fopen(file.c_str(), "rb"), &std::fclose);
     if (!stream) throw fail(errno);
+    std::uintmax_t expected = 0;  // the size fstat gives a regular file
     struct stat status {};
     if (::fstat(::fileno(stream.get()), &status) == 0 && S_ISREG(status.st_mode)) {
         if (std::uintmax_t(status.st_size) > max_bytes) throw too_large(std::to_string(status.st_size) + " bytes");
+        expected = std::uintmax_t(status.st_size);
     }
+    // Read straight into the string, sized once for a regular file (one byte
+    // more, to see the end): no bounce buffer and no regrowth, whose copies
+    // touch fresh pages, each a page fault, costly on virtual machines.
     std::string text;
-    char buffer[1 << 16];
-    while (const std::size_t count = std::fread(buffer, 1, sizeof buffer, stream.get())) {
-        if (text.size() + count > max_bytes) throw too_large("more");
-        text.append(buffer, count);
+    std::size_t length = 0;
+    for (;;) {
+        if (length == text.size()) {
+            if (length > max_bytes) throw too_large("more");
+            text.resize(std::size_t(std::min(max_bytes + 1, std::max(expected + 1, 2 * std::uintmax_t(length) + 4096))));
+        }
+        const std::size_t count = std::fread(text.data() + length, 1, text.size() - length, stream.get());
+        if (count == 0) break;
+        length += count;
     }
+    text.resize(length);
     // fopen succeeds on a directory on Linux; the read then fails with EISDIR.
     if (std::ferror(stream.get())) throw fail(errno != 0 ? errno : EIO);
     return text;

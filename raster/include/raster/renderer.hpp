@@ -153,9 +153,10 @@ public:
     RASTER_API int threads() const;
 
     // Bytes a renderer of this size and thread count (as RendererConfig::
-    // threads, 0 resolved the same way) allocates up front: framebuffer,
-    // render target, and per chunk of the triangle batch its set-up
-    // triangles and tile offsets. Tile lists grow with use on top of it.
+    // threads, 0 resolved the same way) allocates: framebuffer, render
+    // targets and per chunk of the triangle batch its tile offsets up front,
+    // and each chunk's set-up triangles on the first frame that uses the
+    // chunk. Tile lists grow with use on top of it.
     RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0);
 
 private:
