@@ -84,7 +84,7 @@ private:
     // Sizes the position and corner arrays from a count of the `v` and `f`
     // lines (a face taken as a triangle), so that they are allocated once:
     // grown by doubling they touch about twice their final memory, and every
-    // fresh page is a fault. Counting is a tenth of the parse's cost.
+    // fresh page is a fault. The count is one scan for newlines.
     void reserve_records() {
         std::size_t vertices = 0, faces = 0;
         for (std::size_t begin = 0; begin < text_.size();) {
