@@ -72,7 +72,9 @@ Options parse_render(int argc, char** argv) {
 int render(const Options& o) {
     const raster::Scene scene = raster::load_scene(o.args.scene);
     raster::Renderer renderer(scene.image.width, scene.image.height, {.isa = o.isa, .threads = o.threads});
-    const std::vector<double> ms = raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene); });
+    // The PNG is color only: the frame need not write depth back.
+    const std::vector<double> ms =
+        raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, /*keep_depth=*/false); });
     raster::write_png(renderer.framebuffer(), o.args.output);
     if (o.args.stats) {
         const raster::FrameStats& s = renderer.stats();

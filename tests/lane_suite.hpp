@@ -15,12 +15,16 @@ enum class LaneOp {
     lt, le, gt, ge, eq, mask_and, mask_or, mask_andnot, reductions,
     iadd, isub, imul, ior, iand, shl, sra, ige, ilt, istore_masked,
     to_float, round_to_int, as_int, as_float,
+    iselect, istore, stream, istream, load_halves,
 };
 
 // n lanes of inputs (n a multiple of 16) and outputs; a mask result is
 // stored as 0 or 1 per lane in i_out. `reductions` writes any, all and bits
 // of a < b for lane group g (N lanes) to i_out[3g], [3g + 1], [3g + 2].
 // `powi` raises a to the exponent i[k] of its lane group's first lane k.
+// `stream` and `istream` stream a or i into an aligned buffer, then copy it
+// out. `load_halves` (width 16 only; nothing elsewhere) writes
+// load_halves(a + k, b + k) to f_out and load_halves(i + k, j + k) to i_out.
 struct LaneArgs {
     const float *a, *b, *c;
     const std::int32_t *i, *j;

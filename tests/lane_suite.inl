@@ -75,6 +75,28 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
         case LaneOp::round_to_int: put(round_to_int(a)); break;
         case LaneOp::as_int: put(as_int(a)); break;
         case LaneOp::as_float: as_float(i).store(fo); break;
+        case LaneOp::iselect: put(select(a < b, i, j)); break;
+        case LaneOp::istore: i.store(x.i_out + k); break;
+        case LaneOp::stream: {
+            alignas(64) float streamed[N];
+            a.stream(streamed);
+            simd::stream_fence();
+            for (int l = 0; l < N; ++l) fo[l] = streamed[l];
+            break;
+        }
+        case LaneOp::istream: {
+            alignas(64) std::int32_t streamed[N];
+            i.stream(streamed);
+            simd::stream_fence();
+            for (int l = 0; l < N; ++l) x.i_out[k + l] = streamed[l];
+            break;
+        }
+        case LaneOp::load_halves:
+            if constexpr (N == 16) {
+                F::load_halves(x.a + k, x.b + k).store(fo);
+                I::load_halves(x.i + k, x.j + k).store(x.i_out + k);
+            }
+            break;
         }
     }
 }

@@ -10,6 +10,7 @@
 #include <new>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "raster/error.hpp"
@@ -145,6 +146,54 @@ TEST_SUITE("api") {
             render(fresh, f);
             CAPTURE(f.draw);
             CHECK(same_pixels(reused.framebuffer(), fresh.framebuffer()));
+        }
+    }
+
+    TEST_CASE("keep_depth = false leaves color as it is, across batches and frames") {
+        // 640 x 480 x 8 bytes is over 2 MiB: the framebuffer is huge-page
+        // aligned and tiles leave by streamed stores; 200 x 130 takes the
+        // plain stores of an unaligned framebuffer.
+        for (const auto& [width, height] : {std::pair{640, 480}, std::pair{200, 130}}) {
+            // 32768 copies of a near triangle fill one batch at 2 threads
+            // (32 chunks of 1024, renderer.cpp): the far triangle, alone in
+            // the next batch, is hidden by them only if the first batch's
+            // depth was kept.
+            raster::Mesh near = one_triangle(2);
+            near.indices.resize(3 * 32768);
+            for (std::size_t i = 0; i < near.indices.size(); ++i) near.indices[i] = std::uint32_t(i % 3);
+            raster::Mesh far = one_triangle(2);
+            for (glm::vec3& p : far.positions) p = 2.0f * p - glm::vec3(0.0f, 0.0f, 1.0f);
+            raster::Material red, blue;
+            red.ambient = {1, 0, 0};
+            blue.ambient = {0, 0, 1};
+            const auto render = [&](raster::Renderer& renderer, bool draw, bool keep_depth) {
+                raster::FrameSetup setup;
+                setup.camera.eye = {0.0f, 0.0f, 1.5f};
+                setup.lights = ambient;
+                setup.background = {0.2f, 0.3f, 0.4f};
+                setup.keep_depth = keep_depth;
+                renderer.begin_frame(setup);
+                if (draw) {
+                    renderer.draw(near, red, glm::mat4(1.0f));
+                    renderer.draw(far, blue, glm::mat4(1.0f));
+                }
+                renderer.end_frame();
+            };
+            const bool frames[][2] = {{true, false}, {true, false}, {false, false}, {true, true}, {false, true},
+                                      {true, false}, {true, true}};
+            raster::Renderer discarding(width, height, {.threads = 2});
+            for (const auto& [draw, keep_depth] : frames) {
+                render(discarding, draw, keep_depth);
+                raster::Renderer fresh(width, height, {.threads = 2});
+                render(fresh, draw, true);
+                CAPTURE(width);
+                CAPTURE(draw);
+                CAPTURE(keep_depth);
+                const std::size_t n = std::size_t(width) * std::size_t(height);
+                CHECK(std::memcmp(discarding.framebuffer().color(), fresh.framebuffer().color(),
+                                  n * sizeof(std::uint32_t)) == 0);
+                if (keep_depth) CHECK(same_pixels(discarding.framebuffer(), fresh.framebuffer()));
+            }
         }
     }
 

@@ -128,7 +128,7 @@ TEST_SUITE("lanes") {
         } float_ops[] = {{LaneOp::add, "add"}, {LaneOp::sub, "sub"}, {LaneOp::mul, "mul"}, {LaneOp::div, "div"},
                          {LaneOp::neg, "neg"}, {LaneOp::min, "min"}, {LaneOp::max, "max"}, {LaneOp::abs, "abs"},
                          {LaneOp::sqrt, "sqrt"}, {LaneOp::select, "select"}, {LaneOp::store_masked, "store_masked"},
-                         {LaneOp::to_float, "to_float"}, {LaneOp::as_float, "as_float"}};
+                         {LaneOp::to_float, "to_float"}, {LaneOp::as_float, "as_float"}, {LaneOp::stream, "stream"}};
         for (const auto& op : float_ops) check_same_floats(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
         const struct {
             LaneOp op;
@@ -138,8 +138,22 @@ TEST_SUITE("lanes") {
                        {LaneOp::mask_andnot, "mask_andnot"}, {LaneOp::iadd, "iadd"}, {LaneOp::isub, "isub"},
                        {LaneOp::imul, "imul"}, {LaneOp::ior, "ior"}, {LaneOp::iand, "iand"}, {LaneOp::shl, "shl"},
                        {LaneOp::sra, "sra"}, {LaneOp::ige, "ige"}, {LaneOp::ilt, "ilt"},
-                       {LaneOp::istore_masked, "istore_masked"}, {LaneOp::as_int, "as_int"}};
+                       {LaneOp::istore_masked, "istore_masked"}, {LaneOp::as_int, "as_int"},
+                       {LaneOp::iselect, "iselect"}, {LaneOp::istore, "istore"}, {LaneOp::istream, "istream"}};
         for (const auto& op : int_ops) check_same_ints(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
+
+        if (isa == Isa::avx512) {
+            const Outputs halves = run(simd, LaneOp::load_halves, in);
+            int wrong = 0;
+            for (int k = 0; k < lanes; k += 16) {
+                for (int l = 0; l < 16; ++l) {
+                    const int from = k + l % 8;
+                    wrong += !same(halves.f[k + l], l < 8 ? in.a[from] : in.b[from]);
+                    wrong += halves.i[k + l] != (l < 8 ? in.i[from] : in.j[from]);
+                }
+            }
+            CHECK(wrong == 0);
+        }
 
         // round_to_int in the int32 range, with ties: nearest even both ways.
         std::mt19937 rng(2);

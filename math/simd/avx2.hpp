@@ -31,6 +31,7 @@ template <> struct vfloat<8> {
     vfloat(float f) : v(_mm256_set1_ps(f)) {}
     static vfloat load(const float* p) { return _mm256_loadu_ps(p); }
     void store(float* p) const { _mm256_storeu_ps(p, v); }
+    void stream(float* p) const { _mm256_stream_ps(p, v); }
 
     friend vfloat operator+(vfloat a, vfloat b) { return _mm256_add_ps(a.v, b.v); }
     friend vfloat operator-(vfloat a, vfloat b) { return _mm256_sub_ps(a.v, b.v); }
@@ -69,6 +70,8 @@ template <> struct vint<8> {
     vint(__m256i x) : v(x) {}
     vint(std::int32_t i) : v(_mm256_set1_epi32(i)) {}
     static vint load(const std::int32_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+    void store(std::int32_t* p) const { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
+    void stream(std::int32_t* p) const { _mm256_stream_si256(reinterpret_cast<__m256i*>(p), v); }
 
     friend vint operator+(vint a, vint b) { return _mm256_add_epi32(a.v, b.v); }
     friend vint operator-(vint a, vint b) { return _mm256_sub_epi32(a.v, b.v); }
@@ -85,7 +88,10 @@ template <> struct vint<8> {
     friend void store_masked(std::uint32_t* p, vbool<8> m, vint a) {
         _mm256_maskstore_epi32(reinterpret_cast<int*>(p), _mm256_castps_si256(m.v), a.v);
     }
+    friend vint select(vbool<8> m, vint a, vint b) { return _mm256_blendv_epi8(b.v, a.v, _mm256_castps_si256(m.v)); }
 };
+
+inline void stream_fence() { _mm_sfence(); }
 
 // Round to nearest, ties to even (vcvtps2dq under the default MXCSR).
 inline vint<8> round_to_int(vfloat<8> a) { return _mm256_cvtps_epi32(a.v); }

@@ -38,6 +38,10 @@ template <> struct vfloat<16> {
     vfloat(float f) : v(_mm512_set1_ps(f)) {}
     static vfloat load(const float* p) { return _mm512_loadu_ps(p); }
     void store(float* p) const { _mm512_storeu_ps(p, v); }
+    void stream(float* p) const { _mm512_stream_ps(p, v); }
+    static vfloat load_halves(const float* lo, const float* hi) {
+        return _mm512_insertf32x8(_mm512_zextps256_ps512(_mm256_loadu_ps(lo)), _mm256_loadu_ps(hi), 1);
+    }
 
     friend vfloat operator+(vfloat a, vfloat b) { return _mm512_add_ps(a.v, b.v); }
     friend vfloat operator-(vfloat a, vfloat b) { return _mm512_sub_ps(a.v, b.v); }
@@ -76,6 +80,12 @@ template <> struct vint<16> {
     vint(__m512i x) : v(x) {}
     vint(std::int32_t i) : v(_mm512_set1_epi32(i)) {}
     static vint load(const std::int32_t* p) { return _mm512_loadu_si512(p); }
+    void store(std::int32_t* p) const { _mm512_storeu_si512(p, v); }
+    void stream(std::int32_t* p) const { _mm512_stream_si512(reinterpret_cast<__m512i*>(p), v); }
+    static vint load_halves(const std::int32_t* lo, const std::int32_t* hi) {
+        return _mm512_inserti64x4(_mm512_zextsi256_si512(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(lo))),
+                                  _mm256_loadu_si256(reinterpret_cast<const __m256i*>(hi)), 1);
+    }
 
     friend vint operator+(vint a, vint b) { return _mm512_add_epi32(a.v, b.v); }
     friend vint operator-(vint a, vint b) { return _mm512_sub_epi32(a.v, b.v); }
@@ -88,7 +98,10 @@ template <> struct vint<16> {
     friend vbool<16> operator<(vint a, vint b) { return _mm512_cmplt_epi32_mask(a.v, b.v); }
     friend vfloat<16> to_float(vint a) { return _mm512_cvtepi32_ps(a.v); }
     friend void store_masked(std::uint32_t* p, vbool<16> m, vint a) { _mm512_mask_storeu_epi32(p, m.v, a.v); }
+    friend vint select(vbool<16> m, vint a, vint b) { return _mm512_mask_blend_epi32(m.v, b.v, a.v); }
 };
+
+inline void stream_fence() { _mm_sfence(); }
 
 // Round to nearest, ties to even (vcvtps2dq under the default MXCSR).
 inline vint<16> round_to_int(vfloat<16> a) { return _mm512_cvtps_epi32(a.v); }

@@ -20,7 +20,13 @@
 //   (the same bits); m & m, m | m, andnot(m, m) (~m1 & m2), any(m), all(m),
 //   bits(m) (lane k in bit k);
 //   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is
-//   set (may read and rewrite the others: the caller owns all N).
+//   set (may read and rewrite the others: the caller owns all N);
+//   select(m, i, j) on vint too; i.store(p);
+//   a.stream(p) and i.stream(p): a non-temporal store of all N lanes (past
+//   the caches) to p aligned to N * 4 bytes, a plain store at width 1;
+//   stream_fence() orders such stores before later ones (sfence);
+//   at width 16 only, load_halves(lo, hi) for vfloat and vint: lanes 0-7
+//   from lo, 8-15 from hi (two 8-pixel block rows as one image row).
 //
 // Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
 // tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each

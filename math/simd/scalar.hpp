@@ -33,6 +33,7 @@ template <> struct vfloat<1> {
     constexpr vfloat(float f) : v(f) {}
     static vfloat load(const float* p) { return *p; }
     void store(float* p) const { *p = v; }
+    void stream(float* p) const { *p = v; }
 
     friend vfloat operator+(vfloat a, vfloat b) { return a.v + b.v; }
     friend vfloat operator-(vfloat a, vfloat b) { return a.v - b.v; }
@@ -72,6 +73,8 @@ template <> struct vint<1> {
     vint() = default;
     constexpr vint(std::int32_t i) : v(i) {}
     static vint load(const std::int32_t* p) { return *p; }
+    void store(std::int32_t* p) const { *p = v; }
+    void stream(std::int32_t* p) const { *p = v; }
 
     // Wrapping arithmetic, as the SIMD instructions do (no signed-overflow UB).
     friend vint operator+(vint a, vint b) { return std::int32_t(std::uint32_t(a.v) + std::uint32_t(b.v)); }
@@ -85,7 +88,10 @@ template <> struct vint<1> {
     friend vbool<1> operator<(vint a, vint b) { return a.v < b.v; }
     friend vfloat<1> to_float(vint a) { return static_cast<float>(a.v); }
     friend void store_masked(std::uint32_t* p, vbool<1> m, vint a) { if (m.v) *p = std::uint32_t(a.v); }
+    friend vint select(vbool<1> m, vint a, vint b) { return m.v ? a : b; }
 };
+
+inline void stream_fence() {}  // stream() is a plain store here
 
 // Round to nearest, ties to even, as cvtps2dq does under the default MXCSR.
 inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std::nearbyint(a.v)); }

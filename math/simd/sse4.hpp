@@ -31,6 +31,7 @@ template <> struct vfloat<4> {
     vfloat(float f) : v(_mm_set1_ps(f)) {}
     static vfloat load(const float* p) { return _mm_loadu_ps(p); }
     void store(float* p) const { _mm_storeu_ps(p, v); }
+    void stream(float* p) const { _mm_stream_ps(p, v); }
 
     friend vfloat operator+(vfloat a, vfloat b) { return _mm_add_ps(a.v, b.v); }
     friend vfloat operator-(vfloat a, vfloat b) { return _mm_sub_ps(a.v, b.v); }
@@ -70,6 +71,8 @@ template <> struct vint<4> {
     vint(__m128i x) : v(x) {}
     vint(std::int32_t i) : v(_mm_set1_epi32(i)) {}
     static vint load(const std::int32_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+    void store(std::int32_t* p) const { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+    void stream(std::int32_t* p) const { _mm_stream_si128(reinterpret_cast<__m128i*>(p), v); }
 
     friend vint operator+(vint a, vint b) { return _mm_add_epi32(a.v, b.v); }
     friend vint operator-(vint a, vint b) { return _mm_sub_epi32(a.v, b.v); }
@@ -85,7 +88,10 @@ template <> struct vint<4> {
         float* f = reinterpret_cast<float*>(p);
         _mm_storeu_ps(f, _mm_blendv_ps(_mm_loadu_ps(f), _mm_castsi128_ps(a.v), m.v));
     }
+    friend vint select(vbool<4> m, vint a, vint b) { return _mm_blendv_epi8(b.v, a.v, _mm_castps_si128(m.v)); }
 };
+
+inline void stream_fence() { _mm_sfence(); }
 
 // Round to nearest, ties to even (cvtps2dq under the default MXCSR).
 inline vint<4> round_to_int(vfloat<4> a) { return _mm_cvtps_epi32(a.v); }

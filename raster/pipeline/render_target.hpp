@@ -20,6 +20,9 @@ namespace raster::pipeline {
 
 inline constexpr int block_size = 8;
 inline constexpr int block_pixels = block_size * block_size;
+// The depth a frame clears to: the far plane, which no fragment's depth test
+// (LESS) passes against 1 unless it is nearer.
+inline constexpr float far_depth = 1.0f;
 
 class RenderTarget {
 public:
@@ -32,22 +35,27 @@ public:
         origin_y_ = y;
     }
     void clear(std::uint32_t rgba, float depth);
-    // Depth only: store() gives the color of pixels left at depth 1.
-    void clear_depth(float depth);
 
     int blocks_x() const { return blocks_x_; }
     int blocks_y() const { return blocks_y_; }
+    int origin_x() const { return origin_x_; }
+    int origin_y() const { return origin_y_; }
+    std::size_t pixel_count() const { return color_.size(); }  // whole blocks
     // The block holding image pixel (px, py), which must lie in the target.
     std::uint32_t* color_block_at(int px, int py) { return color_.data() + offset(px, py); }
     float* depth_block_at(int px, int py) { return depth_.data() + offset(px, py); }
+    // The target's part of image row py, which must cross the target: its
+    // pixel x (from the target's left edge) is at row_pixel(x) from this.
+    const std::uint32_t* color_row(int py) const { return color_.data() + offset(origin_x_, py) + in_block(py); }
+    const float* depth_row(int py) const { return depth_.data() + offset(origin_x_, py) + in_block(py); }
+    // Blocks are stored one after another, a block's rows one after another.
+    static std::size_t row_pixel(int x) {
+        return std::size_t(unsigned(x) / block_size) * block_pixels + unsigned(x) % block_size;
+    }
 
-    // Copies the target's pixels that lie in `fb` (the image) into it, and
-    // back: store() after drawing, load() before drawing over a part of the
-    // image an earlier batch drew. store() writes `background` for every
-    // pixel whose depth is 1: a fragment passes the depth test only if it is
-    // less than what is there, so no triangle has drawn such a pixel since
-    // the depth was cleared to 1, and its color need never be cleared.
-    void store(Framebuffer& fb, std::uint32_t background) const;
+    // Copies the target's pixels that lie in `fb` (the image) into it, before
+    // drawing over a part of the image an earlier batch drew. The way back,
+    // after drawing, is the backend's store_tile (tile_memory.inl).
     void load(const Framebuffer& fb);
 
 private:
@@ -55,6 +63,7 @@ private:
         const int bx = (px - origin_x_) / block_size, by = (py - origin_y_) / block_size;
         return (std::size_t(by) * blocks_x_ + bx) * block_pixels;
     }
+    static std::size_t in_block(int py) { return std::size_t(unsigned(py) % block_size) * block_size; }
     // Calls fn(target_pixels, image_offset, count) for each row run of
     // pixels the target shares with a width x height image.
     template <class Fn>

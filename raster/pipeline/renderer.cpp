@@ -160,7 +160,10 @@ struct Renderer::Impl {
     void check_indices(const Mesh& mesh);
     void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade);
     void assemble(const DrawContext& draw);
-    void flush();
+    // Draws the batch. The frame's last flush (end_frame) keeps depth only
+    // if the frame asked to; earlier ones always do, since a later batch
+    // reloads the tiles they store.
+    void flush(bool last_of_frame);
     // Fills the tiles no batch of the frame has drawn with the background.
     void fill_undrawn_tiles();
     // Tile `index`'s pixel rectangle, clipped to the image.
@@ -203,7 +206,7 @@ void Renderer::Impl::fill_undrawn_tiles() {
     pool.parallel_for(tile_drawn.size(), [&](std::size_t tile, int) {
         if (tile_drawn[tile] || (tile_filled[tile] && filled_background == background)) return;
         const TileRect r = tile_rect(int(tile));
-        fill_rect(framebuffer, r.x0, r.y0, r.x1, r.y1, background, 1.0f);
+        fill_rect(framebuffer, r.x0, r.y0, r.x1, r.y1, background, far_depth);
         tile_filled[tile] = 1;
     });
     filled_background = background;
@@ -263,12 +266,13 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
         });
         batch_triangles += take;
         done += take;
-        if (batch_triangles == batch_capacity()) flush();
+        if (batch_triangles == batch_capacity()) flush(false);
     }
 }
 
-void Renderer::Impl::flush() {
+void Renderer::Impl::flush(bool last_of_frame) {
     if (batch_triangles == 0) return;
+    const bool keep_depth = !last_of_frame || frame.keep_depth;
     // Light spans are bound now: light_storage may have grown since each draw.
     for (std::size_t d = 0; d < draws.size(); ++d) {
         const std::size_t first = draw_light_first[d];
@@ -288,7 +292,7 @@ void Renderer::Impl::flush() {
         if (tile_drawn[tile])
             state.tile.load(framebuffer);
         else
-            state.tile.clear_depth(1.0f);
+            backend->clear_tile_depth(state.tile);
         TileWork work{r.x0, r.y0, r.x1, r.y1, width, height, {}, nullptr, draws.data(), &state.tile};
         for (; c < used; ++c) {
             work.triangles = chunks[c].bins.tile(int(tile));
@@ -296,7 +300,7 @@ void Renderer::Impl::flush() {
             work.setup = chunks[c].triangles.data();
             state.stats.pixels_shaded += backend->rasterize_tile(work);
         }
-        state.tile.store(framebuffer, background);
+        backend->store_tile(state.tile, framebuffer, background, keep_depth);
         tile_drawn[tile] = 1;
         tile_filled[tile] = 0;
     });
@@ -391,7 +395,7 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
 void Renderer::end_frame() {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::end_frame: called without begin_frame()");
-    r.flush();
+    r.flush(true);
     r.fill_undrawn_tiles();
     r.in_frame = false;
 }

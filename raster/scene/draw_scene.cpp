@@ -8,8 +8,8 @@
 
 namespace raster {
 
-void draw_scene(Renderer& renderer, const Scene& scene) {
-    const FrameSetup setup{scene.camera, scene.lights, scene.render, scene.image.background};
+void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
+    const FrameSetup setup{scene.camera, scene.lights, scene.render, scene.image.background, keep_depth};
     renderer.begin_frame(setup);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];

@@ -62,6 +62,11 @@ struct FrameSetup {
     std::span<const Light> lights;
     RenderOptions options{};
     glm::vec3 background{0.0f};  // linear RGB in [0, 1]; sRGB-encoded when options.srgb
+    // False: after end_frame() the framebuffer's depth is unspecified where
+    // the frame drew (color is not affected), as with a depth attachment
+    // the frame discards. Saves writing 4 of the 8 bytes per drawn pixel
+    // at the end of the frame, for callers that read only color.
+    bool keep_depth = true;
 };
 
 // The instruction set the back end (rasterization and shading) runs on.

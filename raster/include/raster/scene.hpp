@@ -70,11 +70,12 @@ RASTER_API Scene load_scene(const std::filesystem::path& file);
 RASTER_API Scene parse_scene(const std::string& json_text, const std::filesystem::path& file);
 
 // One whole frame of `scene`: begin_frame() with the scene's camera, lights,
-// render options and background, one draw() per object in order, end_frame().
+// render options and background (and `keep_depth`, FrameSetup), one draw()
+// per object in order, end_frame().
 // The renderer's size is the caller's choice (scene.image gives the size the
 // file asks for). `scene` must outlive the call only. Throws raster::Error if
 // an object has no mesh (only a Scene built by hand can lack one) or a draw()
 // throws; the frame is then left open with the objects before it drawn.
-RASTER_API void draw_scene(Renderer& renderer, const Scene& scene);
+RASTER_API void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth = true);
 
 }  // namespace raster

@@ -11,10 +11,13 @@
 namespace raster::pipeline {
 namespace isa_avx2 {
 #include "pipeline/rasterize.inl"
+#include "pipeline/tile_memory.inl"
 }  // namespace isa_avx2
 
 const Backend& avx2_backend() {
-    static const Backend backend{Isa::avx2, &isa_avx2::rasterize_tile_lanes<8>, &isa_avx2::compiled_isa};
+    static const Backend backend{Isa::avx2, &isa_avx2::rasterize_tile_lanes<8>,
+                                 &isa_avx2::clear_tile_depth_lanes<8>,
+                                 &isa_avx2::store_tile_lanes<8>, &isa_avx2::compiled_isa};
     return backend;
 }
 

@@ -8,10 +8,13 @@
 namespace raster::pipeline {
 namespace isa_scalar {
 #include "pipeline/rasterize.inl"
+#include "pipeline/tile_memory.inl"
 }  // namespace isa_scalar
 
 const Backend& scalar_backend() {
-    static const Backend backend{Isa::scalar, &isa_scalar::rasterize_tile_lanes<1>, &isa_scalar::compiled_isa};
+    static const Backend backend{Isa::scalar, &isa_scalar::rasterize_tile_lanes<1>,
+                                 &isa_scalar::clear_tile_depth_lanes<1>,
+                                 &isa_scalar::store_tile_lanes<1>, &isa_scalar::compiled_isa};
     return backend;
 }
 

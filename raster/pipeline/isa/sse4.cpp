@@ -11,10 +11,13 @@
 namespace raster::pipeline {
 namespace isa_sse4 {
 #include "pipeline/rasterize.inl"
+#include "pipeline/tile_memory.inl"
 }  // namespace isa_sse4
 
 const Backend& sse4_backend() {
-    static const Backend backend{Isa::sse4, &isa_sse4::rasterize_tile_lanes<4>, &isa_sse4::compiled_isa};
+    static const Backend backend{Isa::sse4, &isa_sse4::rasterize_tile_lanes<4>,
+                                 &isa_sse4::clear_tile_depth_lanes<4>,
+                                 &isa_sse4::store_tile_lanes<4>, &isa_sse4::compiled_isa};
     return backend;
 }
 

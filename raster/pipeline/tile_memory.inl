@@ -1,0 +1,80 @@
+// The tile target's two passes over memory, written once over N-wide lanes
+// and compiled per ISA with the rasterizer (included by each
+// pipeline/isa/*.cpp after rasterize.inl, inside its namespace): clearing
+// its depth before a tile's first batch, and stage 6, writing the drawn tile
+// into the framebuffer's rows. Compiled for the baseline ISA they were a
+// fifth of gouraud_lowpoly's frame at 1 thread: 16-byte stores where the
+// wide ISAs store whole 64-byte lines.
+
+// Depth to far_depth over the whole target. Color is not cleared: see
+// store_tile_lanes.
+template <int N>
+void clear_tile_depth_lanes(RenderTarget& tile) {
+    float* depth = tile.depth_block_at(tile.origin_x(), tile.origin_y());
+    const simd::vfloat<N> far(far_depth);
+    // Whole blocks of 64 pixels: a whole number of vectors at every width.
+    for (std::size_t k = 0, n = tile.pixel_count(); k < n; k += N) far.store(depth + k);
+}
+
+// A pixel whose depth is still far_depth gets `background`: the tile's
+// depth was cleared to it and a fragment passes the test (LESS) only if it
+// is nearer, so no triangle drew there and its color was never cleared.
+//
+// Rows leave as whole-vector non-temporal stores (a full line per store at
+// width 16): the image is larger than the caches and is not read again
+// this frame, and a streamed line skips the read-for-ownership a normal
+// store makes. Rows that do not start on a vector boundary (small
+// framebuffers, which are not huge-page aligned, or odd widths) take
+// unaligned plain stores; the part of a row short of a whole vector, per
+// pixel.
+template <int N>
+void store_tile_lanes(const RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    static_assert(block_size % N == 0 || N == 2 * block_size, "a vector holds whole block rows or parts of one");
+    const int x0 = tile.origin_x(), y0 = tile.origin_y();
+    const int rows = min_int(tile.blocks_y() * block_size, fb.height() - y0);
+    const int cols = min_int(tile.blocks_x() * block_size, fb.width() - x0);
+    const I fill(static_cast<std::int32_t>(background));
+    for (int y = 0; y < rows; ++y) {
+        const int py = y0 + y;
+        const std::size_t row = std::size_t(py) * std::size_t(fb.width()) + std::size_t(x0);
+        // uint32 and int32 may alias each other; depth stays float.
+        auto* color = reinterpret_cast<std::int32_t*>(fb.color() + row);
+        float* depth = fb.depth() + row;
+        const bool aligned = (reinterpret_cast<std::uintptr_t>(color) | reinterpret_cast<std::uintptr_t>(depth)) %
+                                 (sizeof(std::int32_t) * N) ==
+                             0;
+        const std::int32_t* color_in = reinterpret_cast<const std::int32_t*>(tile.color_row(py));
+        const float* depth_in = tile.depth_row(py);
+        int x = 0;
+        for (; x + N <= cols; x += N) {
+            const std::size_t at = RenderTarget::row_pixel(x);
+            F d;
+            I c;
+            if constexpr (N > block_size) {
+                d = F::load_halves(depth_in + at, depth_in + at + block_pixels);
+                c = I::load_halves(color_in + at, color_in + at + block_pixels);
+            } else {
+                d = F::load(depth_in + at);
+                c = I::load(color_in + at);
+            }
+            const I out = select(d < F(far_depth), c, fill);
+            if (aligned) {
+                out.stream(color + x);
+                if (keep_depth) d.stream(depth + x);
+            } else {
+                out.store(color + x);
+                if (keep_depth) d.store(depth + x);
+            }
+        }
+        for (; x < cols; ++x) {
+            const std::size_t at = RenderTarget::row_pixel(x);
+            color[x] = depth_in[at] < far_depth ? color_in[at] : static_cast<std::int32_t>(background);
+            if (keep_depth) depth[x] = depth_in[at];
+        }
+    }
+    // Streamed stores are weakly ordered: fenced before another thread (or
+    // the caller, after the pool's barrier) reads the framebuffer.
+    simd::stream_fence();
+}
