@@ -3,8 +3,8 @@
 // pipeline/isa/*.cpp after rasterize.inl, inside its namespace): clearing
 // its depth before a tile's first batch, and stage 6, writing the drawn tile
 // into the framebuffer's rows. Compiled for the baseline ISA they were a
-// fifth of gouraud_lowpoly's frame at 1 thread: 16-byte stores where the
-// wide ISAs store whole 64-byte lines.
+// third of gouraud_lowpoly's frame at 1 thread (perf: store 28%, clear
+// 5%), 16-byte stores where the wide ISAs store whole 64-byte lines.
 
 // Depth to far_depth over the whole target. Color is not cleared: see
 // store_tile_lanes.
