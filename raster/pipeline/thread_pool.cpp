@@ -55,6 +55,8 @@ void ThreadPool::run(std::size_t count, void* fn, Invoke invoke) {
         if (sleeping_ > 0) wake_.notify_all();
     }
     work(0);
+    // Every index is claimed; those a worker holds finish soon.
+    for (int i = 0; i < spin_polls && joined_.load(std::memory_order_acquire) != 0; ++i) spin_pause();
     std::unique_lock lock(mutex_);
     open_ = false;
     idle_.wait(lock, [this] { return joined_ == 0; });

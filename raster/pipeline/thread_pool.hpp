@@ -63,14 +63,18 @@ private:
     // Between jobs a worker first polls generation_ for a few microseconds:
     // a frame is dozens of back-to-back jobs, and waking a sleeping thread
     // costs tens of microseconds on a virtual machine. Only then it sleeps,
-    // and the caller signals wake_ only if someone sleeps.
+    // and the caller signals wake_ only if someone sleeps. The caller, done
+    // with its share, likewise polls joined_ before it sleeps on idle_: a
+    // small job (a draw of a few thousand triangles) ends microseconds after
+    // the caller's last item, and a sleep and wake-up per job made a scene of
+    // 256 such draws slower at 2 threads than at 1.
     std::mutex mutex_;
     std::condition_variable wake_;  // workers: a new job, or shutdown
     std::condition_variable idle_;  // caller: the last joined worker left
     std::atomic<std::uint64_t> generation_{0};  // written under mutex_
     bool open_ = false;
     bool stop_ = false;
-    int joined_ = 0;
+    std::atomic<int> joined_{0};  // written under mutex_; the caller polls it
     int sleeping_ = 0;
     void* fn_ = nullptr;
     Invoke invoke_ = nullptr;
