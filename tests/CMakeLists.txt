@@ -23,6 +23,7 @@ add_executable(raster_tests
   test_threads.cpp
   test_hostile.cpp
   test_image_io.cpp
+  test_deflate.cpp
   test_input_limits.cpp
 )
 # The lane tests of each SIMD width are compiled with that ISA's flags only,

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -22,6 +23,8 @@
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
 #include "raster/image_io.hpp"
+#include "raster/renderer.hpp"
+#include "raster/scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -76,8 +79,13 @@ namespace {
 // Writes `fb` as a PNG and checks it: RGB if every pixel is opaque, else
 // RGBA; stb_image reads back the same pixels; and zlib, which (unlike
 // stb_image) checks the stream's Adler-32, inflates the IDAT data to the
-// filtered rows' size.
-void check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
+// filtered rows' size. Returns the zlib stream and the rows it inflates to.
+struct ImageData {
+    std::string stream;
+    std::vector<unsigned char> rows;
+};
+
+ImageData check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
     raster::write_png(fb, file);
     int w = 0, h = 0, channels = 0;
     unsigned char* read = stbi_load(file.c_str(), &w, &h, &channels, 4);
@@ -103,6 +111,23 @@ void check_round_trip(const raster::Framebuffer& fb, const fs::path& file) {
     uLongf size = uLongf(rows.size());
     CHECK(uncompress(rows.data(), &size, reinterpret_cast<const Bytef*>(stream.data()), uLong(stream.size())) == Z_OK);
     CHECK(size == rows.size());
+    return {stream, rows};
+}
+
+// The size of zlib's stream of `rows` at level 1 with Z_RLE, what
+// write_png used before it had its own encoder.
+std::size_t zlib_rle_size(const std::vector<unsigned char>& rows) {
+    z_stream z{};
+    REQUIRE(deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, 15, 8, Z_RLE) == Z_OK);
+    std::vector<unsigned char> out(deflateBound(&z, uLong(rows.size())));
+    z.next_in = const_cast<unsigned char*>(rows.data());
+    z.avail_in = uInt(rows.size());
+    z.next_out = out.data();
+    z.avail_out = uInt(out.size());
+    CHECK(deflate(&z, Z_FINISH) == Z_STREAM_END);
+    const std::size_t size = z.total_out;
+    deflateEnd(&z);
+    return size;
 }
 
 }  // namespace
@@ -120,6 +145,26 @@ TEST_CASE("write_png of a large image (deflated in parts on several threads) rea
     // 1.2 MiB of rows: parts of at least 256 KiB, one per core (png.cpp).
     ScratchFolder folder;
     check_round_trip(noise(640, 480), folder.path / "large.png");
+}
+
+TEST_CASE("write_png of rendered scenes reads back bit for bit, as small as zlib's run-length deflate") {
+    // The bunny at 512x512 as in bench/ (one part), the default scene at
+    // 800x600 (1.4 MiB of rows: parts on several threads where there are
+    // cores); within 2% of zlib's size for the same rows (level 1, Z_RLE).
+    ScratchFolder folder;
+    for (const auto& [scene_file, width, height] : {std::tuple{std::string("bench/scenes/bunny_512.json"), 512, 512},
+                                                     std::tuple{std::string("demos/scenes/default.json"), 800, 600}}) {
+        CAPTURE(scene_file);
+        raster::Scene scene = raster::load_scene(fs::path(RASTER_SOURCE_DIR) / scene_file);
+        scene.image.width = width;
+        scene.image.height = height;
+        raster::Renderer renderer(width, height);
+        raster::draw_scene(renderer, scene);
+        const ImageData data = check_round_trip(renderer.framebuffer(), folder.path / "scene.png");
+        const std::size_t zlib_size = zlib_rle_size(data.rows);
+        MESSAGE(scene_file << ": " << data.stream.size() << " bytes of zlib stream, zlib Z_RLE " << zlib_size);
+        CHECK(data.stream.size() <= zlib_size + zlib_size / 50);
+    }
 }
 
 TEST_CASE("write_png into a missing folder is a clear error and writes nothing") {

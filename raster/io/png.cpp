@@ -12,14 +12,16 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <string>
 #include <new>
+#include <span>
+#include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -27,13 +29,12 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "io/deflate.hpp"
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
 
 namespace raster {
 namespace {
-
-constexpr std::size_t chunk_bytes = 256 * 1024;  // deflate output grows by this much
 
 class PngStream {
 public:
@@ -91,11 +92,24 @@ struct Image {
 // that deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
 // 512x512 bunny: 141 KB against 135 KB for stb_image_write's per-row choice
 // among the five filters, in a third of the time.
+// Each byte of p minus that of a, modulo 256 (SWAR: no borrow crosses a
+// byte; Hacker's Delight 2-18).
+std::uint32_t byte_difference(std::uint32_t p, std::uint32_t a) {
+    constexpr std::uint32_t high = 0x80808080u;
+    return ((p | high) - (a & ~high)) ^ ((p ^ ~a) & high);
+}
+
+// Stores all 4 channels of each pixel and moves on by Channels: `out` has a
+// byte to spare after the row.
 template <int Channels>
 void filter_pixels(const std::uint32_t* line, const std::uint32_t* above, int width, unsigned char* out) {
-    for (int x = 0; x < width; ++x) {
-        const std::uint32_t p = line[x], a = above != nullptr ? above[x] : 0u;  // above the first row is zero
-        for (int c = 0; c < Channels; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
+    for (int x = 0; x < width; ++x, out += Channels) {
+        const std::uint32_t d = byte_difference(line[x], above != nullptr ? above[x] : 0u);  // above row 0: zero
+        if constexpr (std::endian::native == std::endian::little) {
+            std::memcpy(out, &d, 4);
+        } else {
+            for (int c = 0; c < Channels; ++c) out[c] = static_cast<unsigned char>(d >> (8 * c));
+        }
     }
 }
 
@@ -110,57 +124,56 @@ void filter_row(const Image& image, int y, std::vector<unsigned char>& row) {
         filter_pixels<3>(line, above, width, row.data() + 1);
 }
 
+// Compressed bytes are passed on in pieces of about this size: a part
+// written straight to the file needs no more memory than that, and one held
+// for later is held as a list of pieces that are never copied.
+constexpr std::size_t piece_bytes = 16 * 1024;
+
 // Rows [first, last) of the image data, deflated on their own.
 struct Part {
     int first = 0, last = 0;
-    std::vector<unsigned char> deflated;  // raw deflate blocks
-    uLong adler = 1;                      // Adler-32 of the filtered rows
+    std::vector<std::vector<unsigned char>> pieces;  // raw deflate, if not written at once
+    uLong adler = 1;                                 // Adler-32 of the filtered rows
     bool ok = false;
 };
 
 // Compresses a part as raw deflate (no zlib header or trailer) ending on a
-// byte boundary: with Z_SYNC_FLUSH the stream goes on in the next part's
-// blocks, and the last part ends with the final block (Z_FINISH). Each part
-// starts with an empty window, so parts compress a little worse than one
-// stream; they are large (a quarter megabyte of rows or more).
-void deflate_part(const Image& image, bool final, Part& part) try {
-    std::vector<unsigned char> row(image.row_bytes());
-    z_stream z{};
-    if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return;
-    part.ok = true;
-    const auto drain = [&](int flush) {
-        do {
-            if (z.avail_out == 0) {
-                const std::size_t used = part.deflated.size();
-                part.deflated.resize(used + chunk_bytes);
-                z.next_out = part.deflated.data() + used;
-                z.avail_out = uInt(chunk_bytes);
-            }
-            const int status = deflate(&z, flush);
-            if (status == Z_STREAM_ERROR) return false;
-            if (status == Z_STREAM_END) return true;
-        } while (z.avail_out == 0 || z.avail_in > 0);
-        return flush == Z_NO_FLUSH || flush == Z_SYNC_FLUSH;
+// byte boundary: a non-final part ends as with Z_SYNC_FLUSH and the stream
+// goes on in the next part's blocks; the last part ends with the final
+// block. Each part starts with an empty window, so parts compress a little
+// worse than one stream would. The pieces go to `out` as IDAT chunks if it
+// is given (every part before this one is written), else to part.pieces.
+void deflate_part(const Image& image, bool final, Part& part, PngStream* out) try {
+    std::vector<unsigned char> buffer(image.row_bytes() + 1);  // the byte filter_pixels spares
+    const std::span<const unsigned char> row(buffer.data(), buffer.size() - 1);
+    io::RleDeflater deflater;
+    const auto pass_on = [&] {
+        const std::span<const unsigned char> piece = deflater.output();
+        if (out != nullptr)
+            out->chunk("IDAT", piece.data(), piece.size());
+        else
+            part.pieces.emplace_back(piece.begin(), piece.end());
+        deflater.clear_output();
     };
-    for (int y = part.first; y < part.last && part.ok; ++y) {
-        filter_row(image, y, row);
+    for (int y = part.first; y < part.last; ++y) {
+        filter_row(image, y, buffer);
         part.adler = adler32(part.adler, row.data(), uInt(row.size()));
-        z.next_in = row.data();
-        z.avail_in = uInt(row.size());
-        part.ok = drain(Z_NO_FLUSH);
+        deflater.write(row);
+        if (deflater.output().size() >= piece_bytes) pass_on();
     }
-    part.ok = part.ok && drain(final ? Z_FINISH : Z_SYNC_FLUSH);
-    part.deflated.resize(part.deflated.size() - z.avail_out);
-    deflateEnd(&z);
+    deflater.finish(final);
+    pass_on();
+    part.ok = true;
 } catch (const std::bad_alloc&) {
     part.ok = false;
 }
 
 // The zlib stream (RFC 1950) of the filtered rows as IDAT chunks, its parts
-// deflated on up to one thread per core (a 1080p image is 8 MiB of rows,
-// 25 ms for one core to deflate) and joined: header, each part's blocks, the
-// Adler-32 of the whole combined from the parts'. Returns false if zlib or
-// an allocation fails.
+// deflated on up to one thread per core and joined: header, each part's
+// blocks, the Adler-32 of the whole combined from the parts'. This thread
+// deflates the first part straight into the file, then writes the pieces of
+// the parts the other threads deflated, in order. Returns false if an
+// allocation fails.
 bool write_image_data(PngStream& out, const Image& image) {
     const int height = image.fb.height();
     const std::uint64_t bytes = std::uint64_t(height) * image.row_bytes();
@@ -175,13 +188,24 @@ bool write_image_data(PngStream& out, const Image& image) {
     std::vector<std::thread> helpers;
     try {
         for (int i = 1; i < count; ++i)
-            helpers.emplace_back(deflate_part, std::cref(image), i == count - 1, std::ref(parts[std::size_t(i)]));
+            helpers.emplace_back(deflate_part, std::cref(image), i == count - 1, std::ref(parts[std::size_t(i)]),
+                                 nullptr);
     } catch (const std::system_error&) {
-        // No thread to be had: the caller deflates the rest below.
+        // No thread to be had: this thread deflates the rest below.
     }
-    deflate_part(image, count == 1, parts[0]);
-    for (std::thread& t : helpers) t.join();
-    for (std::size_t i = helpers.size() + 1; i < parts.size(); ++i) deflate_part(image, i + 1 == parts.size(), parts[i]);
+    // CMF 0x78: deflate, 32 KiB window; FLG 0x01: fastest level, no
+    // dictionary, and CMF * 256 + FLG a multiple of 31.
+    static constexpr unsigned char zlib_header[] = {0x78, 0x01};
+    out.chunk("IDAT", zlib_header, sizeof zlib_header);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        Part& part = parts[i];
+        if (i == 0 || i > helpers.size()) {
+            deflate_part(image, i + 1 == parts.size(), part, &out);
+            continue;
+        }
+        helpers[i - 1].join();
+        for (const std::vector<unsigned char>& piece : part.pieces) out.chunk("IDAT", piece.data(), piece.size());
+    }
 
     uLong adler = parts[0].adler;
     for (std::size_t i = 1; i < parts.size(); ++i) {
@@ -190,11 +214,6 @@ bool write_image_data(PngStream& out, const Image& image) {
     }
     for (const Part& part : parts)
         if (!part.ok) return false;
-    // CMF 0x78: deflate, 32 KiB window; FLG 0x01: fastest level, no
-    // dictionary, and CMF * 256 + FLG a multiple of 31.
-    static constexpr unsigned char zlib_header[] = {0x78, 0x01};
-    out.chunk("IDAT", zlib_header, sizeof zlib_header);
-    for (const Part& part : parts) out.chunk("IDAT", part.deflated.data(), part.deflated.size());
     const std::array<unsigned char, 4> trailer = PngStream::big_endian(std::uint32_t(adler));
     out.chunk("IDAT", trailer.data(), trailer.size());
     return true;
@@ -209,7 +228,7 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     const int width = framebuffer.width();
     const int height = framebuffer.height();
     if (width <= 0 || height <= 0) throw failure("the framebuffer is empty");
-    // zlib takes a row (4 bytes a pixel and the filter byte) as one uInt.
+    // zlib's adler32 takes a row (4 bytes a pixel and the filter byte) as one uInt.
     if (std::uint64_t(width) * 4 + 1 > UINT_MAX) throw failure("the image is too large");
 
     // Unique within the process (counter) and across processes (pid), so that
@@ -239,7 +258,7 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     if (out.error() != 0) {
         reason = std::strerror(out.error());
     } else if (!encoded) {
-        reason = "out of memory while encoding";  // zlib's only failure once the arguments are valid
+        reason = "out of memory while encoding";  // the encoder's only failure
     }
     if (std::fflush(stream) != 0 && reason.empty()) reason = std::strerror(errno);
     if (std::fclose(stream) != 0 && reason.empty()) reason = std::strerror(errno);
