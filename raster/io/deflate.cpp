@@ -87,14 +87,22 @@ std::uint64_t zero_bytes(std::uint64_t x) {
     return ~(((x & low7) + low7) | x | low7);
 }
 
-// How many of the first `limit` bytes at p equal c, 8 at a time: the first
+// Bit j set where byte j of `bytes` equals byte j of `before`: the zero
+// bytes' flags gathered into the top byte by one multiplication (each flag
+// lands on its own bit, and no two partial products overlap).
+unsigned equal_bytes(std::uint64_t bytes, std::uint64_t before) {
+    return unsigned(((zero_bytes(bytes ^ before) >> 7) * 0x0102040810204080u) >> 56);
+}
+
+// How many of the first `limit` bytes at p equal c, 16 at a time: the first
 // that differs is the lowest nonzero byte of the XOR with c broadcast.
 std::size_t run_length(const unsigned char* p, std::size_t limit, unsigned char c) {
     const std::uint64_t broadcast = 0x0101010101010101u * c;
     std::size_t run = 0;
-    for (; run + 8 <= limit; run += 8) {
-        const std::uint64_t differ = load_le64(p + run) ^ broadcast;
-        if (differ != 0) return run + std::size_t(std::countr_zero(differ) / 8);
+    for (; run + 16 <= limit; run += 16) {
+        const std::uint64_t low = load_le64(p + run) ^ broadcast, high = load_le64(p + run + 8) ^ broadcast;
+        if ((low | high) != 0)
+            return run + std::size_t(low != 0 ? std::countr_zero(low) / 8 : 8 + std::countr_zero(high) / 8);
     }
     while (run < limit && p[run] == c) ++run;
     return run;
@@ -333,9 +341,9 @@ void RleDeflater::write(std::span<const unsigned char> data) {
 
 // Z_RLE's matcher (zlib deflate.c, deflate_rle): a byte that repeats the one
 // before it starts a run token if the next two repeat it too; else it is a
-// literal. Literals go 6 at a time: of 8 bytes, which repeat the byte before
-// them is the zero bytes of their XOR with themselves shifted by one, and
-// three in a row of those mark a run's start (known for the first 6).
+// literal. Literals go up to 14 at a time: of 16 bytes, which repeat the byte
+// before them is a 16-bit mask, and three in a row of those mark a run's
+// start (known for the first 14).
 void RleDeflater::tokenize(const unsigned char* data, std::size_t size) {
     std::uint16_t* t = tokens_.get() + token_count_;
     const unsigned char* p = data;
@@ -348,14 +356,17 @@ void RleDeflater::tokenize(const unsigned char* data, std::size_t size) {
         p += run;
         return true;
     };
-    while (end - p >= 8) {
-        const std::uint64_t w = load_le64(p);
-        std::uint64_t repeats = zero_bytes(w ^ (w << 8 | std::uint64_t(previous & 0xff)));
-        if (previous < 0) repeats &= ~std::uint64_t(0x80);  // nothing before the stream's first byte
-        const std::uint64_t starts = repeats & repeats >> 8 & repeats >> 16 & 0x0000808080808080u;
-        const std::size_t literals = starts == 0 ? 6 : std::size_t(std::countr_zero(starts) / 8);
-        // All 8 stored (within `size` tokens), only `literals` kept.
-        for (std::size_t j = 0; j < 8; ++j) t[j] = p[j];
+    while (end - p >= 16) {
+        std::array<unsigned char, 16> bytes;
+        std::memcpy(bytes.data(), p, 16);
+        const std::uint64_t low = load_le64(bytes.data()), high = load_le64(bytes.data() + 8);
+        unsigned repeats = equal_bytes(low, low << 8 | std::uint64_t(previous & 0xff)) |
+                           equal_bytes(high, high << 8 | low >> 56) << 8;
+        if (previous < 0) repeats &= ~1u;  // nothing before the stream's first byte
+        const unsigned starts = repeats & repeats >> 1 & repeats >> 2 & 0x3fffu;
+        const std::size_t literals = starts == 0 ? 14 : std::size_t(std::countr_zero(starts));
+        // All 16 stored (within `size` tokens), only `literals` kept.
+        for (std::size_t j = 0; j < 16; ++j) t[j] = bytes[j];
         t += literals;
         p += literals;
         if (starts != 0) run_at();

@@ -1,13 +1,18 @@
 // PNG output (ISO/IEC 15948): the signature, IHDR, the filtered rows as one
-// zlib stream in IDAT chunks, IEND. Rows are filtered one at a time into a
-// row buffer and deflated; only the compressed data is held (a few percent
-// to a fifth of the pixels, for renders), not copies of the image: a fresh
-// buffer costs a page fault per 4 KiB, which made stb_image_write's in-memory
-// encoder (filtered image, deflate output, PNG buffer) with its filter
-// search most of a small render's process time. The bytes go through a
-// std::FILE we own so that every failed write, flush and close is seen (a
-// full disk shows up at any of them), into a temporary file renamed over
-// `file` only once complete (image_io.hpp).
+// zlib stream (RFC 1950) in IDAT chunks, IEND. Rows are filtered one at a
+// time into a row buffer and deflated by our own run-length encoder
+// (io/deflate.hpp; zlib only computes the Adler-32 and CRC-32 checks): on
+// Up-filtered renders it makes files within about 1% of zlib's level 1 with
+// Z_RLE, at about a quarter of its CPU time. Nothing image-sized is
+// allocated: the first part's compressed bytes go to the file as they
+// come, in pieces of 16 KiB, and only the other parts' are held until their
+// turn. On the VMs we measure on a page fault costs about 13 us, so fresh
+// memory is what makes an encoder slow (stb_image_write's three image-sized
+// buffers were most of a small render's process time; zlib's own state is a
+// quarter megabyte per stream). The bytes go through a std::FILE we own so
+// that every failed write, flush and close is seen (a full disk shows up at
+// any of them), into a temporary file renamed over `file` only once
+// complete (image_io.hpp).
 #include "raster/image_io.hpp"
 
 #include <algorithm>
@@ -89,8 +94,8 @@ struct Image {
 
 // Filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2) for
 // every row: it flattens the background and smooth shading to runs of zeros
-// that deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
-// 512x512 bunny: 141 KB against 135 KB for stb_image_write's per-row choice
+// that a run-length deflate codes fast. Measured on the 512x512 bunny (with
+// zlib's Z_RLE): 141 KB against 135 KB for stb_image_write's per-row choice
 // among the five filters, in a third of the time.
 // Each byte of p minus that of a, modulo 256 (SWAR: no borrow crosses a
 // byte; Hacker's Delight 2-18).
