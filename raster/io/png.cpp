@@ -98,23 +98,33 @@ struct Image {
 // zlib's Z_RLE): 141 KB against 135 KB for stb_image_write's per-row choice
 // among the five filters, in a third of the time.
 // Each byte of p minus that of a, modulo 256 (SWAR: no borrow crosses a
-// byte; Hacker's Delight 2-18).
-std::uint32_t byte_difference(std::uint32_t p, std::uint32_t a) {
-    constexpr std::uint32_t high = 0x80808080u;
+// byte; Hacker's Delight 2-18), for two pixels at a time.
+std::uint64_t byte_difference(std::uint64_t p, std::uint64_t a) {
+    constexpr std::uint64_t high = 0x8080808080808080u;
     return ((p | high) - (a & ~high)) ^ ((p ^ ~a) & high);
 }
 
-// Stores all 4 channels of each pixel and moves on by Channels: `out` has a
-// byte to spare after the row.
+// Two pixels at a time on a little-endian machine, where a pixel's bytes
+// are R, G, B, A in memory (Framebuffer::color): stored as 8 bytes (for RGB
+// the second pixel's channels moved down over the first's alpha), moving on
+// by 2 * Channels, so `out` has up to 5 bytes to spare after the row.
 template <int Channels>
 void filter_pixels(const std::uint32_t* line, const std::uint32_t* above, int width, unsigned char* out) {
-    for (int x = 0; x < width; ++x, out += Channels) {
-        const std::uint32_t d = byte_difference(line[x], above != nullptr ? above[x] : 0u);  // above row 0: zero
-        if constexpr (std::endian::native == std::endian::little) {
-            std::memcpy(out, &d, 4);
-        } else {
-            for (int c = 0; c < Channels; ++c) out[c] = static_cast<unsigned char>(d >> (8 * c));
+    if constexpr (std::endian::native != std::endian::little) {
+        for (int x = 0; x < width; ++x) {
+            const std::uint32_t p = line[x], a = above != nullptr ? above[x] : 0u;  // above row 0: zero
+            for (int c = 0; c < Channels; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
         }
+        return;
+    }
+    for (int x = 0; x < width; x += 2, out += 2 * Channels) {
+        std::uint64_t p = 0, a = 0;  // above row 0: zero; past an odd width: zero, not kept
+        const std::size_t size = x + 1 < width ? 8 : 4;
+        std::memcpy(&p, line + x, size);
+        if (above != nullptr) std::memcpy(&a, above + x, size);
+        std::uint64_t d = byte_difference(p, a);
+        if constexpr (Channels == 3) d = (d & 0xffffffu) | (d >> 8 & 0xffffff000000u);
+        std::memcpy(out, &d, 8);
     }
 }
 
@@ -149,8 +159,9 @@ struct Part {
 // worse than one stream would. The pieces go to `out` as IDAT chunks if it
 // is given (every part before this one is written), else to part.pieces.
 void deflate_part(const Image& image, bool final, Part& part, PngStream* out) try {
-    std::vector<unsigned char> buffer(image.row_bytes() + 1);  // the byte filter_pixels spares
-    const std::span<const unsigned char> row(buffer.data(), buffer.size() - 1);
+    constexpr std::size_t spare = 5;  // the bytes filter_pixels stores past a row
+    std::vector<unsigned char> buffer(image.row_bytes() + spare);
+    const std::span<const unsigned char> row(buffer.data(), buffer.size() - spare);
     io::RleDeflater deflater;
     const auto pass_on = [&] {
         const std::span<const unsigned char> piece = deflater.output();
