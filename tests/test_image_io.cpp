@@ -142,18 +142,18 @@ TEST_CASE("write_png writes a PNG that reads back pixel for pixel") {
 }
 
 TEST_CASE("write_png of a large image (deflated in parts on several threads) reads back pixel for pixel") {
-    // 1.2 MiB of rows: parts of at least 256 KiB, one per core (png.cpp).
+    // 2.3 MiB of rows: parts of at least 1 MiB, one per core (png.cpp).
     ScratchFolder folder;
-    check_round_trip(noise(640, 480), folder.path / "large.png");
+    check_round_trip(noise(1024, 768), folder.path / "large.png");
 }
 
 TEST_CASE("write_png of rendered scenes reads back bit for bit, as small as zlib's run-length deflate") {
     // The bunny at 512x512 as in bench/ (one part), the default scene at
-    // 800x600 (1.4 MiB of rows: parts on several threads where there are
+    // 1280x720 (2.6 MiB of rows: parts on several threads where there are
     // cores); within 2% of zlib's size for the same rows (level 1, Z_RLE).
     ScratchFolder folder;
     for (const auto& [scene_file, width, height] : {std::tuple{std::string("bench/scenes/bunny_512.json"), 512, 512},
-                                                     std::tuple{std::string("demos/scenes/default.json"), 800, 600}}) {
+                                                     std::tuple{std::string("demos/scenes/default.json"), 1280, 720}}) {
         CAPTURE(scene_file);
         raster::Scene scene = raster::load_scene(fs::path(RASTER_SOURCE_DIR) / scene_file);
         scene.image.width = width;

@@ -193,7 +193,11 @@ void deflate_part(const Image& image, bool final, Part& part, PngStream* out) tr
 bool write_image_data(PngStream& out, const Image& image) {
     const int height = image.fb.height();
     const std::uint64_t bytes = std::uint64_t(height) * image.row_bytes();
-    constexpr std::uint64_t min_part_bytes = 256 * 1024;
+    // A helper thread costs its start and the first touches of its stack and
+    // buffers (tens of page faults), and must get a core: with 256 KiB parts
+    // a 512x512 render (768 KiB of rows, 2 parts) took 2.0 ms on an idle
+    // 2-core VM and 6 ms on a busy one, against 2.2 ms as one part either way.
+    constexpr std::uint64_t min_part_bytes = 1024 * 1024;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const int count = int(std::clamp<std::uint64_t>(bytes / min_part_bytes, 1, std::min(cores, 8u)));
     std::vector<Part> parts(static_cast<std::size_t>(count));
