@@ -1,19 +1,79 @@
 // write_png of a rendered frame (the default scene) at 512x512 and
 // 1920x1080: PNG encoding is part of every CLI run and of the time to a
 // first image. Wall time (UseRealTime), since large images are deflated on
-// several threads.
+// several threads. And the deflate alone, on one thread, of the same
+// frames' filtered rows: ours (io/deflate.hpp) against zlib's level 1 with
+// Z_RLE, which write_png used before, fed a row at a time alike.
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
+#include <zlib.h>
 
 #include "benchmarks.hpp"
+#include "io/deflate.hpp"
 #include "raster/image_io.hpp"
 #include "raster/scene.hpp"
 
 namespace fs = std::filesystem;
 
 namespace raster::bench {
+namespace {
+
+// The filtered rows of a PNG that write_png wrote: its IDAT data inflated.
+std::vector<unsigned char> filtered_rows(const fs::path& file, std::size_t size) {
+    std::ifstream in(file, std::ios::binary);
+    const std::string png{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    std::string stream;
+    for (std::size_t at = 8; at + 12 <= png.size();) {
+        std::uint32_t length = 0;
+        for (std::size_t i = 0; i < 4; ++i) length = length << 8 | static_cast<unsigned char>(png[at + i]);
+        if (png.compare(at + 4, 4, "IDAT") == 0) stream += png.substr(at + 8, length);
+        at += 12 + length;
+    }
+    std::vector<unsigned char> rows(size);
+    uLongf got = uLongf(size);
+    uncompress(rows.data(), &got, reinterpret_cast<const Bytef*>(stream.data()), uLong(stream.size()));
+    return rows;
+}
+
+// Raw deflate of `rows` (row_bytes each) as write_png feeds it; returns the size.
+std::size_t deflate_ours(const std::vector<unsigned char>& rows, std::size_t row_bytes) {
+    io::RleDeflater deflater;
+    std::size_t size = 0;
+    for (std::size_t at = 0; at < rows.size(); at += row_bytes) {
+        deflater.write(std::span(rows).subspan(at, row_bytes));
+        size += deflater.output().size();
+        deflater.clear_output();
+    }
+    deflater.finish(true);
+    return size + deflater.output().size();
+}
+
+std::size_t deflate_zlib(const std::vector<unsigned char>& rows, std::size_t row_bytes) {
+    z_stream z{};
+    deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_RLE);
+    std::vector<unsigned char> out(64 * 1024);
+    for (std::size_t at = 0; at <= rows.size(); at += row_bytes) {
+        const bool last = at == rows.size();
+        z.next_in = const_cast<unsigned char*>(rows.data() + at);
+        z.avail_in = last ? 0 : uInt(row_bytes);
+        do {
+            z.next_out = out.data();
+            z.avail_out = uInt(out.size());
+            deflate(&z, last ? Z_FINISH : Z_NO_FLUSH);
+        } while (z.avail_out == 0);
+    }
+    const std::size_t size = z.total_out;
+    deflateEnd(&z);
+    return size;
+}
+
+}  // namespace
 
 void register_png_benchmarks() {
     for (const auto& [width, height] : {std::pair{512, 512}, std::pair{1920, 1080}}) {
@@ -29,6 +89,26 @@ void register_png_benchmarks() {
             state.counters["bytes"] = double(fs::file_size(file));
             fs::remove(file);
         })->Unit(benchmark::kMillisecond)->UseRealTime();
+        for (const bool ours : {true, false}) {
+            const std::string deflate_name = std::string(ours ? "deflate_rle/" : "deflate_zlib_rle/") +
+                                             std::to_string(width) + "x" + std::to_string(height);
+            benchmark::RegisterBenchmark(deflate_name.c_str(), [width = width, height = height, ours](benchmark::State& state) {
+                Scene scene = load_scene(fs::path(RASTER_SOURCE_DIR) / "demos/scenes/default.json");
+                scene.image.width = width;
+                scene.image.height = height;
+                Renderer renderer(width, height);
+                draw_scene(renderer, scene);
+                const fs::path file = fs::temp_directory_path() / ("raster_deflate_bench_" + std::to_string(width) + ".png");
+                write_png(renderer.framebuffer(), file);
+                const std::size_t row_bytes = std::size_t(width) * 3 + 1;  // opaque: RGB
+                const std::vector<unsigned char> rows = filtered_rows(file, row_bytes * std::size_t(height));
+                fs::remove(file);
+                std::size_t size = 0;
+                for (auto _ : state) benchmark::DoNotOptimize(size = ours ? deflate_ours(rows, row_bytes) : deflate_zlib(rows, row_bytes));
+                state.counters["bytes"] = double(size);
+                state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(rows.size()));
+            })->Unit(benchmark::kMillisecond);
+        }
     }
 }
 
