@@ -17,8 +17,8 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
@@ -92,11 +92,6 @@ struct Image {
     std::uint64_t row_bytes() const { return std::uint64_t(fb.width()) * std::uint64_t(channels) + 1; }
 };
 
-// Filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2) for
-// every row: it flattens the background and smooth shading to runs of zeros
-// that a run-length deflate codes fast. Measured on the 512x512 bunny (with
-// zlib's Z_RLE): 141 KB against 135 KB for stb_image_write's per-row choice
-// among the five filters, in a third of the time.
 // Each byte of p minus that of a, modulo 256 (SWAR: no borrow crosses a
 // byte; Hacker's Delight 2-18), for two pixels at a time.
 std::uint64_t byte_difference(std::uint64_t p, std::uint64_t a) {
@@ -104,10 +99,15 @@ std::uint64_t byte_difference(std::uint64_t p, std::uint64_t a) {
     return ((p | high) - (a & ~high)) ^ ((p ^ ~a) & high);
 }
 
-// Two pixels at a time on a little-endian machine, where a pixel's bytes
-// are R, G, B, A in memory (Framebuffer::color): stored as 8 bytes (for RGB
-// the second pixel's channels moved down over the first's alpha), moving on
-// by 2 * Channels, so `out` has up to 5 bytes to spare after the row.
+// Filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2) for
+// every row: it flattens the background and smooth shading to runs of zeros
+// that a run-length deflate codes fast. Measured on the 512x512 bunny (with
+// zlib's Z_RLE): 141 KB against 135 KB for stb_image_write's per-row choice
+// among the five filters, in a third of the time. Two pixels at a time on a
+// little-endian machine, where a pixel's bytes are R, G, B, A in memory
+// (Framebuffer::color): stored as 8 bytes (for RGB the second pixel's
+// channels moved down over the first's alpha), moving on by 2 * Channels,
+// so `out` has up to 5 bytes to spare after the row.
 template <int Channels>
 void filter_pixels(const std::uint32_t* line, const std::uint32_t* above, int width, unsigned char* out) {
     if constexpr (std::endian::native != std::endian::little) {
