@@ -195,8 +195,9 @@ bool write_image_data(PngStream& out, const Image& image) {
     const std::uint64_t bytes = std::uint64_t(height) * image.row_bytes();
     // A helper thread costs its start and the first touches of its stack and
     // buffers (tens of page faults), and must get a core: with 256 KiB parts
-    // a 512x512 render (768 KiB of rows, 2 parts) took 2.0 ms on an idle
-    // 2-core VM and 6 ms on a busy one, against 2.2 ms as one part either way.
+    // write_png/512x512 (768 KiB of rows, 2 parts) took 2.0 ms on a nearly
+    // idle 2-core VM but 5.8 to 6.9 ms on a busy one, where one part took
+    // 2.1 to 2.3 ms.
     constexpr std::uint64_t min_part_bytes = 1024 * 1024;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const int count = int(std::clamp<std::uint64_t>(bytes / min_part_bytes, 1, std::min(cores, 8u)));
