@@ -17,6 +17,7 @@ add_library(raster
   scene/obj.cpp
   scene/primitives.cpp
   scene/draw_scene.cpp
+  io/adler32.cpp
   io/deflate.cpp
   io/png.cpp
 )

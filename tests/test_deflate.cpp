@@ -2,7 +2,7 @@
 // fed, in whatever pieces, zlib's inflate gives back the same bytes; parts
 // ended with the sync marker join into one stream; and its Huffman code
 // lengths stay within the limits, form complete codes (Kraft equality) and
-// are optimal where the limit does not bind.
+// are optimal where no limit binds. Its Adler-32 (io/adler32.hpp) is zlib's.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,6 +16,7 @@
 #include <doctest/doctest.h>
 #include <zlib.h>
 
+#include "io/adler32.hpp"
 #include "io/deflate.hpp"
 
 using raster::io::RleDeflater;
@@ -283,6 +284,28 @@ TEST_CASE("random buffers with random run structure round-trip, fed in random pi
             deflate_part(std::span(data).subspan(first, last - first), piece, i + 1 == parts, stream);
         }
         REQUIRE(inflate_raw(stream) == data);
+    }
+}
+
+
+TEST_CASE("adler32_update agrees with zlib's adler32 for every length and start") {
+    std::mt19937 random(5);
+    const Bytes data = random_bytes(70000, random);
+    const Bytes ones(70000, 0xff);  // the largest sums
+    for (const std::size_t size : {0, 1, 15, 16, 17, 5551, 5552, 5553, 5568, 11104, 70000}) {
+        CAPTURE(size);
+        for (const std::uint32_t start : {1u, 0xfff0fff0u, 0x12345678u % 65521u}) {
+            CHECK(raster::io::adler32_update(start, std::span(data).first(size)) ==
+                  adler32(start, data.data(), uInt(size)));
+            CHECK(raster::io::adler32_update(start, std::span(ones).first(size)) ==
+                  adler32(start, ones.data(), uInt(size)));
+        }
+    }
+    for (int round = 0; round < 500; ++round) {
+        const std::size_t first = random() % 1000, size = random() % 20000;
+        const std::uint32_t start = std::uint32_t(adler32(1, data.data() + 30000, uInt(random() % 3000)));
+        CHECK(raster::io::adler32_update(start, std::span(data).subspan(first, size)) ==
+              adler32(start, data.data() + first, uInt(size)));
     }
 }
 

@@ -34,6 +34,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "io/adler32.hpp"
 #include "io/deflate.hpp"
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
@@ -148,7 +149,7 @@ constexpr std::size_t piece_bytes = 16 * 1024;
 struct Part {
     int first = 0, last = 0;
     std::vector<std::vector<unsigned char>> pieces;  // raw deflate, if not written at once
-    uLong adler = 1;                                 // Adler-32 of the filtered rows
+    std::uint32_t adler = 1;                         // Adler-32 of the filtered rows
     bool ok = false;
 };
 
@@ -173,7 +174,7 @@ void deflate_part(const Image& image, bool final, Part& part, PngStream* out) tr
     };
     for (int y = part.first; y < part.last; ++y) {
         filter_row(image, y, buffer);
-        part.adler = adler32(part.adler, row.data(), uInt(row.size()));
+        part.adler = io::adler32_update(part.adler, row);
         deflater.write(row);
         if (deflater.output().size() >= piece_bytes) pass_on();
     }
@@ -228,7 +229,7 @@ bool write_image_data(PngStream& out, const Image& image) {
         for (const std::vector<unsigned char>& piece : part.pieces) out.chunk("IDAT", piece.data(), piece.size());
     }
 
-    uLong adler = parts[0].adler;
+    uLong adler = parts[0].adler;  // combined by zlib
     for (std::size_t i = 1; i < parts.size(); ++i) {
         const std::uint64_t length = std::uint64_t(parts[i].last - parts[i].first) * image.row_bytes();
         adler = adler32_combine(adler, parts[i].adler, z_off_t(length));
@@ -249,7 +250,8 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     const int width = framebuffer.width();
     const int height = framebuffer.height();
     if (width <= 0 || height <= 0) throw failure("the framebuffer is empty");
-    // zlib's adler32 takes a row (4 bytes a pixel and the filter byte) as one uInt.
+    // A row (4 bytes a pixel and the filter byte) fits zlib's uInt, the
+    // length type of the CRC-32 over IDAT pieces (16 KiB and a row's output).
     if (std::uint64_t(width) * 4 + 1 > UINT_MAX) throw failure("the image is too large");
 
     // Unique within the process (counter) and across processes (pid), so that
