@@ -118,15 +118,24 @@ void filter_pixels(const std::uint32_t* line, const std::uint32_t* above, int wi
         }
         return;
     }
-    for (int x = 0; x < width; x += 2, out += 2 * Channels) {
-        std::uint64_t p = 0, a = 0;  // above row 0: zero; past an odd width: zero, not kept
-        const std::size_t size = x + 1 < width ? 8 : 4;
-        std::memcpy(&p, line + x, size);
-        if (above != nullptr) std::memcpy(&a, above + x, size);
+    const auto store = [&](std::uint64_t p, std::uint64_t a) {
         std::uint64_t d = byte_difference(p, a);
         if constexpr (Channels == 3) d = (d & 0xffffffu) | (d >> 8 & 0xffffff000000u);
         std::memcpy(out, &d, 8);
+        out += 2 * Channels;
+    };
+    const auto load = [](const std::uint32_t* pixels) {
+        std::uint64_t v;
+        std::memcpy(&v, pixels, 8);
+        return v;
+    };
+    int x = 0;
+    if (above == nullptr) {
+        for (; x + 2 <= width; x += 2) store(load(line + x), 0);  // above row 0: zero
+    } else {
+        for (; x + 2 <= width; x += 2) store(load(line + x), load(above + x));
     }
+    if (x < width) store(line[x], above != nullptr ? above[x] : 0u);  // an odd width's last pixel
 }
 
 void filter_row(const Image& image, int y, std::vector<unsigned char>& row) {
