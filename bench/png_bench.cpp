@@ -73,17 +73,23 @@ std::size_t deflate_zlib(const std::vector<unsigned char>& rows, std::size_t row
     return size;
 }
 
+// The default scene drawn at width x height.
+Renderer default_frame(int width, int height) {
+    Scene scene = load_scene(fs::path(RASTER_SOURCE_DIR) / "demos/scenes/default.json");
+    scene.image.width = width;
+    scene.image.height = height;
+    Renderer renderer(width, height);
+    draw_scene(renderer, scene);
+    return renderer;
+}
+
 }  // namespace
 
 void register_png_benchmarks() {
     for (const auto& [width, height] : {std::pair{512, 512}, std::pair{1920, 1080}}) {
         const std::string name = "write_png/" + std::to_string(width) + "x" + std::to_string(height);
         benchmark::RegisterBenchmark(name.c_str(), [width = width, height = height](benchmark::State& state) {
-            Scene scene = load_scene(fs::path(RASTER_SOURCE_DIR) / "demos/scenes/default.json");
-            scene.image.width = width;
-            scene.image.height = height;
-            Renderer renderer(width, height);
-            draw_scene(renderer, scene);
+            const Renderer renderer = default_frame(width, height);
             const fs::path file = fs::temp_directory_path() / ("raster_png_bench_" + std::to_string(width) + ".png");
             for (auto _ : state) write_png(renderer.framebuffer(), file);
             state.counters["bytes"] = double(fs::file_size(file));
@@ -92,22 +98,20 @@ void register_png_benchmarks() {
         for (const bool ours : {true, false}) {
             const std::string deflate_name = std::string(ours ? "deflate_rle/" : "deflate_zlib_rle/") +
                                              std::to_string(width) + "x" + std::to_string(height);
-            benchmark::RegisterBenchmark(deflate_name.c_str(), [width = width, height = height, ours](benchmark::State& state) {
-                Scene scene = load_scene(fs::path(RASTER_SOURCE_DIR) / "demos/scenes/default.json");
-                scene.image.width = width;
-                scene.image.height = height;
-                Renderer renderer(width, height);
-                draw_scene(renderer, scene);
-                const fs::path file = fs::temp_directory_path() / ("raster_deflate_bench_" + std::to_string(width) + ".png");
-                write_png(renderer.framebuffer(), file);
+            const auto deflate_bench = [width = width, height = height, ours](benchmark::State& state) {
+                const fs::path file =
+                    fs::temp_directory_path() / ("raster_deflate_bench_" + std::to_string(width) + ".png");
+                write_png(default_frame(width, height).framebuffer(), file);
                 const std::size_t row_bytes = std::size_t(width) * 3 + 1;  // opaque: RGB
                 const std::vector<unsigned char> rows = filtered_rows(file, row_bytes * std::size_t(height));
                 fs::remove(file);
                 std::size_t size = 0;
-                for (auto _ : state) benchmark::DoNotOptimize(size = ours ? deflate_ours(rows, row_bytes) : deflate_zlib(rows, row_bytes));
+                for (auto _ : state)
+                    benchmark::DoNotOptimize(size = ours ? deflate_ours(rows, row_bytes) : deflate_zlib(rows, row_bytes));
                 state.counters["bytes"] = double(size);
                 state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(rows.size()));
-            })->Unit(benchmark::kMillisecond);
+            };
+            benchmark::RegisterBenchmark(deflate_name.c_str(), deflate_bench)->Unit(benchmark::kMillisecond);
         }
     }
 }
