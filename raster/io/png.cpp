@@ -1,9 +1,10 @@
 // PNG output (ISO/IEC 15948): the signature, IHDR, the filtered rows as one
 // zlib stream (RFC 1950) in IDAT chunks, IEND. Rows are filtered one at a
-// time into a row buffer and deflated by our own run-length encoder
-// (io/deflate.hpp; zlib only computes the Adler-32 and CRC-32 checks): on
-// Up-filtered renders it makes files within about 1% of zlib's level 1 with
-// Z_RLE, at about a quarter of its CPU time. Nothing image-sized is
+// time into a row buffer, summed (io/adler32.hpp) and deflated by our own
+// run-length encoder (io/deflate.hpp; zlib computes the chunks' CRC-32 and
+// joins the parts' Adler-32s): on Up-filtered renders it makes files within
+// 0.3% of zlib's level 1 with Z_RLE, in a quarter of its CPU time (bench/,
+// deflate_rle and deflate_zlib_rle). Nothing image-sized is
 // allocated: the first part's compressed bytes go to the file as they
 // come, in pieces of 16 KiB, and only the other parts' are held until their
 // turn. On the VMs we measure on a page fault costs about 13 us, so fresh
