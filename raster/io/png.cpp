@@ -1,25 +1,33 @@
 // PNG output (ISO/IEC 15948): the signature, IHDR, the filtered rows as one
-// zlib stream in IDAT chunks, IEND. Rows are filtered one at a time into a
-// row buffer and deflated; only the compressed data is held (a few percent
-// to a fifth of the pixels, for renders), not copies of the image: a fresh
-// buffer costs a page fault per 4 KiB, which made stb_image_write's in-memory
-// encoder (filtered image, deflate output, PNG buffer) with its filter
-// search most of a small render's process time. The bytes go through a
-// std::FILE we own so that every failed write, flush and close is seen (a
-// full disk shows up at any of them), into a temporary file renamed over
-// `file` only once complete (image_io.hpp).
+// zlib stream (RFC 1950) in IDAT chunks, IEND. Rows are filtered one at a
+// time into a row buffer, summed (io/adler32.hpp) and deflated by our own
+// run-length encoder (io/deflate.hpp; zlib computes the chunks' CRC-32 and
+// joins the parts' Adler-32s): on Up-filtered renders it makes files within
+// 0.3% of zlib's level 1 with Z_RLE, in a quarter of its CPU time (bench/,
+// deflate_rle and deflate_zlib_rle). Nothing image-sized is
+// allocated: the first part's compressed bytes go to the file as they
+// come, in pieces of 16 KiB, and only the other parts' are held until their
+// turn. On the VMs we measure on a page fault costs about 13 us, so fresh
+// memory is what makes an encoder slow (stb_image_write's three image-sized
+// buffers were most of a small render's process time; zlib's own state is a
+// quarter megabyte per stream). The bytes go through a std::FILE we own so
+// that every failed write, flush and close is seen (a full disk shows up at
+// any of them), into a temporary file renamed over `file` only once
+// complete (image_io.hpp).
 #include "raster/image_io.hpp"
 
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <string>
 #include <new>
+#include <span>
+#include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -27,13 +35,13 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "io/adler32.hpp"
+#include "io/deflate.hpp"
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
 
 namespace raster {
 namespace {
-
-constexpr std::size_t chunk_bytes = 256 * 1024;  // deflate output grows by this much
 
 class PngStream {
 public:
@@ -86,17 +94,49 @@ struct Image {
     std::uint64_t row_bytes() const { return std::uint64_t(fb.width()) * std::uint64_t(channels) + 1; }
 };
 
+// Each byte of p minus that of a, modulo 256 (SWAR: no borrow crosses a
+// byte; Hacker's Delight 2-18), for two pixels at a time.
+std::uint64_t byte_difference(std::uint64_t p, std::uint64_t a) {
+    constexpr std::uint64_t high = 0x8080808080808080u;
+    return ((p | high) - (a & ~high)) ^ ((p ^ ~a) & high);
+}
+
 // Filter 2 (Up: each byte minus the byte above it, ISO/IEC 15948 9.2) for
 // every row: it flattens the background and smooth shading to runs of zeros
-// that deflate's run-length mode (Z_RLE, level 1) codes fast. Measured on the
-// 512x512 bunny: 141 KB against 135 KB for stb_image_write's per-row choice
-// among the five filters, in a third of the time.
+// that a run-length deflate codes fast. Measured on the 512x512 bunny (with
+// zlib's Z_RLE): 141 KB against 135 KB for stb_image_write's per-row choice
+// among the five filters, in a third of the time. Two pixels at a time on a
+// little-endian machine, where a pixel's bytes are R, G, B, A in memory
+// (Framebuffer::color): stored as 8 bytes (for RGB the second pixel's
+// channels moved down over the first's alpha), moving on by 2 * Channels,
+// so `out` has up to 5 bytes to spare after the row.
 template <int Channels>
 void filter_pixels(const std::uint32_t* line, const std::uint32_t* above, int width, unsigned char* out) {
-    for (int x = 0; x < width; ++x) {
-        const std::uint32_t p = line[x], a = above != nullptr ? above[x] : 0u;  // above the first row is zero
-        for (int c = 0; c < Channels; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
+    if constexpr (std::endian::native != std::endian::little) {
+        for (int x = 0; x < width; ++x) {
+            const std::uint32_t p = line[x], a = above != nullptr ? above[x] : 0u;  // above row 0: zero
+            for (int c = 0; c < Channels; ++c) *out++ = static_cast<unsigned char>((p >> (8 * c)) - (a >> (8 * c)));
+        }
+        return;
     }
+    const auto store = [&](std::uint64_t p, std::uint64_t a) {
+        std::uint64_t d = byte_difference(p, a);
+        if constexpr (Channels == 3) d = (d & 0xffffffu) | (d >> 8 & 0xffffff000000u);
+        std::memcpy(out, &d, 8);
+        out += 2 * Channels;
+    };
+    const auto load = [](const std::uint32_t* pixels) {
+        std::uint64_t v;
+        std::memcpy(&v, pixels, 8);
+        return v;
+    };
+    int x = 0;
+    if (above == nullptr) {
+        for (; x + 2 <= width; x += 2) store(load(line + x), 0);  // above row 0: zero
+    } else {
+        for (; x + 2 <= width; x += 2) store(load(line + x), load(above + x));
+    }
+    if (x < width) store(line[x], above != nullptr ? above[x] : 0u);  // an odd width's last pixel
 }
 
 void filter_row(const Image& image, int y, std::vector<unsigned char>& row) {
@@ -110,61 +150,66 @@ void filter_row(const Image& image, int y, std::vector<unsigned char>& row) {
         filter_pixels<3>(line, above, width, row.data() + 1);
 }
 
+// Compressed bytes are passed on in pieces of about this size: a part
+// written straight to the file needs no more memory than that, and one held
+// for later is held as a list of pieces that are never copied.
+constexpr std::size_t piece_bytes = 16 * 1024;
+
 // Rows [first, last) of the image data, deflated on their own.
 struct Part {
     int first = 0, last = 0;
-    std::vector<unsigned char> deflated;  // raw deflate blocks
-    uLong adler = 1;                      // Adler-32 of the filtered rows
+    std::vector<std::vector<unsigned char>> pieces;  // raw deflate, if not written at once
+    std::uint32_t adler = 1;                         // Adler-32 of the filtered rows
     bool ok = false;
 };
 
 // Compresses a part as raw deflate (no zlib header or trailer) ending on a
-// byte boundary: with Z_SYNC_FLUSH the stream goes on in the next part's
-// blocks, and the last part ends with the final block (Z_FINISH). Each part
-// starts with an empty window, so parts compress a little worse than one
-// stream; they are large (a quarter megabyte of rows or more).
-void deflate_part(const Image& image, bool final, Part& part) try {
-    std::vector<unsigned char> row(image.row_bytes());
-    z_stream z{};
-    if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return;
-    part.ok = true;
-    const auto drain = [&](int flush) {
-        do {
-            if (z.avail_out == 0) {
-                const std::size_t used = part.deflated.size();
-                part.deflated.resize(used + chunk_bytes);
-                z.next_out = part.deflated.data() + used;
-                z.avail_out = uInt(chunk_bytes);
-            }
-            const int status = deflate(&z, flush);
-            if (status == Z_STREAM_ERROR) return false;
-            if (status == Z_STREAM_END) return true;
-        } while (z.avail_out == 0 || z.avail_in > 0);
-        return flush == Z_NO_FLUSH || flush == Z_SYNC_FLUSH;
+// byte boundary: a non-final part ends as with Z_SYNC_FLUSH and the stream
+// goes on in the next part's blocks; the last part ends with the final
+// block. Each part starts with an empty window, so parts compress a little
+// worse than one stream would. The pieces go to `out` as IDAT chunks if it
+// is given (every part before this one is written), else to part.pieces.
+void deflate_part(const Image& image, bool final, Part& part, PngStream* out) try {
+    constexpr std::size_t spare = 5;  // the bytes filter_pixels stores past a row
+    std::vector<unsigned char> buffer(image.row_bytes() + spare);
+    const std::span<const unsigned char> row(buffer.data(), buffer.size() - spare);
+    io::RleDeflater deflater;
+    const auto pass_on = [&] {
+        const std::span<const unsigned char> piece = deflater.output();
+        if (out != nullptr)
+            out->chunk("IDAT", piece.data(), piece.size());
+        else
+            part.pieces.emplace_back(piece.begin(), piece.end());
+        deflater.clear_output();
     };
-    for (int y = part.first; y < part.last && part.ok; ++y) {
-        filter_row(image, y, row);
-        part.adler = adler32(part.adler, row.data(), uInt(row.size()));
-        z.next_in = row.data();
-        z.avail_in = uInt(row.size());
-        part.ok = drain(Z_NO_FLUSH);
+    for (int y = part.first; y < part.last; ++y) {
+        filter_row(image, y, buffer);
+        part.adler = io::adler32_update(part.adler, row);
+        deflater.write(row);
+        if (deflater.output().size() >= piece_bytes) pass_on();
     }
-    part.ok = part.ok && drain(final ? Z_FINISH : Z_SYNC_FLUSH);
-    part.deflated.resize(part.deflated.size() - z.avail_out);
-    deflateEnd(&z);
+    deflater.finish(final);
+    pass_on();
+    part.ok = true;
 } catch (const std::bad_alloc&) {
     part.ok = false;
 }
 
 // The zlib stream (RFC 1950) of the filtered rows as IDAT chunks, its parts
-// deflated on up to one thread per core (a 1080p image is 8 MiB of rows,
-// 25 ms for one core to deflate) and joined: header, each part's blocks, the
-// Adler-32 of the whole combined from the parts'. Returns false if zlib or
-// an allocation fails.
+// deflated on up to one thread per core and joined: header, each part's
+// blocks, the Adler-32 of the whole combined from the parts'. This thread
+// deflates the first part straight into the file, then writes the pieces of
+// the parts the other threads deflated, in order. Returns false if an
+// allocation fails.
 bool write_image_data(PngStream& out, const Image& image) {
     const int height = image.fb.height();
     const std::uint64_t bytes = std::uint64_t(height) * image.row_bytes();
-    constexpr std::uint64_t min_part_bytes = 256 * 1024;
+    // A helper thread costs its start and the first touches of its stack and
+    // buffers (tens of page faults), and must get a core: with 256 KiB parts
+    // write_png/512x512 (768 KiB of rows, 2 parts) took 2.0 ms on a nearly
+    // idle 2-core VM but 5.8 to 6.9 ms on a busy one, where one part took
+    // 2.1 to 2.3 ms.
+    constexpr std::uint64_t min_part_bytes = 1024 * 1024;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const int count = int(std::clamp<std::uint64_t>(bytes / min_part_bytes, 1, std::min(cores, 8u)));
     std::vector<Part> parts(static_cast<std::size_t>(count));
@@ -175,26 +220,32 @@ bool write_image_data(PngStream& out, const Image& image) {
     std::vector<std::thread> helpers;
     try {
         for (int i = 1; i < count; ++i)
-            helpers.emplace_back(deflate_part, std::cref(image), i == count - 1, std::ref(parts[std::size_t(i)]));
+            helpers.emplace_back(deflate_part, std::cref(image), i == count - 1, std::ref(parts[std::size_t(i)]),
+                                 nullptr);
     } catch (const std::system_error&) {
-        // No thread to be had: the caller deflates the rest below.
+        // No thread to be had: this thread deflates the rest below.
     }
-    deflate_part(image, count == 1, parts[0]);
-    for (std::thread& t : helpers) t.join();
-    for (std::size_t i = helpers.size() + 1; i < parts.size(); ++i) deflate_part(image, i + 1 == parts.size(), parts[i]);
+    // CMF 0x78: deflate, 32 KiB window; FLG 0x01: fastest level, no
+    // dictionary, and CMF * 256 + FLG a multiple of 31.
+    static constexpr unsigned char zlib_header[] = {0x78, 0x01};
+    out.chunk("IDAT", zlib_header, sizeof zlib_header);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        Part& part = parts[i];
+        if (i == 0 || i > helpers.size()) {
+            deflate_part(image, i + 1 == parts.size(), part, &out);
+            continue;
+        }
+        helpers[i - 1].join();
+        for (const std::vector<unsigned char>& piece : part.pieces) out.chunk("IDAT", piece.data(), piece.size());
+    }
 
-    uLong adler = parts[0].adler;
+    uLong adler = parts[0].adler;  // combined by zlib
     for (std::size_t i = 1; i < parts.size(); ++i) {
         const std::uint64_t length = std::uint64_t(parts[i].last - parts[i].first) * image.row_bytes();
         adler = adler32_combine(adler, parts[i].adler, z_off_t(length));
     }
     for (const Part& part : parts)
         if (!part.ok) return false;
-    // CMF 0x78: deflate, 32 KiB window; FLG 0x01: fastest level, no
-    // dictionary, and CMF * 256 + FLG a multiple of 31.
-    static constexpr unsigned char zlib_header[] = {0x78, 0x01};
-    out.chunk("IDAT", zlib_header, sizeof zlib_header);
-    for (const Part& part : parts) out.chunk("IDAT", part.deflated.data(), part.deflated.size());
     const std::array<unsigned char, 4> trailer = PngStream::big_endian(std::uint32_t(adler));
     out.chunk("IDAT", trailer.data(), trailer.size());
     return true;
@@ -209,7 +260,8 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     const int width = framebuffer.width();
     const int height = framebuffer.height();
     if (width <= 0 || height <= 0) throw failure("the framebuffer is empty");
-    // zlib takes a row (4 bytes a pixel and the filter byte) as one uInt.
+    // A row (4 bytes a pixel and the filter byte) fits zlib's uInt, the
+    // length type of the CRC-32 over IDAT pieces (16 KiB and a row's output).
     if (std::uint64_t(width) * 4 + 1 > UINT_MAX) throw failure("the image is too large");
 
     // Unique within the process (counter) and across processes (pid), so that
@@ -239,7 +291,7 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     if (out.error() != 0) {
         reason = std::strerror(out.error());
     } else if (!encoded) {
-        reason = "out of memory while encoding";  // zlib's only failure once the arguments are valid
+        reason = "out of memory while encoding";  // the encoder's only failure
     }
     if (std::fflush(stream) != 0 && reason.empty()) reason = std::strerror(errno);
     if (std::fclose(stream) != 0 && reason.empty()) reason = std::strerror(errno);
