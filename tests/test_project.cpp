@@ -109,17 +109,17 @@ void reference_assemble(const DrawContext& d, std::vector<SetupTriangle>& out, F
         out.push_back(t);
         ++stats.triangles_drawn;
     };
-    for (std::size_t i = 0; i < d.mesh->indices.size(); i += 3) {
+    for (std::size_t i = 0; i < d.indices.size(); i += 3) {
         ++stats.triangles_in;
-        ClipVertex a = d.vertices[d.mesh->indices[i]];
-        ClipVertex b = d.vertices[d.mesh->indices[i + 1]];
-        ClipVertex c = d.vertices[d.mesh->indices[i + 2]];
+        ClipVertex a = d.vertices[d.indices[i]];
+        ClipVertex b = d.vertices[d.indices[i + 1]];
+        ClipVertex c = d.vertices[d.indices[i + 2]];
         if (!finite(a.clip) || !finite(b.clip) || !finite(c.clip)) {
             ++stats.triangles_culled;
             continue;
         }
         const glm::vec3 n = glm::normalize(glm::cross(b.world - a.world, c.world - a.world));
-        if (d.mesh->normals.empty() && !flat) {
+        if (!d.has_normals && !flat) {
             a.normal = b.normal = c.normal = n;
             if (shading == Shading::gouraud) {
                 a.color = light_point(*d.shade, a.world, a.normal);
@@ -208,7 +208,7 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                 transform_vertices(mesh, xf, shading, shade, vertices);
                 std::vector<ProjectedVertex> projected(vertices.size());
                 project_vertices(vertices, viewport, guard, 0, vertices.size(), projected);
-                const DrawContext draw{&mesh, vertices, projected, &shade, options, viewport, guard, 3};
+                const DrawContext draw{mesh.indices, !mesh.normals.empty(), vertices, projected, &shade, options, viewport, guard, 3};
 
                 std::vector<SetupTriangle> expected, actual;
                 FrameStats expected_stats, actual_stats;

@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -203,6 +204,61 @@ TEST_SUITE("threads") {
         renderer.begin_frame(setup);
         CHECK(renderer.stats().triangles_in == 0);
         CHECK(renderer.stats().pixels_shaded == 0);
+    }
+
+    TEST_CASE("small draws, whose assembly is deferred and batched, draw what the same draws at once draw") {
+        // 160 small spheres in a 16 x 10 grid, each drawn twice, red then
+        // blue (the same triangles: the first one drawn must win the depth
+        // ties), 143 vertices and up to 240 triangles a draw, and a large
+        // plane (12800 triangles, never deferred) after the first 50: the
+        // pending draws overflow a batch (32768 triangles at these thread
+        // counts) and the pending-vertex bound, and the plane runs them
+        // early. The reference draws the same meshes padded with 4096 unused
+        // vertices, which takes every draw past the deferral bound.
+        raster::Mesh plane = raster::make_plane(2.0f, 80);
+        for (glm::vec3& p : plane.positions) p = glm::vec3(p.x, p.z, -0.3f);
+        std::vector<raster::Mesh> meshes;
+        for (int k = 0; k < 160; ++k) {
+            raster::Mesh m = raster::make_sphere(0.05f, 10, 12);
+            for (glm::vec3& p : m.positions) p += glm::vec3(-0.9f + 0.12f * float(k % 16), -0.9f + 0.18f * float(k / 16), 0.0f);
+            meshes.push_back(m);
+            meshes.push_back(std::move(m));
+            if (k == 49) meshes.push_back(plane);
+        }
+        const auto padded = [](raster::Mesh m) {
+            m.positions.resize(m.positions.size() + 4096, glm::vec3(0.0f));
+            m.normals.resize(m.positions.size(), glm::vec3(0.0f, 0.0f, 1.0f));
+            return m;
+        };
+        raster::Material red, blue;
+        red.diffuse = {0.9f, 0.1f, 0.1f};
+        blue.diffuse = {0.1f, 0.1f, 0.9f};
+        const raster::Light lights[] = {{.type = raster::LightType::ambient, .ambient = {0.2f, 0.2f, 0.2f}},
+                                        {.type = raster::LightType::point, .position = {0.5f, 0.5f, 1.0f},
+                                         .diffuse = {0.8f, 0.7f, 0.6f}, .specular = {1, 1, 1}}};
+        for (const raster::Shading shading : {raster::Shading::flat, raster::Shading::gouraud, raster::Shading::phong}) {
+            CAPTURE(int(shading));
+            raster::FrameSetup setup;
+            setup.camera.eye = {0.0f, 0.0f, 2.5f};
+            setup.lights = lights;
+            setup.options.shading = shading;
+            setup.options.cull = raster::Cull::none;
+            for (const int threads : {1, 2, 3}) {
+                CAPTURE(threads);
+                Renderer deferred(160, 120, with_threads(threads)), at_once(160, 120, with_threads(threads));
+                deferred.begin_frame(setup);
+                at_once.begin_frame(setup);
+                for (std::size_t i = 0; i < meshes.size(); ++i) {
+                    const raster::Material& material = i % 2 == 0 ? red : blue;
+                    deferred.draw(meshes[i], material, glm::mat4(1.0f));
+                    at_once.draw(padded(meshes[i]), material, glm::mat4(1.0f));
+                }
+                deferred.end_frame();
+                at_once.end_frame();
+                REQUIRE(deferred.stats().triangles_in > 32768);
+                check_identical(snapshot(deferred), snapshot(at_once));
+            }
+        }
     }
 
     TEST_CASE("every test scene is bit-identical at 1, 2, 3, 8 and 17 threads") {

@@ -20,7 +20,7 @@ TriangleSources corners(const DrawContext& d, const std::uint32_t* index, ClipVe
     const ClipVertex& b = d.vertices[index[1]];
     const ClipVertex& c = d.vertices[index[2]];
     const Shading shading = d.options.shading;
-    if (!d.mesh->normals.empty() || shading == Shading::flat) return {{&a, &b, &c}};
+    if (d.has_normals || shading == Shading::flat) return {{&a, &b, &c}};
     const glm::vec3 n = face_normal(a, b, c);
     scratch[0] = a;
     scratch[1] = b;
@@ -88,7 +88,7 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
 
 void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last,
                         std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats) {
-    const std::uint32_t* indices = d.mesh->indices.data();
+    const std::uint32_t* indices = d.indices.data();
     ClipPolygon polygon;
     stats.triangles_in += last - first;
     for (std::size_t i = first * 3; i < last * 3; i += 3) {

@@ -13,6 +13,13 @@
 // schedule. The back end runs when a batch is full or the frame ends, so
 // per-frame memory is bounded by the batch (docs/threads.md gives the bound).
 //
+// A small draw's assembly is deferred: its vertices are transformed at once,
+// its indices copied, and the assembly of every pending draw runs as one
+// parallel pass when the batch would overflow, a large draw comes, or the
+// frame ends. Run per draw, a scene of many small meshes (sphere_grid: 256
+// draws of 2304 triangles) gave each pass three chunks to share and was no
+// faster at 2 threads than at 1.
+//
 // The back end draws a tile in its worker's own tile-sized target (see
 // render_target.hpp) and stores it into the framebuffer; tiles no triangle
 // touched in the frame are filled with the background at the end. The frame
@@ -61,6 +68,10 @@ constexpr std::size_t chunk_triangles = 1024;
 // balances even when a batch ends mid-draw.
 constexpr std::size_t min_batch_chunks = 32;
 constexpr std::size_t chunks_per_thread = 4;
+// A draw of at most this many triangles and vertices is deferred (see the
+// top); pending draws hold at most batch_capacity() vertices together.
+constexpr std::size_t max_deferred_triangles = 4 * chunk_triangles;
+constexpr std::size_t max_deferred_vertices = 4096;
 // Vertices per vertex-transform work item, and indices per validation item.
 constexpr std::size_t vertex_range = 4096;
 constexpr std::size_t index_range = 3 * 4096;
@@ -110,6 +121,25 @@ void add(FrameStats& into, const FrameStats& s) {
 struct alignas(64) Chunk {
     std::vector<SetupTriangle> triangles;
     Bins bins;
+
+    // Reserved on a chunk's first use, not up front: a small scene leaves
+    // most chunks unused, and each reservation is a separate mapping (about
+    // 200 KiB) to create, fault in and unmap.
+    std::vector<SetupTriangle>& reserved() {
+        if (triangles.capacity() == 0) triangles.reserve(chunk_triangles);
+        return triangles;
+    }
+};
+
+// A deferred draw: its place in the batch and in the pending arrays.
+struct PendingDraw {
+    std::uint32_t draw;          // its DrawRecord
+    std::size_t first_triangle;  // batch position of its first triangle
+    std::size_t triangles;
+    std::size_t first_index;     // into pending_indices
+    std::size_t first_vertex;    // into vertices and projected
+    std::size_t vertex_count;
+    bool has_normals;
 };
 
 // Per-worker accumulators, a cache line apart so workers do not share lines.
@@ -158,8 +188,14 @@ struct Renderer::Impl {
 
     std::size_t batch_capacity() const { return chunks.size() * chunk_triangles; }
     void check_indices(const Mesh& mesh);
+    // Transforms and projects the mesh's vertices, appended to vertices and
+    // projected (after the pending draws').
     void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade);
     void assemble(const DrawContext& draw);
+    // Assembles the pending draws, which fit the batch, in one pass.
+    void assemble_pending();
+    // Points each draw's lights at light_storage, which may have grown since.
+    void bind_light_spans();
     // Draws the batch. The frame's last flush (end_frame) keeps depth only
     // if the frame asked to; earlier ones always do, since a later batch
     // reloads the tiles they store.
@@ -186,6 +222,9 @@ struct Renderer::Impl {
     std::vector<std::size_t> draw_light_first;
     std::vector<ClipVertex> vertices;
     std::vector<ProjectedVertex> projected;  // vertices' outcodes and window positions
+    std::vector<PendingDraw> pending;
+    std::vector<std::uint32_t> pending_indices;
+    std::size_t pending_triangles = 0;
     std::vector<Chunk> chunks;
     std::size_t batch_triangles = 0;  // input triangles in the current batch
     std::vector<std::uint8_t> tile_drawn;  // per tile: the framebuffer holds this frame's pixels
@@ -234,19 +273,22 @@ void Renderer::Impl::check_indices(const Mesh& mesh) {
 }
 
 void Renderer::Impl::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade) {
-    vertices.resize(mesh.positions.size());
-    projected.resize(mesh.positions.size());
+    const std::size_t base = vertices.size(), count = mesh.positions.size();
+    vertices.resize(base + count);
+    projected.resize(base + count);
+    const std::span<ClipVertex> out = std::span(vertices).subspan(base, count);
+    const std::span<ProjectedVertex> out_projected = std::span(projected).subspan(base, count);
     const Shading shading = frame.options.shading;
-    pool.parallel_for(items(vertices.size(), vertex_range), [&](std::size_t item, int) {
+    pool.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
-        const std::size_t last = std::min(vertices.size(), first + vertex_range);
-        transform_vertices(mesh, xf, shading, shade, first, last, vertices);
-        project_vertices(vertices, {width, height}, guard, first, last, projected);
+        const std::size_t last = std::min(count, first + vertex_range);
+        transform_vertices(mesh, xf, shading, shade, first, last, out);
+        project_vertices(out, {width, height}, guard, first, last, out_projected);
     });
 }
 
 void Renderer::Impl::assemble(const DrawContext& draw) {
-    const std::size_t count = draw.mesh->triangle_count();
+    const std::size_t count = draw.indices.size() / 3;
     for (std::size_t done = 0; done < count;) {
         // This round: the draw's next triangles, up to the end of the batch.
         const std::size_t take = std::min(count - done, batch_capacity() - batch_triangles);
@@ -257,11 +299,7 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
             const std::size_t chunk = first_chunk + i;
             const std::size_t lo = std::max(chunk * chunk_triangles, start);
             const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + take);
-            // Reserved on a chunk's first use, not up front: a small scene
-            // leaves most chunks unused, and each reservation is a separate
-            // mapping (about 200 KiB) to create, fault in and unmap.
-            if (chunks[chunk].triangles.capacity() == 0) chunks[chunk].triangles.reserve(chunk_triangles);
-            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].triangles,
+            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].reserved(),
                                chunks[chunk].bins, workers[std::size_t(worker)].stats);
         });
         batch_triangles += take;
@@ -270,15 +308,61 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
     }
 }
 
-void Renderer::Impl::flush(bool last_of_frame) {
-    if (batch_triangles == 0) return;
-    const bool keep_depth = !last_of_frame || frame.keep_depth;
-    // Light spans are bound now: light_storage may have grown since each draw.
+void Renderer::Impl::assemble_pending() {
+    if (pending_triangles == 0) {  // none, or only draws of no triangles
+        pending.clear();
+        vertices.clear();
+        projected.clear();
+        return;
+    }
+    bind_light_spans();  // flat and face-normal Gouraud corners are lit here
+    const std::size_t start = batch_triangles;
+    const std::size_t first_chunk = start / chunk_triangles;
+    const std::size_t last_chunk = (start + pending_triangles - 1) / chunk_triangles;
+    pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
+        const std::size_t chunk = first_chunk + i;
+        const std::size_t lo = std::max(chunk * chunk_triangles, start);
+        const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + pending_triangles);
+        // The pending draws overlapping [lo, hi), in submission order.
+        auto p = std::upper_bound(pending.begin(), pending.end(), lo, [](std::size_t at, const PendingDraw& d) {
+            return at < d.first_triangle + d.triangles;
+        });
+        for (; p != pending.end() && p->first_triangle < hi; ++p) {
+            const DrawContext draw{std::span(pending_indices).subspan(p->first_index, 3 * p->triangles),
+                                   p->has_normals,
+                                   std::span(vertices).subspan(p->first_vertex, p->vertex_count),
+                                   std::span(projected).subspan(p->first_vertex, p->vertex_count),
+                                   &draws[p->draw].shade,
+                                   frame.options,
+                                   {width, height},
+                                   guard,
+                                   p->draw};
+            assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
+                               std::min(hi, p->first_triangle + p->triangles) - p->first_triangle,
+                               chunks[chunk].reserved(), chunks[chunk].bins, workers[std::size_t(worker)].stats);
+        }
+    });
+    batch_triangles += pending_triangles;
+    pending.clear();
+    pending_indices.clear();
+    pending_triangles = 0;
+    vertices.clear();
+    projected.clear();
+    if (batch_triangles == batch_capacity()) flush(false);
+}
+
+void Renderer::Impl::bind_light_spans() {
     for (std::size_t d = 0; d < draws.size(); ++d) {
         const std::size_t first = draw_light_first[d];
         const std::size_t count = (d + 1 < draws.size() ? draw_light_first[d + 1] : light_storage.size()) - first;
         draws[d].shade.lights = std::span<const ShadeLight>(light_storage.data() + first, count);
     }
+}
+
+void Renderer::Impl::flush(bool last_of_frame) {
+    if (batch_triangles == 0) return;
+    const bool keep_depth = !last_of_frame || frame.keep_depth;
+    bind_light_spans();
     const std::size_t used = items(batch_triangles, chunk_triangles);
     pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(); });
 
@@ -359,6 +443,11 @@ void Renderer::begin_frame(const FrameSetup& setup) {
         c.bins.clear();
     }
     r.batch_triangles = 0;
+    r.pending.clear();
+    r.pending_indices.clear();
+    r.pending_triangles = 0;
+    r.vertices.clear();
+    r.projected.clear();
     for (WorkerState& w : r.workers) w.stats = {};
     r.background = pack_background(setup.background, setup.options.srgb);
     std::fill(r.tile_drawn.begin(), r.tile_drawn.end(), std::uint8_t{0});
@@ -387,14 +476,38 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     const ShadeParams shade = make_shade_params(material, r.frame.lights, r.frame.camera.eye, options, r.light_storage);
     r.draws.push_back({shade, options.shading, options.srgb});
 
+    const auto draw = static_cast<std::uint32_t>(r.draws.size() - 1);
+    const std::size_t triangles = mesh.triangle_count();
+    bool defer = triangles <= max_deferred_triangles && vertex_count <= max_deferred_vertices;
+    // Pending draws run first whenever this one does not join them, so that
+    // triangles keep their submission order.
+    if (defer && (r.pending_triangles + triangles > r.batch_capacity() - r.batch_triangles ||
+                  r.vertices.size() + vertex_count > r.batch_capacity())) {
+        r.assemble_pending();
+        defer = triangles <= r.batch_capacity() - r.batch_triangles;  // else split across batches below
+    }
+    if (!defer) r.assemble_pending();
+    const std::size_t first_vertex = r.vertices.size();
     r.transform(mesh, VertexTransform(model, r.view_projection), shade);
-    r.assemble({&mesh, r.vertices, r.projected, &shade, options, {r.width, r.height}, r.guard,
-                static_cast<std::uint32_t>(r.draws.size() - 1)});
+    if (defer) {
+        // Indices first: if either append throws, no entry refers to what is missing.
+        const std::size_t first_index = r.pending_indices.size();
+        r.pending_indices.insert(r.pending_indices.end(), mesh.indices.begin(), mesh.indices.end());
+        r.pending.push_back({draw, r.batch_triangles + r.pending_triangles, triangles, first_index, first_vertex,
+                             vertex_count, !mesh.normals.empty()});
+        r.pending_triangles += triangles;
+        return;
+    }
+    r.assemble({mesh.indices, !mesh.normals.empty(), r.vertices, r.projected, &shade, options, {r.width, r.height},
+                r.guard, draw});
+    r.vertices.clear();
+    r.projected.clear();
 }
 
 void Renderer::end_frame() {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::end_frame: called without begin_frame()");
+    r.assemble_pending();
     r.flush(true);
     r.fill_undrawn_tiles();
     r.in_frame = false;

@@ -149,6 +149,8 @@ public:
     // stays valid while the renderer (or one it was moved into) lives.
     RASTER_API const Framebuffer& framebuffer() const;
     // The counts of the current frame, or of the last one after end_frame().
+    // Mid-frame, a small draw is counted once its deferred assembly has run
+    // (with later draws, or at end_frame() at the latest).
     // They are summed over the threads by each call, so the referenced values
     // are those of the latest call.
     RASTER_API const FrameStats& stats() const;
