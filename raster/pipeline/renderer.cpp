@@ -194,6 +194,13 @@ struct Renderer::Impl {
     void assemble(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
     void assemble_pending();
+    // Forgets the pending draws and every transformed vertex.
+    void clear_pending();
+    // Calls fn(chunk, lo, hi, counts) in parallel for each chunk holding
+    // some of batch positions [start, start + count): [lo, hi) is its share,
+    // `counts` the running worker's FrameStats.
+    template <class Fn>
+    void for_each_chunk(std::size_t start, std::size_t count, Fn&& fn);
     // Points each draw's lights at light_storage, which may have grown since.
     void bind_light_spans();
     // Draws the batch. The frame's last flush (end_frame) keeps depth only
@@ -287,20 +294,25 @@ void Renderer::Impl::transform(const Mesh& mesh, const VertexTransform& xf, cons
     });
 }
 
+template <class Fn>
+void Renderer::Impl::for_each_chunk(std::size_t start, std::size_t count, Fn&& fn) {
+    const std::size_t first_chunk = start / chunk_triangles;
+    const std::size_t last_chunk = (start + count - 1) / chunk_triangles;
+    pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
+        const std::size_t chunk = first_chunk + i;
+        fn(chunks[chunk], std::max(chunk * chunk_triangles, start),
+           std::min((chunk + 1) * chunk_triangles, start + count), workers[std::size_t(worker)].stats);
+    });
+}
+
 void Renderer::Impl::assemble(const DrawContext& draw) {
     const std::size_t count = draw.indices.size() / 3;
     for (std::size_t done = 0; done < count;) {
         // This round: the draw's next triangles, up to the end of the batch.
         const std::size_t take = std::min(count - done, batch_capacity() - batch_triangles);
         const std::size_t start = batch_triangles;
-        const std::size_t first_chunk = start / chunk_triangles;
-        const std::size_t last_chunk = (start + take - 1) / chunk_triangles;
-        pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
-            const std::size_t chunk = first_chunk + i;
-            const std::size_t lo = std::max(chunk * chunk_triangles, start);
-            const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + take);
-            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunks[chunk].reserved(),
-                               chunks[chunk].bins, workers[std::size_t(worker)].stats);
+        for_each_chunk(start, take, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
+            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.reserved(), chunk.bins, counts);
         });
         batch_triangles += take;
         done += take;
@@ -310,19 +322,12 @@ void Renderer::Impl::assemble(const DrawContext& draw) {
 
 void Renderer::Impl::assemble_pending() {
     if (pending_triangles == 0) {  // none, or only draws of no triangles
-        pending.clear();
-        vertices.clear();
-        projected.clear();
+        clear_pending();
         return;
     }
     bind_light_spans();  // flat and face-normal Gouraud corners are lit here
-    const std::size_t start = batch_triangles;
-    const std::size_t first_chunk = start / chunk_triangles;
-    const std::size_t last_chunk = (start + pending_triangles - 1) / chunk_triangles;
-    pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
-        const std::size_t chunk = first_chunk + i;
-        const std::size_t lo = std::max(chunk * chunk_triangles, start);
-        const std::size_t hi = std::min((chunk + 1) * chunk_triangles, start + pending_triangles);
+    for_each_chunk(batch_triangles, pending_triangles, [&](Chunk& chunk, std::size_t lo, std::size_t hi,
+                                                           FrameStats& counts) {
         // The pending draws overlapping [lo, hi), in submission order.
         auto p = std::upper_bound(pending.begin(), pending.end(), lo, [](std::size_t at, const PendingDraw& d) {
             return at < d.first_triangle + d.triangles;
@@ -339,16 +344,20 @@ void Renderer::Impl::assemble_pending() {
                                    p->draw};
             assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                std::min(hi, p->first_triangle + p->triangles) - p->first_triangle,
-                               chunks[chunk].reserved(), chunks[chunk].bins, workers[std::size_t(worker)].stats);
+                               chunk.reserved(), chunk.bins, counts);
         }
     });
     batch_triangles += pending_triangles;
+    clear_pending();
+    if (batch_triangles == batch_capacity()) flush(false);
+}
+
+void Renderer::Impl::clear_pending() {
     pending.clear();
     pending_indices.clear();
     pending_triangles = 0;
     vertices.clear();
     projected.clear();
-    if (batch_triangles == batch_capacity()) flush(false);
 }
 
 void Renderer::Impl::bind_light_spans() {
@@ -443,11 +452,7 @@ void Renderer::begin_frame(const FrameSetup& setup) {
         c.bins.clear();
     }
     r.batch_triangles = 0;
-    r.pending.clear();
-    r.pending_indices.clear();
-    r.pending_triangles = 0;
-    r.vertices.clear();
-    r.projected.clear();
+    r.clear_pending();
     for (WorkerState& w : r.workers) w.stats = {};
     r.background = pack_background(setup.background, setup.options.srgb);
     std::fill(r.tile_drawn.begin(), r.tile_drawn.end(), std::uint8_t{0});
@@ -500,8 +505,7 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     }
     r.assemble({mesh.indices, !mesh.normals.empty(), r.vertices, r.projected, &shade, options, {r.width, r.height},
                 r.guard, draw});
-    r.vertices.clear();
-    r.projected.clear();
+    r.clear_pending();  // only the vertices of this draw, none pending
 }
 
 void Renderer::end_frame() {
