@@ -158,7 +158,9 @@ TEST_SUITE("api") {
             // (32 chunks of 1024, renderer.cpp): the far triangle, alone in
             // the next batch, is hidden by them only if the first batch's
             // depth was kept.
+            // Small, so that 32768 layers cost little to rasterize.
             raster::Mesh near = one_triangle(2);
+            for (glm::vec3& p : near.positions) p *= 0.1f;
             near.indices.resize(3 * 32768);
             for (std::size_t i = 0; i < near.indices.size(); ++i) near.indices[i] = std::uint32_t(i % 3);
             raster::Mesh far = one_triangle(2);
