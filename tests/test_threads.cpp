@@ -7,6 +7,7 @@
 // and thread counts over many frames of alternating scenes; CI runs this
 // suite under ThreadSanitizer (the tsan preset).
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -163,7 +165,15 @@ TEST_SUITE("threads") {
             const Renderer four(8, 8, with_threads(4));
             CHECK(process_threads() == before + 3);
         }
-        CHECK(process_threads() == before);
+        // join() returns once a worker has finished; the kernel may list it
+        // in /proc for a moment longer (seen under ThreadSanitizer), so the
+        // count is given up to two seconds to come back.
+        long after = process_threads();
+        for (int wait = 0; wait < 200 && after != before; ++wait) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            after = process_threads();
+        }
+        CHECK(after == before);
     }
 
     TEST_CASE("the thread count: RendererConfig, else RASTER_THREADS, else the hardware's") {
