@@ -197,48 +197,54 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
         const Mesh mesh = test_mesh(normals);
         for (const Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
             for (const Cull cull : {Cull::none, Cull::back, Cull::front}) {
-                CAPTURE(normals);
-                CAPTURE(int(shading));
-                CAPTURE(int(cull));
-                RenderOptions options;
-                options.shading = shading;
-                options.cull = cull;
-                const ShadeParams shade = make_shade_params(Material{}, lights, camera.eye, options, light_storage);
-                std::vector<ClipVertex> vertices;
-                transform_vertices(mesh, xf, shading, shade, vertices);
-                std::vector<ProjectedVertex> projected(vertices.size());
-                project_vertices(vertices, viewport, guard, 0, vertices.size(), projected);
-                const DrawContext draw{mesh.indices, !mesh.normals.empty(), vertices, projected, &shade, options, viewport, guard, 3};
+                for (const bool streaming : {false, true}) {
+                    CAPTURE(streaming);
+                    CAPTURE(normals);
+                    CAPTURE(int(shading));
+                    CAPTURE(int(cull));
+                    RenderOptions options;
+                    options.shading = shading;
+                    options.cull = cull;
+                    const ShadeParams shade = make_shade_params(Material{}, lights, camera.eye, options, light_storage);
+                    std::vector<ClipVertex> vertices;
+                    transform_vertices(mesh, xf, shading, shade, vertices);
+                    std::vector<ProjectedVertex> projected(vertices.size());
+                    project_vertices(vertices, viewport, guard, 0, vertices.size(), projected);
+                    const DrawContext draw{mesh.indices, !mesh.normals.empty(), vertices, projected, &shade,
+                                           options, viewport, guard, 3};
 
-                std::vector<SetupTriangle> expected, actual;
-                FrameStats expected_stats, actual_stats;
-                reference_assemble(draw, expected, expected_stats);
-                // In two ranges, as two draws would add to one chunk.
-                Bins bins, expected_bins;
-                bins.resize(width, height);
-                expected_bins.resize(width, height);
-                assemble_triangles(draw, 0, 700, actual, bins, actual_stats);
-                assemble_triangles(draw, 700, mesh.triangle_count(), actual, bins, actual_stats);
-                bins.build();
-                expected_bins.build(expected);
+                    std::vector<SetupTriangle> expected;
+                    SetupList actual(streaming);
+                    FrameStats expected_stats, actual_stats;
+                    reference_assemble(draw, expected, expected_stats);
+                    // In two ranges, as two draws would add to one chunk.
+                    Bins bins, expected_bins;
+                    bins.resize(width, height);
+                    expected_bins.resize(width, height);
+                    assemble_triangles(draw, 0, 700, actual, bins, actual_stats);
+                    assemble_triangles(draw, 700, mesh.triangle_count(), actual, bins, actual_stats);
+                    bins.build();
+                    expected_bins.build(expected);
 
-                CHECK(actual_stats.triangles_in == expected_stats.triangles_in);
-                CHECK(actual_stats.triangles_clipped == expected_stats.triangles_clipped);
-                CHECK(actual_stats.triangles_culled == expected_stats.triangles_culled);
-                CHECK(actual_stats.triangles_drawn == expected_stats.triangles_drawn);
-                // Every path is exercised: clipped, culled and drawn triangles.
-                CHECK(expected_stats.triangles_clipped > 50);
-                CHECK(expected_stats.triangles_culled > 100);
-                CHECK(expected_stats.triangles_drawn > 100);
-                REQUIRE(actual.size() == expected.size());
-                int differing = 0;
-                for (std::size_t i = 0; i < actual.size(); ++i) differing += !same_setup(actual[i], expected[i], shading);
-                CHECK(differing == 0);
-                // The bins assembly fills as it goes list what binning the
-                // finished triangles lists.
-                for (int tile = 0; tile < bins.tile_count(); ++tile) {
-                    const std::span<const std::uint32_t> got = bins.tile(tile), want = expected_bins.tile(tile);
-                    CHECK(std::equal(got.begin(), got.end(), want.begin(), want.end()));
+                    CHECK(actual_stats.triangles_in == expected_stats.triangles_in);
+                    CHECK(actual_stats.triangles_clipped == expected_stats.triangles_clipped);
+                    CHECK(actual_stats.triangles_culled == expected_stats.triangles_culled);
+                    CHECK(actual_stats.triangles_drawn == expected_stats.triangles_drawn);
+                    // Every path is exercised: clipped, culled and drawn triangles.
+                    CHECK(expected_stats.triangles_clipped > 50);
+                    CHECK(expected_stats.triangles_culled > 100);
+                    CHECK(expected_stats.triangles_drawn > 100);
+                    REQUIRE(actual.size() == expected.size());
+                    int differing = 0;
+                    for (std::size_t i = 0; i < actual.size(); ++i)
+                        differing += !same_setup(actual[i], expected[i], shading);
+                    CHECK(differing == 0);
+                    // The bins assembly fills as it goes list what binning the
+                    // finished triangles lists.
+                    for (int tile = 0; tile < bins.tile_count(); ++tile) {
+                        const std::span<const std::uint32_t> got = bins.tile(tile), want = expected_bins.tile(tile);
+                        CHECK(std::equal(got.begin(), got.end(), want.begin(), want.end()));
+                    }
                 }
             }
         }

@@ -43,8 +43,8 @@ glm::vec3 flat_color(const DrawContext& d, const TriangleSources& s) {
 
 // A triangle no plane cuts, from its corners' projections: the cheap
 // rejections first, so a culled triangle never touches its attributes.
-void emit_unclipped(const DrawContext& d, const std::uint32_t* index, std::vector<SetupTriangle>& out,
-                    Bins& bins, FrameStats& stats) {
+void emit_unclipped(const DrawContext& d, const std::uint32_t* index, SetupList& out, Bins& bins,
+                    FrameStats& stats) {
     const ProjectedVertex& a = d.projected[index[0]];
     const ProjectedVertex& b = d.projected[index[1]];
     const ProjectedVertex& c = d.projected[index[2]];
@@ -64,7 +64,7 @@ void emit_unclipped(const DrawContext& d, const std::uint32_t* index, std::vecto
 }
 
 void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon& polygon,
-                  std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats) {
+                  SetupList& out, Bins& bins, FrameStats& stats) {
     ++stats.triangles_clipped;
     ClipVertex scratch[3];
     const TriangleSources s = corners(d, index, scratch);
@@ -86,8 +86,8 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
 
 }  // namespace
 
-void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last,
-                        std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats) {
+void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last, SetupList& out, Bins& bins,
+                        FrameStats& stats) {
     const std::uint32_t* indices = d.indices.data();
     ClipPolygon polygon;
     stats.triangles_in += last - first;
@@ -105,6 +105,7 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
             case ClipResult::clipped: emit_clipped(d, index, polygon, out, bins, stats); break;
         }
     }
+    out.publish();
 }
 
 }  // namespace raster::pipeline

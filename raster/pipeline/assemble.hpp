@@ -8,13 +8,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <vector>
 
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
 #include "pipeline/project.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/setup_list.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/renderer.hpp"
 #include "raster/types.hpp"
@@ -43,8 +43,9 @@ inline constexpr std::size_t max_triangles_per_input = max_clipped_vertices - 2;
 // appending the survivors to `out` in submission order (at most
 // max_triangles_per_input each) and adding each to `bins` (which indexes
 // `out`), and counting into `stats` (every field but pixels_shaded). Indices
-// must already be checked against the vertex count.
-void assemble_triangles(const DrawContext& draw, std::size_t first, std::size_t last,
-                        std::vector<SetupTriangle>& out, Bins& bins, FrameStats& stats);
+// must already be checked against the vertex count. Publishes `out`
+// (setup_list.hpp) before it returns.
+void assemble_triangles(const DrawContext& draw, std::size_t first, std::size_t last, SetupList& out, Bins& bins,
+                        FrameStats& stats);
 
 }  // namespace raster::pipeline

@@ -49,6 +49,7 @@
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/setup_list.hpp"
 #include "pipeline/thread_pool.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/error.hpp"
@@ -119,13 +120,16 @@ void add(FrameStats& into, const FrameStats& s) {
 // appending writes the vector's end pointer once per triangle and neighbours
 // are set up at the same time.
 struct alignas(64) Chunk {
-    std::vector<SetupTriangle> triangles;
+    // Streamed when other threads read it (setup_list.hpp).
+    explicit Chunk(bool streaming) : triangles(streaming) {}
+
+    SetupList triangles;
     Bins bins;
 
     // Reserved on a chunk's first use, not up front: a small scene leaves
     // most chunks unused, and each reservation is a separate mapping (about
     // 200 KiB) to create, fault in and unmap.
-    std::vector<SetupTriangle>& reserved() {
+    SetupList& reserved() {
         if (triangles.capacity() == 0) triangles.reserve(chunk_triangles);
         return triangles;
     }
@@ -178,9 +182,9 @@ std::string gibibytes(std::uint64_t bytes) {
 struct Renderer::Impl {
     Impl(int w, int h, int threads, const Backend& back_end)
         : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&back_end), pool(threads),
-          chunks(std::max(min_batch_chunks, chunks_per_thread * std::size_t(threads))),
           workers(std::size_t(threads)) {
-        for (Chunk& c : chunks) c.bins.resize(w, h);
+        chunks.reserve(std::max(min_batch_chunks, chunks_per_thread * std::size_t(threads)));
+        while (chunks.size() < chunks.capacity()) chunks.emplace_back(threads > 1).bins.resize(w, h);
         for (WorkerState& worker : workers) worker.tile.resize(tile_size, tile_size);
         tile_drawn.resize(std::size_t(chunks[0].bins.tile_count()));
         tile_filled.assign(tile_drawn.size(), 1);

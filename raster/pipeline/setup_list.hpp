@@ -1,0 +1,81 @@
+// The set-up triangles of one chunk (renderer.cpp), appended in submission
+// order by one front-end worker and read by every back-end worker.
+//
+// With several threads a list is written with streaming (non-temporal)
+// stores. Its memory was last read by the back end, so part of it sits in
+// other cores' caches; an ordinary store must first take each line from
+// them. On the 2-vCPU virtual machine we measure on, a line moving between
+// the two cores takes ~240 ns one way, and those read-for-ownership misses
+// made assembly 2.7x as costly per triangle at 2 threads as at 1
+// (docs/threads.md). A streaming store writes the line without reading it.
+// With one thread the lines are the writer's own, and ordinary stores keep
+// them in cache for the back end (streaming costs ~10% of such a frame).
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+#include <memory>
+#include <span>
+#include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "pipeline/setup.hpp"
+
+namespace raster::pipeline {
+
+class SetupList {
+public:
+    explicit SetupList(bool streaming = false) : streaming_(streaming) {}
+
+    // Reads as an array of size() triangles.
+    std::size_t size() const { return size_; }
+    std::size_t capacity() const { return capacity_; }
+    const SetupTriangle* data() const { return data_.get(); }
+    const SetupTriangle& operator[](std::size_t i) const { return data_[i]; }
+    std::span<const SetupTriangle> triangles() const { return {data_.get(), size_}; }
+
+    // Keeps the triangles; allocates only to grow.
+    void reserve(std::size_t capacity) {
+        if (capacity <= capacity_) return;
+        auto grown = std::make_unique_for_overwrite<SetupTriangle[]>(capacity);
+        if (size_ > 0) std::memcpy(grown.get(), data_.get(), size_ * sizeof(SetupTriangle));
+        data_ = std::move(grown);
+        capacity_ = capacity;
+    }
+    void clear() { size_ = 0; }
+
+    // Inline: it runs for every set-up triangle.
+    void push_back(const SetupTriangle& t) {
+        if (size_ == capacity_) reserve(capacity_ * 2 + 16);
+        SetupTriangle& slot = data_[size_++];
+#if defined(__SSE2__) && defined(__x86_64__)
+        if (streaming_) {
+            static_assert(sizeof(SetupTriangle) % 8 == 0 && alignof(SetupTriangle) >= 4);
+            long long words[sizeof(SetupTriangle) / 8];
+            std::memcpy(words, &t, sizeof t);
+            auto* out = reinterpret_cast<long long*>(&slot);
+            for (long long w : words) _mm_stream_si64(out++, w);
+            return;
+        }
+#endif
+        slot = t;
+    }
+
+    // Streaming stores are weakly ordered: a writer calls this before
+    // another thread may read what it appended.
+    void publish() const {
+#if defined(__SSE2__)
+        if (streaming_) _mm_sfence();
+#endif
+    }
+
+private:
+    std::unique_ptr<SetupTriangle[]> data_;
+    std::size_t size_ = 0, capacity_ = 0;
+    bool streaming_;
+};
+
+}  // namespace raster::pipeline
