@@ -1,5 +1,6 @@
 #include "pipeline/thread_pool.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace raster::pipeline {
@@ -21,7 +22,7 @@ void spin_pause() {
 
 }  // namespace
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads) : blocks_(std::make_unique<Block[]>(std::size_t(std::max(threads, 1)))) {
     threads_.reserve(std::size_t(threads > 1 ? threads - 1 : 0));
     for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { worker_loop(w); });
 }
@@ -46,9 +47,12 @@ void ThreadPool::run(std::size_t count, void* fn, Invoke invoke) {
         const std::lock_guard lock(mutex_);
         fn_ = fn;
         invoke_ = invoke;
-        count_ = count;
         error_ = nullptr;
-        next_.store(0, std::memory_order_relaxed);
+        const std::size_t n = std::size_t(size());
+        for (std::size_t w = 0; w < n; ++w) {
+            blocks_[w].next.store(count * w / n, std::memory_order_relaxed);
+            blocks_[w].end = count * (w + 1) / n;
+        }
         failed_.store(false, std::memory_order_relaxed);
         open_ = true;
         generation_.fetch_add(1, std::memory_order_release);
@@ -63,10 +67,24 @@ void ThreadPool::run(std::size_t count, void* fn, Invoke invoke) {
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
+bool ThreadPool::claim(Block& block, std::size_t& index) {
+    // The load first: a finished block is not written again by every thief.
+    if (block.next.load(std::memory_order_relaxed) >= block.end) return false;
+    index = block.next.fetch_add(1, std::memory_order_relaxed);
+    return index < block.end;
+}
+
 void ThreadPool::work(int worker) {
+    // Its own block, then each other block in turn until all are claimed; a
+    // block once found empty stays empty, so one round suffices.
+    const int n = size();
+    int from = worker;
     while (!failed_.load(std::memory_order_relaxed)) {
-        const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
-        if (i >= count_) return;
+        std::size_t i = 0;
+        while (!claim(blocks_[std::size_t(from)], i)) {
+            from = (from + 1) % n;
+            if (from == worker) return;
+        }
         try {
             invoke_(fn_, i, worker);
         } catch (...) {

@@ -4,9 +4,16 @@
 // parallel_for over independent work items; the calling thread takes part as
 // worker 0, so a pool of one thread starts no thread at all.
 //
-// Scheduling is dynamic: workers claim the next index from one atomic
-// counter, so uneven items (tiles with many triangles, chunks that clip)
-// balance themselves. Results never depend on which worker ran an item:
+// Scheduling is dynamic, from a static start: the indices are cut into one
+// contiguous block per worker; each worker claims the indices of its own
+// block in order, then helps the others finish theirs, so uneven items
+// (tiles with many triangles, chunks that clip) balance themselves. Starting
+// from blocks keeps an index on one core from job to job (chunk k's set-up
+// list and bins are written by the same worker batch after batch) and
+// neighbouring items together. Where cores are far apart (a cache line
+// moves between this VM's two vCPUs in ~240 ns) that made the geometry-heavy
+// frame ~8% faster at 2 threads than one counter handing out indices in
+// turn (docs/threads.md). Results never depend on which worker ran an item:
 // callers write each item's output into storage owned by the item, or into
 // per-worker accumulators that are summed (integers, so in any order).
 #pragma once
@@ -78,11 +85,17 @@ private:
     int sleeping_ = 0;
     void* fn_ = nullptr;
     Invoke invoke_ = nullptr;
-    std::size_t count_ = 0;
     std::exception_ptr error_;
 
-    std::atomic<std::size_t> next_{0};  // next index to claim
-    std::atomic<bool> failed_{false};
+    // Worker w's block of the current job: [next, end) is left to claim.
+    // A cache line each, since the owner claims from it once per index.
+    struct alignas(64) Block {
+        std::atomic<std::size_t> next{0};
+        std::size_t end = 0;
+    };
+    static bool claim(Block& block, std::size_t& index);
+    std::unique_ptr<Block[]> blocks_;  // size() of them
+    alignas(64) std::atomic<bool> failed_{false};
 };
 
 }  // namespace raster::pipeline
