@@ -64,7 +64,7 @@ private:
     std::vector<std::uint32_t> entries_;  // grows, never shrinks
 
     // A triangle's tiles, inclusive: build() reads these, 8 bytes a
-    // triangle, instead of the set-up triangles' bounds at a 200-byte stride.
+    // triangle, instead of the set-up triangles' bounds at a 192-byte stride.
     struct TileRect {
         std::uint16_t x0, y0, x1, y1;  // at most 16384 / tile_size = 256 tiles a side
     };

@@ -128,7 +128,7 @@ struct alignas(64) Chunk {
 
     // Reserved on a chunk's first use, not up front: a small scene leaves
     // most chunks unused, and each reservation is a separate mapping (about
-    // 200 KiB) to create, fault in and unmap.
+    // 192 KiB) to create, fault in and unmap.
     SetupList& reserved() {
         if (triangles.capacity() == 0) triangles.reserve(chunk_triangles);
         return triangles;

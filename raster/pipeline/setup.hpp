@@ -34,10 +34,13 @@ struct PlaneEquation {
 inline constexpr int attribute_floats = 18;
 
 // One triangle ready for the rasterizer, wound so that all three edge
-// functions are positive inside.
-struct SetupTriangle {
+// functions are positive inside. Three cache lines, aligned: the back end
+// reads every set-up triangle from memory another core wrote
+// (setup_list.hpp), so each line counts; the first holds what coverage
+// needs (edges, bounds, pixel offset).
+struct alignas(64) SetupTriangle {
     EdgeFunction edges[3];
-    std::int32_t min_x, min_y, max_x, max_y;  // inclusive pixel bounds, inside the image
+    std::int16_t min_x, min_y, max_x, max_y;  // inclusive pixel bounds, inside the image (<= 16384 a side)
     float offset_x, offset_y;                  // 0.5 - x0, 0.5 - y0
     PlaneEquation depth;
     PlaneEquation inv_w;                       // 1 / w
@@ -45,6 +48,7 @@ struct SetupTriangle {
     std::uint32_t draw;                        // index of the draw it belongs to
     float attributes[attribute_floats];
 };
+static_assert(sizeof(SetupTriangle) == 192);
 
 struct Viewport {
     int width, height;
@@ -77,13 +81,22 @@ inline bool place_triangle(const WindowVertex& a, const WindowVertex& b, const W
     if (area == 0 || (cull == Cull::back && !front) || (cull == Cull::front && front)) return false;
 
     // Bounding box of the pixel centers (256 px + 128) inside the triangle's extent.
-    const std::int32_t min_x = std::min({a.x, b.x, c.x}), max_x = std::max({a.x, b.x, c.x});
-    const std::int32_t min_y = std::min({a.y, b.y, c.y}), max_y = std::max({a.y, b.y, c.y});
-    out.min_x = std::max<std::int32_t>(0, static_cast<std::int32_t>(fixed::floor_to_pixel(min_x - fixed::half + fixed::one - 1)));
-    out.min_y = std::max<std::int32_t>(0, static_cast<std::int32_t>(fixed::floor_to_pixel(min_y - fixed::half + fixed::one - 1)));
-    out.max_x = std::min<std::int32_t>(viewport.width - 1, static_cast<std::int32_t>(fixed::floor_to_pixel(max_x - fixed::half)));
-    out.max_y = std::min<std::int32_t>(viewport.height - 1, static_cast<std::int32_t>(fixed::floor_to_pixel(max_y - fixed::half)));
-    return out.min_x <= out.max_x && out.min_y <= out.max_y;
+    const auto first_center = [](std::int32_t v) {
+        return std::max<std::int32_t>(0, std::int32_t(fixed::floor_to_pixel(v - fixed::half + fixed::one - 1)));
+    };
+    const auto last_center = [](std::int32_t v, int size) {
+        return std::min<std::int32_t>(size - 1, std::int32_t(fixed::floor_to_pixel(v - fixed::half)));
+    };
+    const std::int32_t x0 = first_center(std::min({a.x, b.x, c.x}));
+    const std::int32_t x1 = last_center(std::max({a.x, b.x, c.x}), viewport.width);
+    const std::int32_t y0 = first_center(std::min({a.y, b.y, c.y}));
+    const std::int32_t y1 = last_center(std::max({a.y, b.y, c.y}), viewport.height);
+    if (x0 > x1 || y0 > y1) return false;
+    out.min_x = std::int16_t(x0);
+    out.min_y = std::int16_t(y0);
+    out.max_x = std::int16_t(x1);
+    out.max_y = std::int16_t(y1);
+    return true;
 }
 
 // The attributes of a triangle's corners, in its input order.

@@ -51,13 +51,13 @@ public:
     void push_back(const SetupTriangle& t) {
         if (size_ == capacity_) reserve(capacity_ * 2 + 16);
         SetupTriangle& slot = data_[size_++];
-#if defined(__SSE2__) && defined(__x86_64__)
+#if defined(__SSE2__)
         if (streaming_) {
-            static_assert(sizeof(SetupTriangle) % 8 == 0 && alignof(SetupTriangle) >= 4);
-            long long words[sizeof(SetupTriangle) / 8];
-            std::memcpy(words, &t, sizeof t);
-            auto* out = reinterpret_cast<long long*>(&slot);
-            for (long long w : words) _mm_stream_si64(out++, w);
+            // Whole aligned lines (setup.hpp), 16 bytes a store.
+            const auto* from = reinterpret_cast<const __m128i*>(&t);
+            auto* to = reinterpret_cast<__m128i*>(&slot);
+            for (std::size_t k = 0; k < sizeof t / sizeof(__m128i); ++k)
+                _mm_stream_si128(to + k, _mm_load_si128(from + k));
             return;
         }
 #endif
