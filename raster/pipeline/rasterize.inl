@@ -64,55 +64,78 @@ inline bool classify_block(const SetupTriangle& t, int px, int py, EdgeAtBlock& 
 
 inline int popcount_mask(std::uint32_t m) { return __builtin_popcount(m); }
 
-template <int N>
-std::uint64_t rasterize_tile_lanes(const TileWork& work) {
+// One triangle's part of the tile. The draw's shading mode and sRGB flag
+// are template arguments, so the lane loop carries no branch on them
+// (gouraud_lowpoly at 1 thread: ~6% of the frame).
+template <int N, Shading S, bool Srgb>
+std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
     static_assert(block_pixels % N == 0, "a block is a whole number of lane groups");
 
     std::uint64_t shaded = 0;
+    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
+        // Only the lane groups holding rows of the triangle's bounds can
+        // be covered; small triangles skip the rest of the block.
+        const int first = (max_int(y0 - py, 0) * block_size) / N * N;
+        const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
+        for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
+            EdgeAtBlock edges;
+            if (!classify_block(t, px, py, edges)) continue;
+            // Blocks reaching past the image's right or bottom edge mask
+            // those pixels (the target is padded to whole blocks).
+            const bool clipped = px + block_size > work.width || py + block_size > work.height;
+            float* depth = work.target->depth_block_at(px, py);
+            std::uint32_t* color = work.target->color_block_at(px, py);
+            for (int k = first; k < last; k += N) {
+                const I lx = I::load(block_lanes.x + k);
+                const I ly = I::load(block_lanes.y + k);
+                M covered(true);
+                for (int e = 0; e < edges.count; ++e) {
+                    const EdgeFunction& edge = t.edges[edges.crossing[e]];
+                    covered = covered & (I(edges.value[e]) + I(edge.a) * lx + I(edge.b) * ly >= I(0));
+                }
+                if (clipped) covered = covered & (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
+                if (!any(covered)) continue;
+                const F fx = to_float(I(px) + lx) + F(t.offset_x);
+                const F fy = to_float(I(py) + ly) + F(t.offset_y);
+                // Clamped to [0, 1] (as D3D10 clamps to the viewport's
+                // depth range): the plane, exact at the vertices, can round
+                // a hair outside it between them (-5.9e-15 was seen).
+                const F z = min(max(evaluate<N>(t.depth, fx, fy), F(0.0f)), F(1.0f));
+                const M pass = covered & (z < F::load(depth + k));
+                if (!any(pass)) continue;
+                store_masked(depth + k, pass, z);
+                store_masked(color + k, pass, shade_fragments<N, S, Srgb>(t, draw, fx, fy, pass));
+                shaded += popcount_mask(bits(pass));
+            }
+        }
+    }
+    return shaded;
+}
+
+template <int N>
+std::uint64_t rasterize_tile_lanes(const TileWork& work) {
+    std::uint64_t shaded = 0;
     for (const std::uint32_t index : work.triangles) {
         const SetupTriangle& t = work.setup[index];
         const DrawRecord& draw = work.draws[t.draw];
-        const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
-        const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
-        for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
-            // Only the lane groups holding rows of the triangle's bounds can
-            // be covered; small triangles skip the rest of the block.
-            const int first = (max_int(y0 - py, 0) * block_size) / N * N;
-            const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
-            for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
-                EdgeAtBlock edges;
-                if (!classify_block(t, px, py, edges)) continue;
-                // Blocks reaching past the image's right or bottom edge mask
-                // those pixels (the target is padded to whole blocks).
-                const bool clipped = px + block_size > work.width || py + block_size > work.height;
-                float* depth = work.target->depth_block_at(px, py);
-                std::uint32_t* color = work.target->color_block_at(px, py);
-                for (int k = first; k < last; k += N) {
-                    const I lx = I::load(block_lanes.x + k);
-                    const I ly = I::load(block_lanes.y + k);
-                    M covered(true);
-                    for (int e = 0; e < edges.count; ++e) {
-                        const EdgeFunction& edge = t.edges[edges.crossing[e]];
-                        covered = covered & (I(edges.value[e]) + I(edge.a) * lx + I(edge.b) * ly >= I(0));
-                    }
-                    if (clipped) covered = covered & (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
-                    if (!any(covered)) continue;
-                    const F fx = to_float(I(px) + lx) + F(t.offset_x);
-                    const F fy = to_float(I(py) + ly) + F(t.offset_y);
-                    // Clamped to [0, 1] (as D3D10 clamps to the viewport's
-                    // depth range): the plane, exact at the vertices, can round
-                    // a hair outside it between them (-5.9e-15 was seen).
-                    const F z = min(max(evaluate<N>(t.depth, fx, fy), F(0.0f)), F(1.0f));
-                    const M pass = covered & (z < F::load(depth + k));
-                    if (!any(pass)) continue;
-                    store_masked(depth + k, pass, z);
-                    store_masked(color + k, pass, shade_fragments<N>(t, draw, fx, fy, pass));
-                    shaded += popcount_mask(bits(pass));
-                }
-            }
+        switch (draw.shading) {
+            case Shading::flat:
+                shaded += draw.srgb ? rasterize_triangle<N, Shading::flat, true>(work, t, draw)
+                                    : rasterize_triangle<N, Shading::flat, false>(work, t, draw);
+                break;
+            case Shading::gouraud:
+                shaded += draw.srgb ? rasterize_triangle<N, Shading::gouraud, true>(work, t, draw)
+                                    : rasterize_triangle<N, Shading::gouraud, false>(work, t, draw);
+                break;
+            case Shading::phong:
+                shaded += draw.srgb ? rasterize_triangle<N, Shading::phong, true>(work, t, draw)
+                                    : rasterize_triangle<N, Shading::phong, false>(work, t, draw);
+                break;
         }
     }
     return shaded;

@@ -43,12 +43,12 @@ simd::vfloat<N> srgb_encode(simd::vfloat<N> c) {
     return select(c <= F(0.0031308f), c * F(12.92f), curve);
 }
 
-// Clamps to [0, 1], optionally sRGB-encodes and rounds to 8 bits, alpha 255.
-template <int N>
-[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, bool srgb) {
+// Clamps to [0, 1], sRGB-encodes if Srgb and rounds to 8 bits, alpha 255.
+template <int N, bool Srgb>
+[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color) {
     using F = simd::vfloat<N>;
     F r = saturate(color.x), g = saturate(color.y), b = saturate(color.z);
-    if (srgb) {
+    if constexpr (Srgb) {
         r = srgb_encode<N>(r);
         g = srgb_encode<N>(g);
         b = srgb_encode<N>(b);
@@ -58,16 +58,25 @@ template <int N>
            simd::vint<N>(std::int32_t(0xff000000u));
 }
 
-template <int N>
-[[gnu::always_inline]] inline simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d, simd::vfloat<N> fx,
-                              simd::vfloat<N> fy, simd::vbool<N> live) {
+// The draw's shading mode is S and its sRGB flag Srgb (rasterize.inl
+// dispatches per triangle).
+template <int N, Shading S, bool Srgb>
+[[gnu::always_inline]] inline simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d,
+                                                            simd::vfloat<N> fx, simd::vfloat<N> fy,
+                                                            simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const float* a = t.attributes;
-    if (d.shading == Shading::flat) return pack_rgba8<N>(V3<F>{F(a[0]), F(a[1]), F(a[2])}, d.srgb);
-    const Barycentrics<N> b = perspective_barycentrics<N>(t, fx, fy);
-    if (d.shading == Shading::gouraud) return pack_rgba8<N>(interpolate<N>(a, b), d.srgb);
-    const V3<F> p = interpolate<N>(a, b);
-    const V3<F> n = normalize(interpolate<N>(a + 9, b));
-    const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
-    return pack_rgba8<N>(evaluate_lighting<N>(d.shade, p, n, v, live), d.srgb);
+    if constexpr (S == Shading::flat) {
+        return pack_rgba8<N, Srgb>(V3<F>{F(a[0]), F(a[1]), F(a[2])});
+    } else {
+        const Barycentrics<N> b = perspective_barycentrics<N>(t, fx, fy);
+        if constexpr (S == Shading::gouraud) {
+            return pack_rgba8<N, Srgb>(interpolate<N>(a, b));
+        } else {
+            const V3<F> p = interpolate<N>(a, b);
+            const V3<F> n = normalize(interpolate<N>(a + 9, b));
+            const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
+            return pack_rgba8<N, Srgb>(evaluate_lighting<N>(d.shade, p, n, v, live));
+        }
+    }
 }
