@@ -1,6 +1,8 @@
 // Stage 6 storage: the color and depth buffers the rasterizer writes, kept
 // block-linear (8x8 pixel blocks, each 64 contiguous pixels, blocks in
-// row-major order) so one block is a few aligned SIMD loads.
+// row-major order) so one block is a few aligned SIMD loads: each plane
+// starts on a cache line, so no 64-byte vector straddles two (at AVX-512
+// every vector of a 16-byte aligned plane did).
 //
 // A target covers a rectangle of the image whose top-left pixel is its
 // origin. The renderer gives each worker one tile-sized target (64x64, 32 KiB
@@ -11,12 +13,27 @@
 // that touches it, with no separate clear or resolve pass over the image.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "raster/framebuffer.hpp"
 
 namespace raster::pipeline {
+
+// Allocates on cache-line boundaries.
+template <class T>
+struct LineAligned {
+    using value_type = T;
+    static constexpr std::align_val_t line{64};
+    LineAligned() = default;
+    template <class U>
+    explicit LineAligned(const LineAligned<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), line)); }
+    void deallocate(T* p, std::size_t n) { ::operator delete(p, n * sizeof(T), line); }
+    bool operator==(const LineAligned&) const = default;
+};
 
 inline constexpr int block_size = 8;
 inline constexpr int block_pixels = block_size * block_size;
@@ -71,8 +88,8 @@ private:
 
     int blocks_x_ = 0, blocks_y_ = 0;
     int origin_x_ = 0, origin_y_ = 0;
-    std::vector<std::uint32_t> color_;
-    std::vector<float> depth_;
+    std::vector<std::uint32_t, LineAligned<std::uint32_t>> color_;
+    std::vector<float, LineAligned<float>> depth_;
 };
 
 // Sets the pixels [x0, x1) x [y0, y1) of `fb` to color `rgba` and `depth`:
