@@ -18,14 +18,21 @@ option(BUILD_SHARED_LIBS "Build libraster as a shared library (default: static)"
 option(RASTER_SIMD "Build the SSE4.1, AVX2 and AVX-512 backends (x86-64); OFF leaves the scalar one" ON)
 
 # Per-ISA compile flags, applied to single source files only (the backends
-# in raster/pipeline/isa/ and their tests), never to a whole target.
-if(RASTER_SIMD AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+# in raster/pipeline/isa/ and their tests, the PNG writer's CRC-32 by
+# PCLMULQDQ), never to a whole target.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(RASTER_X86_64 ON)
+else()
+  set(RASTER_X86_64 OFF)
+endif()
+if(RASTER_SIMD AND NOT RASTER_X86_64)
   message(STATUS "RASTER_SIMD: ${CMAKE_SYSTEM_PROCESSOR} is not x86-64, building the scalar backend only")
   set(RASTER_SIMD OFF)
 endif()
 set(RASTER_SSE4_FLAGS -msse4.1)
 set(RASTER_AVX2_FLAGS -mavx2 -mfma)
 set(RASTER_AVX512_FLAGS -mavx512f -mavx512bw -mavx512dq -mavx512vl)
+set(RASTER_PCLMUL_FLAGS -mpclmul)
 # The backends are compiled optimized in every configuration: at -O0 GCC
 # emits out-of-line copies of the std accessors the kernel calls
 # (std::span::begin, std::vector::data), weak symbols the linker may then
@@ -60,7 +67,11 @@ endif()
 find_package(Threads REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
-find_package(ZLIB REQUIRED)
+# Only the tests and benchmarks use zlib, to check our PNGs, deflate and
+# checksums against; the library does not.
+if(RASTER_BUILD_TESTS OR RASTER_BUILD_BENCH)
+  find_package(ZLIB REQUIRED)
+endif()
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 add_subdirectory(math)

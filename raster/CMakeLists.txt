@@ -18,6 +18,7 @@ add_library(raster
   scene/primitives.cpp
   scene/draw_scene.cpp
   io/adler32.cpp
+  io/crc32.cpp
   io/deflate.cpp
   io/png.cpp
 )
@@ -32,7 +33,7 @@ target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raster
   PUBLIC glm::glm
   PRIVATE $<BUILD_INTERFACE:raster_math> $<BUILD_INTERFACE:raster_build_flags>
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ZLIB::ZLIB Threads::Threads)
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads)
 
 # The public headers: these and the two generated below are what
 # `cmake --install` copies to include/raster/ (cmake/RasterInstall.cmake).
@@ -70,3 +71,12 @@ if(RASTER_SIMD)
   set_source_files_properties(pipeline/isa/avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS};${RASTER_ISA_OPTIMIZE}")
 endif()
 target_compile_definitions(raster PRIVATE RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)
+
+# The PNG writer's CRC-32 by carry-less multiplies on x86-64, used where
+# cpuid reports PCLMULQDQ (io/crc32.cpp); not a rasterizer backend, so
+# built whatever RASTER_SIMD says.
+if(RASTER_X86_64)
+  target_sources(raster PRIVATE io/crc32_pclmul.cpp)
+  set_source_files_properties(io/crc32_pclmul.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_PCLMUL_FLAGS}")
+endif()
+target_compile_definitions(raster PRIVATE RASTER_CRC32_PCLMUL=$<BOOL:${RASTER_X86_64}>)

@@ -24,6 +24,7 @@ add_executable(raster_tests
   test_hostile.cpp
   test_image_io.cpp
   test_deflate.cpp
+  test_crc32.cpp
   test_input_limits.cpp
 )
 # The lane tests of each SIMD width are compiled with that ISA's flags only,

@@ -5,12 +5,45 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
-#else
-#include <climits>
-#include <zlib.h>
 #endif
 
 namespace raster::io {
+namespace {
+
+constexpr std::uint32_t mod = 65521;  // the largest prime below 2^16
+// The most bytes after which the sums still fit 32 bits, from below `mod`:
+// 255 n (n + 1) / 2 + (n + 1) (mod - 1) <= 2^32 - 1 (zlib's NMAX).
+constexpr std::size_t max_block = 5552;
+
+}  // namespace
+
+std::uint32_t adler32_update_portable(std::uint32_t adler, std::span<const unsigned char> bytes) {
+    std::uint32_t s1 = adler & 0xffffu, s2 = adler >> 16;
+    const unsigned char* p = bytes.data();
+    for (std::size_t n = bytes.size(); n > 0;) {
+        const std::size_t k = std::min(n, max_block);
+        for (const unsigned char* end = p + k; p != end; ++p) {
+            s1 += *p;
+            s2 += s1;
+        }
+        s1 %= mod;
+        s2 %= mod;
+        n -= k;
+    }
+    return s2 << 16 | s1;
+}
+
+// Of A followed by B (n bytes; RFC 1950 8.2: s1 starts at 1, s2 at 0):
+// B's bytes add to s1 the same after A, so s1 = s1A + s1B - 1; each of
+// them adds s1 to s2, now larger by s1A - 1, so s2 = s2A + s2B +
+// n (s1A - 1). Mod 65521, with `mod - 1` for the -1 to stay unsigned.
+std::uint32_t adler32_combine(std::uint32_t first, std::uint32_t second, std::uint64_t second_length) {
+    const std::uint64_t n = second_length % mod;
+    const std::uint64_t s1_first = first & 0xffffu, s2_first = first >> 16;
+    const std::uint64_t s1 = (s1_first + (second & 0xffffu) + mod - 1) % mod;
+    const std::uint64_t s2 = (s2_first + (second >> 16) + n * (s1_first + mod - 1)) % mod;
+    return std::uint32_t(s2 << 16 | s1);
+}
 
 #if defined(__SSE2__)
 // Per block of k bytes (a multiple of 16): s1 grows by the bytes' sum, and s2
@@ -18,11 +51,8 @@ namespace raster::io {
 // vector j (of m = k / 16), k - i = 16 (m - 1 - j) + (16 - l): the first term
 // is 16 times the running sum of the vectors' sums before each vector
 // (psadbw gives each vector's sum), the second a multiply-add with the
-// weights 16..1. 5552 bytes keep every 32-bit lane far from overflow (zlib's
-// NMAX bounds its own sums the same way).
+// weights 16..1. max_block bytes keep every 32-bit lane far from overflow.
 std::uint32_t adler32_update(std::uint32_t adler, std::span<const unsigned char> bytes) {
-    constexpr std::uint32_t mod = 65521;
-    constexpr std::size_t max_block = 5552;
     std::uint64_t s1 = adler & 0xffffu, s2 = adler >> 16;
     const unsigned char* p = bytes.data();
     std::size_t n = bytes.size();
@@ -49,18 +79,11 @@ std::uint32_t adler32_update(std::uint32_t adler, std::span<const unsigned char>
         p += k;
         n -= k;
     }
-    for (; n > 0; --n) {
-        s1 += *p++;
-        s2 += s1;
-    }
-    return std::uint32_t((s2 % mod) << 16 | (s1 % mod));
+    return adler32_update_portable(std::uint32_t(s2 << 16 | s1), std::span(p, n));  // under 16 bytes left
 }
 #else
 std::uint32_t adler32_update(std::uint32_t adler, std::span<const unsigned char> bytes) {
-    uLong sum = adler;
-    for (std::size_t at = 0; at < bytes.size(); at += UINT_MAX)
-        sum = adler32(sum, bytes.data() + at, uInt(std::min<std::size_t>(bytes.size() - at, UINT_MAX)));
-    return std::uint32_t(sum);
+    return adler32_update_portable(adler, bytes);
 }
 #endif
 

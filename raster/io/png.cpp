@@ -1,8 +1,8 @@
 // PNG output (ISO/IEC 15948): the signature, IHDR, the filtered rows as one
 // zlib stream (RFC 1950) in IDAT chunks, IEND. Rows are filtered one at a
 // time into a row buffer, summed (io/adler32.hpp) and deflated by our own
-// run-length encoder (io/deflate.hpp; zlib computes the chunks' CRC-32 and
-// joins the parts' Adler-32s): on Up-filtered renders it makes files within
+// run-length encoder (io/deflate.hpp), and each chunk gets its CRC-32
+// (io/crc32.hpp): no zlib. On Up-filtered renders it makes files within
 // 0.3% of zlib's level 1 with Z_RLE, in a quarter of its CPU time (bench/,
 // deflate_rle and deflate_zlib_rle). Nothing image-sized is
 // allocated: the first part's compressed bytes go to the file as they
@@ -21,7 +21,6 @@
 #include <atomic>
 #include <bit>
 #include <cerrno>
-#include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -33,9 +32,9 @@
 #include <vector>
 
 #include <unistd.h>
-#include <zlib.h>
 
 #include "io/adler32.hpp"
+#include "io/crc32.hpp"
 #include "io/deflate.hpp"
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
@@ -59,9 +58,9 @@ public:
         bytes(length.data(), length.size());
         bytes(type, 4);
         bytes(data, size);
-        uLong crc = crc32(0, reinterpret_cast<const Bytef*>(type), 4);
-        if (size > 0) crc = crc32(crc, data, uInt(size));  // a null buffer would reset it
-        const std::array<unsigned char, 4> check = big_endian(std::uint32_t(crc));
+        std::uint32_t crc = io::crc32_update(0, std::span(reinterpret_cast<const unsigned char*>(type), 4));
+        crc = io::crc32_update(crc, std::span(data, size));
+        const std::array<unsigned char, 4> check = big_endian(crc);
         bytes(check.data(), check.size());
     }
 
@@ -239,14 +238,14 @@ bool write_image_data(PngStream& out, const Image& image) {
         for (const std::vector<unsigned char>& piece : part.pieces) out.chunk("IDAT", piece.data(), piece.size());
     }
 
-    uLong adler = parts[0].adler;  // combined by zlib
+    std::uint32_t adler = parts[0].adler;
     for (std::size_t i = 1; i < parts.size(); ++i) {
         const std::uint64_t length = std::uint64_t(parts[i].last - parts[i].first) * image.row_bytes();
-        adler = adler32_combine(adler, parts[i].adler, z_off_t(length));
+        adler = io::adler32_combine(adler, parts[i].adler, length);
     }
     for (const Part& part : parts)
         if (!part.ok) return false;
-    const std::array<unsigned char, 4> trailer = PngStream::big_endian(std::uint32_t(adler));
+    const std::array<unsigned char, 4> trailer = PngStream::big_endian(adler);
     out.chunk("IDAT", trailer.data(), trailer.size());
     return true;
 }
@@ -260,9 +259,6 @@ void write_png(const Framebuffer& framebuffer, const std::filesystem::path& file
     const int width = framebuffer.width();
     const int height = framebuffer.height();
     if (width <= 0 || height <= 0) throw failure("the framebuffer is empty");
-    // A row (4 bytes a pixel and the filter byte) fits zlib's uInt, the
-    // length type of the CRC-32 over IDAT pieces (16 KiB and a row's output).
-    if (std::uint64_t(width) * 4 + 1 > UINT_MAX) throw failure("the image is too large");
 
     // Unique within the process (counter) and across processes (pid), so that
     // concurrent writers of one file never share a temporary.
