@@ -3,9 +3,13 @@
 // first image. Wall time (UseRealTime), since large images are deflated on
 // several threads. And the deflate alone, on one thread, of the same
 // frames' filtered rows: ours (io/deflate.hpp) against zlib's level 1 with
-// Z_RLE, which write_png used before, fed a row at a time alike.
+// Z_RLE, which write_png used before, fed a row at a time alike. And the
+// CRC-32 of every chunk's bytes (io/crc32.hpp) against zlib's crc32, which
+// write_png used before, on 1 MiB: by crc32_update (PCLMULQDQ where the CPU
+// has it) and by the tables alone.
 #include <cstdint>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -15,6 +19,7 @@
 #include <zlib.h>
 
 #include "benchmarks.hpp"
+#include "io/crc32.hpp"
 #include "io/deflate.hpp"
 #include "raster/image_io.hpp"
 #include "raster/scene.hpp"
@@ -83,9 +88,26 @@ Renderer default_frame(int width, int height) {
     return renderer;
 }
 
+std::uint32_t crc32_zlib(std::uint32_t crc, std::span<const unsigned char> bytes) {
+    return std::uint32_t(crc32(crc, bytes.data(), uInt(bytes.size())));
+}
+
+// The CRC-32 of 1 MiB of random bytes (a 1080p render's PNG is 0.5 to 2 MB).
+void crc32_bench(benchmark::State& state, std::uint32_t (*update)(std::uint32_t, std::span<const unsigned char>)) {
+    std::vector<unsigned char> bytes(1 << 20);
+    std::mt19937 random(1);
+    for (unsigned char& b : bytes) b = static_cast<unsigned char>(random());
+    std::uint32_t crc = 0;
+    for (auto _ : state) benchmark::DoNotOptimize(crc = update(crc, bytes));
+    state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(bytes.size()));
+}
+
 }  // namespace
 
 void register_png_benchmarks() {
+    benchmark::RegisterBenchmark("crc32_raster/1MiB", crc32_bench, io::crc32_update);
+    benchmark::RegisterBenchmark("crc32_raster_tables/1MiB", crc32_bench, io::crc32_update_portable);
+    benchmark::RegisterBenchmark("crc32_zlib/1MiB", crc32_bench, crc32_zlib);
     for (const auto& [width, height] : {std::pair{512, 512}, std::pair{1920, 1080}}) {
         const std::string name = "write_png/" + std::to_string(width) + "x" + std::to_string(height);
         benchmark::RegisterBenchmark(name.c_str(), [width = width, height = height](benchmark::State& state) {
