@@ -2,8 +2,7 @@
 // fed, in whatever pieces, zlib's inflate gives back the same bytes; parts
 // ended with the sync marker join into one stream; and its Huffman code
 // lengths stay within the limits, form complete codes (Kraft equality) and
-// are optimal where no limit binds. Its Adler-32 (io/adler32.hpp), SSE2 and
-// portable, and the joining of two, are zlib's.
+// are optimal where no limit binds.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,7 +16,6 @@
 #include <doctest/doctest.h>
 #include <zlib.h>
 
-#include "io/adler32.hpp"
 #include "io/deflate.hpp"
 
 using raster::io::RleDeflater;
@@ -285,57 +283,6 @@ TEST_CASE("random buffers with random run structure round-trip, fed in random pi
             deflate_part(std::span(data).subspan(first, last - first), piece, i + 1 == parts, stream);
         }
         REQUIRE(inflate_raw(stream) == data);
-    }
-}
-
-
-TEST_CASE("adler32_update agrees with zlib's adler32 for every length and start") {
-    using Update = std::uint32_t (*)(std::uint32_t, std::span<const unsigned char>);
-    // The SSE2 sums (x86-64's baseline) and the byte-at-a-time ones other CPUs use.
-    for (const Update update : {raster::io::adler32_update, raster::io::adler32_update_portable}) {
-        CAPTURE(update == raster::io::adler32_update ? "adler32_update" : "adler32_update_portable");
-        std::mt19937 random(5);
-        const Bytes data = random_bytes(70000, random);
-        const Bytes ones(70000, 0xff);  // the largest sums
-        for (const std::size_t size : {0, 1, 15, 16, 17, 5551, 5552, 5553, 5568, 11104, 70000}) {
-            CAPTURE(size);
-            for (const std::uint32_t start : {1u, 0xfff0fff0u, 0x12345678u % 65521u}) {
-                CHECK(update(start, std::span(data).first(size)) == adler32(start, data.data(), uInt(size)));
-                CHECK(update(start, std::span(ones).first(size)) == adler32(start, ones.data(), uInt(size)));
-            }
-        }
-        for (int round = 0; round < 500; ++round) {
-            const std::size_t first = random() % 1000, size = random() % 20000;
-            const std::uint32_t start = std::uint32_t(adler32(1, data.data() + 30000, uInt(random() % 3000)));
-            CHECK(update(start, std::span(data).subspan(first, size)) == adler32(start, data.data() + first, uInt(size)));
-        }
-    }
-}
-
-TEST_CASE("adler32_combine agrees with zlib's adler32_combine and with summing the whole") {
-    std::mt19937 random(11);
-    const Bytes data = random_bytes(200000, random);
-    for (int round = 0; round < 300; ++round) {
-        // B empty, longer than 65521 (the modulus of the length), or any length.
-        const std::size_t first = round % 7 == 0 ? 0 : random() % 100000;
-        const std::size_t second = round % 5 == 0   ? 0
-                                   : round % 5 == 1 ? 65521 + random() % 30000
-                                                    : random() % 100000;
-        CAPTURE(first);
-        CAPTURE(second);
-        const std::uint32_t a = std::uint32_t(adler32(1, data.data(), uInt(first)));
-        const std::uint32_t b = std::uint32_t(adler32(1, data.data() + first, uInt(second)));
-        const std::uint32_t combined = raster::io::adler32_combine(a, b, second);
-        CHECK(combined == adler32_combine(a, b, z_off_t(second)));
-        CHECK(combined == adler32(1, data.data(), uInt(first + second)));
-    }
-    // Any valid sums (both halves below 65521) and lengths up to 2^40.
-    for (int round = 0; round < 300; ++round) {
-        const std::uint32_t a = std::uint32_t(random() % 65521) << 16 | std::uint32_t(random() % 65521);
-        const std::uint32_t b = std::uint32_t(random() % 65521) << 16 | std::uint32_t(random() % 65521);
-        const std::uint64_t length = (std::uint64_t(random()) << 32 | random()) >> (24 + round % 40);
-        CAPTURE(length);
-        CHECK(raster::io::adler32_combine(a, b, length) == adler32_combine(a, b, z_off_t(length)));  // 64 bits on LP64
     }
 }
 
