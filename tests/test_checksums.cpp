@@ -48,6 +48,28 @@ std::vector<unsigned char> random_bytes(std::size_t size, std::mt19937& random) 
 // start at offsets 0 to 15 (any alignment of the 16-byte loads).
 std::vector<unsigned char> random_buffer(std::mt19937& random) { return random_bytes(70000 + 16, random); }
 
+// crc32(start, bytes) by each path equals zlib's, and so does feeding the
+// bytes in pieces of up to 100 or up to 20000 bytes (some empty) cut by
+// `pieces`, if given.
+void check_crc32(std::uint32_t start, std::span<const unsigned char> bytes, std::mt19937* pieces) {
+    const std::uint32_t expected = zlib_crc32(start, bytes);
+    CAPTURE(bytes.size());
+    CAPTURE(reinterpret_cast<std::uintptr_t>(bytes.data()) % 16);  // the alignment
+    for (const Path& path : paths) {
+        CAPTURE(path.name);
+        CHECK(path.update(start, bytes) == expected);
+        if (pieces == nullptr) continue;
+        std::uint32_t crc = start;
+        for (std::size_t at = 0; at < bytes.size();) {
+            const std::size_t limit = (*pieces)() % 2 == 0 ? 101 : 20001;
+            const std::size_t piece = std::min<std::size_t>(bytes.size() - at, (*pieces)() % limit);
+            crc = path.update(crc, bytes.subspan(at, piece));
+            at += piece;
+        }
+        CHECK(crc == expected);
+    }
+}
+
 }  // namespace
 
 TEST_SUITE("checksums") {
@@ -72,17 +94,8 @@ TEST_CASE("crc32 agrees with zlib's for every length up to 300 at every alignmen
     std::mt19937 random(3);
     const std::vector<unsigned char> buffer = random_buffer(random);
     for (std::size_t offset = 0; offset < 16; ++offset)
-        for (std::size_t size = 0; size <= 300; ++size) {
-            const std::span<const unsigned char> bytes = std::span(buffer).subspan(offset, size);
-            const std::uint32_t start = std::uint32_t(random());
-            const std::uint32_t expected = zlib_crc32(start, bytes);
-            for (const Path& path : paths) {
-                CAPTURE(path.name);
-                CAPTURE(offset);
-                CAPTURE(size);
-                CHECK(path.update(start, bytes) == expected);
-            }
-        }
+        for (std::size_t size = 0; size <= 300; ++size)
+            check_crc32(std::uint32_t(random()), std::span(buffer).subspan(offset, size), nullptr);
 }
 
 TEST_CASE("crc32 agrees with zlib's on random buffers, whole and in random pieces") {
@@ -91,22 +104,7 @@ TEST_CASE("crc32 agrees with zlib's on random buffers, whole and in random piece
     for (int round = 0; round < 200; ++round) {
         const std::size_t offset = random() % 16, size = random() % 70001;
         const std::uint32_t start = round % 4 == 0 ? 0u : std::uint32_t(random());
-        const std::span<const unsigned char> bytes = std::span(buffer).subspan(offset, size);
-        const std::uint32_t expected = zlib_crc32(start, bytes);
-        for (const Path& path : paths) {
-            CAPTURE(path.name);
-            CAPTURE(offset);
-            CAPTURE(size);
-            CHECK(path.update(start, bytes) == expected);
-            // Pieces of up to 100 or up to 20000 bytes, some empty.
-            std::uint32_t crc = start;
-            for (std::size_t at = 0; at < size;) {
-                const std::size_t piece = std::min<std::size_t>(size - at, random() % (random() % 2 == 0 ? 101 : 20001));
-                crc = path.update(crc, bytes.subspan(at, piece));
-                at += piece;
-            }
-            CHECK(crc == expected);
-        }
+        check_crc32(start, std::span(buffer).subspan(offset, size), &random);
     }
 }
 
