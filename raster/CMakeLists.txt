@@ -74,7 +74,10 @@ target_compile_definitions(raster PRIVATE RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)
 
 # The PNG writer's CRC-32 by carry-less multiplies on x86-64, used where
 # cpuid reports PCLMULQDQ (io/crc32.cpp); not a rasterizer backend, so
-# built whatever RASTER_SIMD says.
+# built whatever RASTER_SIMD says. -mpclmul lets the compiler use that one
+# instruction, which it emits only for the intrinsic: an inline std function
+# this file emits is the same code as any other file's copy, so the hazard
+# tests/check_isa_symbols.cmake looks for cannot arise.
 if(RASTER_X86_64)
   target_sources(raster PRIVATE io/crc32_pclmul.cpp)
   set_source_files_properties(io/crc32_pclmul.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_PCLMUL_FLAGS}")
