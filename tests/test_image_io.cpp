@@ -77,8 +77,10 @@ std::string error_of(const raster::Framebuffer& fb, const fs::path& file) {
 namespace {
 
 // Writes `fb` as a PNG and checks it: RGB if every pixel is opaque, else
-// RGBA; stb_image reads back the same pixels; and zlib, which (unlike
-// stb_image) checks the stream's Adler-32, inflates the IDAT data to the
+// RGBA; stb_image reads back the same pixels; every chunk's CRC-32 is
+// zlib's crc32 of its type and data, and the chunks fill the file up to
+// IEND; and zlib, which (unlike stb_image) checks the stream's Adler-32
+// (joined from the parts' for a large image), inflates the IDAT data to the
 // filtered rows' size. Returns the zlib stream and the rows it inflates to.
 struct ImageData {
     std::string stream;
@@ -101,12 +103,21 @@ ImageData check_round_trip(const raster::Framebuffer& fb, const fs::path& file) 
     CHECK(int(png[25]) == (opaque ? 2 : 6));  // IHDR's color type
     const std::size_t png_channels = opaque ? 3 : 4;
     std::string stream;
-    for (std::size_t at = 8; at + 12 <= png.size();) {
+    std::size_t at = 8;
+    std::string last_type;
+    while (at + 12 <= png.size()) {
         const auto byte = [&](std::size_t i) { return std::uint32_t(static_cast<unsigned char>(png[i])); };
-        const std::uint32_t length = byte(at) << 24 | byte(at + 1) << 16 | byte(at + 2) << 8 | byte(at + 3);
-        if (png.compare(at + 4, 4, "IDAT") == 0) stream += png.substr(at + 8, length);
+        const auto word = [&](std::size_t i) { return byte(i) << 24 | byte(i + 1) << 16 | byte(i + 2) << 8 | byte(i + 3); };
+        const std::uint32_t length = word(at);
+        REQUIRE(at + 12 + length <= png.size());
+        last_type = png.substr(at + 4, 4);
+        CAPTURE(last_type);
+        CHECK(word(at + 8 + length) == crc32(0, reinterpret_cast<const Bytef*>(png.data() + at + 4), uInt(4 + length)));
+        if (last_type == "IDAT") stream += png.substr(at + 8, length);
         at += 12 + length;
     }
+    CHECK(at == png.size());
+    CHECK(last_type == "IEND");
     std::vector<unsigned char> rows(std::size_t(fb.height()) * (std::size_t(fb.width()) * png_channels + 1));
     uLongf size = uLongf(rows.size());
     CHECK(uncompress(rows.data(), &size, reinterpret_cast<const Bytef*>(stream.data()), uLong(stream.size())) == Z_OK);
