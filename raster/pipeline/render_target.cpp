@@ -68,6 +68,14 @@ void RenderTarget::for_each_run(int width, int height, Fn&& fn) const {
 
 void RenderTarget::load(const Framebuffer& fb) {
     for_each_run(fb.width(), fb.height(), [&](std::size_t pixel, std::size_t image, int count) {
+        // A whole block row is a copy of constant size, inlined: a call to
+        // memmove per 32-byte run was 7% of geometry_heavy's frame, whose
+        // batches reload the tiles along their edges.
+        if (count == block_size) {
+            std::memcpy(color_.data() + pixel, fb.color() + image, block_size * sizeof(std::uint32_t));
+            std::memcpy(depth_.data() + pixel, fb.depth() + image, block_size * sizeof(float));
+            return;
+        }
         std::copy_n(fb.color() + image, count, color_.data() + pixel);
         std::copy_n(fb.depth() + image, count, depth_.data() + pixel);
     });
