@@ -119,9 +119,21 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
 
 template <int N>
 std::uint64_t rasterize_tile_lanes(const TileWork& work) {
+    // Set-up triangles written by other threads come from memory
+    // (setup_list.hpp): the lines of the triangle after next are requested
+    // now, so small triangles do not wait for each in turn. Non-temporal:
+    // each is read by this tile alone (or a neighbour), and a line left in
+    // this core's cache would cost the front end an invalidation when it
+    // rewrites the chunk (geometry_heavy at 2 threads: ~3%).
+    constexpr std::size_t ahead = 2;
     std::uint64_t shaded = 0;
-    for (const std::uint32_t index : work.triangles) {
-        const SetupTriangle& t = work.setup[index];
+    const std::size_t count = work.triangles.size();
+    for (std::size_t i = 0; i < count; ++i) {
+        if (i + ahead < count) {
+            const auto* next = reinterpret_cast<const char*>(work.setup + work.triangles[i + ahead]);
+            for (std::size_t line = 0; line < sizeof(SetupTriangle); line += 64) __builtin_prefetch(next + line, 0, 0);
+        }
+        const SetupTriangle& t = work.setup[work.triangles[i]];
         const DrawRecord& draw = work.draws[t.draw];
         switch (draw.shading) {
             case Shading::flat:
