@@ -2,10 +2,11 @@ add_executable(raster_cli main.cpp)
 set_target_properties(raster_cli PROPERTIES OUTPUT_NAME raster)
 target_link_libraries(raster_cli PRIVATE raster raster_build_flags)
 
-# A process that renders one small image spends a fifth of its time loading
-# and relocating shared libraries (libstdc++, libm, libgcc_s): linked
-# statically, bunny_512 from exec to exit took 10.4 ms against 13.4
-# (docs/llvmpipe.md, time to first image). The tool needs nothing a static
+# A process that renders one small image spends a quarter of its time
+# loading and relocating shared libraries (libstdc++, libm, libgcc_s):
+# linked statically, bunny_512 from exec to exit took 12.6 ms against 17.7
+# (medians of 21 alternating processes; docs/llvmpipe.md, time to first
+# image). The tool needs nothing a static
 # glibc lacks (no NSS, no dlopen). Not possible with sanitizers or a shared
 # libraster, and only where the toolchain has the static archives (Debian's
 # g++ and libc6-dev do), which the check below finds out.

@@ -66,7 +66,7 @@ inline int popcount_mask(std::uint32_t m) { return __builtin_popcount(m); }
 
 // One triangle's part of the tile. The draw's shading mode and sRGB flag
 // are template arguments, so the lane loop carries no branch on them
-// (gouraud_lowpoly at 1 thread: ~6% of the frame).
+// (gouraud_lowpoly at 1 thread: ~5% of the frame).
 template <int N, Shading S, bool Srgb>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
     using F = simd::vfloat<N>;
