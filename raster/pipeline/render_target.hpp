@@ -31,7 +31,8 @@ struct LineAligned {
     template <class U>
     explicit LineAligned(const LineAligned<U>&) {}
     T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), line)); }
-    void deallocate(T* p, std::size_t n) { ::operator delete(p, n * sizeof(T), line); }
+    // The unsized form: clang does not declare sized deallocation by default.
+    void deallocate(T* p, std::size_t) { ::operator delete(p, line); }
     bool operator==(const LineAligned&) const = default;
 };
 
