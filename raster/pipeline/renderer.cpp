@@ -146,6 +146,11 @@ struct PendingDraw {
     bool has_normals;
 };
 
+// A tile the batch draws, and the first chunk with triangles in it.
+struct BusyTile {
+    std::uint32_t tile, first_chunk;
+};
+
 // Per-worker accumulators, a cache line apart so workers do not share lines.
 struct alignas(64) WorkerState {
     FrameStats stats;
@@ -240,7 +245,7 @@ struct Renderer::Impl {
     std::vector<Chunk> chunks;
     std::size_t batch_triangles = 0;  // input triangles in the current batch
     std::vector<std::uint8_t> tile_drawn;  // per tile: the framebuffer holds this frame's pixels
-    std::vector<std::uint32_t> busy_tiles;  // the tiles the batch draws, ascending
+    std::vector<BusyTile> busy_tiles;  // the tiles the batch draws, ascending
     // Per tile: the framebuffer's pixels there are all `filled_background`
     // with depth 1 (a new framebuffer is color 0, depth 1).
     std::vector<std::uint8_t> tile_filled;
@@ -387,16 +392,15 @@ void Renderer::Impl::flush(bool last_of_frame) {
     // which worker 0 set up, mostly fill the band's first tiles, which it
     // then draws (geometry_heavy, 2 threads: 4% faster).
     busy_tiles.clear();
-    for (std::size_t tile = 0; tile < tile_drawn.size(); ++tile)
-        for (std::size_t c = 0; c < used; ++c)
+    for (std::uint32_t tile = 0; tile < tile_drawn.size(); ++tile)
+        for (std::uint32_t c = 0; c < used; ++c)
             if (!chunks[c].bins.tile(int(tile)).empty()) {
-                busy_tiles.push_back(std::uint32_t(tile));
+                busy_tiles.push_back({tile, c});
                 break;
             }
     pool.parallel_for(busy_tiles.size(), [&](std::size_t item, int worker) {
-        const std::size_t tile = busy_tiles[item];
-        std::size_t c = 0;
-        while (chunks[c].bins.tile(int(tile)).empty()) ++c;
+        const std::size_t tile = busy_tiles[item].tile;
+        std::size_t c = busy_tiles[item].first_chunk;
         WorkerState& state = workers[std::size_t(worker)];
         const TileRect r = tile_rect(int(tile));
         state.tile.place(r.x0, r.y0);
@@ -448,9 +452,9 @@ std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
     // Per chunk: its set-up triangles (reserved on first use) and its bins' tile offsets and
     // cursors (bins.hpp); the tile entries grow with use and are not counted.
     const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t);
-    // Per thread: its tile target. Per tile: two state bytes.
+    // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
-    return Framebuffer::memory_needed(width, height) + 2 * tiles + chunks * chunk_bytes +
+    return Framebuffer::memory_needed(width, height) + (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes +
            std::uint64_t(thread_count(threads)) * thread_bytes;
 }
 
@@ -501,15 +505,18 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
 
     const auto draw = static_cast<std::uint32_t>(r.draws.size() - 1);
     const std::size_t triangles = mesh.triangle_count();
-    bool defer = triangles <= max_deferred_triangles && vertex_count <= max_deferred_vertices;
-    // Pending draws run first whenever this one does not join them, so that
-    // triangles keep their submission order.
-    if (defer && (r.pending_triangles + triangles > r.batch_capacity() - r.batch_triangles ||
-                  r.vertices.size() + vertex_count > r.batch_capacity())) {
-        r.assemble_pending();
-        defer = triangles <= r.batch_capacity() - r.batch_triangles;  // else split across batches below
-    }
-    if (!defer) r.assemble_pending();
+    // A small draw joins the pending ones while they all fit the batch. The
+    // pending draws run first whenever this one does not join them, so that
+    // triangles keep their submission order; after that it joins an empty
+    // pending set if it fits what is left of the batch (else it is split
+    // across batches below).
+    const bool small = triangles <= max_deferred_triangles && vertex_count <= max_deferred_vertices;
+    const auto joins = [&] {
+        return small && r.pending_triangles + triangles <= r.batch_capacity() - r.batch_triangles &&
+               r.vertices.size() + vertex_count <= r.batch_capacity();
+    };
+    if (!joins()) r.assemble_pending();
+    const bool defer = joins();
     const std::size_t first_vertex = r.vertices.size();
     r.transform(mesh, VertexTransform(model, r.view_projection), shade);
     if (defer) {
