@@ -4,6 +4,7 @@
 // per ISA in pipeline/isa/; a Backend is one such compilation.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 

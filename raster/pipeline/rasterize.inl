@@ -5,12 +5,19 @@
 // the linker).
 //
 // Coverage is hierarchical: for each 8x8 block of the triangle's bounds, each
-// edge function is evaluated exactly (int64) at the block's corners. A block
+// edge function is known exactly (int64) at the block's corners. A block
 // outside one edge is skipped; an edge that holds for all four corners needs
 // no per-pixel test, so a block inside all three (the common case for large
 // triangles) takes a path with no edge tests at all. Only edges crossing the
 // block are tested per pixel, in 32 bits: crossing bounds the value by
 // 7 (|a| + |b|) < 2^28 at the corner, and by 2^29 anywhere in the block.
+//
+// A large triangle's edges and planes are evaluated at a pixel as their
+// value at its block's first pixel plus a term that depends only on the
+// pixel's place in the block (LaneTerms), so the terms serve every block of
+// the triangle: one add per lane group instead of two multiplies and two
+// adds. A small triangle's are evaluated at the pixel (rasterize_large below
+// says where the line is and why).
 //
 // Depth is clamped to [0, 1], tested LESS before shading (early z) and
 // written with the color.
@@ -43,37 +50,102 @@ struct EdgeAtBlock {
     int count;
 };
 
-// Classifies the block at pixel (px, py) against the triangle's edges;
-// returns false when the block lies outside one of them.
-inline bool classify_block(const SetupTriangle& t, int px, int py, EdgeAtBlock& out) {
-    constexpr int last = block_size - 1;
-    out.count = 0;
-    for (int k = 0; k < 3; ++k) {
-        const EdgeFunction& e = t.edges[k];
-        const std::int64_t corner = e.c + std::int64_t(e.a) * px + std::int64_t(e.b) * py;
-        const std::int64_t lo = corner + std::int64_t(min_int(e.a, 0)) * last + std::int64_t(min_int(e.b, 0)) * last;
-        const std::int64_t hi = corner + std::int64_t(max_int(e.a, 0)) * last + std::int64_t(max_int(e.b, 0)) * last;
-        if (hi < 0) return false;
-        if (lo < 0) {
-            out.value[out.count] = static_cast<std::int32_t>(corner);
-            out.crossing[out.count++] = k;
+// The triangle's edges at block granularity, walked along a row of blocks:
+// E is affine, so from the block's top-left pixel its least and greatest
+// values over the block's pixels are fixed offsets (7 min(a, 0) + 7 min(b, 0)
+// and 7 max(a, 0) + 7 max(b, 0)), and the next block's value is 8 a on.
+struct BlockEdges {
+    std::int64_t at[3];             // E at the current block's top-left pixel
+    std::int64_t least[3], most[3]; // offsets from `at` to E's extremes over the block
+    std::int64_t step[3];           // 8 a
+
+    explicit BlockEdges(const SetupTriangle& t) {
+        constexpr int last = block_size - 1;
+        for (int k = 0; k < 3; ++k) {
+            const EdgeFunction& e = t.edges[k];
+            least[k] = std::int64_t(min_int(e.a, 0)) * last + std::int64_t(min_int(e.b, 0)) * last;
+            most[k] = std::int64_t(max_int(e.a, 0)) * last + std::int64_t(max_int(e.b, 0)) * last;
+            step[k] = std::int64_t(e.a) * block_size;
         }
     }
-    return true;
-}
+    void start_row(const SetupTriangle& t, int px, int py) {
+        for (int k = 0; k < 3; ++k) at[k] = t.edges[k].c + std::int64_t(t.edges[k].a) * px + std::int64_t(t.edges[k].b) * py;
+    }
+    void next_block() {
+        for (int k = 0; k < 3; ++k) at[k] += step[k];
+    }
+    // Classifies the current block; false when it lies outside an edge.
+    bool classify(EdgeAtBlock& out) const {
+        out.count = 0;
+        for (int k = 0; k < 3; ++k) {
+            if (at[k] + most[k] < 0) return false;
+            if (at[k] + least[k] < 0) {
+                out.value[out.count] = static_cast<std::int32_t>(at[k]);
+                out.crossing[out.count++] = k;
+            }
+        }
+        return true;
+    }
+};
 
 inline int popcount_mask(std::uint32_t m) { return __builtin_popcount(m); }
 
+// The planes a shading mode reads, in this order: depth, then (not flat) 1/w
+// and the barycentrics over w that shade.inl divides by it.
+template <Shading S>
+inline constexpr int plane_count = S == Shading::flat ? 1 : 4;
+inline constexpr PlaneEquation SetupTriangle::*plane_equations[] = {&SetupTriangle::depth, &SetupTriangle::inv_w,
+                                                                     &SetupTriangle::bary1_w, &SetupTriangle::bary2_w};
+
+// A plane at pixel centres (fx, fy) relative to vertex 0 (setup.hpp).
+template <int N>
+simd::vfloat<N> evaluate(const PlaneEquation& p, simd::vfloat<N> fx, simd::vfloat<N> fy) {
+    using F = simd::vfloat<N>;
+    return (F(p.at_v0) + F(p.dx) * fx) + F(p.dy) * fy;
+}
+
+// One triangle's edge and (Planes of its) plane terms for each pixel of a
+// block, relative to the block's first pixel: a x + b y (exact in int32) and
+// dx x + dy y, x and y in 0..7. A lane group's terms are filled the first
+// time the triangle reaches it, so a small triangle pays for the groups it
+// touches only. The float terms are the same operations at every width, so
+// depth stays bit-identical across ISAs (setup.hpp).
+template <int N, int Planes>
+struct LaneTerms {
+    alignas(64) std::int32_t edge[3][block_pixels];
+    alignas(64) std::array<std::array<float, block_pixels>, Planes> plane;
+    std::uint64_t filled = 0;  // bit g: lane group g (lanes g N to g N + N - 1)
+
+    void fill(const SetupTriangle& t, int k) {
+        const std::uint64_t group = std::uint64_t(1) << (k / N);
+        if (filled & group) return;
+        filled |= group;
+        using I = simd::vint<N>;
+        using F = simd::vfloat<N>;
+        const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
+        for (int e = 0; e < 3; ++e) (I(t.edges[e].a) * lx + I(t.edges[e].b) * ly).store(edge[e] + k);
+        const F fx = to_float(lx), fy = to_float(ly);
+        for (int i = 0; i < Planes; ++i) {
+            const PlaneEquation& p = t.*plane_equations[i];
+            (F(p.dx) * fx + F(p.dy) * fy).store(plane[std::size_t(i)].data() + k);
+        }
+    }
+};
+
 // One triangle's part of the tile. The draw's shading mode and sRGB flag
 // are template arguments, so the lane loop carries no branch on them
-// (gouraud_lowpoly at 1 thread: ~5% of the frame).
-template <int N, Shading S, bool Srgb>
+// (gouraud_lowpoly at 1 thread: ~5% of the frame); so is whether edges and
+// planes are evaluated from block terms (BlockTerms) or at the pixel.
+template <int N, Shading S, bool Srgb, bool BlockTerms>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
     static_assert(block_pixels % N == 0, "a block is a whole number of lane groups");
+    constexpr int planes = plane_count<S>;
 
+    [[maybe_unused]] LaneTerms<N, planes> terms;  // BlockTerms only
+    BlockEdges block_edges(t);
     std::uint64_t shaded = 0;
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
@@ -82,39 +154,86 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
         // be covered; small triangles skip the rest of the block.
         const int first = (max_int(y0 - py, 0) * block_size) / N * N;
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
-        for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
+        block_edges.start_row(t, x0 & ~(block_size - 1), py);
+        for (int px = x0 & ~(block_size - 1); px < x1; px += block_size, block_edges.next_block()) {
             EdgeAtBlock edges;
-            if (!classify_block(t, px, py, edges)) continue;
+            if (!block_edges.classify(edges)) continue;
             // Blocks reaching past the image's right or bottom edge mask
             // those pixels (the target is padded to whole blocks).
             const bool clipped = px + block_size > work.width || py + block_size > work.height;
+            // The planes at the centre of the block's first pixel.
+            [[maybe_unused]] float at_block[planes];
+            if constexpr (BlockTerms) {
+                const float bx = float(px) + t.offset_x, by = float(py) + t.offset_y;
+                for (int i = 0; i < planes; ++i) {
+                    const PlaneEquation& p = t.*plane_equations[i];
+                    at_block[i] = (p.at_v0 + p.dx * bx) + p.dy * by;
+                }
+            }
             float* depth = work.target->depth_block_at(px, py);
             std::uint32_t* color = work.target->color_block_at(px, py);
             for (int k = first; k < last; k += N) {
-                const I lx = I::load(block_lanes.x + k);
-                const I ly = I::load(block_lanes.y + k);
+                const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M covered(true);
-                for (int e = 0; e < edges.count; ++e) {
-                    const EdgeFunction& edge = t.edges[edges.crossing[e]];
-                    covered = covered & (I(edges.value[e]) + I(edge.a) * lx + I(edge.b) * ly >= I(0));
+                if constexpr (BlockTerms) {
+                    terms.fill(t, k);
+                    for (int e = 0; e < edges.count; ++e)
+                        covered = covered & (I(edges.value[e]) + I::load(terms.edge[edges.crossing[e]] + k) >= I(0));
+                } else {
+                    for (int e = 0; e < edges.count; ++e) {
+                        const EdgeFunction& edge = t.edges[edges.crossing[e]];
+                        covered = covered & (I(edges.value[e]) + I(edge.a) * lx + I(edge.b) * ly >= I(0));
+                    }
                 }
                 if (clipped) covered = covered & (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
                 if (!any(covered)) continue;
-                const F fx = to_float(I(px) + lx) + F(t.offset_x);
-                const F fy = to_float(I(py) + ly) + F(t.offset_y);
+                F fx, fy;
+                if constexpr (!BlockTerms) {
+                    fx = to_float(I(px) + lx) + F(t.offset_x);
+                    fy = to_float(I(py) + ly) + F(t.offset_y);
+                }
+                const auto plane = [&](int i) {
+                    if constexpr (BlockTerms) return F(at_block[i]) + F::load(terms.plane[std::size_t(i)].data() + k);
+                    else return evaluate<N>(t.*plane_equations[i], fx, fy);
+                };
                 // Clamped to [0, 1] (as D3D10 clamps to the viewport's
                 // depth range): the plane, exact at the vertices, can round
                 // a hair outside it between them (-5.9e-15 was seen).
-                const F z = min(max(evaluate<N>(t.depth, fx, fy), F(0.0f)), F(1.0f));
+                const F z = min(max(plane(0), F(0.0f)), F(1.0f));
                 const M pass = covered & (z < F::load(depth + k));
                 if (!any(pass)) continue;
                 store_masked(depth + k, pass, z);
-                store_masked(color + k, pass, shade_fragments<N, S, Srgb>(t, draw, fx, fy, pass));
+                PerspectivePlanes<N> perspective;
+                if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
+                store_masked(color + k, pass, shade_fragments<N, S, Srgb>(t, draw, perspective, pass));
                 shaded += popcount_mask(bits(pass));
             }
         }
     }
     return shaded;
+}
+
+// Whether a triangle is evaluated from block terms: when its bounds hold at
+// least 1024 pixels. A plane then costs one add per lane group, after four
+// scalar operations per block and the terms' fill; a small triangle touches
+// one or two lane groups of each block it reaches, so the fill and the
+// per-block work are not repaid (sphere_grid at 1 thread: 4-5% slower with
+// terms for every triangle; with them for large ones, gouraud_lowpoly 14%
+// and planes_overdraw 7% faster than per pixel). The choice depends on the
+// triangle alone, so every ISA, tile and thread count evaluates a triangle
+// the same way.
+inline bool rasterize_large(const SetupTriangle& t) {
+    return (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) >= 1024;
+}
+
+template <int N, Shading S>
+std::uint64_t rasterize_shaded(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+    const bool large = rasterize_large(t);
+    if (draw.srgb)
+        return large ? rasterize_triangle<N, S, true, true>(work, t, draw)
+                     : rasterize_triangle<N, S, true, false>(work, t, draw);
+    return large ? rasterize_triangle<N, S, false, true>(work, t, draw)
+                 : rasterize_triangle<N, S, false, false>(work, t, draw);
 }
 
 template <int N>
@@ -136,18 +255,9 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
         const SetupTriangle& t = work.setup[work.triangles[i]];
         const DrawRecord& draw = work.draws[t.draw];
         switch (draw.shading) {
-            case Shading::flat:
-                shaded += draw.srgb ? rasterize_triangle<N, Shading::flat, true>(work, t, draw)
-                                    : rasterize_triangle<N, Shading::flat, false>(work, t, draw);
-                break;
-            case Shading::gouraud:
-                shaded += draw.srgb ? rasterize_triangle<N, Shading::gouraud, true>(work, t, draw)
-                                    : rasterize_triangle<N, Shading::gouraud, false>(work, t, draw);
-                break;
-            case Shading::phong:
-                shaded += draw.srgb ? rasterize_triangle<N, Shading::phong, true>(work, t, draw)
-                                    : rasterize_triangle<N, Shading::phong, false>(work, t, draw);
-                break;
+            case Shading::flat: shaded += rasterize_shaded<N, Shading::flat>(work, t, draw); break;
+            case Shading::gouraud: shaded += rasterize_shaded<N, Shading::gouraud>(work, t, draw); break;
+            case Shading::phong: shaded += rasterize_shaded<N, Shading::phong>(work, t, draw); break;
         }
     }
     return shaded;

@@ -6,23 +6,23 @@
 // the lighting skip work no live lane needs). Included by rasterize.inl inside
 // an ISA's namespace.
 
-// Perspective-correct barycentrics of v1 and v2: b_i = (b_i/w)(x, y) / (1/w)(x, y),
-// both numerator and denominator affine in screen space.
+// The perspective planes at N pixels (rasterize.inl evaluates them): 1/w and
+// the barycentrics of v1 and v2 over w, each affine in screen space.
+template <int N>
+struct PerspectivePlanes {
+    simd::vfloat<N> inv_w, bary1_w, bary2_w;
+};
+
+// Perspective-correct barycentrics of v1 and v2: b_i = (b_i/w)(x, y) / (1/w)(x, y).
 template <int N>
 struct Barycentrics {
     simd::vfloat<N> b1, b2;
 };
 
 template <int N>
-simd::vfloat<N> evaluate(const PlaneEquation& p, simd::vfloat<N> fx, simd::vfloat<N> fy) {
-    using F = simd::vfloat<N>;
-    return (F(p.at_v0) + F(p.dx) * fx) + F(p.dy) * fy;
-}
-
-template <int N>
-Barycentrics<N> perspective_barycentrics(const SetupTriangle& t, simd::vfloat<N> fx, simd::vfloat<N> fy) {
-    const simd::vfloat<N> w = rcp(evaluate<N>(t.inv_w, fx, fy));
-    return {evaluate<N>(t.bary1_w, fx, fy) * w, evaluate<N>(t.bary2_w, fx, fy) * w};
+Barycentrics<N> perspective_barycentrics(const PerspectivePlanes<N>& p) {
+    const simd::vfloat<N> w = rcp(p.inv_w);
+    return {p.bary1_w * w, p.bary2_w * w};
 }
 
 // a0 + b1 (a1 - a0) + b2 (a2 - a0) from the attribute slots at `slot`
@@ -62,14 +62,14 @@ template <int N, bool Srgb>
 // dispatches per triangle).
 template <int N, Shading S, bool Srgb>
 [[gnu::always_inline]] inline simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d,
-                                                            simd::vfloat<N> fx, simd::vfloat<N> fy,
+                                                            const PerspectivePlanes<N>& planes,
                                                             simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const float* a = t.attributes;
     if constexpr (S == Shading::flat) {
         return pack_rgba8<N, Srgb>(V3<F>{F(a[0]), F(a[1]), F(a[2])});
     } else {
-        const Barycentrics<N> b = perspective_barycentrics<N>(t, fx, fy);
+        const Barycentrics<N> b = perspective_barycentrics<N>(planes);
         if constexpr (S == Shading::gouraud) {
             return pack_rgba8<N, Srgb>(interpolate<N>(a, b));
         } else {
