@@ -4,9 +4,9 @@
 // per ISA in pipeline/isa/; a Backend is one such compilation.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
 #include "pipeline/lighting.hpp"
 #include "pipeline/render_target.hpp"

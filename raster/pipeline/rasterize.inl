@@ -50,26 +50,31 @@ struct EdgeAtBlock {
     int count;
 };
 
-// The triangle's edges at block granularity, walked along a row of blocks:
-// E is affine, so from the block's top-left pixel its least and greatest
-// values over the block's pixels are fixed offsets (7 min(a, 0) + 7 min(b, 0)
-// and 7 max(a, 0) + 7 max(b, 0)), and the next block's value is 8 a on.
+// The triangle's edges at block granularity: E is affine, so from a block's
+// top-left pixel its least and greatest values over the block's pixels are
+// fixed offsets (7 min(a, 0) + 7 min(b, 0) and 7 max(a, 0) + 7 max(b, 0)),
+// and the next block of the row is 8 a on.
 struct BlockEdges {
-    std::int64_t at[3];             // E at the current block's top-left pixel
-    std::int64_t least[3], most[3]; // offsets from `at` to E's extremes over the block
-    std::int64_t step[3];           // 8 a
+    std::int64_t at[3] = {};         // E at the current block's top-left pixel
+    std::int64_t least[3], most[3];  // offsets from `at` to E's extremes over the block
+    std::int64_t step[3];            // 8 a
 
     explicit BlockEdges(const SetupTriangle& t) {
+        // |a|, |b| < 2^24 (the guard band keeps window coordinates within
+        // 2^15 pixels, 2^23 in fixed point), so the sums fit in 32 bits.
         constexpr int last = block_size - 1;
         for (int k = 0; k < 3; ++k) {
             const EdgeFunction& e = t.edges[k];
-            least[k] = std::int64_t(min_int(e.a, 0)) * last + std::int64_t(min_int(e.b, 0)) * last;
-            most[k] = std::int64_t(max_int(e.a, 0)) * last + std::int64_t(max_int(e.b, 0)) * last;
+            least[k] = std::int64_t(min_int(e.a, 0) + min_int(e.b, 0)) * last;
+            most[k] = std::int64_t(max_int(e.a, 0) + max_int(e.b, 0)) * last;
             step[k] = std::int64_t(e.a) * block_size;
         }
     }
-    void start_row(const SetupTriangle& t, int px, int py) {
-        for (int k = 0; k < 3; ++k) at[k] = t.edges[k].c + std::int64_t(t.edges[k].a) * px + std::int64_t(t.edges[k].b) * py;
+    void place(const SetupTriangle& t, int px, int py) {
+        for (int k = 0; k < 3; ++k) {
+            const EdgeFunction& e = t.edges[k];
+            at[k] = e.c + std::int64_t(e.a) * px + std::int64_t(e.b) * py;
+        }
     }
     void next_block() {
         for (int k = 0; k < 3; ++k) at[k] += step[k];
@@ -104,32 +109,35 @@ simd::vfloat<N> evaluate(const PlaneEquation& p, simd::vfloat<N> fx, simd::vfloa
     return (F(p.at_v0) + F(p.dx) * fx) + F(p.dy) * fy;
 }
 
-// One triangle's edge and (Planes of its) plane terms for each pixel of a
-// block, relative to the block's first pixel: a x + b y (exact in int32) and
-// dx x + dy y, x and y in 0..7. A lane group's terms are filled the first
-// time the triangle reaches it, so a small triangle pays for the groups it
-// touches only. The float terms are the same operations at every width, so
-// depth stays bit-identical across ISAs (setup.hpp).
+// One triangle's edge and plane terms for each pixel of a block, relative
+// to the block's first pixel: a x + b y (exact in int32) and dx x + dy y, x
+// and y in 0..7. Filled for the whole block at once: only large triangles
+// use them, and those reach every lane group. The float terms are the same
+// operations at every width, so depth stays bit-identical across ISAs
+// (setup.hpp).
 template <int N, int Planes>
 struct LaneTerms {
     alignas(64) std::int32_t edge[3][block_pixels];
-    alignas(64) std::array<std::array<float, block_pixels>, Planes> plane;
-    std::uint64_t filled = 0;  // bit g: lane group g (lanes g N to g N + N - 1)
+    alignas(64) float plane[Planes][block_pixels];
 
-    void fill(const SetupTriangle& t, int k) {
-        const std::uint64_t group = std::uint64_t(1) << (k / N);
-        if (filled & group) return;
-        filled |= group;
+    explicit LaneTerms(const SetupTriangle& t) {
         using I = simd::vint<N>;
         using F = simd::vfloat<N>;
-        const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
-        for (int e = 0; e < 3; ++e) (I(t.edges[e].a) * lx + I(t.edges[e].b) * ly).store(edge[e] + k);
-        const F fx = to_float(lx), fy = to_float(ly);
-        for (int i = 0; i < Planes; ++i) {
-            const PlaneEquation& p = t.*plane_equations[i];
-            (F(p.dx) * fx + F(p.dy) * fy).store(plane[std::size_t(i)].data() + k);
+        for (int k = 0; k < block_pixels; k += N) {
+            const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
+            for (int e = 0; e < 3; ++e) (I(t.edges[e].a) * lx + I(t.edges[e].b) * ly).store(edge[e] + k);
+            const F fx = to_float(lx), fy = to_float(ly);
+            for (int i = 0; i < Planes; ++i) {
+                const PlaneEquation& p = t.*plane_equations[i];
+                (F(p.dx) * fx + F(p.dy) * fy).store(plane[i] + k);
+            }
         }
     }
+};
+
+// Small triangles evaluate at the pixel and have no terms.
+struct NoLaneTerms {
+    explicit NoLaneTerms(const SetupTriangle&) {}
 };
 
 // One triangle's part of the tile. The draw's shading mode and sRGB flag
@@ -144,8 +152,9 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
     static_assert(block_pixels % N == 0, "a block is a whole number of lane groups");
     constexpr int planes = plane_count<S>;
 
-    [[maybe_unused]] LaneTerms<N, planes> terms;  // BlockTerms only
+    [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
     BlockEdges block_edges(t);
+    const FragmentSlots<S, Srgb> slots(t);
     std::uint64_t shaded = 0;
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
@@ -154,8 +163,15 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
         // be covered; small triangles skip the rest of the block.
         const int first = (max_int(y0 - py, 0) * block_size) / N * N;
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
-        block_edges.start_row(t, x0 & ~(block_size - 1), py);
-        for (int px = x0 & ~(block_size - 1); px < x1; px += block_size, block_edges.next_block()) {
+        const int first_px = x0 & ~(block_size - 1);
+        for (int px = first_px; px < x1; px += block_size) {
+            // A large triangle's blocks step along the row; a small one's
+            // (a block or two) are placed afresh, which measured faster for
+            // them (sphere_grid at 1 thread: ~3%).
+            if (!BlockTerms || px == first_px)
+                block_edges.place(t, px, py);
+            else
+                block_edges.next_block();
             EdgeAtBlock edges;
             if (!block_edges.classify(edges)) continue;
             // Blocks reaching past the image's right or bottom edge mask
@@ -176,7 +192,6 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M covered(true);
                 if constexpr (BlockTerms) {
-                    terms.fill(t, k);
                     for (int e = 0; e < edges.count; ++e)
                         covered = covered & (I(edges.value[e]) + I::load(terms.edge[edges.crossing[e]] + k) >= I(0));
                 } else {
@@ -193,7 +208,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                     fy = to_float(I(py) + ly) + F(t.offset_y);
                 }
                 const auto plane = [&](int i) {
-                    if constexpr (BlockTerms) return F(at_block[i]) + F::load(terms.plane[std::size_t(i)].data() + k);
+                    if constexpr (BlockTerms) return F(at_block[i]) + F::load(terms.plane[i] + k);
                     else return evaluate<N>(t.*plane_equations[i], fx, fy);
                 };
                 // Clamped to [0, 1] (as D3D10 clamps to the viewport's
@@ -205,7 +220,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                 store_masked(depth + k, pass, z);
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
-                store_masked(color + k, pass, shade_fragments<N, S, Srgb>(t, draw, perspective, pass));
+                store_masked(color + k, pass, shade_fragments<N, S, Srgb>(slots, draw, perspective, pass));
                 shaded += popcount_mask(bits(pass));
             }
         }

@@ -43,6 +43,13 @@ simd::vfloat<N> srgb_encode(simd::vfloat<N> c) {
     return select(c <= F(0.0031308f), c * F(12.92f), curve);
 }
 
+// Rounds channels in [0, 255] to 8 bits, alpha 255.
+template <int N>
+[[gnu::always_inline]] inline simd::vint<N> round_rgba8(simd::vfloat<N> r, simd::vfloat<N> g, simd::vfloat<N> b) {
+    return round_to_int(r) | (round_to_int(g) << 8) | (round_to_int(b) << 16) |
+           simd::vint<N>(std::int32_t(0xff000000u));
+}
+
 // Clamps to [0, 1], sRGB-encodes if Srgb and rounds to 8 bits, alpha 255.
 template <int N, bool Srgb>
 [[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color) {
@@ -54,24 +61,54 @@ template <int N, bool Srgb>
         b = srgb_encode<N>(b);
     }
     const F scale(255.0f);
-    return round_to_int(r * scale) | (round_to_int(g * scale) << 8) | (round_to_int(b * scale) << 16) |
-           simd::vint<N>(std::int32_t(0xff000000u));
+    return round_rgba8<N>(r * scale, g * scale, b * scale);
 }
+
+// The same for linear colors already scaled by 255.
+template <int N>
+[[gnu::always_inline]] inline simd::vint<N> pack_scaled_rgba8(const V3<simd::vfloat<N>>& color) {
+    using F = simd::vfloat<N>;
+    const auto clamp = [](F c) { return min(max(c, F(0.0f)), F(255.0f)); };
+    return round_rgba8<N>(clamp(color.x), clamp(color.y), clamp(color.z));
+}
+
+// A triangle's attribute slots as shade_fragments reads them, prepared once
+// per triangle. Gouraud without sRGB interpolates its colors times 255
+// (255 c0 + b1 255 (c1 - c0) + b2 255 (c2 - c0)), so rounding them to 8 bits
+// needs no multiply per lane (gouraud_lowpoly at 1 thread: ~3% faster).
+template <Shading S, bool Srgb>
+struct FragmentSlots {
+    static constexpr bool scaled = S == Shading::gouraud && !Srgb;
+    const float* slots;
+    float scaled_colors[scaled ? 9 : 1];
+
+    explicit FragmentSlots(const SetupTriangle& t) : slots(t.attributes) {
+        if constexpr (scaled) {
+            for (int i = 0; i < 9; ++i) scaled_colors[i] = t.attributes[i] * 255.0f;
+            slots = scaled_colors;
+        }
+    }
+    FragmentSlots(const FragmentSlots&) = delete;  // `slots` may point into it
+    FragmentSlots& operator=(const FragmentSlots&) = delete;
+};
 
 // The draw's shading mode is S and its sRGB flag Srgb (rasterize.inl
 // dispatches per triangle).
 template <int N, Shading S, bool Srgb>
-[[gnu::always_inline]] inline simd::vint<N> shade_fragments(const SetupTriangle& t, const DrawRecord& d,
+[[gnu::always_inline]] inline simd::vint<N> shade_fragments(const FragmentSlots<S, Srgb>& slots, const DrawRecord& d,
                                                             const PerspectivePlanes<N>& planes,
                                                             simd::vbool<N> live) {
     using F = simd::vfloat<N>;
-    const float* a = t.attributes;
+    const float* a = slots.slots;
     if constexpr (S == Shading::flat) {
         return pack_rgba8<N, Srgb>(V3<F>{F(a[0]), F(a[1]), F(a[2])});
     } else {
         const Barycentrics<N> b = perspective_barycentrics<N>(planes);
         if constexpr (S == Shading::gouraud) {
-            return pack_rgba8<N, Srgb>(interpolate<N>(a, b));
+            if constexpr (FragmentSlots<S, Srgb>::scaled)
+                return pack_scaled_rgba8<N>(interpolate<N>(a, b));
+            else
+                return pack_rgba8<N, Srgb>(interpolate<N>(a, b));
         } else {
             const V3<F> p = interpolate<N>(a, b);
             const V3<F> n = normalize(interpolate<N>(a + 9, b));
