@@ -51,6 +51,7 @@
 #include "pipeline/setup.hpp"
 #include "pipeline/setup_list.hpp"
 #include "pipeline/thread_pool.hpp"
+#include "pipeline/uninitialized.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/error.hpp"
 
@@ -237,8 +238,10 @@ struct Renderer::Impl {
     std::vector<ShadeLight> light_storage;
     std::vector<DrawRecord> draws;
     std::vector<std::size_t> draw_light_first;
-    std::vector<ClipVertex> vertices;
-    std::vector<ProjectedVertex> projected;  // vertices' outcodes and window positions
+    // The frame's transformed vertices, written in parallel (transform) once
+    // resized: uninitialized.hpp.
+    UninitializedVector<ClipVertex> vertices;
+    UninitializedVector<ProjectedVertex> projected;  // vertices' outcodes and window positions
     std::vector<PendingDraw> pending;
     std::vector<std::uint32_t> pending_indices;
     std::size_t pending_triangles = 0;
