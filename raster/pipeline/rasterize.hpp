@@ -38,9 +38,10 @@ struct Backend {
     std::uint64_t (*rasterize_tile)(const TileWork& work);
     // The tile target's passes over memory (tile_memory.inl): clearing its
     // depth before the tile's first batch, and writing the drawn tile into
-    // the framebuffer after each batch, its depth only if `keep_depth`.
+    // the framebuffer after each batch, its depth only if `keep_depth`,
+    // which leaves the target's depth cleared.
     void (*clear_tile_depth)(RenderTarget& tile);
-    void (*store_tile)(const RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth);
+    void (*store_tile)(RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth);
     // The ISA the kernel was compiled for, read from the compiler's macros
     // inside the kernel's own translation unit (rasterize.inl); it must equal
     // `isa` (tests/test_dispatch.cpp), else the kernel was built with the

@@ -7,9 +7,10 @@
 // A target covers a rectangle of the image whose top-left pixel is its
 // origin. The renderer gives each worker one tile-sized target (64x64, 32 KiB
 // of color and depth, so it stays in L1/L2) and moves it from tile to tile:
-// cleared when a tile is first drawn in a frame, loaded from the framebuffer
-// when a later batch draws the tile again, stored back once the batch's
-// triangles are drawn. Each framebuffer pixel is so written once per batch
+// its depth cleared when a tile is first drawn in a frame (by the store of
+// its previous tile, tile_memory.inl), loaded from the framebuffer when a
+// later batch draws the tile again, stored back once the batch's triangles
+// are drawn. Each framebuffer pixel is so written once per batch
 // that touches it, with no separate clear or resolve pass over the image.
 #pragma once
 

@@ -157,6 +157,7 @@ struct alignas(64) WorkerState {
     FrameStats stats;
     std::size_t first_bad_index = 0;  // index validation: the first out-of-range position seen
     RenderTarget tile;                // the tile being drawn
+    bool tile_cleared = false;        // its depth is all far (store_tile clears it)
 };
 
 struct TileRect {
@@ -409,8 +410,9 @@ void Renderer::Impl::flush(bool last_of_frame) {
         state.tile.place(r.x0, r.y0);
         if (tile_drawn[tile])
             state.tile.load(framebuffer);
-        else
+        else if (!state.tile_cleared)
             backend->clear_tile_depth(state.tile);
+        state.tile_cleared = false;
         TileWork work{r.x0, r.y0, r.x1, r.y1, width, height, {}, nullptr, draws.data(), &state.tile};
         for (; c < used; ++c) {
             work.triangles = chunks[c].bins.tile(int(tile));
@@ -419,6 +421,7 @@ void Renderer::Impl::flush(bool last_of_frame) {
             state.stats.pixels_shaded += backend->rasterize_tile(work);
         }
         backend->store_tile(state.tile, framebuffer, background, keep_depth);
+        state.tile_cleared = true;
         tile_drawn[tile] = 1;
         tile_filled[tile] = 0;
     });

@@ -5,15 +5,27 @@
 // into the framebuffer's rows. Compiled for the baseline ISA they were a
 // third of gouraud_lowpoly's frame at 1 thread (perf: store 28%, clear
 // 5%), 16-byte stores where the wide ISAs store whole 64-byte lines.
+//
+// The store also clears the target's depth behind it, a block row at a
+// time while the row is still in cache, so the next tile the target takes
+// needs no clear of its own: a separate clear at the start of that tile had
+// its stores wait behind the lines just streamed out (gouraud_lowpoly at 1
+// thread: clear 7% of the frame; in the store, 0.665 -> 0.645 ms).
 
-// Depth to far_depth over the whole target. Color is not cleared: see
-// store_tile_lanes.
+// Depth to far_depth over block rows [first, last) of the target. Color is
+// not cleared: see store_tile_lanes.
 template <int N>
-void clear_tile_depth_lanes(RenderTarget& tile) {
-    float* depth = tile.depth_block_at(tile.origin_x(), tile.origin_y());
+void clear_depth_block_rows(RenderTarget& tile, int first, int last) {
+    const std::size_t row_pixels = std::size_t(tile.blocks_x()) * block_pixels;
+    float* depth = tile.depth_block_at(tile.origin_x(), tile.origin_y()) + std::size_t(first) * row_pixels;
     const simd::vfloat<N> far(far_depth);
     // Whole blocks of 64 pixels: a whole number of vectors at every width.
-    for (std::size_t k = 0, n = tile.pixel_count(); k < n; k += N) far.store(depth + k);
+    for (std::size_t k = 0, n = std::size_t(last - first) * row_pixels; k < n; k += N) far.store(depth + k);
+}
+
+template <int N>
+void clear_tile_depth_lanes(RenderTarget& tile) {
+    clear_depth_block_rows<N>(tile, 0, tile.blocks_y());
 }
 
 // A pixel whose depth is still far_depth gets `background`: the tile's
@@ -28,7 +40,7 @@ void clear_tile_depth_lanes(RenderTarget& tile) {
 // unaligned plain stores; the part of a row short of a whole vector, per
 // pixel.
 template <int N>
-void store_tile_lanes(const RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth) {
+void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     static_assert(block_size % N == 0 || N == 2 * block_size, "a vector holds whole block rows or parts of one");
@@ -73,7 +85,11 @@ void store_tile_lanes(const RenderTarget& tile, Framebuffer& fb, std::uint32_t b
             color[x] = depth_in[at] < far_depth ? color_in[at] : static_cast<std::int32_t>(background);
             if (keep_depth) depth[x] = depth_in[at];
         }
+        // A block row read in full is cleared for the target's next tile
+        // while it is still in cache.
+        if (y % block_size == block_size - 1) clear_depth_block_rows<N>(tile, y / block_size, y / block_size + 1);
     }
+    clear_depth_block_rows<N>(tile, rows / block_size, tile.blocks_y());
     // Streamed stores are weakly ordered: fenced before another thread (or
     // the caller, after the pool's barrier) reads the framebuffer.
     simd::stream_fence();
