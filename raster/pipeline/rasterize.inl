@@ -115,14 +115,27 @@ simd::vfloat<N> evaluate(const PlaneEquation& p, simd::vfloat<N> fx, simd::vfloa
 // use them, and those reach every lane group. The float terms are the same
 // operations at every width, so depth stays bit-identical across ISAs
 // (setup.hpp).
+//
+// It also copies the planes' coefficients, structure of arrays, for the
+// value at each block's corner: kept in the triangle, where the tile's
+// depth and color stores might (as far as the compiler knows) write, they
+// were loaded again for every block.
 template <int N, int Planes>
 struct LaneTerms {
     alignas(64) std::int32_t edge[3][block_pixels];
     alignas(64) float plane[Planes][block_pixels];
+    float at_v0[Planes], dx[Planes], dy[Planes];
+    float offset_x, offset_y;
 
-    explicit LaneTerms(const SetupTriangle& t) {
+    explicit LaneTerms(const SetupTriangle& t) : offset_x(t.offset_x), offset_y(t.offset_y) {
         using I = simd::vint<N>;
         using F = simd::vfloat<N>;
+        for (int i = 0; i < Planes; ++i) {
+            const PlaneEquation& p = t.*plane_equations[i];
+            at_v0[i] = p.at_v0;
+            dx[i] = p.dx;
+            dy[i] = p.dy;
+        }
         for (int k = 0; k < block_pixels; k += N) {
             const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
             for (int e = 0; e < 3; ++e) (I(t.edges[e].a) * lx + I(t.edges[e].b) * ly).store(edge[e] + k);
@@ -132,6 +145,11 @@ struct LaneTerms {
                 (F(p.dx) * fx + F(p.dy) * fy).store(plane[i] + k);
             }
         }
+    }
+    // The planes at the centre of the first pixel of the block at (px, py).
+    void at_block(int px, int py, float (&out)[Planes]) const {
+        const float bx = float(px) + offset_x, by = float(py) + offset_y;
+        for (int i = 0; i < Planes; ++i) out[i] = (at_v0[i] + dx[i] * bx) + dy[i] * by;
     }
 };
 
@@ -177,15 +195,8 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
             // Blocks reaching past the image's right or bottom edge mask
             // those pixels (the target is padded to whole blocks).
             const bool clipped = px + block_size > work.width || py + block_size > work.height;
-            // The planes at the centre of the block's first pixel.
             [[maybe_unused]] float at_block[planes];
-            if constexpr (BlockTerms) {
-                const float bx = float(px) + t.offset_x, by = float(py) + t.offset_y;
-                for (int i = 0; i < planes; ++i) {
-                    const PlaneEquation& p = t.*plane_equations[i];
-                    at_block[i] = (p.at_v0 + p.dx * bx) + p.dy * by;
-                }
-            }
+            if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             float* depth = work.target->depth_block_at(px, py);
             std::uint32_t* color = work.target->color_block_at(px, py);
             for (int k = first; k < last; k += N) {
