@@ -140,10 +140,7 @@ struct LaneTerms {
             const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
             for (int e = 0; e < 3; ++e) (I(t.edges[e].a) * lx + I(t.edges[e].b) * ly).store(edge[e] + k);
             const F fx = to_float(lx), fy = to_float(ly);
-            for (int i = 0; i < Planes; ++i) {
-                const PlaneEquation& p = t.*plane_equations[i];
-                (F(p.dx) * fx + F(p.dy) * fy).store(plane[i] + k);
-            }
+            for (int i = 0; i < Planes; ++i) (F(dx[i]) * fx + F(dy[i]) * fy).store(plane[i] + k);
         }
     }
     // The planes at the centre of the first pixel of the block at (px, py).
@@ -201,16 +198,14 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
             std::uint32_t* color = work.target->color_block_at(px, py);
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
+                // Edge e's change from the block's first pixel to these lanes.
+                const auto edge_term = [&](int e) {
+                    if constexpr (BlockTerms) return I::load(terms.edge[e] + k);
+                    else return I(t.edges[e].a) * lx + I(t.edges[e].b) * ly;
+                };
                 M covered(true);
-                if constexpr (BlockTerms) {
-                    for (int e = 0; e < edges.count; ++e)
-                        covered = covered & (I(edges.value[e]) + I::load(terms.edge[edges.crossing[e]] + k) >= I(0));
-                } else {
-                    for (int e = 0; e < edges.count; ++e) {
-                        const EdgeFunction& edge = t.edges[edges.crossing[e]];
-                        covered = covered & (I(edges.value[e]) + I(edge.a) * lx + I(edge.b) * ly >= I(0));
-                    }
-                }
+                for (int e = 0; e < edges.count; ++e)
+                    covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
                 if (clipped) covered = covered & (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
                 if (!any(covered)) continue;
                 F fx, fy;
