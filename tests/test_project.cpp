@@ -241,10 +241,20 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                     CHECK(differing == 0);
                     // The bins assembly fills as it goes list what binning the
                     // finished triangles lists.
+                    // Their occupancy bits are set exactly for the tiles with a list, and a
+                    // rebuild after clear() leaves none set.
+                    int occupied = 0;
                     for (int tile = 0; tile < bins.tile_count(); ++tile) {
                         const std::span<const std::uint32_t> got = bins.tile(tile), want = expected_bins.tile(tile);
                         CHECK(std::equal(got.begin(), got.end(), want.begin(), want.end()));
+                        const bool bit = (bins.occupied()[std::size_t(tile) / 64] >> (tile % 64) & 1) != 0;
+                        CHECK(bit == !got.empty());
+                        occupied += bit;
                     }
+                    CHECK(occupied > 1);
+                    bins.clear();
+                    bins.build();
+                    for (const std::uint64_t word : bins.occupied()) CHECK(word == 0);
                 }
             }
         }

@@ -567,3 +567,36 @@ TEST_CASE("pixels past an image edge that is not a multiple of 8 are never writt
             for (int x = 0; x < image.width; ++x) CHECK(renderer.framebuffer().pixel(x, y) == red);
     }
 }
+
+TEST_CASE("a large image drawn by many chunks and batches: every tile gets its triangles") {
+    // 16 x 10 tiles, so the busy tiles are found in three words of
+    // occupancy bits (bin.hpp); 80,000 triangles in submission order fill
+    // 79 chunks over several batches, so most tiles' first chunk is not the
+    // batch's first.
+    constexpr int width = 1000, height = 600, cells = 200;
+    Mesh grid;
+    for (int y = 0; y <= cells; ++y)
+        for (int x = 0; x <= cells; ++x)
+            grid.positions.push_back({2.0f * float(x) / cells - 1.0f, 2.0f * float(y) / cells - 1.0f, 0.0f});
+    for (std::uint32_t y = 0; y < cells; ++y)
+        for (std::uint32_t x = 0; x < cells; ++x) {
+            const std::uint32_t v = y * (cells + 1) + x;
+            grid.indices.insert(grid.indices.end(), {v, v + 1, v + cells + 2, v, v + cells + 2, v + cells + 1});
+        }
+    for (const int threads : {1, 2, 3}) {
+        CAPTURE(threads);
+        RendererConfig config;
+        config.threads = threads;
+        Renderer renderer(width, height, config);
+        const FrameSetup frame = unlit_frame();
+        renderer.begin_frame(frame);
+        renderer.draw(grid, emissive({1, 0, 0}), ndc_model(frame.camera, width, height));
+        renderer.end_frame();
+        CHECK(renderer.stats().triangles_drawn == 2u * cells * cells);
+        CHECK(renderer.stats().pixels_shaded == std::uint64_t(width) * height);
+        int wrong = 0;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) wrong += renderer.framebuffer().pixel(x, y) != red;
+        CHECK(wrong == 0);
+    }
+}

@@ -9,6 +9,7 @@ void Bins::resize(int width, int height) {
     tiles_y_ = (height + tile_size - 1) / tile_size;
     starts_.assign(std::size_t(tile_count()) + 1, 0u);
     cursor_.assign(std::size_t(tile_count()), 0u);
+    occupied_.assign((std::size_t(tile_count()) + 63) / 64, 0u);
 }
 
 void Bins::clear() {
@@ -23,9 +24,11 @@ void Bins::grow() {
 
 void Bins::build() {
     std::uint32_t total = 0;
+    std::fill(occupied_.begin(), occupied_.end(), 0u);
     for (int tile = 0; tile < tile_count(); ++tile) {
         starts_[tile] = total;
         total += cursor_[tile];
+        if (cursor_[tile] != 0) occupied_[std::size_t(tile) / 64] |= std::uint64_t{1} << (tile % 64);
         cursor_[tile] = starts_[tile];
     }
     starts_[tile_count()] = total;

@@ -54,6 +54,9 @@ public:
     std::span<const std::uint32_t> tile(int index) const {
         return {entries_.data() + starts_[index], entries_.data() + starts_[index + 1]};
     }
+    // Since build(): bit t % 64 of word t / 64 is set iff tile(t) is not
+    // empty, so a frame's busy tiles are found a word of 64 tiles at a time.
+    std::span<const std::uint64_t> occupied() const { return occupied_; }
 
 private:
     void grow();
@@ -62,6 +65,7 @@ private:
     std::vector<std::uint32_t> starts_;   // tile_count() + 1 offsets into entries_
     std::vector<std::uint32_t> cursor_;   // per tile, while filling
     std::vector<std::uint32_t> entries_;  // grows, never shrinks
+    std::vector<std::uint64_t> occupied_;  // a bit per tile
 
     // A triangle's tiles, inclusive: build() reads these, 8 bytes a
     // triangle, instead of the set-up triangles' bounds at a 192-byte stride.

@@ -31,6 +31,7 @@
 #include "raster/renderer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -315,8 +316,14 @@ void Renderer::Impl::for_each_chunk(std::size_t start, std::size_t count, Fn&& f
     const std::size_t last_chunk = (start + count - 1) / chunk_triangles;
     pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
         const std::size_t chunk = first_chunk + i;
-        fn(chunks[chunk], std::max(chunk * chunk_triangles, start),
-           std::min((chunk + 1) * chunk_triangles, start + count), workers[std::size_t(worker)].stats);
+        const std::size_t end = (chunk + 1) * chunk_triangles;
+        fn(chunks[chunk], std::max(chunk * chunk_triangles, start), std::min(end, start + count),
+           workers[std::size_t(worker)].stats);
+        // A chunk filled to its end takes no more triangles this batch: its
+        // tile lists are built now, by the worker that has its tile
+        // rectangles in cache, instead of in a pass of their own at the
+        // flush (one job fewer per batch to wait for).
+        if (start + count >= end) chunks[chunk].bins.build();
     });
 }
 
@@ -388,20 +395,29 @@ void Renderer::Impl::flush(bool last_of_frame) {
     const bool keep_depth = !last_of_frame || frame.keep_depth;
     bind_light_spans();
     const std::size_t used = items(batch_triangles, chunk_triangles);
-    pool.parallel_for(used, [&](std::size_t c, int) { chunks[c].bins.build(); });
+    // for_each_chunk built every full chunk's lists; the last may be partial.
+    if (batch_triangles % chunk_triangles != 0) chunks[used - 1].bins.build();
 
     // The back end's items are the tiles the batch draws, not all tiles: so
     // the pool's blocks (thread_pool.hpp) split the drawn area. A batch of a
     // mesh submitted in order covers a band of tiles; the first chunks,
     // which worker 0 set up, mostly fill the band's first tiles, which it
-    // then draws (geometry_heavy, 2 threads: 4% faster).
+    // then draws (geometry_heavy, 2 threads: 4% faster). They are found
+    // from the chunks' occupancy bits, 64 tiles at a time: this runs on the
+    // calling thread while the others wait, and tile by tile it was ~16k
+    // list checks a batch (510 tiles, 32 chunks).
     busy_tiles.clear();
-    for (std::uint32_t tile = 0; tile < tile_drawn.size(); ++tile)
-        for (std::uint32_t c = 0; c < used; ++c)
-            if (!chunks[c].bins.tile(int(tile)).empty()) {
-                busy_tiles.push_back({tile, c});
-                break;
-            }
+    const std::size_t words = chunks[0].bins.occupied().size();
+    for (std::size_t w = 0; w < words; ++w) {
+        std::uint64_t busy = 0;
+        for (std::size_t c = 0; c < used; ++c) busy |= chunks[c].bins.occupied()[w];
+        for (; busy != 0; busy &= busy - 1) {
+            const int bit = std::countr_zero(busy);
+            std::uint32_t c = 0;
+            while ((chunks[c].bins.occupied()[w] >> bit & 1) == 0) ++c;
+            busy_tiles.push_back({std::uint32_t(w * 64 + std::size_t(bit)), c});
+        }
+    }
     pool.parallel_for(busy_tiles.size(), [&](std::size_t item, int worker) {
         const std::size_t tile = busy_tiles[item].tile;
         std::size_t c = busy_tiles[item].first_chunk;
@@ -455,9 +471,10 @@ std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
     const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
     const std::uint64_t chunks = std::max(min_batch_chunks, chunks_per_thread * std::size_t(thread_count(threads)));
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
-    // Per chunk: its set-up triangles (reserved on first use) and its bins' tile offsets and
-    // cursors (bins.hpp); the tile entries grow with use and are not counted.
-    const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t);
+    // Per chunk: its set-up triangles (reserved on first use) and its bins' tile offsets, cursors
+    // and occupancy bits (bins.hpp); the tile entries grow with use and are not counted.
+    const std::uint64_t chunk_bytes = chunk_triangles * sizeof(SetupTriangle) +
+                                      (2 * tiles + 1) * sizeof(std::uint32_t) + ceil_div(std::int64_t(tiles), 64) * 8;
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
     return Framebuffer::memory_needed(width, height) + (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes +
