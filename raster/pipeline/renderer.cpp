@@ -429,6 +429,15 @@ void Renderer::Impl::flush(bool last_of_frame) {
         else if (!state.tile_cleared)
             backend->clear_tile_depth(state.tile);
         state.tile_cleared = false;
+        // The first two triangles of each of the tile's lists are asked for
+        // before any is drawn: at 2 threads they come from memory
+        // (setup_list.hpp), and the lane loop's own prefetch only reaches
+        // ahead within a list, so each list began with two misses in turn
+        // (geometry_heavy: ~30 lists a tile; 2 threads 2.4% faster).
+        for (std::size_t k = c; k < used; ++k) {
+            const std::span<const std::uint32_t> list = chunks[k].bins.tile(int(tile));
+            for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i) chunks[k].triangles.prefetch(list[i]);
+        }
         TileWork work{r.x0, r.y0, r.x1, r.y1, width, height, {}, nullptr, draws.data(), &state.tile};
         for (; c < used; ++c) {
             work.triangles = chunks[c].bins.tile(int(tile));

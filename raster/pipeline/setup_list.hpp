@@ -37,6 +37,13 @@ public:
     const SetupTriangle& operator[](std::size_t i) const { return data_[i]; }
     std::span<const SetupTriangle> triangles() const { return {data_.get(), size_}; }
 
+    // Asks for triangle i's lines ahead of its use, non-temporally (the
+    // back end reads each once; rasterize.inl).
+    void prefetch(std::size_t i) const {
+        const auto* t = reinterpret_cast<const char*>(data_.get() + i);
+        for (std::size_t line = 0; line < sizeof(SetupTriangle); line += 64) __builtin_prefetch(t + line, 0, 0);
+    }
+
     // Keeps the triangles; allocates only to grow.
     void reserve(std::size_t capacity) {
         if (capacity <= capacity_) return;
