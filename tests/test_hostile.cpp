@@ -554,11 +554,13 @@ TEST_CASE("Renderer: memory_needed is what a renderer allocates once its triangl
 TEST_CASE("Renderer: a 16384x16384 image takes the 2 GiB it announces and draws a small triangle exactly") {
     // 8 bytes per pixel for the framebuffer: 2 GiB at the largest size (and
     // 2 MiB to align it to huge pages), plus the batch (6.5 MiB of set-up
-    // triangles), each of its 32 chunks' tile offsets (65536 tiles, 512 KiB a
-    // chunk) and a 32 KiB tile per thread.
+    // triangles at one thread), each of its 32 chunks' tile offsets (65536
+    // tiles, 520 KiB a chunk) and a 32 KiB tile per thread; at 2 threads the
+    // batch has 64 chunks.
     const std::uint64_t needed = Renderer::memory_needed(16384, 16384);
     CHECK(needed >= (std::uint64_t(2) << 30));
-    CHECK(needed < (std::uint64_t(2) << 30) + (std::uint64_t(26) << 20));
+    CHECK(Renderer::memory_needed(16384, 16384, 1) < (std::uint64_t(2) << 30) + (std::uint64_t(26) << 20));
+    CHECK(Renderer::memory_needed(16384, 16384, 2) < (std::uint64_t(2) << 30) + (std::uint64_t(48) << 20));
     // A triangle of about 16 pixels at the image's center; everything else
     // stays background.
     const float d = 2.0f, half = 8.0f / 16384.0f * d;

@@ -66,11 +66,17 @@ using namespace pipeline;
 // chunk's setup (~0.3 ms) dwarfs claiming it; small enough that a 500k
 // triangle draw is hundreds of items.
 constexpr std::size_t chunk_triangles = 1024;
-// Chunks per batch: at least 32 (a 32768-triangle batch, ~6.5 MB of set-up
-// triangles, as a single thread wants), and 4 per thread so the front end
-// balances even when a batch ends mid-draw.
-constexpr std::size_t min_batch_chunks = 32;
-constexpr std::size_t chunks_per_thread = 4;
+// Chunks per batch. One thread: 32, a 32768-triangle batch whose ~6.5 MB of
+// set-up triangles stay in cache from setup to the back end. Several: at
+// least 64, since their back end reads set-up triangles from memory anyway
+// (setup_list.hpp), and a longer batch has fewer jobs to wait for and fewer
+// tiles stored and reloaded between batches (64 against 32 at 2 threads:
+// geometry_heavy 2.4% and sphere_grid 4% faster; at 1 thread 1.5% slower);
+// and 4 per thread, so the front end balances even when a batch ends
+// mid-draw.
+std::size_t batch_chunks(int threads) {
+    return threads == 1 ? 32 : std::max<std::size_t>(64, 4 * std::size_t(threads));
+}
 // A draw of at most this many triangles and vertices is deferred (see the
 // top); pending draws hold at most batch_capacity() vertices together.
 constexpr std::size_t max_deferred_triangles = 4 * chunk_triangles;
@@ -191,7 +197,7 @@ struct Renderer::Impl {
     Impl(int w, int h, int threads, const Backend& back_end)
         : width(w), height(h), framebuffer(w, h), guard(w, h), backend(&back_end), pool(threads),
           workers(std::size_t(threads)) {
-        chunks.reserve(std::max(min_batch_chunks, chunks_per_thread * std::size_t(threads)));
+        chunks.reserve(batch_chunks(threads));
         while (chunks.size() < chunks.capacity()) chunks.emplace_back(threads > 1).bins.resize(w, h);
         for (WorkerState& worker : workers) worker.tile.resize(tile_size, tile_size);
         tile_drawn.resize(std::size_t(chunks[0].bins.tile_count()));
@@ -478,7 +484,7 @@ Renderer::Renderer(int width, int height, const RendererConfig& config) {
 std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
     const auto ceil_div = [](std::int64_t a, std::int64_t b) { return std::uint64_t((a + b - 1) / b); };
     const std::uint64_t tiles = ceil_div(width, tile_size) * ceil_div(height, tile_size);
-    const std::uint64_t chunks = std::max(min_batch_chunks, chunks_per_thread * std::size_t(thread_count(threads)));
+    const std::uint64_t chunks = batch_chunks(thread_count(threads));
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
     // Per chunk: its set-up triangles (reserved on first use) and its bins' tile offsets, cursors
     // and occupancy bits (bins.hpp); the tile entries grow with use and are not counted.
