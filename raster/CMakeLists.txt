@@ -1,4 +1,4 @@
-add_library(raster
+set(raster_sources
   pipeline/transform.cpp
   pipeline/lighting.cpp
   pipeline/render_target.cpp
@@ -22,18 +22,44 @@ add_library(raster
   io/deflate.cpp
   io/png.cpp
 )
+if(RASTER_SIMD)
+  list(APPEND raster_sources pipeline/isa/sse4.cpp pipeline/isa/avx2.cpp pipeline/isa/avx512.cpp)
+  set_source_files_properties(pipeline/isa/sse4.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_SSE4_FLAGS};${RASTER_ISA_OPTIMIZE}")
+  set_source_files_properties(pipeline/isa/avx2.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX2_FLAGS};${RASTER_ISA_OPTIMIZE}")
+  set_source_files_properties(pipeline/isa/avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS};${RASTER_ISA_OPTIMIZE}")
+endif()
+# The PNG writer's CRC-32 by carry-less multiplies on x86-64, used where
+# cpuid reports PCLMULQDQ (io/crc32.cpp); not a rasterizer backend, so
+# built whatever RASTER_SIMD says. -mpclmul lets the compiler use that one
+# instruction, which it emits only for the intrinsic: an inline std function
+# this file emits is the same code as any other file's copy, so the hazard
+# tests/check_isa_symbols.cmake looks for cannot arise.
+if(RASTER_X86_64)
+  list(APPEND raster_sources io/crc32_pclmul.cpp)
+  set_source_files_properties(io/crc32_pclmul.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_PCLMUL_FLAGS}")
+endif()
+
+# A library of those sources: `raster` itself, and in a shared build the
+# static copy the tests link (below). ARGN: the library type, if any.
+function(raster_library name)
+  add_library(${name} ${ARGN} ${raster_sources})
+  # The public headers use C++20 (std::span).
+  target_compile_features(${name} PUBLIC cxx_std_20)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Only glm is part of the interface (the public headers use its types).
+  # nlohmann_json and our own helpers are header-only and compiled into the
+  # library; BUILD_INTERFACE keeps them out of the installed target, where a
+  # static library would otherwise list them as $<LINK_ONLY:...> dependencies.
+  target_link_libraries(${name}
+    PUBLIC glm::glm
+    PRIVATE $<BUILD_INTERFACE:raster_math> $<BUILD_INTERFACE:raster_build_flags>
+            $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads)
+  target_compile_definitions(${name} PRIVATE RASTER_SIMD=$<BOOL:${RASTER_SIMD}>
+                                             RASTER_CRC32_PCLMUL=$<BOOL:${RASTER_X86_64}>)
+endfunction()
+
+raster_library(raster)
 add_library(Raster::raster ALIAS raster)
-# The public headers use C++20 (std::span).
-target_compile_features(raster PUBLIC cxx_std_20)
-target_include_directories(raster PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# Only glm is part of the interface (the public headers use its types).
-# nlohmann_json and our own helpers are header-only and compiled into the
-# library; BUILD_INTERFACE keeps them out of the installed target, where a
-# static library would otherwise list them as $<LINK_ONLY:...> dependencies.
-target_link_libraries(raster
-  PUBLIC glm::glm
-  PRIVATE $<BUILD_INTERFACE:raster_math> $<BUILD_INTERFACE:raster_build_flags>
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads)
 
 # The public headers: these and the two generated below are what
 # `cmake --install` copies to include/raster/ (cmake/RasterInstall.cmake).
@@ -64,22 +90,13 @@ target_sources(raster PUBLIC FILE_SET HEADERS
 # cmake/RasterInstall.cmake.
 set_target_properties(raster PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-if(RASTER_SIMD)
-  target_sources(raster PRIVATE pipeline/isa/sse4.cpp pipeline/isa/avx2.cpp pipeline/isa/avx512.cpp)
-  set_source_files_properties(pipeline/isa/sse4.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_SSE4_FLAGS};${RASTER_ISA_OPTIMIZE}")
-  set_source_files_properties(pipeline/isa/avx2.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX2_FLAGS};${RASTER_ISA_OPTIMIZE}")
-  set_source_files_properties(pipeline/isa/avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS};${RASTER_ISA_OPTIMIZE}")
+# The unit tests and raster_bench call internals (raster/pipeline/) that a
+# shared libraster hides, so in a shared build they link a static library
+# of the same sources (compiled a second time), and in a static build
+# libraster itself.
+if(BUILD_SHARED_LIBS AND (RASTER_BUILD_TESTS OR RASTER_BUILD_BENCH))
+  raster_library(raster_internal STATIC)
+  target_include_directories(raster_internal PUBLIC include ${RASTER_GENERATED_INCLUDE_DIR})
+else()
+  add_library(raster_internal ALIAS raster)
 endif()
-target_compile_definitions(raster PRIVATE RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)
-
-# The PNG writer's CRC-32 by carry-less multiplies on x86-64, used where
-# cpuid reports PCLMULQDQ (io/crc32.cpp); not a rasterizer backend, so
-# built whatever RASTER_SIMD says. -mpclmul lets the compiler use that one
-# instruction, which it emits only for the intrinsic: an inline std function
-# this file emits is the same code as any other file's copy, so the hazard
-# tests/check_isa_symbols.cmake looks for cannot arise.
-if(RASTER_X86_64)
-  target_sources(raster PRIVATE io/crc32_pclmul.cpp)
-  set_source_files_properties(io/crc32_pclmul.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_PCLMUL_FLAGS}")
-endif()
-target_compile_definitions(raster PRIVATE RASTER_CRC32_PCLMUL=$<BOOL:${RASTER_X86_64}>)

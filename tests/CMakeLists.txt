@@ -36,7 +36,7 @@ if(RASTER_SIMD)
   set_source_files_properties(isa/lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS}")
 endif()
 target_include_directories(raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(raster_tests PRIVATE raster raster_math raster_build_flags doctest::doctest
+target_link_libraries(raster_tests PRIVATE raster_internal raster_math raster_build_flags doctest::doctest
   nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(raster_tests PRIVATE
   RASTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -8,8 +8,8 @@
 #
 # STATIC_BUILD_DIR is an already built tree with the default static library
 # (tools/test.sh passes the release preset's build/). The shared library is
-# configured and built in SHARED_BUILD_DIR (default build-shared/) without
-# tests, benchmarks or demos, so it costs one compile of the library.
+# configured and built in SHARED_BUILD_DIR (default build-shared/) with its
+# unit tests but without benchmarks or demos.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source_dir=$PWD
@@ -39,8 +39,12 @@ version=$(sed -n 's/^project(Raster VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 # Up to date already when tools/test.sh calls this; cheap then.
 cmake --build "$static_build" -j2 > "$work/static-build.log" || { cat "$work/static-build.log"; fail "static build"; }
 cmake -S . -B "$shared_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON \
-  -DRASTER_BUILD_TESTS=OFF -DRASTER_BUILD_BENCH=OFF -DRASTER_BUILD_DEMOS=OFF > "$work/shared-configure.log"
+  -DRASTER_BUILD_TESTS=ON -DRASTER_BUILD_BENCH=OFF -DRASTER_BUILD_DEMOS=OFF > "$work/shared-configure.log"
 cmake --build "$shared_build" -j2 > "$work/shared-build.log" || { cat "$work/shared-build.log"; fail "shared build"; }
+# With tests on (the default), which link a static copy of the library
+# because they call its internals (raster/CMakeLists.txt): they build and pass.
+"$shared_build/bin/raster_tests" > "$work/shared-tests.log" 2>&1 || { tail -30 "$work/shared-tests.log"; fail "shared build's unit tests"; }
+pass "shared build: the unit tests build and pass ($(grep -o '[0-9]* passed' "$work/shared-tests.log" | head -1) test cases)"
 
 # Checks one run of the program: exit 0, the expected version and triangle
 # count, and enough of the 640x480 image covered by the bunny to be it.
