@@ -75,6 +75,54 @@ TEST_SUITE("backends") {
         CHECK(scenes >= 6);
     }
 
+    TEST_CASE("Gouraud vertex lighting: each vertex's color within 10^-4 of the scalar reference") {
+        const Isa isa = test::isa_under_test();
+        CAPTURE(test::isa_name(isa));
+        const Backend& candidate = backend_for(isa);
+        // Every light type; the spot exponent is not an integer (pow), the
+        // shininesses are (powi) and are not.
+        const Light lights[] = {
+            {.type = LightType::ambient, .ambient = {0.1f, 0.1f, 0.1f}},
+            {.type = LightType::directional, .direction = {-1, -2, -1}, .diffuse = {0.6f, 0.5f, 0.4f}, .specular = {1, 1, 1}},
+            {.type = LightType::point, .position = {1, 2, 3}, .diffuse = {0.8f, 0.8f, 0.9f}, .specular = {1, 1, 1},
+             .attenuation = {1.0f, 0.1f, 0.02f}},
+            {.type = LightType::spot, .position = {-2, 1, 2}, .direction = {1, -0.5f, -1}, .diffuse = {0.5f, 0.9f, 0.5f},
+             .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 7.5f},
+        };
+        std::mt19937 rng(777);
+        std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+        // 1001 vertices: the last lane-set of every width is partial.
+        std::vector<ClipVertex> vertices(1001);
+        for (ClipVertex& v : vertices) {
+            v.world = glm::vec3(unit(rng) * 4 - 2, unit(rng) * 4 - 2, unit(rng) * 4 - 2);
+            v.normal = random_direction(rng);
+        }
+        float worst = 0.0f;
+        int lit = 0;
+        for (const float shininess : {1.0f, 20.0f, 37.5f, 128.0f})
+            for (const Reflection reflection : {Reflection::phong, Reflection::blinn_phong})
+                for (const bool two_sided : {false, true}) {
+                    const Material material{.diffuse = {0.8f, 0.5f, 0.3f}, .specular = {0.6f, 0.6f, 0.6f},
+                                            .shininess = shininess};
+                    const RenderOptions options{.shading = Shading::gouraud, .reflection = reflection,
+                                                .two_sided = two_sided};
+                    std::vector<ShadeLight> storage;
+                    const ShadeParams shade = make_shade_params(material, lights, glm::vec3(0, 0, 4), options, storage);
+                    std::vector<ClipVertex> want = vertices, got = vertices;
+                    for (ClipVertex& v : got) v.color = glm::vec3(-1.0f);  // every vertex must be written
+                    light_vertices(shade, want);
+                    candidate.light_vertices(shade, got);
+                    for (std::size_t i = 0; i < vertices.size(); ++i)
+                        for (int c = 0; c < 3; ++c) {
+                            worst = std::max(worst, std::fabs(got[i].color[c] - want[i].color[c]));
+                            lit += want[i].color[c] > 0.2f;
+                        }
+                }
+        MESSAGE(test::isa_name(isa) << ": vertex colors differ from scalar by at most " << worst);
+        CHECK(worst <= 1e-4f);  // a fortieth of an 8-bit step
+        CHECK(lit > 10000);  // most vertices face some light
+    }
+
     TEST_CASE("10^5 random triangles: same coverage and depth as scalar, colors within 1") {
         const Isa isa = test::isa_under_test();
         CAPTURE(test::isa_name(isa));

@@ -11,6 +11,7 @@
 #include "pipeline/lighting.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/vertex.hpp"
 #include "raster/renderer.hpp"
 
 namespace raster::pipeline {
@@ -42,6 +43,10 @@ struct Backend {
     // which leaves the target's depth cleared.
     void (*clear_tile_depth)(RenderTarget& tile);
     void (*store_tile)(RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth);
+    // Gouraud vertex lighting (vertex.hpp): the scalar backend's is the
+    // reference, light_vertices; the others light a lane-set of vertices
+    // at a time (light_vertices.inl).
+    LightVertices light_vertices;
     // The ISA the kernel was compiled for, read from the compiler's macros
     // inside the kernel's own translation unit (rasterize.inl); it must equal
     // `isa` (tests/test_dispatch.cpp), else the kernel was built with the

@@ -311,7 +311,7 @@ void Renderer::Impl::transform(const Mesh& mesh, const VertexTransform& xf, cons
     pool.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
-        transform_vertices(mesh, xf, shading, shade, first, last, out);
+        transform_vertices(mesh, xf, shading, shade, first, last, out, backend->light_vertices);
         project_vertices(out, {width, height}, guard, first, last, out_projected);
     });
 }

@@ -19,15 +19,19 @@ glm::vec3 light_point(const ShadeParams& shade, const glm::vec3& position, const
     return {saturate(c.x).v, saturate(c.y).v, saturate(c.z).v};
 }
 
+void light_vertices(const ShadeParams& shade, std::span<ClipVertex> vertices) {
+    for (ClipVertex& v : vertices) v.color = light_point(shade, v.world, v.normal);
+}
+
 void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
-                        const ShadeParams& shade, std::vector<ClipVertex>& out) {
+                        const ShadeParams& shade, std::vector<ClipVertex>& out, LightVertices light) {
     out.resize(mesh.positions.size());
-    transform_vertices(mesh, xf, shading, shade, 0, out.size(), out);
+    transform_vertices(mesh, xf, shading, shade, 0, out.size(), out, light);
 }
 
 void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading,
                         const ShadeParams& shade, std::size_t first, std::size_t last,
-                        std::span<ClipVertex> out) {
+                        std::span<ClipVertex> out, LightVertices light) {
     const bool has_normals = !mesh.normals.empty();
     for (std::size_t i = first; i < last; ++i) {
         const glm::vec4 p(mesh.positions[i], 1.0f);
@@ -35,9 +39,11 @@ void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading sha
         v.clip = xf.view_projection * p;
         v.world = glm::vec3(xf.model * p);
         v.normal = has_normals ? glm::normalize(xf.normal_matrix * mesh.normals[i]) : glm::vec3(0.0f);
-        v.color = (has_normals && shading == Shading::gouraud) ? light_point(shade, v.world, v.normal)
-                                                               : glm::vec3(0.0f);
+        v.color = glm::vec3(0.0f);
     }
+    // Lit in a second pass over the range (4096 vertices, 208 KiB, still in
+    // cache), so a backend can light a lane-set of vertices at once.
+    if (has_normals && shading == Shading::gouraud) light(shade, out.subspan(first, last - first));
 }
 
 }  // namespace raster::pipeline
