@@ -40,6 +40,17 @@ glm::vec3 random_direction(std::mt19937& rng) {
     return d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
 }
 
+// Every light type, for the lighting of both tests below. The spot exponent
+// is not an integer (pow).
+const Light test_lights[] = {
+    {.type = LightType::ambient, .ambient = {0.1f, 0.1f, 0.1f}},
+    {.type = LightType::directional, .direction = {-1, -2, -1}, .diffuse = {0.6f, 0.5f, 0.4f}, .specular = {1, 1, 1}},
+    {.type = LightType::point, .position = {1, 2, 3}, .diffuse = {0.8f, 0.8f, 0.9f}, .specular = {1, 1, 1},
+     .attenuation = {1.0f, 0.1f, 0.02f}},
+    {.type = LightType::spot, .position = {-2, 1, 2}, .direction = {1, -0.5f, -1}, .diffuse = {0.5f, 0.9f, 0.5f},
+     .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 7.5f},
+};
+
 }  // namespace
 
 TEST_SUITE("backends") {
@@ -79,16 +90,7 @@ TEST_SUITE("backends") {
         const Isa isa = test::isa_under_test();
         CAPTURE(test::isa_name(isa));
         const Backend& candidate = backend_for(isa);
-        // Every light type; the spot exponent is not an integer (pow), the
-        // shininesses are (powi) and are not.
-        const Light lights[] = {
-            {.type = LightType::ambient, .ambient = {0.1f, 0.1f, 0.1f}},
-            {.type = LightType::directional, .direction = {-1, -2, -1}, .diffuse = {0.6f, 0.5f, 0.4f}, .specular = {1, 1, 1}},
-            {.type = LightType::point, .position = {1, 2, 3}, .diffuse = {0.8f, 0.8f, 0.9f}, .specular = {1, 1, 1},
-             .attenuation = {1.0f, 0.1f, 0.02f}},
-            {.type = LightType::spot, .position = {-2, 1, 2}, .direction = {1, -0.5f, -1}, .diffuse = {0.5f, 0.9f, 0.5f},
-             .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 7.5f},
-        };
+        // Shininesses that are integers (powi) and one that is not (pow).
         std::mt19937 rng(777);
         std::uniform_real_distribution<float> unit(0.0f, 1.0f);
         // 1001 vertices: the last lane-set of every width is partial.
@@ -107,7 +109,8 @@ TEST_SUITE("backends") {
                     const RenderOptions options{.shading = Shading::gouraud, .reflection = reflection,
                                                 .two_sided = two_sided};
                     std::vector<ShadeLight> storage;
-                    const ShadeParams shade = make_shade_params(material, lights, glm::vec3(0, 0, 4), options, storage);
+                    const ShadeParams shade =
+                        make_shade_params(material, test_lights, glm::vec3(0, 0, 4), options, storage);
                     std::vector<ClipVertex> want = vertices, got = vertices;
                     for (ClipVertex& v : got) v.color = glm::vec3(-1.0f);  // every vertex must be written
                     light_vertices(shade, want);
@@ -133,15 +136,7 @@ TEST_SUITE("backends") {
 
         // One draw per shading mode; Phong lights cover every light type and
         // both reflection models, sRGB on for half of them. The shininess is
-        // an integer (powi) and the spot exponent not (pow).
-        const Light lights[] = {
-            {.type = LightType::ambient, .ambient = {0.1f, 0.1f, 0.1f}},
-            {.type = LightType::directional, .direction = {-1, -2, -1}, .diffuse = {0.6f, 0.5f, 0.4f}, .specular = {1, 1, 1}},
-            {.type = LightType::point, .position = {1, 2, 3}, .diffuse = {0.8f, 0.8f, 0.9f}, .specular = {1, 1, 1},
-             .attenuation = {1.0f, 0.1f, 0.02f}},
-            {.type = LightType::spot, .position = {-2, 1, 2}, .direction = {1, -0.5f, -1}, .diffuse = {0.5f, 0.9f, 0.5f},
-             .specular = {0.7f, 0.7f, 0.7f}, .cutoff_deg = 40.0f, .exponent = 7.5f},
-        };
+        // an integer (powi).
         const Material material{.diffuse = {0.8f, 0.5f, 0.3f}, .specular = {0.6f, 0.6f, 0.6f}, .shininess = 40.0f};
         std::vector<ShadeLight> storage;
         storage.reserve(16);
@@ -156,7 +151,8 @@ TEST_SUITE("backends") {
         for (const auto& m : modes) {
             const RenderOptions options{.shading = m.shading, .reflection = m.reflection, .two_sided = m.two_sided,
                                         .cull = Cull::none, .srgb = m.srgb};
-            draws.push_back({make_shade_params(material, lights, glm::vec3(0, 0, 4), options, storage), m.shading, m.srgb});
+            draws.push_back(
+                {make_shade_params(material, test_lights, glm::vec3(0, 0, 4), options, storage), m.shading, m.srgb});
         }
 
         RenderTarget want, got;

@@ -442,7 +442,8 @@ void Renderer::Impl::flush(bool last_of_frame) {
         // (geometry_heavy: ~30 lists a tile; 2 threads 2.4% faster).
         for (std::size_t k = c; k < used; ++k) {
             const std::span<const std::uint32_t> list = chunks[k].bins.tile(int(tile));
-            for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i) chunks[k].triangles.prefetch(list[i]);
+            for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i)
+                chunks[k].triangles.prefetch(list[i]);
         }
         TileWork work{r.x0, r.y0, r.x1, r.y1, width, height, {}, nullptr, draws.data(), &state.tile};
         for (; c < used; ++c) {
