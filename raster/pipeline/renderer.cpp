@@ -322,9 +322,16 @@ void Renderer::Impl::for_each_chunk(std::size_t start, std::size_t count, Fn&& f
     const std::size_t last_chunk = (start + count - 1) / chunk_triangles;
     pool.parallel_for(last_chunk - first_chunk + 1, [&](std::size_t i, int worker) {
         const std::size_t chunk = first_chunk + i;
-        const std::size_t end = (chunk + 1) * chunk_triangles;
-        fn(chunks[chunk], std::max(chunk * chunk_triangles, start), std::min(end, start + count),
-           workers[std::size_t(worker)].stats);
+        const std::size_t begin = chunk * chunk_triangles, end = begin + chunk_triangles;
+        // A batch fills its chunks in order, so the call that starts a chunk
+        // empties what it held in the last batch: here, by the worker that
+        // filled it then (thread_pool.hpp), rather than on the calling thread
+        // at the flush, which took each tile counter's line from that core.
+        if (start <= begin) {
+            chunks[chunk].triangles.clear();
+            chunks[chunk].bins.clear();
+        }
+        fn(chunks[chunk], std::max(begin, start), std::min(end, start + count), workers[std::size_t(worker)].stats);
         // A chunk filled to its end takes no more triangles this batch: its
         // tile lists are built now, by the worker that has its tile
         // rectangles in cache, instead of in a pass of their own at the
@@ -457,11 +464,7 @@ void Renderer::Impl::flush(bool last_of_frame) {
         tile_drawn[tile] = 1;
         tile_filled[tile] = 0;
     });
-    for (std::size_t c = 0; c < used; ++c) {
-        chunks[c].triangles.clear();
-        chunks[c].bins.clear();
-    }
-    batch_triangles = 0;
+    batch_triangles = 0;  // the chunks are emptied as the next batch reaches them (for_each_chunk)
 }
 
 Renderer::Renderer(int width, int height, const RendererConfig& config) {
@@ -508,11 +511,7 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     r.light_storage.clear();
     r.draws.clear();
     r.draw_light_first.clear();
-    for (Chunk& c : r.chunks) {
-        c.triangles.clear();
-        c.bins.clear();
-    }
-    r.batch_triangles = 0;
+    r.batch_triangles = 0;  // the chunks are emptied as the batch reaches them (for_each_chunk)
     r.clear_pending();
     for (WorkerState& w : r.workers) w.stats = {};
     r.background = pack_background(setup.background, setup.options.srgb);
