@@ -158,6 +158,15 @@ TEST_SUITE("mesh files") {
                           "line 4", "expected end_header");
         check_input_error([&] { raster::parse_ply(header("0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), "a.ply"); }, "a.ply",
                           "line 13", "face 0: vertex 7 does not exist (3 vertices)");
+        // An ASCII integer is checked against its type's range as a binary one is by its width: a vertex index
+        // of 3.1e52 once reached an undefined float-to-int conversion in this message (a fuzz finding).
+        check_input_error([&] { raster::parse_ply(header("0 0 0\n1 0 0\n0 1 0\n3 0 1 31111111e45\n"), "a.ply"); },
+                          "a.ply", "line 13",
+                          "expected an integer from -2147483648 to 2147483647, got \"31111111e45\"");
+        check_input_error([&] { raster::parse_ply(header("0 0 0\n1 0 0\n0 1 0\n3 0 1 1.5\n"), "a.ply"); }, "a.ply",
+                          "line 13", "got \"1.5\"");
+        check_input_error([&] { raster::parse_ply(header("0 0 0\n1 0 0\n0 1 0\n256 0 1 2\n"), "a.ply"); }, "a.ply",
+                          "line 13", "expected an integer from 0 to 255, got \"256\"");
         check_input_error([&] { raster::parse_ply(header("0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), "a.ply"); }, "a.ply",
                           "line 13", "expected 3 or more vertices");
         check_input_error([&] { raster::parse_ply(header("0 0 0\n1 zero 0\n"), "a.ply"); }, "a.ply", "line 11",

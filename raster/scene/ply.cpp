@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -56,6 +57,22 @@ std::size_t size_of(Type type) {
 }
 
 bool is_integer(Type type) { return type != Type::float32 && type != Type::float64; }
+
+// The values an integer type holds: an ASCII body's word is checked against
+// them as a binary body's bytes are by their width.
+std::pair<std::int64_t, std::int64_t> range_of(Type type) {
+    switch (type) {
+        case Type::int8: return {INT8_MIN, INT8_MAX};
+        case Type::uint8: return {0, UINT8_MAX};
+        case Type::int16: return {INT16_MIN, INT16_MAX};
+        case Type::uint16: return {0, UINT16_MAX};
+        case Type::int32: return {INT32_MIN, INT32_MAX};
+        case Type::uint32: return {0, UINT32_MAX};
+        case Type::float32:
+        case Type::float64: break;
+    }
+    return {0, 0};
+}
 
 struct Property {
     std::string name;
@@ -210,9 +227,19 @@ private:
         if (encoding_ == Encoding::ascii) {
             if (!words_) words_.emplace(bytes_.substr(body_), file_);
             const std::string_view word = words_->next();
+            const char* const last = word.data() + word.size();
+            if (is_integer(type)) {
+                std::int64_t v = 0;
+                const auto [end, error] = std::from_chars(word.data(), last, v);
+                const auto [low, high] = range_of(type);
+                if (word.empty() || error != std::errc() || end != last || v < low || v > high)
+                    fail_at(body_place(), "expected an integer from " + std::to_string(low) + " to " +
+                                              std::to_string(high) + ", got " + scene::quote(word));
+                return double(v);
+            }
             double v = 0.0;
-            const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
-            if (word.empty() || error != std::errc() || end != word.data() + word.size())
+            const auto [end, error] = std::from_chars(word.data(), last, v);
+            if (word.empty() || error != std::errc() || end != last)
                 fail_at(body_place(), "expected a number, got " + scene::quote(word));
             return v;
         }
