@@ -44,7 +44,7 @@ inline int parse_count(const Program& program, std::string_view flag, std::strin
 
 // The options both programs' `render` takes.
 struct RenderArgs {
-    std::string scene, output;
+    std::string scene, output;  // scene: the input file (a model for `raster view`)
     int frames = 1;
     bool stats = false;
 };
@@ -87,10 +87,13 @@ void parse_options(const Program& program, int argc, char** argv, Option&& optio
     }
 }
 
-// Parses `PROGRAM render ...` with parse_options. `extra(arg, value)` takes
-// the options of one program and returns false for one it does not know.
+// Parses `PROGRAM render ...` (or another command that draws one input file
+// to one image, such as `raster view MODEL`: `command` and `input` name them
+// in messages) with parse_options. `extra(arg, value)` takes the options of
+// one program and returns false for one it does not know.
 template <class Extra>
-RenderArgs parse_render(const Program& program, int argc, char** argv, Extra&& extra) {
+RenderArgs parse_render(const Program& program, int argc, char** argv, Extra&& extra,
+                        std::string_view command = "render", std::string_view input = "scene file") {
     RenderArgs o;
     parse_options(
         program, argc, argv,
@@ -102,11 +105,11 @@ RenderArgs parse_render(const Program& program, int argc, char** argv, Extra&& e
             return true;
         },
         [&](std::string_view arg) {
-            if (!o.scene.empty()) usage_error(program, "more than one scene file given");
+            if (!o.scene.empty()) usage_error(program, "more than one " + std::string(input) + " given");
             o.scene = arg;
         });
-    if (o.scene.empty()) usage_error(program, "render needs a scene file");
-    if (o.output.empty()) usage_error(program, "render needs -o OUT.png");
+    if (o.scene.empty()) usage_error(program, std::string(command) + " needs a " + std::string(input));
+    if (o.output.empty()) usage_error(program, std::string(command) + " needs -o OUT.png");
     return o;
 }
 

@@ -1,5 +1,8 @@
-// raster: the command-line renderer. `raster render SCENE.json -o OUT.png`.
+// raster: the command-line renderer. `raster render SCENE.json -o OUT.png`,
+// `raster view MODEL -o OUT.png`, `raster batch JOBS.jsonl --out DIR`.
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -14,17 +17,22 @@
 #include "raster/renderer.hpp"
 #include "raster/scene.hpp"
 #include "raster/version.hpp"
+#include "raster/view.hpp"
 
 namespace {
 
 constexpr const char* usage = R"(Usage:
   raster render SCENE.json -o OUT.png [--size WxH] [--frames N] [--threads N] [--isa ISA] [--png MODE]
                 [--stats]
+  raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B]
+                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
   raster --help | --version
 
-Renders a scene file (see docs/scene-format.md) to a PNG, or many from a JOBS
-file, one JSON object per line (docs/batch.md). Every option taking a value
+Renders a scene file (see docs/scene-format.md) to a PNG, a thumbnail of a
+model file (.obj, .ply, .stl: framed and lit without a scene file,
+docs/view.md), or many from a JOBS file, one JSON object per line
+(docs/batch.md). Every option taking a value
 accepts --opt value and --opt=value.
 
 Options:
@@ -51,16 +59,24 @@ Options:
                       pixels shaded and the median frame time (clear + all
                       draws + finish) over the frames
 
+View options (docs/view.md):
+  --size WxH          the thumbnail's size (default 512x512)
+  --azimuth DEG       the camera turned DEG degrees about +Y from the front
+                      (+Z) toward +X (default 30)
+  --elevation DEG     the camera raised DEG degrees, -90 to 90 (default 20)
+  --background R,G,B  linear RGB, each 0 to 1 (default 0.25,0.25,0.25: a
+                      mid gray)
+
 Batch options (docs/batch.md):
   --out DIR           the folder each job's "output" is relative to
   --rank R            this process's shard: job i is rank i mod W's (R from 0);
   --world-size W      default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT,
                       or JOB_COMPLETION_INDEX with --world-size, else 0 of 1
   --force             redraw jobs whose output exists (default: skip them)
-  -h, --help          this text (also after render or batch)
+  -h, --help          this text (also after render, view or batch)
   --version           the version and the ISA auto-detection picks
 
-Exit status: 0 on success, 1 if the scene or a mesh cannot be read or the
+Exit status: 0 on success, 1 if the scene, model or a mesh cannot be read or the
 image cannot be written (batch: if any job failed), 2 for a usage error.
 )";
 
@@ -71,7 +87,8 @@ struct Options {
     int threads = 0;  // 0: RendererConfig's default
     raster::Isa isa = raster::Isa::automatic;
     raster::PngOptions png{};
-    int width = 0, height = 0;  // --size; 0: the scene's
+    int width = 0, height = 0;  // --size; 0: the scene's (view: ViewOptions')
+    raster::ViewOptions view;   // raster view's --azimuth, --elevation, --background
 };
 
 // --size WxH, each side 1 to max_image_side.
@@ -88,41 +105,104 @@ void parse_size(std::string_view text, Options& o) {
     o.height = int(*height);
 }
 
+// A number, or a usage error naming `flag`.
+float parse_number(std::string_view flag, std::string_view text) {
+    float value = 0.0f;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+        raster::cli::usage_error(program, std::string(flag) + ": expected a number, got '" + std::string(text) + "'");
+    return value;
+}
+
+// --background R,G,B, each 0 to 1.
+glm::vec3 parse_color(std::string_view flag, std::string_view text) {
+    glm::vec3 color(0.0f);
+    std::string_view rest = text;
+    for (int c = 0; c < 3; ++c) {
+        const std::size_t comma = rest.find(',');
+        if ((comma == std::string_view::npos) != (c == 2))
+            raster::cli::usage_error(program, std::string(flag) + ": expected R,G,B, got '" + std::string(text) + "'");
+        color[c] = parse_number(flag, rest.substr(0, comma));
+        if (!(color[c] >= 0.0f && color[c] <= 1.0f))
+            raster::cli::usage_error(
+                program, std::string(flag) + ": expected each of R,G,B from 0 to 1, got '" + std::string(text) + "'");
+        if (comma != std::string_view::npos) rest = rest.substr(comma + 1);
+    }
+    return color;
+}
+
+// The options `render` and `view` share; false for one they do not know.
+template <class Value>
+bool parse_drawing_option(std::string_view arg, Value&& value, Options& o) {
+    if (arg == "--size") {
+        parse_size(value(), o);
+    } else if (arg == "--threads") {
+        o.threads = raster::cli::parse_count(program, arg, value(), 256);
+    } else if (arg == "--isa") {
+        const char* text = value();
+        try {
+            o.isa = raster::parse_isa(text);
+        } catch (const raster::Error& e) {
+            raster::cli::usage_error(program, std::string("--isa: ") + e.what());
+        }
+    } else if (arg == "--png") {
+        const std::string_view mode = value();
+        if (mode != "fast" && mode != "small")
+            raster::cli::usage_error(program, "--png expects fast or small, got '" + std::string(mode) + "'");
+        o.png.mode = mode == "small" ? raster::PngMode::small : raster::PngMode::fast;
+    } else {
+        return false;
+    }
+    return true;
+}
+
 Options parse_render(int argc, char** argv) {
     Options o;
-    o.args = raster::cli::parse_render(program, argc, argv, [&](std::string_view arg, auto&& value) {
-        if (arg == "--size") {
-            parse_size(value(), o);
-        } else if (arg == "--threads") {
-            o.threads = raster::cli::parse_count(program, arg, value(), 256);
-        } else if (arg == "--isa") {
-            const char* text = value();
-            try {
-                o.isa = raster::parse_isa(text);
-            } catch (const raster::Error& e) {
-                raster::cli::usage_error(program, std::string("--isa: ") + e.what());
-            }
-        } else if (arg == "--png") {
-            const std::string_view mode = value();
-            if (mode != "fast" && mode != "small")
-                raster::cli::usage_error(program, "--png expects fast or small, got '" + std::string(mode) + "'");
-            o.png.mode = mode == "small" ? raster::PngMode::small : raster::PngMode::fast;
-        } else {
-            return false;
-        }
-        return true;
-    });
+    o.args = raster::cli::parse_render(
+        program, argc, argv, [&](std::string_view arg, auto&& value) { return parse_drawing_option(arg, value, o); });
     return o;
 }
 
-int render(const Options& o) {
+Options parse_view(int argc, char** argv) {
+    Options o;
+    o.args = raster::cli::parse_render(
+        program, argc, argv,
+        [&](std::string_view arg, auto&& value) {
+            if (arg == "--azimuth") {
+                o.view.azimuth_deg = parse_number(arg, value());
+            } else if (arg == "--elevation") {
+                o.view.elevation_deg = parse_number(arg, value());
+                if (!(o.view.elevation_deg >= -90.0f && o.view.elevation_deg <= 90.0f))
+                    raster::cli::usage_error(program, "--elevation: expected -90 to 90 degrees");
+            } else if (arg == "--background") {
+                o.view.background = parse_color(arg, value());
+            } else {
+                return parse_drawing_option(arg, value, o);
+            }
+            return true;
+        },
+        "view", "model file");
+    if (o.width > 0) {
+        o.view.width = o.width;
+        o.view.height = o.height;
+    }
+    return o;
+}
+
+// The output path -o names ("-": standard output); a usage error for a name
+// that is not a PNG's, before anything is read.
+std::filesystem::path output_path(const Options& o) {
     const std::filesystem::path output = o.args.output == "-" ? "/dev/stdout" : o.args.output;
     std::string ext = output.extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (!ext.empty() && ext != ".png")
         raster::cli::usage_error(program, o.args.output + ": cannot write PNG: the name ends in " + ext +
                                               " and PNG is the only format written");
-    const raster::Scene scene = raster::load_scene(o.args.scene);
+    return output;
+}
+
+// Draws `scene` --frames times, writes the last to `output`, prints --stats.
+int draw(const Options& o, const raster::Scene& scene, const std::filesystem::path& output) {
     const int width = o.width > 0 ? o.width : scene.image.width;
     const int height = o.height > 0 ? o.height : scene.image.height;
     raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads});
@@ -145,12 +225,23 @@ int render(const Options& o) {
     return 0;
 }
 
+int render(const Options& o) {
+    const std::filesystem::path output = output_path(o);
+    return draw(o, raster::load_scene(o.args.scene), output);
+}
+
+int view(const Options& o) {
+    const std::filesystem::path output = output_path(o);
+    return draw(o, raster::view_scene(o.args.scene, o.view), output);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     return raster::cli::run(
         program, argc, argv, [&] { return render(parse_render(argc, argv)); },
         [&](std::string_view command) {
+            if (command == "view") return view(parse_view(argc, argv));
             if (command == "batch") return raster::cli::batch_command(program, argc, argv);
             if (command != "--version") return -1;
             std::printf("raster %s\nisa %s (auto-detected)\n", raster::version_string,

@@ -63,6 +63,7 @@ raster_layer(raster_scene
   scene/batch_jobs.cpp
   scene/bounds.cpp
   scene/lights.cpp
+  scene/view.cpp
 )
 target_link_libraries(raster_scene PRIVATE nlohmann_json::nlohmann_json)
 
@@ -124,6 +125,7 @@ target_sources(raster PUBLIC FILE_SET HEADERS
     include/raster/renderer.hpp
     include/raster/scene.hpp
     include/raster/types.hpp
+    include/raster/view.hpp
     ${RASTER_GENERATED_INCLUDE_DIR}/raster/export.hpp
     ${RASTER_GENERATED_INCLUDE_DIR}/raster/version.hpp)
 

@@ -32,6 +32,7 @@ add_executable(raster_tests
   test_batch.cpp
   test_bounds.cpp
   test_lights.cpp
+  test_view.cpp
 )
 # The lane tests of each SIMD width are compiled with that ISA's flags only,
 # like the backends (raster/CMakeLists.txt).
@@ -108,7 +109,7 @@ target_compile_definitions(raster_alloc_tests PRIVATE RASTER_SOURCE_DIR="${PROJE
 add_test(NAME allocations COMMAND raster_alloc_tests)
 
 # The CLI's command line (tests/cli_args.sh).
-foreach(case help equals size counts)
+foreach(case help equals size counts view view_errors)
   add_test(NAME cli_args_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_args.sh $<TARGET_FILE:raster_cli> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()

@@ -1,7 +1,8 @@
 #!/bin/sh
 # The CLI's command line (README, "The CLI"): --help and -h after `render`,
-# --opt=value for every option, --size WxH, and the messages of refused
-# values (usage errors: exit status 2, the option and the allowed range named).
+# --opt=value for every option, --size WxH, `view` and its options, and the
+# messages of refused values (usage errors: exit status 2, the option and the
+# allowed range named).
 #   cli_args.sh RASTER SOURCE_DIR CASE
 . "$(dirname "$0")/cli_prelude.sh"
 
@@ -54,6 +55,45 @@ counts)
   run 2 "$raster" render "$data/scene_basic.json" -o "$work/a.png" --frames=0
   has stderr "raster: --frames: expected a whole number from 1 to 1000000, got '0'"
   has stderr "Try 'raster --help'." ;;
+view)
+  bunny=$2/demos/models/bunny.obj
+  run 0 "$raster" view "$bunny" -o "$work/a.png" --stats
+  has stdout "(1 frame, 512x512)"
+  [ "$(png_size "$work/a.png")" = "512 512" ] || fail "the PNG is $(png_size "$work/a.png"), expected 512 512"
+  run 0 "$raster" view "$bunny" -o "$work/b.png" --size=96x64 --azimuth=-45.5 --elevation 60 --background 0,0.5,1 \
+    --threads 1 --png small
+  [ "$(png_size "$work/b.png")" = "96 64" ] || fail "the PNG is $(png_size "$work/b.png"), expected 96 64"
+  # Another angle is another picture; the same options give the same bytes.
+  run 0 "$raster" view "$bunny" -o "$work/c.png" --size=96x64 --azimuth=-45.5 --elevation 60 --background 0,0.5,1
+  run 0 "$raster" view "$bunny" -o "$work/d.png" --size=96x64 --azimuth=45 --elevation 60 --background 0,0.5,1
+  cmp -s "$work/b.png" "$work/c.png" && fail "--png small gave the same bytes as fast"
+  cmp -s "$work/c.png" "$work/d.png" && fail "two azimuths gave the same picture"
+  run 0 "$raster" view --help
+  has stdout "raster view MODEL" ;;
+view_errors)
+  bunny=$2/demos/models/bunny.obj
+  run 2 "$raster" view -o "$work/a.png"
+  has stderr "raster: view needs a model file"
+  run 2 "$raster" view "$bunny" "$bunny" -o "$work/a.png"
+  has stderr "raster: more than one model file given"
+  run 2 "$raster" view "$bunny" -o "$work/a.png" --elevation 91
+  has stderr "raster: --elevation: expected -90 to 90 degrees"
+  for bad in x 1e99 nan ''; do
+    run 2 "$raster" view "$bunny" -o "$work/a.png" --azimuth "$bad"
+    has stderr "raster: --azimuth: expected a number, got '$bad'"
+  done
+  for bad in 1,2 1,1,1,1 a,b,c 0,0.5,; do
+    run 2 "$raster" view "$bunny" -o "$work/a.png" --background "$bad"
+    has stderr "raster: --background: expected"
+  done
+  run 2 "$raster" view "$bunny" -o "$work/a.jpg"
+  has stderr "PNG is the only format written"
+  run 1 "$raster" view "$work/missing.ply" -o "$work/a.png"
+  has stderr "raster: $work/missing.ply: open: cannot read file"
+  printf 'v 0 0 0\nf 1 2 3\n' >"$work/bad.obj"
+  run 1 "$raster" view "$work/bad.obj" -o "$work/a.png"
+  has stderr "raster: $work/bad.obj: line 2:"
+  [ ! -e "$work/a.png" ] || fail "a refused view wrote an image" ;;
 *)
   fail "unknown case $case_name" ;;
 esac

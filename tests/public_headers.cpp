@@ -2,6 +2,7 @@
 // (tests/CMakeLists.txt): they are not -isystem for pkg-config users, so a
 // warning in an inline function is theirs to see.
 #include "raster/batch.hpp"
+#include "raster/bounds.hpp"
 #include "raster/buffer_io.hpp"
 #include "raster/error.hpp"
 #include "raster/export.hpp"
@@ -14,3 +15,4 @@
 #include "raster/scene.hpp"
 #include "raster/types.hpp"
 #include "raster/version.hpp"
+#include "raster/view.hpp"

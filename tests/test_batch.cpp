@@ -15,6 +15,7 @@
 
 #include "raster/batch.hpp"
 #include "raster/scene.hpp"
+#include "raster/view.hpp"
 #include "temporary_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -140,6 +141,39 @@ TEST_SUITE("batch") {
         raster::BatchOptions force = options_for(jobs, out);
         force.force = true;
         CHECK(run(force).summary.done == 3);
+    }
+
+    TEST_CASE("view jobs draw what view_scene frames at their angles and size; misuse fails alone") {
+        TemporaryFolder folder;
+        const std::string bunny = (source_dir / "demos/models/bunny.obj").string();
+        const fs::path jobs =
+            write_jobs(folder.path,
+                       {
+                           R"({"view": ")" + bunny + R"(", "output": "front.png", "azimuth": 0, "elevation": 0})",
+                           R"({"view": ")" + bunny + R"(", "output": "side.png", "azimuth": -90, "size": [80, 60]})",
+                           R"({"view": ")" + bunny + R"(", "output": "c.png", "camera": {"eye": [0, 3, 3]}})",
+                           R"({"view": ")" + bunny + R"(", "scene": ")" + scene_path("flat_cube.json") +
+                               R"(", "output": "d.png"})",
+                           R"({"scene": ")" + scene_path("flat_cube.json") + R"(", "output": "e.png", "azimuth": 10})",
+                           R"({"view": ")" + bunny + R"(", "output": "f.png", "elevation": 91})",
+                           R"({"view": "missing.obj", "output": "g.png"})",
+                       });
+        const fs::path out = folder.path / "out";
+        const Run result = run(options_for(jobs, out));
+        CHECK(result.summary.done == 2);
+        CHECK(result.summary.failed == 5);
+        int w = 0, h = 0;
+        CHECK(read_png(out / "front.png", w, h) ==
+              render_alone(raster::view_scene(bunny, {.azimuth_deg = 0.0f, .elevation_deg = 0.0f})));
+        CHECK(read_png(out / "side.png", w, h) ==
+              render_alone(raster::view_scene(bunny, {.width = 80, .height = 60, .azimuth_deg = -90.0f})));
+        CHECK((w == 80 && h == 60));
+        const auto error_of = [&](std::size_t line) { return result.reports.at(line).error; };
+        CHECK(error_of(3).find("camera: not with view") != std::string::npos);
+        CHECK(error_of(4).find("either scene or view") != std::string::npos);
+        CHECK(error_of(5).find("azimuth: only with view") != std::string::npos);
+        CHECK(error_of(6).find("elevation: expected -90 to 90 degrees") != std::string::npos);
+        CHECK(error_of(7).find("missing.obj: open: cannot read file") != std::string::npos);
     }
 
     TEST_CASE("shards partition the jobs: job i belongs to rank i mod W") {

@@ -92,17 +92,6 @@ std::string square_binary_stl() {
     return stl;
 }
 
-// `read` throws an InputError of `file`, at a place starting with `place`,
-// whose message contains `expected`.
-template <class Read>
-void check_input_error(Read&& read, const std::string& file, const std::string& place, const std::string& expected) {
-    const auto error = input_error(std::forward<Read>(read));
-    REQUIRE_MESSAGE(error.has_value(), "no InputError; expected one at " << place);
-    CHECK(error->file() == file);
-    CHECK_MESSAGE(error->place().rfind(place, 0) == 0, std::string(error->what()));
-    CHECK_MESSAGE(error->message().find(expected) != std::string::npos, std::string(error->what()));
-}
-
 void check_square_stl(const Mesh& mesh) {
     REQUIRE(mesh.positions.size() == 6);
     CHECK(mesh.triangle_count() == 2);

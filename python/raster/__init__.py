@@ -14,10 +14,10 @@ import json
 import os
 
 from ._raster import (Error, Frame, InputError, Mesh, Renderer, Scene, batch, detected_isa, isa_available,
-                      load_scene)
+                      load_scene, view)
 
 __all__ = ["Error", "Frame", "InputError", "Mesh", "Renderer", "Scene", "batch", "detected_isa",
-           "isa_available", "load_scene", "scene_from_dict", "render"]
+           "isa_available", "load_scene", "scene_from_dict", "render", "view"]
 
 
 def scene_from_dict(scene, base_dir="."):

@@ -3,11 +3,13 @@
 // as numpy views of the renderer's memory, and numpy meshes come in copied
 // into raster::Mesh (whose vectors own their storage).
 #include <cmath>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -20,6 +22,7 @@
 #include <raster/mesh_io.hpp>
 #include <raster/renderer.hpp>
 #include <raster/scene.hpp>
+#include <raster/view.hpp>
 
 namespace py = pybind11;
 
@@ -215,6 +218,24 @@ PYBIND11_MODULE(_raster, m) {
     m.def(
         "load_scene", [](const std::filesystem::path& path) { return raster::load_scene(path); },
         "A scene file and the meshes it names; raster.InputError names the file and place.", py::arg("path"));
+    const raster::ViewOptions view_defaults;
+    m.def(
+        "view",
+        [](const std::filesystem::path& path, std::pair<int, int> size, float azimuth, float elevation,
+           std::array<float, 3> background) {
+            const raster::ViewOptions options{.width = size.first,
+                                              .height = size.second,
+                                              .azimuth_deg = azimuth,
+                                              .elevation_deg = elevation,
+                                              .background = {background[0], background[1], background[2]}};
+            return raster::view_scene(path, options);
+        },
+        "A thumbnail's scene of a model file (.obj, .ply, .stl), as `raster view` draws it (docs/view.md): "
+        "framed from `azimuth` and `elevation` degrees, lit by the view rig, `size` (width, height).",
+        py::arg("path"), py::arg("size") = std::pair<int, int>(view_defaults.width, view_defaults.height),
+        py::arg("azimuth") = view_defaults.azimuth_deg, py::arg("elevation") = view_defaults.elevation_deg,
+        py::arg("background") =
+            std::array<float, 3>{view_defaults.background.r, view_defaults.background.g, view_defaults.background.b});
 
     py::class_<Frame>(m, "Frame", "One render: read-only views of the renderer's memory, valid until its next render.")
         .def_property_readonly("color", [](const Frame& f) { return read_only(color_view(f)); })
@@ -279,6 +300,7 @@ PYBIND11_MODULE(_raster, m) {
            std::optional<int> world_size, bool force, int threads, const std::string& isa, const py::object& progress) {
             raster::BatchOptions options{.jobs = jobs,
                                          .out = out,
+                                         .shard = {},
                                          .force = force,
                                          .renderer = {.isa = raster::parse_isa(isa), .threads = threads}};
             if (rank) {

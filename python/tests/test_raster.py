@@ -196,6 +196,28 @@ def test_errors_name_the_file_and_place(tmp_path):
         raster.Renderer(-5, 8)
 
 
+def test_view_is_the_cli_thumbnail(tmp_path):
+    """raster.view frames a model file at the size and angles given, on the background."""
+    bunny = ROOT / "demos/models/bunny.obj"
+    scene = raster.view(bunny, size=(96, 64), azimuth=-45.5, elevation=60, background=(0, 0.5, 1))
+    assert scene.size == (96, 64)
+    color = raster.render(scene, threads=1).color
+    assert color.shape == (64, 96, 4)
+    # Linear (0, 0.5, 1) sRGB-encoded; the model in the middle.
+    for y, x in ((0, 0), (0, 95), (63, 0), (63, 95)):
+        assert tuple(color[y, x]) == (0, 188, 255, 255)
+    assert tuple(color[32, 48]) != (0, 188, 255, 255)
+    turned = raster.render(raster.view(bunny, size=(96, 64), azimuth=45, elevation=60, background=(0, 0.5, 1)))
+    assert not np.array_equal(color, turned.color)
+    default = raster.view(bunny)
+    assert default.size == (512, 512)
+    with pytest.raises(raster.InputError) as caught:
+        raster.view(tmp_path / "missing.ply")
+    assert caught.value.place == "open"
+    with pytest.raises(raster.Error, match="elevation"):
+        raster.view(bunny, elevation=91)
+
+
 def test_two_python_threads_render_at_once():
     scenes = [raster.load_scene(path) for path in SCENES[:2]]
     expected = [raster.render(s, threads=1).color.copy() for s in scenes]

@@ -1,8 +1,8 @@
 // Batch rendering (raster/batch.hpp, docs/batch.md): the JOBS file read
 // whole up front (batch_jobs.hpp), so that every shard numbers the jobs and
 // finds duplicate outputs alike; then this shard's jobs in order, each scene
-// parsed once and kept, and one renderer reused while the image size stays
-// the same.
+// parsed once and kept (a view's model loaded once), and one renderer
+// reused while the image size stays the same.
 #include "raster/batch.hpp"
 
 #include <charconv>
@@ -10,12 +10,14 @@
 #include <cstdlib>
 #include <list>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "raster/image_io.hpp"
 #include "raster/scene.hpp"
+#include "raster/view.hpp"
 #include "scene/batch_jobs.hpp"
 #include "scene/text_file.hpp"
 
@@ -31,24 +33,32 @@ using json = nlohmann::json;
 constexpr std::size_t scene_cache_size = 16;
 
 // A scene as loaded, and its JSON, into which a job's camera and size are
-// merged and checked by the scene reader itself.
+// merged and checked by the scene reader itself; or a view's model as
+// view_scene loads it (no JSON: frame_view places its camera).
 struct CachedScene {
     fs::path path;
+    bool view = false;
     json document;
     Scene scene;
 };
 
 class SceneCache {
 public:
-    const CachedScene& get(const fs::path& path) {
+    const CachedScene& get(const fs::path& path, bool view) {
         for (auto it = entries_.begin(); it != entries_.end(); ++it) {
-            if (it->path == path) {
+            if (it->path == path && it->view == view) {
                 entries_.splice(entries_.begin(), entries_, it);
                 return entries_.front();
             }
         }
-        const std::string text = scene::read_text_file(path, max_scene_file_bytes);
-        CachedScene entry{path, json::parse(text, nullptr, false), parse_scene(text, path)};
+        CachedScene entry{path, view, json(), Scene()};
+        if (view) {
+            entry.scene = view_scene(path);
+        } else {
+            const std::string text = scene::read_text_file(path, max_scene_file_bytes);
+            entry.document = json::parse(text, nullptr, false);
+            entry.scene = parse_scene(text, path);
+        }
         entries_.push_front(std::move(entry));
         if (entries_.size() > scene_cache_size) entries_.pop_back();
         return entries_.front();
@@ -64,6 +74,15 @@ private:
 // objects replaced by one primitive, so that the checks and messages are the scene reader's
 // and no mesh is read again.
 Scene scene_for(const scene::Job& job, const CachedScene& cached) {
+    if (cached.view) {
+        ViewOptions view;
+        if (job.size) std::tie(view.width, view.height) = *job.size;
+        view.azimuth_deg = job.azimuth_deg.value_or(view.azimuth_deg);
+        view.elevation_deg = job.elevation_deg.value_or(view.elevation_deg);
+        Scene scene = cached.scene;
+        frame_view(scene, view);
+        return scene;
+    }
     if (job.camera.empty() && !job.size) return cached.scene;
     json document = cached.document;
     for (const auto& [key, value] : job.camera.items()) {
@@ -151,7 +170,8 @@ BatchSummary run_batch(const BatchOptions& options, const BatchProgress& progres
             if (!options.force && fs::exists(job.output)) {
                 report.status = JobStatus::skipped;
             } else {
-                const Scene scene = scene_for(job, scenes.get(job.scene));
+                const bool view = !job.view.empty();
+                const Scene scene = scene_for(job, scenes.get(view ? job.view : job.scene, view));
                 if (!renderer || renderer->framebuffer().width() != scene.image.width ||
                     renderer->framebuffer().height() != scene.image.height) {
                     renderer.reset();  // free the old one's memory before the new one takes its own

@@ -63,10 +63,18 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
     };
     if (!value.is_object()) return fail("expected a JSON object (a job), got " + describe(value));
     for (const auto& [key, member] : value.items()) {
-        if (key == "scene") {
+        if (key == "scene" || key == "view") {
             if (!member.is_string() || member.get<std::string>().empty())
-                return fail("scene: expected the path of a scene file, got " + describe(member));
-            job.scene = jobs_folder / member.get<std::string>();
+                return fail(key + ": expected the path of a " + (key == "view" ? "model" : "scene") + " file, got " +
+                            describe(member));
+            (key == "view" ? job.view : job.scene) = jobs_folder / member.get<std::string>();
+        } else if (key == "azimuth" || key == "elevation") {
+            const bool elevation = key == "elevation";
+            const double limit = elevation ? 90.0 : 360.0;
+            if (!member.is_number() || !(member.get<double>() >= -limit && member.get<double>() <= limit))
+                return fail(key + ": expected " + (elevation ? "-90 to 90" : "-360 to 360") + " degrees, got " +
+                            describe(member));
+            (elevation ? job.elevation_deg : job.azimuth_deg) = float(member.get<double>());
         } else if (key == "output") {
             if (!member.is_string()) return fail("output: expected a relative .png path, got " + describe(member));
             const fs::path output = member.get<std::string>();
@@ -90,13 +98,20 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
         } else if (key == "samples") {
             if (member != 1)
                 return fail("samples: expected 1 (this build has no multisampling), got " + describe(member));
-        } else if (key == "view" || key == "depth" || key == "normal" || key == "object_id") {
+        } else if (key == "depth" || key == "normal" || key == "object_id") {
             return fail(key + ": not available in this build (docs/batch.md)");
         } else {
-            return fail("unknown key \"" + key + "\" (expected scene, output, size, samples, camera)");
+            return fail("unknown key \"" + key +
+                        "\" (expected scene or view, output, size, samples, camera, azimuth, elevation)");
         }
     }
-    if (job.scene.empty()) return fail("scene: missing; expected the path of a scene file");
+    if (job.scene.empty() == job.view.empty())
+        return fail(job.scene.empty() ? "scene: missing; expected the path of a scene file (or view: a model file)"
+                                      : "view: expected either scene or view, not both");
+    if (!job.view.empty() && !job.camera.empty())
+        return fail("camera: not with view, whose camera frames the model (set azimuth and elevation)");
+    if (job.view.empty() && (job.azimuth_deg || job.elevation_deg))
+        return fail(std::string(job.azimuth_deg ? "azimuth" : "elevation") + ": only with view, not with scene");
     if (job.output.empty()) return fail("output: missing; expected a relative .png path");
     return job;
 }

@@ -25,6 +25,8 @@ struct Job {
     std::size_t line = 0;                              // 1-based
     std::string error;                                 // non-empty: the line is not a job that can run, and why
     std::filesystem::path scene;                       // relative to the JOBS file's folder, resolved
+    std::filesystem::path view;                        // a model file instead of a scene (raster/view.hpp), resolved
+    std::optional<float> azimuth_deg, elevation_deg;   // a view's camera (ViewOptions)
     std::filesystem::path output;                      // inside the output folder, resolved
     nlohmann::json camera = nlohmann::json::object();  // the job's camera keys
     std::optional<std::pair<int, int>> size;
