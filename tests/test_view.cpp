@@ -43,11 +43,13 @@ TEST_SUITE("view") {
         const raster::Scene base = raster::view_scene(bunny, {.width = 320, .height = 200});
         REQUIRE(base.objects.size() == 1);
         const raster::Mesh& mesh = *base.objects[0].mesh;
-        for (const auto& [azimuth, elevation] : {std::pair{0.0f, 0.0f}, {90.0f, 0.0f}, {30.0f, 20.0f}, {-135.0f, -60.0f}}) {
+        for (const auto& [azimuth, elevation] :
+             {std::pair{0.0f, 0.0f}, {90.0f, 0.0f}, {30.0f, 20.0f}, {-135.0f, -60.0f}}) {
             CAPTURE(azimuth);
             CAPTURE(elevation);
             raster::Scene scene = base;
-            raster::frame_view(scene, {.width = 320, .height = 200, .azimuth_deg = azimuth, .elevation_deg = elevation});
+            raster::frame_view(scene,
+                               {.width = 320, .height = 200, .azimuth_deg = azimuth, .elevation_deg = elevation});
             const raster::Camera& camera = scene.camera;
             const glm::vec3 to_eye = glm::normalize(camera.eye - camera.target);
             const float a = glm::radians(azimuth), e = glm::radians(elevation);
@@ -60,8 +62,8 @@ TEST_SUITE("view") {
             for (const glm::vec3& p : mesh.positions) {
                 const glm::dvec2 pixel = project(camera, 320, 200, p);
                 REQUIRE((pixel.x > 0.0 && pixel.x < 320.0 && pixel.y > 0.0 && pixel.y < 200.0));
-                const float depth = glm::dot(camera.target - camera.eye, p - camera.eye) /
-                                    glm::length(camera.target - camera.eye);
+                const float depth =
+                    glm::dot(camera.target - camera.eye, p - camera.eye) / glm::length(camera.target - camera.eye);
                 REQUIRE((depth > camera.near_plane && depth < camera.far_plane));
                 top = std::min(top, pixel.y);
                 bottom = std::max(bottom, pixel.y);
@@ -71,15 +73,16 @@ TEST_SUITE("view") {
     }
 
     TEST_CASE("straight down, the camera's up is -Z; the scene's image and background are the options'") {
-        raster::Scene scene = raster::view_scene(bunny, {.width = 64, .height = 96, .elevation_deg = 90.0f,
-                                                         .background = {0.5f, 0.25f, 0.0f}});
+        raster::Scene scene = raster::view_scene(
+            bunny, {.width = 64, .height = 96, .elevation_deg = 90.0f, .background = {0.5f, 0.25f, 0.0f}});
         CHECK(scene.camera.up == glm::vec3(0.0f, 0.0f, -1.0f));
         CHECK(scene.camera.eye.y > scene.camera.target.y);
         CHECK((scene.image.width == 64 && scene.image.height == 96));
         CHECK(scene.image.background == glm::vec3(0.5f, 0.25f, 0.0f));
     }
 
-    TEST_CASE("the rig: ambient, a key from the upper left, a fill from the right without highlights, a rim from behind") {
+    TEST_CASE(
+        "the rig: ambient, a key from the upper left, a fill from the right without highlights, a rim from behind") {
         const raster::Scene scene = raster::view_scene(bunny);
         const glm::vec3 back = glm::normalize(scene.camera.eye - scene.camera.target);
         const glm::vec3 right = glm::normalize(glm::cross(scene.camera.up, back));
@@ -111,8 +114,8 @@ TEST_SUITE("view") {
 
     TEST_CASE("bad models are refused with the model's file and place") {
         TemporaryFolder folder;
-        check_input_error([&] { raster::view_scene(folder.path / "missing.obj"); }, (folder.path / "missing.obj").string(),
-                          "open", "cannot read file");
+        check_input_error([&] { raster::view_scene(folder.path / "missing.obj"); },
+                          (folder.path / "missing.obj").string(), "open", "cannot read file");
         write(folder.path / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
         check_input_error([&] { raster::view_scene(folder.path / "bad.obj"); }, (folder.path / "bad.obj").string(),
                           "line 4", "");

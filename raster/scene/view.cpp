@@ -2,6 +2,7 @@
 #include "raster/view.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -21,20 +22,25 @@ namespace raster {
 
 namespace {
 
+// A number as a message shows it: shortest round-trip form ("91", "0.5").
+std::string number_text(float value) {
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, value).ptr);
+}
+
 void check_options(const ViewOptions& options) {
     const auto side = [](int s) { return s >= 1 && s <= max_image_side; };
     if (!side(options.width) || !side(options.height))
         throw Error("view: the image is " + std::to_string(options.width) + "x" + std::to_string(options.height) +
                     ", expected each side from 1 to " + std::to_string(max_image_side));
     if (!std::isfinite(options.azimuth_deg))
-        throw Error("view: the azimuth is " + std::to_string(options.azimuth_deg) + ", expected a finite angle");
+        throw Error("view: the azimuth is " + number_text(options.azimuth_deg) + ", expected a finite angle");
     if (!(options.elevation_deg >= -90.0f && options.elevation_deg <= 90.0f))
-        throw Error("view: the elevation is " + std::to_string(options.elevation_deg) +
-                    ", expected -90 to 90 degrees");
+        throw Error("view: the elevation is " + number_text(options.elevation_deg) + ", expected -90 to 90 degrees");
     for (int c = 0; c < 3; ++c) {
         if (!(options.background[c] >= 0.0f && options.background[c] <= 1.0f))
             throw Error("view: the background's channel " + std::to_string(c) + " is " +
-                        std::to_string(options.background[c]) + ", expected 0 to 1");
+                        number_text(options.background[c]) + ", expected 0 to 1");
     }
 }
 
@@ -50,7 +56,8 @@ Sphere objects_sphere(const Scene& scene) {
     Sphere sphere{box.center(), 0.0f};
     for (const SceneObject& object : scene.objects) {
         for (const glm::vec3& p : object.mesh->positions)
-            sphere.radius = std::max(sphere.radius, glm::length(glm::vec3(object.model * glm::vec4(p, 1.0f)) - sphere.center));
+            sphere.radius =
+                std::max(sphere.radius, glm::length(glm::vec3(object.model * glm::vec4(p, 1.0f)) - sphere.center));
     }
     return sphere;
 }
