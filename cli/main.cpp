@@ -12,7 +12,9 @@
 
 #include "batch.hpp"
 #include "command_line.hpp"
+#include "raster/buffer_io.hpp"
 #include "raster/error.hpp"
+#include "raster/framebuffer.hpp"
 #include "raster/image_io.hpp"
 #include "raster/renderer.hpp"
 #include "raster/scene.hpp"
@@ -23,9 +25,10 @@ namespace {
 
 constexpr const char* usage = R"(Usage:
   raster render SCENE.json -o OUT.png [--size WxH] [--frames N] [--threads N] [--isa ISA] [--png MODE]
-                [--stats]
+                [--depth FILE] [--camera-json FILE] [--stats]
   raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B]
-                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--stats]
+                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--depth FILE] [--camera-json FILE]
+                [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
   raster --help | --version
 
@@ -55,6 +58,13 @@ Options:
   --png MODE          fast (the default: our run-length deflate) or small
                       (libdeflate at level 12: about half the size, hundreds
                       of times slower; for images that are kept)
+  --depth FILE        also write the depth map: camera Z per pixel (distance
+                      along the view axis, +inf on the background), float32,
+                      as .npy (NumPy) or .exr (OpenEXR, channel Z) by the
+                      name's extension (docs/outputs.md)
+  --camera-json FILE  also write the camera as JSON: K, the pose, near, far,
+                      the image size and the depth convention, enough to
+                      back-project the depth map (docs/outputs.md)
   --stats             print the ISA and thread count in use, triangle counts,
                       pixels shaded and the median frame time (clear + all
                       draws + finish) over the frames
@@ -87,8 +97,9 @@ struct Options {
     int threads = 0;  // 0: RendererConfig's default
     raster::Isa isa = raster::Isa::automatic;
     raster::PngOptions png{};
-    int width = 0, height = 0;  // --size; 0: the scene's (view: ViewOptions')
-    raster::ViewOptions view;   // raster view's --azimuth, --elevation, --background
+    int width = 0, height = 0;       // --size; 0: the scene's (view: ViewOptions')
+    raster::ViewOptions view;        // raster view's --azimuth, --elevation, --background
+    std::string depth, camera_json;  // --depth, --camera-json; empty: not written
 };
 
 // --size WxH, each side 1 to max_image_side.
@@ -145,6 +156,12 @@ bool parse_drawing_option(std::string_view arg, Value&& value, Options& o) {
         } catch (const raster::Error& e) {
             raster::cli::usage_error(program, std::string("--isa: ") + e.what());
         }
+    } else if (arg == "--depth") {
+        o.depth = value();
+        if (!raster::depth_file_kind(o.depth))
+            raster::cli::usage_error(program, "--depth " + o.depth + ": expected a name ending in .npy or .exr");
+    } else if (arg == "--camera-json") {
+        o.camera_json = value();
     } else if (arg == "--png") {
         const std::string_view mode = value();
         if (mode != "fast" && mode != "small")
@@ -206,10 +223,14 @@ int draw(const Options& o, const raster::Scene& scene, const std::filesystem::pa
     const int width = o.width > 0 ? o.width : scene.image.width;
     const int height = o.height > 0 ? o.height : scene.image.height;
     raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads});
-    // The PNG is color only: the frame need not write depth back.
+    // Only a depth map needs the frame's depth written back.
+    const bool keep_depth = !o.depth.empty();
     const std::vector<double> ms =
-        raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, /*keep_depth=*/false); });
-    raster::write_png(renderer.framebuffer(), output, o.png);
+        raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, keep_depth); });
+    const raster::Framebuffer& framebuffer = renderer.framebuffer();
+    raster::write_png(framebuffer, output, o.png);
+    if (keep_depth) raster::write_depth(o.depth, {raster::camera_depth(framebuffer, scene.camera), width, height, 1});
+    if (!o.camera_json.empty()) raster::write_camera_json(o.camera_json, scene.camera, width, height);
     if (o.args.stats) {
         FILE* const report = o.args.output == "-" ? stderr : stdout;  // not into the PNG
         const raster::FrameStats& s = renderer.stats();

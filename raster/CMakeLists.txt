@@ -75,6 +75,7 @@ raster_layer(raster_image
   io/npy.cpp
   io/exr.cpp
   io/camera_json.cpp
+  io/buffer_files.cpp
 )
 target_include_directories(raster_image SYSTEM PRIVATE ${TINYEXR_INCLUDE_DIR} ${LIBDEFLATE_INCLUDE_DIR})
 

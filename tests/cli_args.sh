@@ -70,6 +70,22 @@ view)
   cmp -s "$work/c.png" "$work/d.png" && fail "two azimuths gave the same picture"
   run 0 "$raster" view --help
   has stdout "raster view MODEL" ;;
+outputs)
+  # --depth and --camera-json beside the PNG: camera Z as .npy (read back by
+  # its header and size) or .exr, and the camera file.
+  run 0 "$raster" render "$data/scene_basic.json" -o "$work/a.png" --depth "$work/d.npy" --camera-json="$work/c.json"
+  head -c 6 "$work/d.npy" | od -An -c | grep -q "N   U   M   P   Y" || fail "d.npy is not a .npy file"
+  has c.json '"width": 64'
+  has c.json '"camera_to_world"'
+  [ "$(wc -c <"$work/d.npy")" -eq $((128 + 64 * 48 * 4)) ] || fail "d.npy is not 64 x 48 float32"
+  run 0 "$raster" view "$2/demos/models/bunny.obj" -o "$work/b.png" --size 32x16 --depth "$work/d.EXR"
+  head -c 4 "$work/d.EXR" | od -An -tx1 | grep -q "76 2f 31 01" || fail "d.EXR is not an OpenEXR file"
+  run 2 "$raster" render "$data/scene_basic.json" -o "$work/e.png" --depth "$work/d.png"
+  has stderr "raster: --depth $work/d.png: expected a name ending in .npy or .exr"
+  [ ! -e "$work/e.png" ] || fail "a refused --depth wrote an image"
+  printf '{"format": 1}' >"$work/bad.json"
+  run 1 "$raster" render "$work/bad.json" -o "$work/f.png" --depth "$work/f.npy" --camera-json "$work/f.json"
+  [ ! -e "$work/f.png" ] && [ ! -e "$work/f.npy" ] && [ ! -e "$work/f.json" ] || fail "a refused scene wrote an output" ;;
 view_errors)
   bunny=$2/demos/models/bunny.obj
   run 2 "$raster" view -o "$work/a.png"

@@ -27,6 +27,8 @@
 
 #include "raster/buffer_io.hpp"
 #include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
+#include "raster/renderer.hpp"
 
 namespace fs = std::filesystem;
 using raster::BufferView;
@@ -96,27 +98,42 @@ std::vector<glm::vec3> back_project(const raster::BufferView<float>& depth, cons
 
 }  // namespace
 
-TEST_CASE("docs/api.md's back-projection puts an analytic depth map's pixels on its plane") {
-    // The plane y = 0 seen by a skewed, off-center camera; each pixel's depth
-    // is where its ray (through the pixel center: OpenCV's (u, v)) meets the
-    // plane, or +inf where it does not.
+// The plane y = 0 seen by a skewed, off-center camera; each pixel's depth
+// is where its ray (through the pixel center: OpenCV's (u, v)) meets the
+// plane, or +inf where it does not.
+struct PlaneView {
+    static constexpr int width = 80, height = 60;
+    raster::Camera camera;
+    std::vector<float> depth;
+    std::vector<glm::dvec3> hits;  // where each pixel's ray meets the plane (meaningless where depth is inf)
+    int surface = 0;
+};
+
+PlaneView plane_view() {
     const raster::Intrinsics k{.fx = 120.0f, .fy = 110.0f, .cx = 41.25f, .cy = 20.5f, .skew = 4.0f};
     raster::Camera look{.eye = {0.5f, 2.0f, 3.0f}, .target = {0.0f, 0.0f, -0.5f}};
-    const raster::Camera camera{.intrinsics = k, .extrinsics = look.world_to_camera()};
-    const int width = 80, height = 60;
-    const glm::dmat4 c2w(camera.camera_to_world());
-    std::vector<float> depth;
-    int surface = 0;
-    for (int v = 0; v < height; ++v) {
-        for (int u = 0; u < width; ++u) {
+    PlaneView view;
+    view.camera = {.near_plane = 0.5f, .far_plane = 200.0f, .intrinsics = k, .extrinsics = look.world_to_camera()};
+    const glm::dmat4 c2w(view.camera.camera_to_world());
+    for (int v = 0; v < view.height; ++v) {
+        for (int u = 0; u < view.width; ++u) {
             const double y = (v - k.cy) / k.fy;  // the ray's direction at Z = 1
             const glm::dvec3 d(((u - k.cx) - k.skew * y) / k.fx, y, 1.0);
             const glm::dvec3 origin(c2w[3]), world_d = glm::dmat3(c2w) * d;
             const double z = -origin.y / world_d.y;  // Z along the ray, since d.z = 1
-            depth.push_back(z > 0 ? float(z) : inf);
-            surface += z > 0;
+            view.depth.push_back(z > 0 ? float(z) : inf);
+            view.hits.push_back(origin + z * world_d);
+            view.surface += z > 0;
         }
     }
+    return view;
+}
+
+TEST_CASE("docs/api.md's back-projection puts an analytic depth map's pixels on its plane") {
+    const PlaneView view = plane_view();
+    const int width = view.width, height = view.height, surface = view.surface;
+    const raster::Camera& camera = view.camera;
+    const std::vector<float>& depth = view.depth;
     const std::vector<glm::vec3> points = back_project(BufferView<float>{depth, width, height, 1}, camera);
     REQUIRE(points.size() == std::size_t(surface));
     CHECK(surface > width * height / 4);
@@ -124,6 +141,65 @@ TEST_CASE("docs/api.md's back-projection puts an analytic depth map's pixels on 
     for (const glm::vec3& p : points) worst = std::max(worst, std::abs(p.y) / std::max(1.0f, glm::length(p)));
     MESSAGE("largest distance from the plane, relative: " << worst);
     CHECK(worst < 1e-5f);
+}
+
+TEST_CASE("camera_depth: a rendered plane's depth map is the analytic one, +inf where nothing was drawn") {
+    // The plane of the test above, drawn as a 4 x 4 square about the origin:
+    // pixels whose ray meets the plane inside it (by more than a pixel's
+    // footprint) have the analytic depth, those outside it +inf.
+    const PlaneView view = plane_view();
+    raster::Renderer renderer(view.width, view.height, {.threads = 1});
+    renderer.begin_frame({.camera = view.camera, .lights = {}});
+    const raster::Mesh plane = raster::make_plane(4.0f, 4);
+    renderer.draw(plane, {}, glm::mat4(1.0f));
+    renderer.end_frame();
+    const std::vector<float> depth = raster::camera_depth(renderer.framebuffer(), view.camera);
+    REQUIRE(depth.size() == view.depth.size());
+    int inside = 0, outside = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+        const double edge = std::max(std::abs(view.hits[i].x), std::abs(view.hits[i].z));
+        if (std::isinf(view.depth[i]) || edge > 2.1) {
+            CHECK(std::isinf(depth[i]));
+            ++outside;
+        } else if (edge < 1.9) {
+            REQUIRE(std::isfinite(depth[i]));
+            worst = std::max(worst, std::abs(double(depth[i]) - view.depth[i]) / view.depth[i]);
+            ++inside;
+        }
+    }
+    MESSAGE("largest relative depth error: " << worst << " over " << inside << " pixels; " << outside
+                                             << " pixels of background");
+    CHECK(inside > 500);
+    CHECK(outside > 200);
+    // As precise as the z-buffer (buffer_io.hpp): 3.4e-5 here, the float
+    // window depth's interpolation error magnified by dZ/dd.
+    CHECK(worst < 1e-4);
+}
+
+TEST_CASE("write_depth, write_camera_json: whole files at the path, in the format the name says") {
+    Folder folder;
+    const std::vector<float> depth = {1.0f, 2.5f, inf, 4.0f, 5.0f, 6.0f};
+    raster::write_depth(folder.path / "d.npy", BufferView<float>{depth, 3, 2, 1});
+    std::ifstream in(folder.path / "d.npy", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(bytes == npy_bytes(depth, 3, 2, 1));
+    raster::write_depth(folder.path / "d.EXR", BufferView<float>{depth, 3, 2, 1});
+    CHECK(fs::file_size(folder.path / "d.EXR") > 0);
+    CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "d.png", BufferView<float>{depth, 3, 2, 1}),
+                         doctest::Contains("cannot write depth: expected a name ending in .npy or .exr"),
+                         raster::Error);
+    CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "n.npy", BufferView<float>{depth, 1, 2, 3}),
+                         doctest::Contains("expected one channel, got 3"), raster::Error);
+    CHECK_FALSE(fs::exists(folder.path / "d.png"));
+    CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "missing/d.npy", BufferView<float>{depth, 3, 2, 1}),
+                         doctest::Contains("cannot write depth"), raster::Error);
+    const raster::Camera camera{.eye = {0, 0, 3}, .target = {0, 0, 0}};
+    raster::write_camera_json(folder.path / "camera.json", camera, 64, 48);
+    std::ifstream json_file(folder.path / "camera.json");
+    const nlohmann::json document = nlohmann::json::parse(json_file);
+    CHECK(document["width"] == 64);
+    CHECK(document == nlohmann::json::parse(raster::camera_json(camera, 64, 48)));
 }
 
 TEST_CASE("encode_npy: the header, the shape and the values, as the format says") {

@@ -7,16 +7,21 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "raster/export.hpp"
 #include "raster/types.hpp"
 
 namespace raster {
+
+class Framebuffer;
 
 // An image-shaped buffer: `height` rows of `width` pixels of `channels`
 // values each, row-major, row 0 at the top, channels interleaved (a normal
@@ -55,5 +60,30 @@ RASTER_API void encode_exr(std::ostream& out, BufferView<float> buffer,
 // +inf where nothing was drawn) and of pixel coordinates, enough to
 // back-project a depth map. For any camera, look-at ones included.
 RASTER_API std::string camera_json(const Camera& camera, int width, int height);
+
+// Camera Z (docs/outputs.md, "Depth") of every pixel of a frame drawn with
+// FrameSetup::keep_depth and `camera` (row 0 at the top, as the color
+// image): from the z-buffer's window depth d and the camera's projection,
+// Z = P[3][2] / (2 d - 1 + P[2][2]) in double. So it is as precise as the
+// z-buffer: the error of d (float, interpolated over each triangle)
+// magnified by dZ/dd = Z^2 (far - near) / (far near); docs/outputs.md gives
+// a measured case. +inf where the z-buffer holds its clear value 1 (nothing
+// drawn; a surface exactly on the far plane reads as background too).
+// Throws raster::Error for an empty framebuffer.
+RASTER_API std::vector<float> camera_depth(const Framebuffer& framebuffer, const Camera& camera);
+
+// The formats write_depth writes, by a file name's extension
+// (case-insensitive): .npy (float32) or .exr (one float channel "Z").
+enum class DepthFile : std::uint8_t { npy, exr };
+RASTER_API std::optional<DepthFile> depth_file_kind(const std::filesystem::path& file);
+
+// Writes a one-channel depth buffer to `file` in the format its extension
+// names, and camera_json to a file, both as write_png writes (image_io.hpp):
+// whole or not at all, never destroying what is at the path. Throw
+// raster::Error "FILE: cannot write depth: REASON" (or "camera JSON") for an
+// extension depth_file_kind does not know, a buffer that is not one channel,
+// or a failed write.
+RASTER_API void write_depth(const std::filesystem::path& file, BufferView<float> depth);
+RASTER_API void write_camera_json(const std::filesystem::path& file, const Camera& camera, int width, int height);
 
 }  // namespace raster
