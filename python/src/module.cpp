@@ -3,6 +3,7 @@
 // as numpy views of the renderer's memory, and numpy meshes come in copied
 // into raster::Mesh (whose vectors own their storage).
 #include <cmath>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,6 +19,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <raster/batch.hpp>
+#include <raster/buffer_io.hpp>
 #include <raster/error.hpp>
 #include <raster/image_io.hpp>
 #include <raster/mesh_io.hpp>
@@ -240,6 +243,22 @@ PYBIND11_MODULE(_raster, m) {
     py::class_<Frame>(m, "Frame", "One render: read-only views of the renderer's memory, valid until its next render.")
         .def_property_readonly("color", [](const Frame& f) { return read_only(color_view(f)); })
         .def_property_readonly("depth", [](const Frame& f) { return read_only(depth_view(f)); })
+        .def(
+            "camera_depth",
+            [](const Frame& f) {
+                const raster::Framebuffer& fb = *f.framebuffer;
+                std::vector<float> z = raster::camera_depth(fb, f.camera);
+                py::array_t<float> out({py::ssize_t(fb.height()), py::ssize_t(fb.width())});
+                std::copy(z.begin(), z.end(), out.mutable_data());
+                return out;
+            },
+            "Camera Z per pixel (H, W) float32, +inf on the background (docs/outputs.md): a new array.")
+        .def(
+            "camera_json",
+            [](const Frame& f) {
+                return raster::camera_json(f.camera, f.framebuffer->width(), f.framebuffer->height());
+            },
+            "The frame's camera as docs/outputs.md's JSON text (K, poses, near, far, size, conventions).")
         .def_property_readonly("K",
                                [](const Frame& f) {
                                    const raster::Framebuffer& fb = *f.framebuffer;

@@ -1,6 +1,7 @@
 """The Python package against the C++ library's own goldens and rules:
 pictures, zero-copy views, numpy input checks, errors, threads, leaks."""
 import gc
+import json
 import os
 import pathlib
 import struct
@@ -152,6 +153,21 @@ def test_depth_unprojects_to_the_triangle_plane():
     ray = np.linalg.inv(frame.K) @ np.array([u, v, 1.0])
     point = frame.camera_to_world @ np.append(ray * z, 1.0)
     assert abs(point[2]) < 1e-3
+
+
+def test_camera_depth_is_the_window_depth_unprojected():
+    scene = small_scene()
+    scene.add_object(triangle_mesh(), "red")
+    frame = raster.render(scene)
+    z = frame.camera_depth()
+    assert z.shape == frame.depth.shape and z.dtype == np.float32
+    drawn = frame.depth < 1
+    assert np.isinf(z[~drawn]).all() and drawn.any()
+    near, far = frame.near, frame.far
+    expected = near * far / (far - frame.depth[drawn].astype(np.float64) * (far - near))
+    assert np.allclose(z[drawn], expected, rtol=1e-6)
+    camera = json.loads(frame.camera_json())
+    assert camera["width"] == z.shape[1] and np.allclose(camera["K"], frame.K)
 
 
 def test_mesh_input_is_checked():
