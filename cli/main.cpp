@@ -25,10 +25,10 @@ namespace {
 
 constexpr const char* usage = R"(Usage:
   raster render SCENE.json -o OUT.png [--size WxH] [--frames N] [--threads N] [--isa ISA] [--png MODE]
-                [--depth FILE] [--camera-json FILE] [--stats]
+                [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
   raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B]
-                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--depth FILE] [--camera-json FILE]
-                [--stats]
+                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--depth FILE [--depth-scale S]]
+                [--camera-json FILE] [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
   raster --help | --version
 
@@ -60,8 +60,11 @@ Options:
                       of times slower; for images that are kept)
   --depth FILE        also write the depth map: camera Z per pixel (distance
                       along the view axis, +inf on the background), float32,
-                      as .npy (NumPy) or .exr (OpenEXR, channel Z) by the
-                      name's extension (docs/outputs.md)
+                      as .npy (NumPy) or .exr (OpenEXR, channel Z), or as a
+                      16-bit .png of round(Z * scale), 0 on the background
+                      and out of range, by the name (docs/outputs.md)
+  --depth-scale S     the .png depth map's units per world unit (default
+                      1000: millimeters of meters)
   --camera-json FILE  also write the camera as JSON: K, the pose, near, far,
                       the image size and the depth convention, enough to
                       back-project the depth map (docs/outputs.md)
@@ -100,6 +103,7 @@ struct Options {
     int width = 0, height = 0;       // --size; 0: the scene's (view: ViewOptions')
     raster::ViewOptions view;        // raster view's --azimuth, --elevation, --background
     std::string depth, camera_json;  // --depth, --camera-json; empty: not written
+    float depth_scale = 1000.0f;     // --depth-scale: a 16-bit PNG depth map's units per world unit
 };
 
 // --size WxH, each side 1 to max_image_side.
@@ -159,7 +163,10 @@ bool parse_drawing_option(std::string_view arg, Value&& value, Options& o) {
     } else if (arg == "--depth") {
         o.depth = value();
         if (!raster::depth_file_kind(o.depth))
-            raster::cli::usage_error(program, "--depth " + o.depth + ": expected a name ending in .npy or .exr");
+            raster::cli::usage_error(program, "--depth " + o.depth + ": expected a name ending in .npy, .exr or .png");
+    } else if (arg == "--depth-scale") {
+        o.depth_scale = parse_number(arg, value());
+        if (!(o.depth_scale > 0.0f)) raster::cli::usage_error(program, "--depth-scale: expected a number > 0");
     } else if (arg == "--camera-json") {
         o.camera_json = value();
     } else if (arg == "--png") {

@@ -80,8 +80,13 @@ outputs)
   [ "$(wc -c <"$work/d.npy")" -eq $((128 + 64 * 48 * 4)) ] || fail "d.npy is not 64 x 48 float32"
   run 0 "$raster" view "$2/demos/models/bunny.obj" -o "$work/b.png" --size 32x16 --depth "$work/d.EXR"
   head -c 4 "$work/d.EXR" | od -An -tx1 | grep -q "76 2f 31 01" || fail "d.EXR is not an OpenEXR file"
-  run 2 "$raster" render "$data/scene_basic.json" -o "$work/e.png" --depth "$work/d.png"
-  has stderr "raster: --depth $work/d.png: expected a name ending in .npy or .exr"
+  run 0 "$raster" render "$data/scene_basic.json" -o "$work/g.png" --depth "$work/d.png" --depth-scale 5000
+  [ "$(png_size "$work/d.png")" = "64 48" ] || fail "d.png is $(png_size "$work/d.png"), expected 64 48"
+  [ "$(od -An -tu1 -j24 -N2 "$work/d.png" | tr -s ' ')" = " 16 0" ] || fail "d.png is not 16-bit grayscale"
+  run 2 "$raster" render "$data/scene_basic.json" -o "$work/e.png" --depth "$work/d.tiff"
+  has stderr "raster: --depth $work/d.tiff: expected a name ending in .npy, .exr or .png"
+  run 2 "$raster" render "$data/scene_basic.json" -o "$work/e.png" --depth "$work/d.png" --depth-scale 0
+  has stderr "raster: --depth-scale: expected a number > 0"
   [ ! -e "$work/e.png" ] || fail "a refused --depth wrote an image"
   printf '{"format": 1}' >"$work/bad.json"
   run 1 "$raster" render "$work/bad.json" -o "$work/f.png" --depth "$work/f.npy" --camera-json "$work/f.json"

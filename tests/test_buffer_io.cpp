@@ -23,6 +23,7 @@
 
 #include <glm/matrix.hpp>
 #include <nlohmann/json.hpp>
+#include <stb/stb_image.h>
 #include <tinyexr.h>
 
 #include "raster/buffer_io.hpp"
@@ -177,6 +178,30 @@ TEST_CASE("camera_depth: a rendered plane's depth map is the analytic one, +inf 
     CHECK(worst < 1e-4);
 }
 
+TEST_CASE("encode_png16, depth_to_png16: 16-bit values stb_image reads back; depth in units of 1/scale") {
+    // Every 16-bit value once, at a width that makes rows differ (the Up filter's bytes borrow).
+    std::vector<std::uint16_t> values(65536);
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = std::uint16_t(i * 40503u);  // a permutation
+    std::ostringstream out;
+    raster::encode_png16(out, BufferView<std::uint16_t>{values, 256, 256, 1});
+    const std::string bytes = out.str();
+    int w = 0, h = 0, channels = 0;
+    stbi_us* png = stbi_load_16_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h,
+                                            &channels, 0);
+    REQUIRE(png != nullptr);
+    CHECK((w == 256 && h == 256 && channels == 1));
+    CHECK(std::vector<std::uint16_t>(png, png + values.size()) == values);
+    stbi_image_free(png);
+    std::ostringstream refused;
+    CHECK_THROWS_WITH_AS(raster::encode_png16(refused, BufferView<std::uint16_t>{values, 256, 128, 2}),
+                         doctest::Contains("expected one channel"), raster::Error);
+
+    const std::vector<float> depth = {0.0004f, 0.0006f, 1.2344f, 65.535f, 65.536f, inf, -1.0f};
+    CHECK(raster::depth_to_png16(depth, 1000.0f) == std::vector<std::uint16_t>{0, 1, 1234, 65535, 0, 0, 0});
+    CHECK_THROWS_AS(raster::depth_to_png16(depth, 0.0f), raster::Error);
+    CHECK_THROWS_AS(raster::depth_to_png16(depth, inf), raster::Error);
+}
+
 TEST_CASE("write_depth, write_camera_json: whole files at the path, in the format the name says") {
     Folder folder;
     const std::vector<float> depth = {1.0f, 2.5f, inf, 4.0f, 5.0f, 6.0f};
@@ -186,12 +211,19 @@ TEST_CASE("write_depth, write_camera_json: whole files at the path, in the forma
     CHECK(bytes == npy_bytes(depth, 3, 2, 1));
     raster::write_depth(folder.path / "d.EXR", BufferView<float>{depth, 3, 2, 1});
     CHECK(fs::file_size(folder.path / "d.EXR") > 0);
-    CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "d.png", BufferView<float>{depth, 3, 2, 1}),
-                         doctest::Contains("cannot write depth: expected a name ending in .npy or .exr"),
+    CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "d.tif", BufferView<float>{depth, 3, 2, 1}),
+                         doctest::Contains("cannot write depth: expected a name ending in .npy, .exr or .png"),
                          raster::Error);
+    raster::write_depth(folder.path / "d.png", BufferView<float>{depth, 3, 2, 1}, 100.0f);
+    int w = 0, h = 0, channels = 0;
+    stbi_us* png = stbi_load_16((folder.path / "d.png").c_str(), &w, &h, &channels, 0);
+    REQUIRE(png != nullptr);
+    CHECK((w == 3 && h == 2 && channels == 1));
+    CHECK(std::vector<std::uint16_t>(png, png + 6) == std::vector<std::uint16_t>{100, 250, 0, 400, 500, 600});
+    stbi_image_free(png);
     CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "n.npy", BufferView<float>{depth, 1, 2, 3}),
                          doctest::Contains("expected one channel, got 3"), raster::Error);
-    CHECK_FALSE(fs::exists(folder.path / "d.png"));
+    CHECK_FALSE(fs::exists(folder.path / "d.tif"));
     CHECK_THROWS_WITH_AS(raster::write_depth(folder.path / "missing/d.npy", BufferView<float>{depth, 3, 2, 1}),
                          doctest::Contains("cannot write depth"), raster::Error);
     const raster::Camera camera{.eye = {0, 0, 3}, .target = {0, 0, 0}};

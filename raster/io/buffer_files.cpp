@@ -43,18 +43,37 @@ std::optional<DepthFile> depth_file_kind(const std::filesystem::path& file) {
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext == ".npy") return DepthFile::npy;
     if (ext == ".exr") return DepthFile::exr;
+    if (ext == ".png") return DepthFile::png;
     return std::nullopt;
 }
 
-void write_depth(const std::filesystem::path& file, BufferView<float> depth) {
+std::vector<std::uint16_t> depth_to_png16(std::span<const float> depth, float scale) {
+    if (!(scale > 0.0f) || !std::isfinite(scale))
+        throw Error("depth_to_png16: the scale is " + std::to_string(scale) + ", expected a finite number > 0");
+    std::vector<std::uint16_t> out(depth.size());
+    std::transform(depth.begin(), depth.end(), out.begin(), [scale](float z) {
+        const double v = std::round(double(z) * double(scale));  // inf stays inf, and is refused below
+        return v >= 1.0 && v <= 65535.0 ? std::uint16_t(v) : std::uint16_t(0);
+    });
+    return out;
+}
+
+void write_depth(const std::filesystem::path& file, BufferView<float> depth, float png_scale) {
     const auto kind = depth_file_kind(file);
-    if (!kind) throw Error(file.string() + ": cannot write depth: expected a name ending in .npy or .exr");
+    if (!kind) throw Error(file.string() + ": cannot write depth: expected a name ending in .npy, .exr or .png");
     if (depth.channels != 1)
         throw Error(file.string() + ": cannot write depth: expected one channel, got " +
                     std::to_string(depth.channels));
     std::ostringstream bytes;
-    if (*kind == DepthFile::npy) encode_npy(bytes, depth);
-    else encode_exr(bytes, depth, {"Z"});
+    switch (*kind) {
+        case DepthFile::npy: encode_npy(bytes, depth); break;
+        case DepthFile::exr: encode_exr(bytes, depth, {"Z"}); break;
+        case DepthFile::png: {
+            const std::vector<std::uint16_t> png = depth_to_png16(depth.values, png_scale);
+            encode_png16(bytes, {png, depth.width, depth.height, 1});
+            break;
+        }
+    }
     write_bytes(file, "depth", std::move(bytes).str());
 }
 

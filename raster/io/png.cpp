@@ -31,9 +31,11 @@
 
 #include <libdeflate.h>
 
+#include "io/buffer_shape.hpp"
 #include "io/checksum.hpp"
 #include "io/deflate.hpp"
 #include "io/output_file.hpp"
+#include "raster/buffer_io.hpp"
 #include "raster/error.hpp"
 #include "raster/framebuffer.hpp"
 
@@ -280,23 +282,62 @@ bool write_image_data_small(PngStream& out, const Image& image) try {
 // explain.
 enum class Encoded { ok, write_failed, out_of_memory };
 
-Encoded encode(const Framebuffer& framebuffer, const PngOptions& options, const Write& write) {
-    PngStream out(write);
+// The signature and IHDR: width, height, bit depth, color type, deflate,
+// adaptive filtering, no interlace.
+void write_header(PngStream& out, int width, int height, unsigned char bit_depth, unsigned char color_type) {
     static constexpr unsigned char signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     out.bytes(signature, sizeof signature);
-    // Width, height, bit depth 8, color type 2 (RGB) or 6 (RGBA), deflate,
-    // adaptive filtering, no interlace.
-    const Image image(framebuffer);
-    unsigned char header[13] = {0, 0, 0, 0, 0, 0, 0, 0, 8, static_cast<unsigned char>(image.channels == 3 ? 2 : 6),
-                                0, 0, 0};
-    std::memcpy(header, PngStream::big_endian(std::uint32_t(framebuffer.width())).data(), 4);
-    std::memcpy(header + 4, PngStream::big_endian(std::uint32_t(framebuffer.height())).data(), 4);
+    unsigned char header[13] = {0, 0, 0, 0, 0, 0, 0, 0, bit_depth, color_type, 0, 0, 0};
+    std::memcpy(header, PngStream::big_endian(std::uint32_t(width)).data(), 4);
+    std::memcpy(header + 4, PngStream::big_endian(std::uint32_t(height)).data(), 4);
     out.chunk("IHDR", header, sizeof header);
+}
+
+Encoded encode(const Framebuffer& framebuffer, const PngOptions& options, const Write& write) {
+    PngStream out(write);
+    // Bit depth 8, color type 2 (RGB) or 6 (RGBA).
+    const Image image(framebuffer);
+    write_header(out, framebuffer.width(), framebuffer.height(), 8, image.channels == 3 ? 2 : 6);
     const bool encoded =
         options.mode == PngMode::small ? write_image_data_small(out, image) : write_image_data(out, image);
     out.chunk("IEND", nullptr, 0);
     if (!out.ok()) return Encoded::write_failed;
     return encoded ? Encoded::ok : Encoded::out_of_memory;
+}
+
+// The level of 16-bit buffers: depth maps and id images are smooth or
+// piecewise constant, and compress well without PngMode::small's cost.
+constexpr int gray16_level = 6;
+
+// A 16-bit grayscale PNG (color type 0), each row Up-filtered (bytewise,
+// as the format filters any bit depth) and compressed by libdeflate whole.
+Encoded encode_gray16(BufferView<std::uint16_t> buffer, const Write& write) try {
+    PngStream out(write);
+    write_header(out, buffer.width, buffer.height, 16, 0);
+    const std::size_t row_bytes = 1 + 2 * std::size_t(buffer.width);
+    std::vector<unsigned char> rows(row_bytes * std::size_t(buffer.height));
+    for (int y = 0; y < buffer.height; ++y) {
+        unsigned char* row = rows.data() + std::size_t(y) * row_bytes;
+        row[0] = 2;  // Up
+        const std::uint16_t* line = buffer.values.data() + std::size_t(y) * std::size_t(buffer.width);
+        for (int x = 0; x < buffer.width; ++x) {
+            const std::uint16_t v = line[x], above = y > 0 ? line[x - buffer.width] : 0;
+            row[1 + 2 * x] = static_cast<unsigned char>((v >> 8) - (above >> 8));
+            row[2 + 2 * x] = static_cast<unsigned char>(v - above);
+        }
+    }
+    const std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> compressor(
+        libdeflate_alloc_compressor(gray16_level), libdeflate_free_compressor);
+    if (!compressor) return Encoded::out_of_memory;
+    std::vector<unsigned char> stream(libdeflate_zlib_compress_bound(compressor.get(), rows.size()));
+    const std::size_t length =
+        libdeflate_zlib_compress(compressor.get(), rows.data(), rows.size(), stream.data(), stream.size());
+    for (std::size_t at = 0; at < length; at += piece_bytes)
+        out.chunk("IDAT", stream.data() + at, std::min(piece_bytes, length - at));
+    out.chunk("IEND", nullptr, 0);
+    return out.ok() ? Encoded::ok : Encoded::write_failed;
+} catch (const std::bad_alloc&) {
+    return Encoded::out_of_memory;
 }
 
 // encode_png into `write`; `write_failure` says why a write failed.
@@ -354,6 +395,17 @@ void encode_png(const Framebuffer& framebuffer, std::ostream& out, const PngOpti
             }
         },
         "the output stream failed");
+}
+
+void encode_png16(std::ostream& out, BufferView<std::uint16_t> buffer) {
+    io::checked_size(buffer, "encode_png16");
+    if (buffer.channels != 1) throw Error("encode_png16: expected one channel, got " + std::to_string(buffer.channels));
+    const Encoded result = encode_gray16(buffer, [&](const void* data, std::size_t size) {
+        out.write(static_cast<const char*>(data), std::streamsize(size));
+        return bool(out);
+    });
+    if (result == Encoded::write_failed) throw Error("encode_png16: the output stream failed");
+    if (result == Encoded::out_of_memory) throw Error("encode_png16: out of memory while encoding");
 }
 
 }  // namespace raster

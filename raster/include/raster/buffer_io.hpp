@@ -43,6 +43,11 @@ RASTER_API void encode_npy(std::ostream& out, BufferView<float> buffer);
 RASTER_API void encode_npy(std::ostream& out, BufferView<std::uint32_t> buffer);
 RASTER_API void encode_npy(std::ostream& out, BufferView<std::uint16_t> buffer);
 
+// A 16-bit grayscale PNG of a one-channel buffer (docs/outputs.md): the
+// values as they are, rows Up-filtered, deflated by libdeflate (level 6).
+// Throws raster::Error as encode_npy does, or for more than one channel.
+RASTER_API void encode_png16(std::ostream& out, BufferView<std::uint16_t> buffer);
+
 // OpenEXR 2 (single part, scan lines, ZIP compression of 16 lines a block,
 // 32-bit float channels, lossless), written by tinyexr. `channel_names`
 // names the buffer's channels in their order in the pixel (e.g. {"Z"} for
@@ -73,17 +78,24 @@ RASTER_API std::string camera_json(const Camera& camera, int width, int height);
 RASTER_API std::vector<float> camera_depth(const Framebuffer& framebuffer, const Camera& camera);
 
 // The formats write_depth writes, by a file name's extension
-// (case-insensitive): .npy (float32) or .exr (one float channel "Z").
-enum class DepthFile : std::uint8_t { npy, exr };
+// (case-insensitive): .npy (float32), .exr (one float channel "Z") or .png
+// (16 bits, depth_to_png16).
+enum class DepthFile : std::uint8_t { npy, exr, png };
 RASTER_API std::optional<DepthFile> depth_file_kind(const std::filesystem::path& file);
 
+// Depth as a 16-bit PNG stores it, as depth cameras do: round(Z * scale)
+// (scale 1000: millimeters of a world in meters, 65.535 m at most), 0 where
+// Z is +inf or rounds outside 1 to 65535. Throws raster::Error for a scale
+// that is not finite and > 0.
+RASTER_API std::vector<std::uint16_t> depth_to_png16(std::span<const float> depth, float scale);
+
 // Writes a one-channel depth buffer to `file` in the format its extension
-// names, and camera_json to a file, both as write_png writes (image_io.hpp):
-// whole or not at all, never destroying what is at the path. Throw
-// raster::Error "FILE: cannot write depth: REASON" (or "camera JSON") for an
-// extension depth_file_kind does not know, a buffer that is not one channel,
-// or a failed write.
-RASTER_API void write_depth(const std::filesystem::path& file, BufferView<float> depth);
+// names (a PNG with depth_to_png16(png_scale)), and camera_json to a file,
+// both as write_png writes (image_io.hpp): whole or not at all, never
+// destroying what is at the path. Throw raster::Error "FILE: cannot write
+// depth: REASON" (or "camera JSON") for an extension depth_file_kind does
+// not know, a buffer that is not one channel, or a failed write.
+RASTER_API void write_depth(const std::filesystem::path& file, BufferView<float> depth, float png_scale = 1000.0f);
 RASTER_API void write_camera_json(const std::filesystem::path& file, const Camera& camera, int width, int height);
 
 }  // namespace raster
