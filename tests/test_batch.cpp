@@ -4,8 +4,10 @@
 #include <doctest/doctest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <string>
@@ -14,6 +16,7 @@
 #include <stb/stb_image.h>
 
 #include "raster/batch.hpp"
+#include "raster/buffer_io.hpp"
 #include "raster/scene.hpp"
 #include "raster/view.hpp"
 #include "temporary_folder.hpp"
@@ -122,7 +125,8 @@ TEST_SUITE("batch") {
         const std::string prefix = jobs.string() + ":";
         CHECK(error_of(5).find(prefix + "5: ") == 0);
         CHECK(error_of(5).find("missing.json: open: cannot read file") != std::string::npos);
-        CHECK(error_of(6).find("is already the output of line 1") != std::string::npos);
+        CHECK(error_of(6).find("output: ") != std::string::npos);
+        CHECK(error_of(6).find("is already an output of line 1") != std::string::npos);
         CHECK(error_of(7).find("unknown key \"colour\"") != std::string::npos);
         CHECK(error_of(8).find("camera.eye") != std::string::npos);
         CHECK(error_of(9).find("inside the output folder") != std::string::npos);
@@ -174,6 +178,41 @@ TEST_SUITE("batch") {
         CHECK(error_of(5).find("azimuth: only with view") != std::string::npos);
         CHECK(error_of(6).find("elevation: expected -90 to 90 degrees") != std::string::npos);
         CHECK(error_of(7).find("missing.obj: open: cannot read file") != std::string::npos);
+    }
+
+    TEST_CASE("depth jobs write the camera_depth map beside the image; its name is checked and unique") {
+        TemporaryFolder folder;
+        const std::string flat = scene_path("flat_cube.json");
+        const fs::path jobs =
+            write_jobs(folder.path, {
+                                        R"({"scene": ")" + flat + R"(", "output": "a.png", "depth": "d/a.npy"})",
+                                        R"({"scene": ")" + flat + R"(", "output": "b.png", "depth": "a.png"})",
+                                        R"({"scene": ")" + flat + R"(", "output": "c.png", "depth": "c.jpg"})",
+                                        R"({"scene": ")" + flat + R"(", "output": "e.png", "depth": "../e.npy"})",
+                                    });
+        const fs::path out = folder.path / "out";
+        const Run result = run(options_for(jobs, out));
+        CHECK(result.summary.done == 1);
+        CHECK(result.summary.failed == 3);
+        CHECK(result.reports.at(2).error.find("depth: ") != std::string::npos);
+        CHECK(result.reports.at(2).error.find("is already an output of line 1") != std::string::npos);
+        CHECK(result.reports.at(3).error.find("depth: expected a relative .npy, .exr or .png path") !=
+              std::string::npos);
+        CHECK(result.reports.at(4).error.find("inside the output folder") != std::string::npos);
+        // The map is camera_depth of the scene drawn alone, as a .npy (128-byte header, float32).
+        const raster::Scene scene = raster::load_scene(flat);
+        raster::Renderer renderer(scene.image.width, scene.image.height, {.threads = 1});
+        raster::draw_scene(renderer, scene);
+        const std::vector<float> depth = raster::camera_depth(renderer.framebuffer(), scene.camera);
+        std::ifstream in(out / "d/a.npy", std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        REQUIRE(bytes.size() == 128 + depth.size() * 4);
+        CHECK(std::memcmp(bytes.data() + 128, depth.data(), depth.size() * 4) == 0);
+        // A rerun skips the job; without its depth map it draws again.
+        CHECK(run(options_for(jobs, out)).summary.skipped == 1);
+        fs::remove(out / "d/a.npy");
+        CHECK(run(options_for(jobs, out)).summary.done == 1);
+        CHECK(fs::exists(out / "d/a.npy"));
     }
 
     TEST_CASE("shards partition the jobs: job i belongs to rank i mod W") {

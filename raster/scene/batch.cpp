@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "raster/buffer_io.hpp"
+#include "raster/framebuffer.hpp"
 #include "raster/image_io.hpp"
 #include "raster/scene.hpp"
 #include "raster/view.hpp"
@@ -167,7 +169,7 @@ BatchSummary run_batch(const BatchOptions& options, const BatchProgress& progres
         report.output = job.output;
         try {
             if (!job.error.empty()) throw Error(job.error);
-            if (!options.force && fs::exists(job.output)) {
+            if (!options.force && fs::exists(job.output) && (job.depth.empty() || fs::exists(job.depth))) {
                 report.status = JobStatus::skipped;
             } else {
                 const bool view = !job.view.empty();
@@ -177,10 +179,17 @@ BatchSummary run_batch(const BatchOptions& options, const BatchProgress& progres
                     renderer.reset();  // free the old one's memory before the new one takes its own
                     renderer.emplace(scene.image.width, scene.image.height, options.renderer);
                 }
-                // The PNG is color only: the frame need not write depth back.
-                draw_scene(*renderer, scene, /*keep_depth=*/false);
+                // Only a depth map needs the frame's depth written back.
+                const bool keep_depth = !job.depth.empty();
+                draw_scene(*renderer, scene, keep_depth);
+                const Framebuffer& framebuffer = renderer->framebuffer();
                 fs::create_directories(job.output.parent_path());
-                write_png(renderer->framebuffer(), job.output);
+                write_png(framebuffer, job.output);
+                if (keep_depth) {
+                    fs::create_directories(job.depth.parent_path());
+                    write_depth(job.depth, {camera_depth(framebuffer, scene.camera), framebuffer.width(),
+                                            framebuffer.height(), 1});
+                }
             }
         } catch (const std::exception& e) {
             report.status = JobStatus::failed;

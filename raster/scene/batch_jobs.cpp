@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "raster/buffer_io.hpp"
 #include "raster/limits.hpp"
 
 namespace raster::scene {
@@ -75,15 +76,19 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
                 return fail(key + ": expected " + (elevation ? "-90 to 90" : "-360 to 360") + " degrees, got " +
                             describe(member));
             (elevation ? job.elevation_deg : job.azimuth_deg) = float(member.get<double>());
-        } else if (key == "output") {
-            if (!member.is_string()) return fail("output: expected a relative .png path, got " + describe(member));
+        } else if (key == "output" || key == "depth") {
+            // The color image is a PNG; a depth map any format write_depth knows by its name.
+            const bool depth = key == "depth";
+            const char* const expected = depth ? "a relative .npy, .exr or .png path" : "a relative .png path";
+            if (!member.is_string()) return fail(key + ": expected " + expected + ", got " + describe(member));
             const fs::path output = member.get<std::string>();
-            if (output.empty() || output.is_absolute() || output.extension() != ".png")
-                return fail("output: expected a relative .png path, got " + describe(member));
+            if (output.empty() || output.is_absolute() ||
+                !(depth ? depth_file_kind(output).has_value() : output.extension() == ".png"))
+                return fail(key + ": expected " + expected + ", got " + describe(member));
             for (const fs::path& part : output)
                 if (part == "..")
-                    return fail("output: expected a path inside the output folder, got " + describe(member));
-            job.output = (out / output).lexically_normal();
+                    return fail(key + ": expected a path inside the output folder, got " + describe(member));
+            (depth ? job.depth : job.output) = (out / output).lexically_normal();
         } else if (key == "size") {
             const bool ok = member.is_array() && member.size() == 2 && member[0].is_number_integer() &&
                             member[1].is_number_integer() && member[0] >= 1 && member[1] >= 1 &&
@@ -98,11 +103,11 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
         } else if (key == "samples") {
             if (member != 1)
                 return fail("samples: expected 1 (this build has no multisampling), got " + describe(member));
-        } else if (key == "depth" || key == "normal" || key == "object_id") {
+        } else if (key == "normal" || key == "object_id") {
             return fail(key + ": not available in this build (docs/batch.md)");
         } else {
             return fail("unknown key \"" + key +
-                        "\" (expected scene or view, output, size, samples, camera, azimuth, elevation)");
+                        "\" (expected scene or view, output, depth, size, samples, camera, azimuth, elevation)");
         }
     }
     if (job.scene.empty() == job.view.empty())
@@ -136,11 +141,13 @@ std::vector<Job> parse_jobs(std::string_view text, const fs::path& folder, const
         } catch (const BadLine& e) {
             job.error = e.message;
         }
-        if (job.error.empty()) {
-            const auto [it, first] = first_line_of_output.emplace(job.output, line);
+        // Every file a job writes is written by it alone.
+        for (const auto& [key, path] : {std::pair{"output", &job.output}, {"depth", &job.depth}}) {
+            if (!job.error.empty() || path->empty()) continue;
+            const auto [it, first] = first_line_of_output.emplace(*path, line);
             if (!first)
-                job.error =
-                    "output: " + job.output.string() + " is already the output of line " + std::to_string(it->second);
+                job.error = std::string(key) + ": " + path->string() + " is already an output of line " +
+                            std::to_string(it->second);
         }
         jobs.push_back(std::move(job));
     }

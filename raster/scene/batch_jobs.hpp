@@ -28,6 +28,7 @@ struct Job {
     std::filesystem::path view;                        // a model file instead of a scene (raster/view.hpp), resolved
     std::optional<float> azimuth_deg, elevation_deg;   // a view's camera (ViewOptions)
     std::filesystem::path output;                      // inside the output folder, resolved
+    std::filesystem::path depth;                       // the depth map's, likewise; empty: none
     nlohmann::json camera = nlohmann::json::object();  // the job's camera keys
     std::optional<std::pair<int, int>> size;
 };
