@@ -91,6 +91,9 @@ endif()
 # tinyexr's header holds its implementation, compiled into raster/io/exr.cpp.
 find_path(TINYEXR_INCLUDE_DIR tinyexr.h REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+# tinygltf (Debian 2.7.0) likewise: its implementation is compiled into
+# raster/scene/tinygltf.cpp, with our own image decoding and file access.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 
 add_subdirectory(math)
 add_subdirectory(args)

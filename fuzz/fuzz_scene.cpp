@@ -20,8 +20,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (scene.image.width < 1 || scene.image.width > raster::max_image_side || scene.image.height < 1 ||
             scene.image.height > raster::max_image_side || scene.objects.empty())
             std::abort();
-        for (const raster::SceneObject& object : scene.objects)
-            if (!object.mesh || object.mesh->indices.size() % 3 != 0) std::abort();
+        for (const raster::SceneObject& object : scene.objects) {
+            if (object.parts.empty()) std::abort();
+            for (const raster::ModelPart& part : object.parts)
+                if (!part.mesh || part.mesh->indices.size() % 3 != 0) std::abort();
+        }
     } catch (const raster::InputError&) {}
     return 0;
 }

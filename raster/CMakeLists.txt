@@ -57,6 +57,10 @@ raster_layer(raster_scene
   scene/ply.cpp
   scene/stl.cpp
   scene/mesh_file.cpp
+  scene/model.cpp
+  scene/texture.cpp
+  scene/gltf.cpp
+  scene/tinygltf.cpp
   scene/primitives.cpp
   scene/draw_scene.cpp
   scene/batch.cpp
@@ -65,6 +69,7 @@ raster_layer(raster_scene
   scene/lights.cpp
 )
 target_link_libraries(raster_scene PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(raster_scene SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}/..)
 
 raster_layer(raster_image
   io/checksum.cpp

@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "input_error.hpp"
 #include "raster/mesh_io.hpp"
+#include "raster/renderer.hpp"
 #include "raster/scene.hpp"
 #include "temporary_folder.hpp"
 
@@ -90,17 +92,6 @@ std::string square_binary_stl() {
         put(stl, std::uint16_t(0));
     }
     return stl;
-}
-
-// `read` throws an InputError of `file`, at a place starting with `place`,
-// whose message contains `expected`.
-template <class Read>
-void check_input_error(Read&& read, const std::string& file, const std::string& place, const std::string& expected) {
-    const auto error = input_error(std::forward<Read>(read));
-    REQUIRE_MESSAGE(error.has_value(), "no InputError; expected one at " << place);
-    CHECK(error->file() == file);
-    CHECK_MESSAGE(error->place().rfind(place, 0) == 0, std::string(error->what()));
-    CHECK_MESSAGE(error->message().find(expected) != std::string::npos, std::string(error->what()));
 }
 
 void check_square_stl(const Mesh& mesh) {
@@ -230,15 +221,60 @@ TEST_SUITE("mesh files") {
         const auto with_format = [&](const char* format) { return scene_text(format, bare); };
         const raster::Scene loaded = raster::parse_scene(with_format("2"), folder.path / "scene.json");
         REQUIRE(loaded.objects.size() == 2);
-        CHECK(loaded.objects[0].mesh->colors.size() == 4);
-        CHECK(loaded.objects[0].material.diffuse == raster::Material{}.diffuse);
-        CHECK(loaded.objects[1].material.diffuse == glm::vec3(1, 0, 0));
-        CHECK(loaded.objects[1].mesh->triangle_count() == 2);
+        CHECK(loaded.objects[0].parts[0].mesh->colors.size() == 4);
+        CHECK(loaded.objects[0].parts[0].material.shading.diffuse == raster::Material{}.diffuse);
+        CHECK(loaded.objects[1].parts[0].material.shading.diffuse == glm::vec3(1, 0, 0));
+        CHECK(loaded.objects[1].parts[0].mesh->triangle_count() == 2);
         check_input_error([&] { raster::parse_scene(with_format("1"), folder.path / "scene.json"); },
                           (folder.path / "scene.json").string(), "objects[0].material", "missing");
         const std::string format1 = scene_text("1", R"({"mesh": "square.PLY", "material": "red"})");
         check_input_error([&] { raster::parse_scene(format1, folder.path / "scene.json"); },
                           (folder.path / "scene.json").string(), "objects[0].mesh",
-                          "expected \"format\": 2 for a PLY or STL mesh file");
+                          "expected \"format\": 2 for a PLY, STL or glTF mesh file");
+    }
+
+    TEST_CASE("a scene object draws each part with its own material and transform") {
+        // Two unlit squares side by side, red and green by emission: one
+        // object, one draw per part.
+        raster::Scene scene;
+        scene.image = {16, 8, glm::vec3(0.0f)};
+        scene.camera = {.eye = {0, 0, 4}, .target = {0, 0, 0}, .fov_y_deg = 40};
+        const auto square = std::make_shared<const Mesh>(raster::make_plane(1.5f, 1));
+        const glm::mat4 face_camera = glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);  // +Y to +Z
+        raster::SurfaceMaterial red, green;
+        red.shading = {.ambient = {}, .diffuse = {}, .emission = {1, 0, 0}};
+        green.shading = {.ambient = {}, .diffuse = {}, .emission = {0, 1, 0}};
+        glm::mat4 left = face_camera, right = face_camera;
+        left[3] = {-0.8f, 0, 0, 1};
+        right[3] = {0.8f, 0, 0, 1};
+        scene.objects.push_back({{{square, red, left}, {square, green, right}}, "", glm::mat4(1.0f)});
+        raster::Renderer renderer(16, 8);
+        raster::draw_scene(renderer, scene);
+        CHECK(renderer.stats().triangles_in == 4);
+        CHECK(renderer.framebuffer().pixel(4, 4) == 0xff0000ffu);
+        CHECK(renderer.framebuffer().pixel(11, 4) == 0xff00ff00u);
+
+        scene.objects[0].parts[1].mesh = nullptr;
+        raster::Renderer again(16, 8);
+        CHECK_THROWS_WITH_AS(raster::draw_scene(again, scene), "draw_scene: objects[0].parts[1] has no mesh",
+                             raster::Error);
+    }
+
+    TEST_CASE("merge_parts applies each part's transform to positions and normals") {
+        raster::Model model;
+        const auto square = std::make_shared<const Mesh>(raster::make_plane(2.0f, 1));
+        glm::mat4 moved(1.0f);
+        moved[3] = {10, 0, 0, 1};
+        const glm::mat4 upside_down = glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);
+        model.parts.push_back({square, {}, moved});
+        model.parts.push_back({square, {}, upside_down});
+        const Mesh merged = raster::merge_parts(model);
+        REQUIRE(merged.positions.size() == 8);
+        CHECK(merged.triangle_count() == 4);
+        CHECK(model.triangle_count() == 4);
+        CHECK(merged.positions[0] == square->positions[0] + glm::vec3(10, 0, 0));
+        CHECK(merged.normals[0] == glm::vec3(0, 1, 0));
+        CHECK(merged.normals[4] == glm::vec3(0, -1, 0));
+        CHECK(merged.indices[6] == square->indices[0] + 4);
     }
 }

@@ -204,8 +204,8 @@ TEST_CASE("scene: every field") {
 
     REQUIRE(scene.objects.size() == 5);
     CHECK(scene.objects[0].material_name == "metal");
-    CHECK(scene.objects[0].material.shininess == 0.0f);
-    CHECK(scene.objects[1].material.emission == glm::vec3(0.1f, 0, 0));
+    CHECK(scene.objects[0].parts[0].material.shading.shininess == 0.0f);
+    CHECK(scene.objects[1].parts[0].material.shading.emission == glm::vec3(0.1f, 0, 0));
     // Scale, then rotate 90 degrees about +Z (the axis is normalized), then
     // translate: (1, 0, 0) -> (2, 0, 0) -> (0, 2, 0) -> (1, 4, 3).
     const glm::mat4& model = scene.objects[0].model;
@@ -216,13 +216,13 @@ TEST_CASE("scene: every field") {
     CHECK(glm::determinant(scene.objects[3].model) == -1.0f);
 
     const raster::Mesh sphere = raster::make_sphere(1, 4, 6);
-    CHECK(scene.objects[0].mesh->positions == sphere.positions);
-    CHECK(scene.objects[0].mesh->indices == sphere.indices);
-    CHECK(scene.objects[1].mesh->positions == raster::make_plane(10, 3).positions);
-    CHECK(scene.objects[2].mesh->positions == raster::make_cube(2).positions);
-    CHECK(scene.objects[3].mesh->normals == raster::make_torus(2, 0.5f, 5, 4).normals);
-    CHECK(scene.objects[4].mesh->positions.size() == 4);
-    CHECK(scene.objects[4].mesh->triangle_count() == 2);
+    CHECK(scene.objects[0].parts[0].mesh->positions == sphere.positions);
+    CHECK(scene.objects[0].parts[0].mesh->indices == sphere.indices);
+    CHECK(scene.objects[1].parts[0].mesh->positions == raster::make_plane(10, 3).positions);
+    CHECK(scene.objects[2].parts[0].mesh->positions == raster::make_cube(2).positions);
+    CHECK(scene.objects[3].parts[0].mesh->normals == raster::make_torus(2, 0.5f, 5, 4).normals);
+    CHECK(scene.objects[4].parts[0].mesh->positions.size() == 4);
+    CHECK(scene.objects[4].parts[0].mesh->triangle_count() == 2);
 }
 
 TEST_CASE("scene: format 2 reads every version 1 field with its version 1 meaning") {
@@ -255,18 +255,18 @@ TEST_CASE("scene: OBJ paths are relative to the scene's folder, and each file is
     document["objects"].push_back({{"mesh", {{"cube", {{"size", 1}}}}}, {"material", "clay"}});
     const Scene scene = parse(document);
     REQUIRE(scene.objects.size() == 6);
-    CHECK(scene.objects[0].mesh->positions.size() == 4);
-    for (int i = 1; i < 4; ++i) CHECK(scene.objects[std::size_t(i)].mesh == scene.objects[0].mesh);
-    CHECK(scene.objects[4].mesh != scene.objects[5].mesh);
+    CHECK(scene.objects[0].parts[0].mesh->positions.size() == 4);
+    for (int i = 1; i < 4; ++i) CHECK(scene.objects[std::size_t(i)].parts[0].mesh == scene.objects[0].parts[0].mesh);
+    CHECK(scene.objects[4].parts[0].mesh != scene.objects[5].parts[0].mesh);
 }
 
 TEST_CASE("scene: load_scene reads a file") {
     const Scene scene = raster::load_scene(data + "/scene_basic.json");
     CHECK(scene.image.width == 64);
     REQUIRE(scene.objects.size() == 2);
-    CHECK(scene.objects[0].mesh->triangle_count() == 2);
-    CHECK(scene.objects[0].material.diffuse == glm::vec3(0.8f, 0.5f, 0.4f));
-    CHECK(scene.objects[1].mesh->triangle_count() == 12);
+    CHECK(scene.objects[0].parts[0].mesh->triangle_count() == 2);
+    CHECK(scene.objects[0].parts[0].material.shading.diffuse == glm::vec3(0.8f, 0.5f, 0.4f));
+    CHECK(scene.objects[1].parts[0].mesh->triangle_count() == 12);
     CHECK(glm::vec3(scene.objects[1].model[3]) == glm::vec3(2, 0, 0));
 
     const auto missing = input_error([] { raster::load_scene(data + "/no_such_scene.json"); });

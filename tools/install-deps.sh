@@ -8,8 +8,9 @@ set -euo pipefail
 # writer's CRC-32 and Adler-32 and its small mode. python3-numpy: the .npy
 # tests read our files back with numpy.load; openexr: its exrmaketiled decodes our
 # OpenEXR files through OpenEXR itself (both tests skip without them).
+# libtinygltf-dev: the glTF 2.0 reader (raster/scene/gltf.cpp).
 packages=(cmake ninja-build g++ pkgconf libglm-dev libstb-dev libbenchmark-dev doctest-dev nlohmann-json3-dev
-  zlib1g-dev libdeflate-dev libtinyexr-dev python3-numpy openexr clang libclang-rt-14-dev clang-format)
+  zlib1g-dev libdeflate-dev libtinyexr-dev libtinygltf-dev python3-numpy openexr clang libclang-rt-14-dev clang-format)
 # The Python package (python/, built by the python preset) and its pytest suite;
 # pip and setuptools for `pip install --no-build-isolation ./python`; Dask
 # distributed for examples/dask_render.py and its test.

@@ -280,18 +280,21 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
     const bool flat = scene.render.shading == Shading::flat;
     std::map<const Mesh*, const GpuMesh*> shared;  // indexed uploads, one per distinct mesh
     for (const SceneObject& object : scene.objects) {
-        const Mesh& mesh = *object.mesh;
-        const GpuMesh* gpu = nullptr;
-        if (flat || mesh.normals.empty()) {
-            gpu = r.deindexed_mesh(mesh, object.model, flat);
-        } else {
-            const GpuMesh*& slot = shared[&mesh];
-            if (!slot) slot = r.indexed_mesh(mesh);
-            gpu = slot;
+        for (const ModelPart& part : object.parts) {
+            const Mesh& mesh = *part.mesh;
+            const glm::mat4 model = object.model * part.transform;
+            const GpuMesh* gpu = nullptr;
+            if (flat || mesh.normals.empty()) {
+                gpu = r.deindexed_mesh(mesh, model, flat);
+            } else {
+                const GpuMesh*& slot = shared[&mesh];
+                if (!slot) slot = r.indexed_mesh(mesh);
+                gpu = slot;
+            }
+            const glm::mat3 normal_matrix =
+                gpu->world_normals ? glm::mat3(1.0f) : glm::transpose(glm::inverse(glm::mat3(model)));
+            r.items.push_back({gpu, model, normal_matrix, part.material.shading});
         }
-        const glm::mat3 normal_matrix =
-            gpu->world_normals ? glm::mat3(1.0f) : glm::transpose(glm::inverse(glm::mat3(object.model)));
-        r.items.push_back({gpu, object.model, normal_matrix, object.material});
     }
 
     glViewport(0, 0, r.width, r.height);

@@ -207,8 +207,10 @@ PYBIND11_MODULE(_raster, m) {
             [](raster::Scene& s, const raster::Mesh& mesh, const std::string& material, const py::handle& model) {
                 const auto found = s.materials.find(material);
                 if (found == s.materials.end()) throw py::key_error("material: no material named '" + material + "'");
-                s.objects.push_back({std::make_shared<const raster::Mesh>(mesh), material, found->second,
-                                     model.is_none() ? glm::mat4(1.0f) : matrix_from_array(model)});
+                raster::ModelPart part{std::make_shared<const raster::Mesh>(mesh), {}, glm::mat4(1.0f)};
+                part.material.shading = found->second;
+                s.objects.push_back(
+                    {{std::move(part)}, material, model.is_none() ? glm::mat4(1.0f) : matrix_from_array(model)});
             },
             "Adds `mesh` with the scene's material of that name, placed by a 4x4 model matrix (row-major).",
             py::arg("mesh"), py::arg("material"), py::arg("model") = py::none());

@@ -1,4 +1,5 @@
-// Drawing a scene read by load_scene: one frame, every object in file order.
+// Drawing a scene read by load_scene: one frame, every object in file order,
+// one draw per part with its own material.
 #include <cstddef>
 #include <string>
 
@@ -13,9 +14,15 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
     renderer.begin_frame(setup);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];
-        // Only a Scene assembled by hand can lack a mesh; load_scene always sets one.
-        if (!object.mesh) throw Error("draw_scene: objects[" + std::to_string(i) + "] has no mesh");
-        renderer.draw(*object.mesh, object.material, object.model);
+        for (std::size_t p = 0; p < object.parts.size(); ++p) {
+            const ModelPart& part = object.parts[p];
+            // Only a Scene assembled by hand can lack a mesh; load_scene always sets one.
+            if (!part.mesh) {
+                throw Error("draw_scene: objects[" + std::to_string(i) + "].parts[" + std::to_string(p) +
+                            "] has no mesh");
+            }
+            renderer.draw(*part.mesh, part.material.shading, object.model * part.transform);
+        }
     }
     renderer.end_frame();
 }

@@ -3,11 +3,13 @@
 // and numbers of a binary format in either byte order with their offset.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -17,6 +19,7 @@
 #include <glm/vec3.hpp>
 
 #include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
 
 namespace raster::scene {
 
@@ -26,6 +29,20 @@ namespace raster::scene {
 inline glm::vec3 unit_or_up(const glm::dvec3& v) {
     const double length = glm::length(v);
     return length > 0.0 && std::isfinite(length) ? glm::vec3(v / length) : glm::vec3(0.0f, 1.0f, 0.0f);
+}
+
+// The sRGB transfer curve's inverse, for display values clamped to [0, 1].
+inline float srgb_to_linear(double encoded) {
+    const double c = std::clamp(encoded, 0.0, 1.0);
+    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+}
+
+// A model of one part with the default material (a PLY or STL file, a
+// primitive, an OBJ file read for its geometry only).
+inline Model one_part(Mesh mesh) {
+    Model model;
+    model.parts.push_back({std::make_shared<const Mesh>(std::move(mesh)), {}, glm::mat4(1.0f)});
+    return model;
 }
 
 // A word as a message shows it: quoted, cut at 40 characters.

@@ -277,6 +277,10 @@ Mesh load_obj(const std::filesystem::path& file, const LoadOptions& options) {
     return parse_obj(scene::read_text_file(file, max_bytes), file.string(), options);
 }
 
+Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options) {
+    return scene::one_part(load_obj(file, options));
+}
+
 void compute_vertex_normals(Mesh& mesh) {
     if (mesh.indices.size() % 3 != 0) throw Error("compute_vertex_normals: index count is not a multiple of 3");
     for (const std::uint32_t index : mesh.indices) {

@@ -97,10 +97,7 @@ struct VertexLayout {
 // 8-bit and other integer color channels are display values, sRGB-encoded,
 // as the scanners and tools that write PLY (MeshLab, Open3D) show them; float
 // channels in [0, 1] likewise. Mesh::colors is linear (docs/scene-format.md).
-float srgb_to_linear(double encoded) {
-    const double c = std::clamp(encoded, 0.0, 1.0);
-    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-}
+using scene::srgb_to_linear;
 
 double channel_scale(Type type) {
     switch (type) {

@@ -26,6 +26,7 @@
 
 #include "raster/error.hpp"
 #include "raster/mesh_io.hpp"
+#include "scene/mesh_reading.hpp"
 #include "raster/scene.hpp"
 #include "scene/text_file.hpp"
 
@@ -643,12 +644,18 @@ private:
                                         describe(*material));
             }
             object.material_name = it->first;
-            object.material = it->second;
         }
         if (const auto transform = member(node, "transform")) object.model = read_transform(*transform);
         const Node mesh = required(node, "mesh", "an OBJ file path or a primitive object");
-        object.mesh = read_mesh(mesh);
-        count_triangles(mesh, object.mesh->triangle_count());
+        const std::shared_ptr<const Model> model = read_mesh(mesh);
+        object.parts = model->parts;
+        // The scene's material overrides every material the file brings.
+        if (!object.material_name.empty()) {
+            SurfaceMaterial scene_material;
+            scene_material.shading = materials.at(object.material_name);
+            for (ModelPart& part : object.parts) part.material = scene_material;
+        }
+        count_triangles(mesh, model->triangle_count());
         return object;
     }
 
@@ -688,18 +695,18 @@ private:
         return transform.matrix();
     }
 
-    std::shared_ptr<const Mesh> read_mesh(const Node& node) {
+    std::shared_ptr<const Model> read_mesh(const Node& node) {
         if (node->is_string()) {
             const std::string& name = node->get_ref<const std::string&>();
             if (name.empty()) fail(node.path, "expected an OBJ file path or a primitive object, got \"\"");
             // Relative to the scene file's folder; one file is read once
             // however many objects use it.
             const std::filesystem::path path = (folder_ / name).lexically_normal();
-            if (mesh_file_kind(path) != MeshFileKind::obj) since(2, node, "a PLY or STL mesh file");
+            if (mesh_file_kind(path) != MeshFileKind::obj) since(2, node, "a PLY, STL or glTF mesh file");
             if (const auto it = meshes_.find(path); it != meshes_.end()) return it->second;
-            auto mesh = std::make_shared<const Mesh>(read_mesh_file(node, path));
-            meshes_.emplace(path, mesh);
-            return mesh;
+            auto model = std::make_shared<const Model>(read_mesh_file(node, path));
+            meshes_.emplace(path, model);
+            return model;
         }
         expect_object(node, "an OBJ file path or a primitive object");
         check_keys(node, {"sphere", "plane", "cube", "torus"}, "a primitive");
@@ -708,15 +715,17 @@ private:
                                 (node->empty() ? std::string("none") : std::to_string(node->size())));
         }
         const auto primitive = node->begin();
-        return std::make_shared<const Mesh>(
-            read_primitive(Node{&primitive.value(), member_path(node.path, primitive.key())}, primitive.key()));
+        return std::make_shared<const Model>(scene::one_part(
+            read_primitive(Node{&primitive.value(), member_path(node.path, primitive.key())}, primitive.key())));
     }
 
     // A mesh file that cannot be read at all is reported at the object that
     // names it, with the path it resolved to; a malformed one at its own place.
-    Mesh read_mesh_file(const Node& node, const std::filesystem::path& path) const {
+    // Format 1 reads geometry only (an OBJ's mtllib is not looked at).
+    Model read_mesh_file(const Node& node, const std::filesystem::path& path) const {
         try {
-            return load_mesh_file(path, options_);
+            if (format_ < 2) return scene::one_part(load_mesh_file(path, options_));
+            return load_model(path, options_);
         } catch (const InputError& e) {
             if (e.place() != "open" || e.file() != path.string()) throw;
             std::error_code error;
@@ -784,7 +793,7 @@ private:
     std::filesystem::path folder_;
     LoadOptions options_;
     int format_ = latest_format;  // the file's "format", once read
-    std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes_;
+    std::map<std::filesystem::path, std::shared_ptr<const Model>> meshes_;
     std::size_t triangles_ = 0;  // in the objects read so far
 };
 

@@ -8,9 +8,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "raster/error.hpp"
 #include "raster/export.hpp"
@@ -84,13 +87,134 @@ RASTER_API Mesh parse_ply(std::string_view bytes, const std::string& file_name, 
 RASTER_API Mesh load_stl(const std::filesystem::path& file, const LoadOptions& options = {});
 RASTER_API Mesh parse_stl(std::string_view bytes, const std::string& file_name, const LoadOptions& options = {});
 
-// The reader of a mesh file, by its extension: .ply and .stl (any case) are
-// PLY and STL, anything else is OBJ (as scene format 1 reads every file).
-enum class MeshFileKind : std::uint8_t { obj, ply, stl };
+// The reader of a mesh file, by its extension: .ply, .stl, .gltf and .glb
+// (any case) are PLY, STL and glTF 2.0, anything else is OBJ (as scene format
+// 1 reads every file).
+enum class MeshFileKind : std::uint8_t { obj, ply, stl, gltf };
 RASTER_API MeshFileKind mesh_file_kind(const std::filesystem::path& file);
 
-// load_obj, load_ply or load_stl, by mesh_file_kind(file).
+// The file's geometry as one mesh: load_obj, load_ply or load_stl, by
+// mesh_file_kind(file); a glTF file's parts merged with their node
+// transforms applied (merge_parts).
 RASTER_API Mesh load_mesh_file(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// Textures (docs/scene-format.md, "Textures and vertex colors"): OpenGL's
+// GL_NEAREST, GL_LINEAR and GL_LINEAR_MIPMAP_LINEAR; GL_REPEAT,
+// GL_CLAMP_TO_EDGE and GL_MIRRORED_REPEAT.
+enum class TextureFilter : std::uint8_t { nearest, bilinear, trilinear };
+enum class TextureWrap : std::uint8_t { repeat, clamp, mirror };
+
+// One level of a texture: width x height linear RGBA texels, straight alpha,
+// rows from the bottom as OpenGL counts them: texel (i, j) is
+// texels[j * width + i], j = 0 the image's bottom row.
+struct TextureLevel {
+    int width = 0;
+    int height = 0;
+    std::vector<glm::vec4> texels;
+};
+
+// A decoded image with its sampling state. Texels are stored linear (an
+// sRGB-encoded image is decoded at load), so filtering needs no decode.
+struct Texture {
+    std::string source;                // where it came from, for messages: a file, or "model.glb: images[0]"
+    std::vector<TextureLevel> levels;  // levels[0] the image; trilinear: the whole chain down to 1 x 1
+    TextureFilter filter = TextureFilter::trilinear;
+    TextureWrap wrap_s = TextureWrap::repeat;  // along u (x)
+    TextureWrap wrap_t = TextureWrap::repeat;  // along v (y)
+    bool srgb = true;                          // the image was sRGB-encoded (and has been decoded)
+};
+
+// Limits of one image, so that a small hostile PNG or JPEG cannot ask for
+// gigabytes: each side at most 8192 texels, at most 2^24 texels (a
+// 4096 x 4096 image: 256 MiB of linear texels, 341 MiB with its mipmaps).
+inline constexpr int max_texture_side = 8192;
+inline constexpr std::size_t max_texture_texels = std::size_t(1) << 24;
+
+// A texture from 8-bit RGBA texels as image files store them (rows from the
+// top, 4 bytes per texel): decoded from sRGB when `srgb` (alpha is linear),
+// flipped to OpenGL's row order, and with its mipmap chain built when
+// `filter` is trilinear (each level the 2 x 2 box of the one above in linear
+// space, as the format specifies). Throws raster::Error for a size out of
+// the limits above or a span of another length.
+RASTER_API Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, bool srgb,
+                                TextureFilter filter = TextureFilter::trilinear,
+                                TextureWrap wrap_s = TextureWrap::repeat, TextureWrap wrap_t = TextureWrap::repeat);
+
+// A PNG or JPEG file (by content, decoded with stb_image) as make_texture
+// makes it. Throws InputError(FILE, "open", ...) if it cannot be read or is
+// larger than `max_bytes` (0: max_obj_file_bytes), InputError(FILE, "image",
+// "expected a PNG or JPEG image ...") if it cannot be decoded or is past the
+// limits.
+RASTER_API Texture load_texture(const std::filesystem::path& file, bool srgb,
+                                TextureFilter filter = TextureFilter::trilinear, std::uintmax_t max_bytes = 0);
+
+// How a surface's alpha is used (docs/scene-format.md, "Transparency").
+enum class AlphaMode : std::uint8_t { opaque, mask, blend };
+
+// A mesh file's material as the scene format maps it (docs/mesh-files.md):
+// the Phong terms, alpha, and maps, shared between the parts that use them.
+// A map's RGB multiplies its term (the diffuse map R_d and R_a, and its alpha
+// `alpha`); a missing map is white.
+struct SurfaceMaterial {
+    Material shading;
+    float alpha = 1.0f;
+    AlphaMode alpha_mode = AlphaMode::opaque;
+    float alpha_cutoff = 0.5f;  // mask: fragments with alpha below it are discarded
+    bool double_sided = false;  // true: drawn without culling (glTF doubleSided)
+    std::shared_ptr<const Texture> diffuse_map, specular_map, emission_map;
+    std::shared_ptr<const Texture> alpha_map;  // MTL map_d: its red channel multiplies alpha
+    std::string name;                          // as the file names it, or "" (for messages and tools)
+};
+
+// One part of a model: a mesh drawn with one material, placed by `transform`
+// (the file's own node transforms, object space of the file to the model's).
+struct ModelPart {
+    std::shared_ptr<const Mesh> mesh;  // never null; parts of one glTF mesh used by several nodes share it
+    SurfaceMaterial material;
+    glm::mat4 transform{1.0f};
+};
+
+// What a mesh file yields: its parts in file order (a glTF primitive of a
+// node of the default scene, an OBJ `usemtl` group, the whole of a PLY or
+// STL file), at least one.
+struct Model {
+    std::vector<ModelPart> parts;
+    // Whether the file brought materials of its own (MTL, glTF materials);
+    // false: every part has the default SurfaceMaterial.
+    bool has_materials = false;
+
+    std::size_t triangle_count() const;
+};
+
+// Reads a mesh file, by mesh_file_kind(file), into parts with their
+// materials: glTF 2.0 (load_gltf), OBJ (load_obj_model), PLY and STL (one
+// part, the default material). Errors as each reader's.
+RASTER_API Model load_model(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// Reads a glTF 2.0 file, JSON (.gltf) or binary (.glb, told apart by its
+// magic): the default scene's nodes (or scene 0's, or every root node when
+// the file has no scene), each node's matrix or TRS, every triangle
+// primitive, indexed or not, with POSITION, NORMAL, TEXCOORD_0 and COLOR_0
+// of any component type the specification allows, its material as
+// docs/mesh-files.md maps it and its PNG or JPEG images. Buffers and images
+// may be embedded (GLB), data URIs, or files relative to `file` (absolute
+// paths and other URI schemes are refused). Throws InputError(FILE, PLACE,
+// ...) with PLACE a JSON pointer ("/accessors/3/count") or "byte N" of a GLB,
+// for anything malformed, out of range or past `options`' limits (file size,
+// vertices per primitive, triangles in all), and for a node hierarchy with a
+// cycle; InputError(FILE, "open", ...) if a file cannot be read.
+RASTER_API Model load_gltf(const std::filesystem::path& file, const LoadOptions& options = {});
+// The same from the file's bytes (not copied); `file` names it in messages
+// and its folder resolves the files it names (it need not exist).
+RASTER_API Model parse_gltf(std::string_view bytes, const std::filesystem::path& file, const LoadOptions& options = {});
+
+// Reads an OBJ file as load_obj does, as one part with the default material.
+RASTER_API Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// One mesh of every part, each part's positions and normals moved by its
+// transform (normals by its inverse transpose, renormalized); texture
+// coordinates and colors are kept when every part has them.
+RASTER_API Mesh merge_parts(const Model& model);
 
 // Sets smooth, area-weighted vertex normals (positions and indices must be
 // set; existing normals are replaced): each vertex gets the normalized sum of

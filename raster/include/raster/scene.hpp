@@ -30,12 +30,16 @@ struct ImageSettings {
     glm::vec3 background{0.0f};  // linear RGB
 };
 
-// One entry of `objects`: a mesh, its material and its object-to-world matrix.
+// One entry of `objects`: its parts (a primitive is one part; a mesh file
+// yields one per glTF primitive or OBJ `usemtl` group, load_model), each
+// with its material and its transform within the object, and the object's
+// object-to-world matrix. A part is drawn with `model * part.transform`.
 struct SceneObject {
-    std::shared_ptr<const Mesh> mesh;  // never null once loaded; meshes loaded from one file are shared
-    std::string material_name;         // its key in Scene::materials
-    Material material;                 // a copy of Scene::materials[material_name]
-    glm::mat4 model{1.0f};             // from the object's `transform` (Transform::matrix())
+    std::vector<ModelPart> parts;  // at least one once loaded; meshes loaded from one file are shared
+    // The object's `material`, its key in Scene::materials, which every part
+    // then has (a copy); empty when the parts keep the file's own materials.
+    std::string material_name;
+    glm::mat4 model{1.0f};  // from the object's `transform` (Transform::matrix())
 };
 
 // Everything a scene file says, validated and with every default filled in.
@@ -77,10 +81,10 @@ RASTER_API Scene parse_scene(std::string_view json_text, const std::filesystem::
 
 // One whole frame of `scene`: begin_frame() with the scene's camera, lights,
 // render options and background (and `keep_depth`, FrameSetup), one draw()
-// per object in order, end_frame().
+// per part of each object in order, end_frame().
 // The renderer's size is the caller's choice (scene.image gives the size the
 // file asks for). `scene` must outlive the call only. Throws raster::Error if
-// an object has no mesh (only a Scene built by hand can lack one) or a draw()
+// a part has no mesh (only a Scene built by hand can lack one) or a draw()
 // throws; the frame is then left open with the objects before it drawn.
 RASTER_API void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth = true);
 

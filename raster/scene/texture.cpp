@@ -1,0 +1,145 @@
+// Textures (mesh_io.hpp): PNG and JPEG decoding with stb_image, the sRGB
+// decode and the mipmap chain of docs/scene-format.md, "Textures and vertex
+// colors", built once at load so that sampling only filters.
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
+#include "scene/mesh_reading.hpp"
+#include "scene/text_file.hpp"
+#include "scene/texture.hpp"
+
+// Static, so that these definitions stay inside this file: a program that
+// links Raster may have its own stb_image (the tests do).
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_NO_STDIO
+#define STBI_MAX_DIMENSIONS 8192  // max_texture_side: a larger header is refused before any allocation
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#endif
+#include <stb/stb_image.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace raster {
+namespace {
+
+static_assert(STBI_MAX_DIMENSIONS == max_texture_side);
+
+const std::array<float, 256>& srgb_table() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (std::size_t i = 0; i < t.size(); ++i) t[i] = scene::srgb_to_linear(double(i) / 255.0);
+        return t;
+    }();
+    return table;
+}
+
+// Level k + 1 from level k: the 2 x 2 box, the last column or row of an odd
+// size dropped (the format's rule).
+TextureLevel half(const TextureLevel& level) {
+    TextureLevel next{std::max(1, level.width / 2), std::max(1, level.height / 2), {}};
+    next.texels.resize(std::size_t(next.width) * std::size_t(next.height));
+    const auto at = [&](int i, int j) {
+        return level.texels[std::size_t(j) * std::size_t(level.width) + std::size_t(i)];
+    };
+    for (int j = 0; j < next.height; ++j) {
+        const int j0 = std::min(2 * j, level.height - 1), j1 = std::min(2 * j + 1, level.height - 1);
+        for (int i = 0; i < next.width; ++i) {
+            const int i0 = std::min(2 * i, level.width - 1), i1 = std::min(2 * i + 1, level.width - 1);
+            next.texels[std::size_t(j) * std::size_t(next.width) + std::size_t(i)] =
+                (at(i0, j0) + at(i1, j0) + at(i0, j1) + at(i1, j1)) * 0.25f;
+        }
+    }
+    return next;
+}
+
+std::string size_text(int width, int height) { return std::to_string(width) + " x " + std::to_string(height); }
+
+bool within_limits(int width, int height) {
+    return width >= 1 && height >= 1 && width <= max_texture_side && height <= max_texture_side &&
+           std::size_t(width) * std::size_t(height) <= max_texture_texels;
+}
+
+}  // namespace
+
+Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, bool srgb, TextureFilter filter,
+                     TextureWrap wrap_s, TextureWrap wrap_t) {
+    if (!within_limits(width, height)) {
+        throw Error("make_texture: expected sides from 1 to " + std::to_string(max_texture_side) + " and at most " +
+                    std::to_string(max_texture_texels) + " texels, got " + size_text(width, height));
+    }
+    const std::size_t texels = std::size_t(width) * std::size_t(height);
+    if (rgba.size() != 4 * texels) {
+        throw Error("make_texture: expected " + std::to_string(4 * texels) + " bytes (RGBA8 " +
+                    size_text(width, height) + "), got " + std::to_string(rgba.size()));
+    }
+    Texture texture;
+    texture.filter = filter;
+    texture.wrap_s = wrap_s;
+    texture.wrap_t = wrap_t;
+    texture.srgb = srgb;
+    TextureLevel base{width, height, std::vector<glm::vec4>(texels)};
+    const std::array<float, 256>& decode = srgb_table();
+    for (int y = 0; y < height; ++y) {
+        // Image row y (from the top) is OpenGL's row height - 1 - y.
+        const std::uint8_t* row = rgba.data() + std::size_t(y) * std::size_t(width) * 4;
+        glm::vec4* out = base.texels.data() + std::size_t(height - 1 - y) * std::size_t(width);
+        for (int x = 0; x < width; ++x) {
+            const std::uint8_t* t = row + 4 * std::size_t(x);
+            const auto linear = [&](std::uint8_t c) { return srgb ? decode[c] : float(c) / 255.0f; };
+            out[x] = {linear(t[0]), linear(t[1]), linear(t[2]), float(t[3]) / 255.0f};
+        }
+    }
+    texture.levels.push_back(std::move(base));
+    if (filter == TextureFilter::trilinear) {
+        while (texture.levels.back().width > 1 || texture.levels.back().height > 1) {
+            texture.levels.push_back(half(texture.levels.back()));
+        }
+    }
+    return texture;
+}
+
+Texture decode_texture(std::string_view bytes, const std::string& source, const std::string& place, bool srgb,
+                       TextureFilter filter, TextureWrap wrap_s, TextureWrap wrap_t) {
+    const auto fail = [&](const std::string& message) {
+        return InputError(source, place, "expected a PNG or JPEG image, " + message);
+    };
+    if (bytes.empty()) throw fail("got no bytes");
+    if (bytes.size() > std::size_t(INT32_MAX)) throw fail("got more than 2^31 bytes");
+    const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+    const int length = int(bytes.size());
+    int width = 0, height = 0, channels = 0;
+    // The header first, so that a hostile size is refused before decoding.
+    if (!stbi_info_from_memory(data, length, &width, &height, &channels)) {
+        throw fail(std::string("got data stb_image cannot read (") + stbi_failure_reason() + ")");
+    }
+    if (!within_limits(width, height)) {
+        throw fail("of sides at most " + std::to_string(max_texture_side) + " and at most " +
+                   std::to_string(max_texture_texels) + " texels, got " + size_text(width, height));
+    }
+    const std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
+        stbi_load_from_memory(data, length, &width, &height, &channels, 4), &stbi_image_free);
+    if (!pixels) throw fail(std::string("got a broken image (") + stbi_failure_reason() + ")");
+    Texture texture = make_texture(width, height, {pixels.get(), std::size_t(width) * std::size_t(height) * 4}, srgb,
+                                   filter, wrap_s, wrap_t);
+    texture.source = place == "image" ? source : source + ": " + place;
+    return texture;
+}
+
+Texture load_texture(const std::filesystem::path& file, bool srgb, TextureFilter filter, std::uintmax_t max_bytes) {
+    const std::string bytes = scene::read_text_file(file, max_bytes != 0 ? max_bytes : max_obj_file_bytes);
+    return decode_texture(bytes, file.string(), "image", srgb, filter, TextureWrap::repeat, TextureWrap::repeat);
+}
+
+}  // namespace raster
