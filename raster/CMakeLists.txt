@@ -54,6 +54,7 @@ target_link_libraries(raster_core PRIVATE Threads::Threads)
 raster_layer(raster_scene
   scene/scene_json.cpp
   scene/obj.cpp
+  scene/mtl.cpp
   scene/ply.cpp
   scene/stl.cpp
   scene/mesh_file.cpp

@@ -8,6 +8,7 @@ add_executable(raster_tests
   test_obj.cpp
   test_mesh_files.cpp
   test_gltf.cpp
+  test_obj_mtl.cpp
   test_primitives.cpp
   test_images.cpp
   test_transform.cpp

@@ -412,9 +412,9 @@ TEST_SUITE("gltf") {
             std::ofstream(file, std::ios::binary) << text;
             check_input_error([&] { raster::load_gltf(file); }, file, place, expected);
         };
-        check_file(g.external("/etc/hostname"), "buffers",
+        check_file(g.external("/etc/hostname"), "/buffers",
                    "expected a relative file URI (or a data: URI), got \"/etc/hostname\"");
-        check_file(g.external("https://example.com/a.bin"), "buffers", "expected a relative file URI");
+        check_file(g.external("https://example.com/a.bin"), "/buffers", "expected a relative file URI");
         check_file(g.external("missing.bin"), "top level", "missing.bin");
         // An image that is missing, or not an image.
         Gltf textured = square();
@@ -548,7 +548,7 @@ TEST_SUITE("textures") {
         CHECK(loaded.objects[0].material_name.empty());
         CHECK(loaded.objects[1].parts[0].material.shading.diffuse == glm::vec3(1, 0, 0));
         CHECK(loaded.objects[1].parts[0].material.alpha_mode == raster::AlphaMode::opaque);
-        CHECK(loaded.objects[0].parts[0].mesh == loaded.objects[1].parts[0].mesh);  // read once
+        CHECK(loaded.objects[1].parts.size() == 1);  // the geometry only, merged
         std::ofstream(folder.path / "bad.gltf") << "{}";
         const std::string bad = R"({"format": 2, "image": {"width": 8, "height": 8},
             "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, "objects": [{"mesh": "bad.gltf"}]})";

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/common.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -346,7 +347,7 @@ private:
             binary
                 ? loader.LoadBinaryFromMemory(&model_, &error, &warning, data, unsigned(bytes_.size()), base)
                 : loader.LoadASCIIFromString(&model_, &error, &warning, bytes_.data(), unsigned(bytes_.size()), base);
-        if (!access_.refusal.empty()) fail("buffers", access_.refusal);
+        if (!access_.refusal.empty()) fail("/buffers", access_.refusal);
         if (!loaded) {
             while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
             std::replace(error.begin(), error.end(), '\n', ';');
@@ -633,10 +634,10 @@ private:
                               components);
             same_count("COLOR_0", colors.size() / std::size_t(components));
             mesh.colors.resize(count);
-            // glTF vertex colors are linear already.
+            // glTF vertex colors are linear already, and in [0, 1].
             for (std::size_t v = 0; v < count; ++v) {
                 const float* k = colors.data() + v * std::size_t(components);
-                mesh.colors[v] = {k[0], k[1], k[2], components == 4 ? k[3] : 1.0f};
+                mesh.colors[v] = glm::clamp(glm::vec4(k[0], k[1], k[2], components == 4 ? k[3] : 1.0f), 0.0f, 1.0f);
             }
         }
         std::vector<std::uint32_t> order;

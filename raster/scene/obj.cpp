@@ -1,5 +1,7 @@
-// Wavefront OBJ meshes (docs/scene-format.md, "OBJ meshes"): only `v`, `vn`
-// and `f` matter to the renderer; every other record is skipped. The reader
+// Wavefront OBJ meshes (docs/scene-format.md, "OBJ meshes"; docs/mesh-files.md):
+// `v`, `vn` and `f` for the geometry (load_obj), and for a model
+// (load_obj_model) also `vt`, vertex colors, `mtllib` and `usemtl`; every
+// other record is skipped. The reader
 // walks the text once, splitting it into string_views and converting with
 // std::from_chars: no allocation or stream per token, so a 100k-line file is
 // read in tens of milliseconds.
@@ -7,6 +9,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -18,6 +22,7 @@
 #include "raster/error.hpp"
 #include "raster/mesh_io.hpp"
 #include "scene/mesh_reading.hpp"
+#include "scene/mtl.hpp"
 #include "scene/text_file.hpp"
 
 namespace raster {
@@ -47,19 +52,57 @@ private:
     std::string_view rest_;
 };
 
-// One corner of a face: 0-based indices into the file's positions and normals.
+// One corner of a face: 0-based indices into the file's positions, normals
+// and texture coordinates (none: `none`).
+constexpr std::uint32_t none = 0xffffffffu;
 struct Corner {
     std::uint32_t position;
     std::uint32_t normal;
     bool has_normal;
+    std::uint32_t texcoord = none;
+};
+
+// A model's vertex: indices of position, normal and texture coordinate.
+struct VertexKey {
+    std::uint32_t position, normal, texcoord;
+    bool operator==(const VertexKey&) const = default;
+};
+struct VertexKeyHash {
+    std::size_t operator()(const VertexKey& k) const {
+        return std::hash<std::uint64_t>()(std::uint64_t(k.position) << 32 | k.normal) ^
+               std::size_t(k.texcoord) * std::size_t(0x9E3779B97F4A7C15ull);
+    }
+};
+
+// What a model's reader adds to the geometry: `vt` values, vertex colors,
+// the MTL files through `read` and the current `usemtl` material.
+struct ModelInput {
+    std::filesystem::path file;
+    const scene::FileReader* read;
 };
 
 class ObjParser {
 public:
-    ObjParser(std::string_view text, const std::string& file, const LoadOptions& options)
-        : text_(text), file_(file), max_records_(options.max_vertices), max_triangles_(options.max_triangles) {}
+    ObjParser(std::string_view text, const std::string& file, const LoadOptions& options,
+              const ModelInput* model = nullptr)
+        : text_(text),
+          file_(file),
+          max_records_(options.max_vertices),
+          max_triangles_(options.max_triangles),
+          model_(model) {}
 
     Mesh parse() {
+        read_lines();
+        return build_mesh();
+    }
+
+    Model parse_model() {
+        read_lines();
+        return build_model();
+    }
+
+private:
+    void read_lines() {
         reserve_records();
         std::size_t begin = 0;
         while (begin < text_.size()) {
@@ -73,10 +116,8 @@ public:
             parse_line(line);
             begin = end + 1;
         }
-        return build_mesh();
     }
 
-private:
     // Sizes the position and corner arrays from a count of the `v` and `f`
     // lines (a face taken as a triangle), so that they are allocated once:
     // grown by doubling they touch about twice their final memory, and every
@@ -106,10 +147,18 @@ private:
             check_records(positions_.size(), "v");
             positions_.push_back(read_vector(tokens, "3 coordinates (x y z)"));
             // An optional w (rational curves) or r g b (a common vertex-color
-            // extension) may follow; neither matters here, but each must
-            // still be a number.
-            for (std::string_view extra = tokens.next(); !extra.empty(); extra = tokens.next()) {
-                read_number(extra);
+            // extension, sRGB-encoded as PLY's) may follow; each must be a number.
+            float extra[4];
+            int extras = 0;
+            for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
+                const float value = read_number(token);
+                if (extras < 4) extra[extras] = value;
+                ++extras;
+            }
+            if (model_ && extras == 3) {
+                colors_.resize(positions_.size() - 1, glm::vec4(1.0f));
+                colors_.push_back({scene::srgb_to_linear(extra[0]), scene::srgb_to_linear(extra[1]),
+                                   scene::srgb_to_linear(extra[2]), 1.0f});
             }
         } else if (keyword == "vn") {
             check_records(normals_.size(), "vn");
@@ -123,7 +172,59 @@ private:
         } else if (keyword == "vt") {
             check_records(texcoord_count_, "vt");
             ++texcoord_count_;
+            if (model_) {
+                // u [v [w]]: OBJ's origin is the image's bottom left, as OpenGL's.
+                const std::string_view u = tokens.next(), v = tokens.next();
+                if (u.empty()) fail("expected texture coordinates (u [v [w]]), got none");
+                texcoords_.push_back({read_number(u), v.empty() ? 0.0f : read_number(v)});
+            }
+        } else if (model_ && keyword == "mtllib") {
+            read_mtllib(line);
+        } else if (model_ && keyword == "usemtl") {
+            use_material(line);
         }
+    }
+
+    // The rest of the line after its keyword, trimmed: names may hold spaces.
+    static std::string_view argument(std::string_view line, std::string_view keyword) {
+        std::string_view rest = line.substr(line.find(keyword) + keyword.size());
+        while (!rest.empty() && is_blank(rest.front())) rest.remove_prefix(1);
+        while (!rest.empty() && is_blank(rest.back())) rest.remove_suffix(1);
+        return rest;
+    }
+
+    // mtllib a.mtl [b.mtl ...]: names split at blanks (the common reading).
+    void read_mtllib(std::string_view line) {
+        Tokens names(argument(line, "mtllib"));
+        bool any = false;
+        for (std::string_view name = names.next(); !name.empty(); name = names.next()) {
+            any = true;
+            const std::filesystem::path path = (model_->file.parent_path() / std::string(name)).lexically_normal();
+            std::string text;
+            try {
+                text = (*model_->read)(path);
+            } catch (const InputError& e) {
+                fail("expected a readable MTL file " + path.string() + ": " + e.message());
+            }
+            for (auto& [key, material] : scene::parse_mtl(text, path, *model_->read, textures_)) {
+                materials_.insert_or_assign(key, std::move(material));
+            }
+        }
+        if (!any) fail("expected an MTL file name after mtllib");
+    }
+
+    void use_material(std::string_view line) {
+        const std::string name(argument(line, "usemtl"));
+        if (name.empty()) fail("expected a material name after usemtl");
+        if (materials_.count(name) == 0) {
+            std::string names;
+            for (const auto& entry : materials_) names += (names.empty() ? "" : ", ") + entry.first;
+            fail("expected a material of the mtllib files (" +
+                 (names.empty() ? std::string("none is defined") : names) + "), got \"" + name + "\"");
+        }
+        const auto [it, inserted] = group_of_name_.try_emplace(name, std::uint32_t(group_names_.size()));
+        if (inserted) group_names_.push_back(name);
+        group_ = it->second;
     }
 
     void check_records(std::size_t count, const char* keyword) const {
@@ -191,10 +292,10 @@ private:
         const std::string_view rest = token.substr(slash + 1);
         const std::size_t second = rest.find('/');
         const std::string_view texcoord = rest.substr(0, second);
-        // Texture coordinates are not used; an i/t/... index is still checked
-        // so that a broken face is not half read.
+        // Geometry only (load_obj) does not use texture coordinates; an
+        // i/t/... index is still checked so that a broken face is not half read.
         if (!texcoord.empty() || second == std::string_view::npos) {
-            resolve(token, texcoord, texcoord_count_, "texture coordinate");
+            corner.texcoord = resolve(token, texcoord, texcoord_count_, "texture coordinate");
         }
         if (second != std::string_view::npos) {
             corner.normal = resolve(token, rest.substr(second + 1), normals_.size(), "normal");
@@ -222,6 +323,7 @@ private:
             corners_.push_back(face_[0]);
             corners_.push_back(face_[k]);
             corners_.push_back(face_[k + 1]);
+            if (model_) triangle_groups_.push_back(group_);
         }
     }
 
@@ -255,9 +357,78 @@ private:
         return mesh;
     }
 
+    // One part per usemtl group (faces before any usemtl: the default
+    // material), in the order the groups first appear; each part has its
+    // own vertices, one per distinct (position, normal, texture coordinate).
+    // Normals missing from any face are computed over the whole file by
+    // position first, so that texture seams and part borders stay smooth.
+    Model build_model() {
+        if (corners_.empty()) fail("expected at least one face, got none");
+        bool every_corner_has_normal = true, any_texcoord = false;
+        for (const Corner& corner : corners_) {
+            every_corner_has_normal = every_corner_has_normal && corner.has_normal;
+            any_texcoord = any_texcoord || corner.texcoord != none;
+        }
+        std::vector<glm::vec3> position_normals;
+        if (!every_corner_has_normal) {
+            Mesh by_position;
+            by_position.positions = positions_;
+            by_position.indices.reserve(corners_.size());
+            for (const Corner& corner : corners_) by_position.indices.push_back(corner.position);
+            compute_vertex_normals(by_position);
+            position_normals = std::move(by_position.normals);
+        }
+        const bool colors = !colors_.empty();
+        if (colors) colors_.resize(positions_.size(), glm::vec4(1.0f));
+        // Groups by first appearance: the default group (faces before any
+        // usemtl) is `none`, and comes first if it has faces.
+        std::vector<std::uint32_t> order;
+        for (const std::uint32_t group : triangle_groups_) {
+            if (std::find(order.begin(), order.end(), group) == order.end()) order.push_back(group);
+        }
+        Model model;
+        model.has_materials = !materials_.empty();
+        for (const std::uint32_t group : order) {
+            Mesh mesh;
+            std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> vertex_of;
+            for (std::size_t t = 0; t < triangle_groups_.size(); ++t) {
+                if (triangle_groups_[t] != group) continue;
+                for (std::size_t k = 3 * t; k < 3 * t + 3; ++k) {
+                    const Corner& corner = corners_[k];
+                    const VertexKey key{corner.position, every_corner_has_normal ? corner.normal : 0, corner.texcoord};
+                    const auto [it, inserted] = vertex_of.try_emplace(key, std::uint32_t(mesh.positions.size()));
+                    if (inserted) {
+                        mesh.positions.push_back(positions_[corner.position]);
+                        mesh.normals.push_back(every_corner_has_normal ? normals_[corner.normal]
+                                                                       : position_normals[corner.position]);
+                        if (any_texcoord) {
+                            mesh.uvs.push_back(corner.texcoord == none ? glm::vec2(0.0f) : texcoords_[corner.texcoord]);
+                        }
+                        if (colors) mesh.colors.push_back(colors_[corner.position]);
+                    }
+                    mesh.indices.push_back(it->second);
+                }
+            }
+            SurfaceMaterial material;
+            if (group != none) material = materials_.at(group_names_[group]);
+            model.parts.push_back(
+                {std::make_shared<const Mesh>(std::move(mesh)), std::move(material), glm::mat4(1.0f)});
+        }
+        return model;
+    }
+
     std::string_view text_;
     const std::string& file_;
     std::size_t max_records_, max_triangles_;
+    const ModelInput* model_;
+    std::vector<glm::vec2> texcoords_;
+    std::vector<glm::vec4> colors_;  // one per `v` once a colored one is read, white before it
+    std::map<std::string, SurfaceMaterial> materials_;
+    scene::TextureCache textures_;
+    std::map<std::string, std::uint32_t> group_of_name_;
+    std::vector<std::string> group_names_;
+    std::uint32_t group_ = none;
+    std::vector<std::uint32_t> triangle_groups_;  // the usemtl group of each triangle (model only)
     std::size_t line_ = 0;
     std::vector<glm::vec3> positions_;
     std::vector<glm::vec3> normals_;
@@ -277,8 +448,22 @@ Mesh load_obj(const std::filesystem::path& file, const LoadOptions& options) {
     return parse_obj(scene::read_text_file(file, max_bytes), file.string(), options);
 }
 
+namespace scene {
+
+Model parse_obj_model(std::string_view text, const std::filesystem::path& file, const LoadOptions& options,
+                      const FileReader& read) {
+    const ModelInput input{file, &read};
+    return ObjParser(text, file.string(), options, &input).parse_model();
+}
+
+}  // namespace scene
+
 Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options) {
-    return scene::one_part(load_obj(file, options));
+    const std::uintmax_t max_bytes = options.max_file_bytes != 0 ? options.max_file_bytes : max_obj_file_bytes;
+    const scene::FileReader read = [max_bytes](const std::filesystem::path& path) {
+        return scene::read_text_file(path, max_bytes);
+    };
+    return scene::parse_obj_model(read(file), file, options, read);
 }
 
 void compute_vertex_normals(Mesh& mesh) {

@@ -647,7 +647,7 @@ private:
         }
         if (const auto transform = member(node, "transform")) object.model = read_transform(*transform);
         const Node mesh = required(node, "mesh", "an OBJ file path or a primitive object");
-        const std::shared_ptr<const Model> model = read_mesh(mesh);
+        const std::shared_ptr<const Model> model = read_mesh(mesh, object.material_name.empty());
         object.parts = model->parts;
         // The scene's material overrides every material the file brings.
         if (!object.material_name.empty()) {
@@ -695,7 +695,9 @@ private:
         return transform.matrix();
     }
 
-    std::shared_ptr<const Model> read_mesh(const Node& node) {
+    // `own_materials`: the file's materials are used (no scene material
+    // overrides them), so they are read too.
+    std::shared_ptr<const Model> read_mesh(const Node& node, bool own_materials) {
         if (node->is_string()) {
             const std::string& name = node->get_ref<const std::string&>();
             if (name.empty()) fail(node.path, "expected an OBJ file path or a primitive object, got \"\"");
@@ -703,9 +705,10 @@ private:
             // however many objects use it.
             const std::filesystem::path path = (folder_ / name).lexically_normal();
             if (mesh_file_kind(path) != MeshFileKind::obj) since(2, node, "a PLY, STL or glTF mesh file");
-            if (const auto it = meshes_.find(path); it != meshes_.end()) return it->second;
-            auto model = std::make_shared<const Model>(read_mesh_file(node, path));
-            meshes_.emplace(path, model);
+            const auto key = std::make_pair(path, own_materials);
+            if (const auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+            auto model = std::make_shared<const Model>(read_mesh_file(node, path, own_materials));
+            meshes_.emplace(key, model);
             return model;
         }
         expect_object(node, "an OBJ file path or a primitive object");
@@ -721,10 +724,11 @@ private:
 
     // A mesh file that cannot be read at all is reported at the object that
     // names it, with the path it resolved to; a malformed one at its own place.
-    // Format 1 reads geometry only (an OBJ's mtllib is not looked at).
-    Model read_mesh_file(const Node& node, const std::filesystem::path& path) const {
+    // Format 1, and an object whose scene material overrides the file's,
+    // read geometry only (an OBJ's mtllib and a glTF's images are not read).
+    Model read_mesh_file(const Node& node, const std::filesystem::path& path, bool own_materials) const {
         try {
-            if (format_ < 2) return scene::one_part(load_mesh_file(path, options_));
+            if (format_ < 2 || !own_materials) return scene::one_part(load_mesh_file(path, options_));
             return load_model(path, options_);
         } catch (const InputError& e) {
             if (e.place() != "open" || e.file() != path.string()) throw;
@@ -793,7 +797,7 @@ private:
     std::filesystem::path folder_;
     LoadOptions options_;
     int format_ = latest_format;  // the file's "format", once read
-    std::map<std::filesystem::path, std::shared_ptr<const Model>> meshes_;
+    std::map<std::pair<std::filesystem::path, bool>, std::shared_ptr<const Model>> meshes_;
     std::size_t triangles_ = 0;  // in the objects read so far
 };
 

@@ -208,7 +208,17 @@ RASTER_API Model load_gltf(const std::filesystem::path& file, const LoadOptions&
 // and its folder resolves the files it names (it need not exist).
 RASTER_API Model parse_gltf(std::string_view bytes, const std::filesystem::path& file, const LoadOptions& options = {});
 
-// Reads an OBJ file as load_obj does, as one part with the default material.
+// Reads an OBJ file as load_obj does, and its `mtllib` files (relative to
+// it): one part per `usemtl` material, in the order of first use (faces
+// before any usemtl: the default material), each with its own vertices, one
+// per distinct (position, normal, texture coordinate); texture coordinates
+// from `vt` (a corner without one: (0, 0)), vertex colors from
+// `v x y z r g b` (sRGB-encoded, decoded to linear; vertices without one
+// white), MTL materials and their maps as docs/mesh-files.md maps them.
+// Throws InputError(OBJ or MTL FILE, "line N", ...) as load_obj, also for an
+// MTL file or texture that cannot be read (at the line naming it) and a
+// usemtl naming no material; a texture that is not a PNG or JPEG image:
+// InputError(IMAGE, "image", ...).
 RASTER_API Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options = {});
 
 // One mesh of every part, each part's positions and normals moved by its
