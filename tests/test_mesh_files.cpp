@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -276,5 +277,41 @@ TEST_SUITE("mesh files") {
         CHECK(merged.normals[0] == glm::vec3(0, 1, 0));
         CHECK(merged.normals[4] == glm::vec3(0, -1, 0));
         CHECK(merged.indices[6] == square->indices[0] + 4);
+    }
+}
+
+TEST_SUITE("mesh files") {
+    TEST_CASE("sample models: every file in demos/models/samples reads with what its README says") {
+        const std::filesystem::path samples = std::filesystem::path(RASTER_SOURCE_DIR) / "demos/models/samples";
+        const raster::Model cube = raster::load_model(samples / "checker_cube.gltf");
+        REQUIRE(cube.parts.size() == 1);
+        CHECK(cube.parts[0].mesh->triangle_count() == 12);
+        REQUIRE(cube.parts[0].material.diffuse_map);
+        CHECK(cube.parts[0].material.diffuse_map->levels.size() == 7);  // 64 x 64 down to 1 x 1
+
+        const raster::Model rings = raster::load_model(samples / "rings.glb");
+        REQUIRE(rings.parts.size() == 3);
+        CHECK(rings.parts[0].mesh == rings.parts[1].mesh);
+        CHECK(rings.parts[0].material.diffuse_map->wrap_t == raster::TextureWrap::mirror);
+        CHECK(rings.parts[2].material.alpha_mode == raster::AlphaMode::blend);
+        CHECK(rings.parts[2].material.double_sided);
+        CHECK(rings.parts[2].mesh->colors.size() == rings.parts[2].mesh->positions.size());
+
+        const raster::Model crate = raster::load_model(samples / "crate.obj");
+        REQUIRE(crate.parts.size() == 2);
+        CHECK(crate.parts[0].material.name == "wood");
+        REQUIRE(crate.parts[0].material.diffuse_map);
+        CHECK(crate.parts[0].material.diffuse_map->levels[0].width == 64);
+        CHECK(crate.parts[0].mesh->uvs.size() == 24);
+        CHECK(crate.parts[1].material.shading.shininess == 60.0f);
+        CHECK(crate.parts[1].mesh->colors.size() == 24);
+
+        const raster::Model sphere = raster::load_model(samples / "rainbow_sphere.ply");
+        REQUIRE(sphere.parts.size() == 1);
+        CHECK(sphere.parts[0].mesh->colors.size() == 17 * 33);
+        CHECK(sphere.parts[0].mesh->triangle_count() == 2 * 16 * 32);
+
+        const raster::Model pyramid = raster::load_model(samples / "stepped_pyramid.stl");
+        CHECK(pyramid.parts[0].mesh->triangle_count() == 36);
     }
 }
