@@ -33,10 +33,10 @@ constexpr const char* usage = R"(Usage:
   raster --help | --version
 
 Renders a scene file (see docs/scene-format.md) to a PNG, a thumbnail of a
-model file (.obj, .ply, .stl: framed and lit without a scene file,
-docs/view.md), or many from a JOBS file, one JSON object per line
-(docs/batch.md). Every option taking a value
-accepts --opt value and --opt=value.
+model file (.gltf, .glb, .obj, .ply, .stl: framed and lit without a scene
+file, docs/view.md), or many from a JOBS file, one JSON object per line
+(docs/batch.md). Every option taking a value accepts --opt value and
+--opt=value.
 
 Options:
   -o, --output FILE   PNG to write, or - for standard output. A file is

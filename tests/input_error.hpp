@@ -2,11 +2,11 @@
 // place and message separately.
 #pragma once
 
-#include <doctest/doctest.h>
-
 #include <optional>
 #include <string>
 #include <utility>
+
+#include <doctest/doctest.h>
 
 #include "raster/error.hpp"
 
@@ -20,8 +20,8 @@ std::optional<raster::InputError> input_error(Read&& read) {
     return std::nullopt;
 }
 
-// `read` throws an InputError of `file`, at a place starting with `place`,
-// whose message contains `expected`.
+// Checks that `read` throws an InputError of `file`, at a place starting with
+// `place`, whose message contains `expected`.
 template <class Read>
 void check_input_error(Read&& read, const std::string& file, const std::string& place, const std::string& expected) {
     const auto error = input_error(std::forward<Read>(read));

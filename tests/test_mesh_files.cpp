@@ -7,13 +7,16 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "input_error.hpp"
 #include "raster/mesh_io.hpp"
+#include "raster/renderer.hpp"
 #include "raster/scene.hpp"
 #include "temporary_folder.hpp"
 
@@ -228,15 +231,96 @@ TEST_SUITE("mesh files") {
         const auto with_format = [&](const char* format) { return scene_text(format, bare); };
         const raster::Scene loaded = raster::parse_scene(with_format("2"), folder.path / "scene.json");
         REQUIRE(loaded.objects.size() == 2);
-        CHECK(loaded.objects[0].mesh->colors.size() == 4);
-        CHECK(loaded.objects[0].material.diffuse == raster::Material{}.diffuse);
-        CHECK(loaded.objects[1].material.diffuse == glm::vec3(1, 0, 0));
-        CHECK(loaded.objects[1].mesh->triangle_count() == 2);
+        CHECK(loaded.objects[0].parts[0].mesh->colors.size() == 4);
+        CHECK(loaded.objects[0].parts[0].material.shading.diffuse == raster::Material{}.diffuse);
+        CHECK(loaded.objects[1].parts[0].material.shading.diffuse == glm::vec3(1, 0, 0));
+        CHECK(loaded.objects[1].parts[0].mesh->triangle_count() == 2);
         check_input_error([&] { raster::parse_scene(with_format("1"), folder.path / "scene.json"); },
                           (folder.path / "scene.json").string(), "objects[0].material", "missing");
         const std::string format1 = scene_text("1", R"({"mesh": "square.PLY", "material": "red"})");
         check_input_error([&] { raster::parse_scene(format1, folder.path / "scene.json"); },
                           (folder.path / "scene.json").string(), "objects[0].mesh",
-                          "expected \"format\": 2 for a PLY or STL mesh file");
+                          "expected \"format\": 2 for a PLY, STL or glTF mesh file");
+    }
+
+    TEST_CASE("a scene object draws each part with its own material and transform") {
+        // Two unlit squares side by side, red and green by emission: one
+        // object, one draw per part.
+        raster::Scene scene;
+        scene.image = {16, 8, glm::vec3(0.0f)};
+        scene.camera = {.eye = {0, 0, 4}, .target = {0, 0, 0}, .fov_y_deg = 40};
+        const auto square = std::make_shared<const Mesh>(raster::make_plane(1.5f, 1));
+        const glm::mat4 face_camera = glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);  // +Y to +Z
+        raster::SurfaceMaterial red, green;
+        red.shading = {.ambient = {}, .diffuse = {}, .emission = {1, 0, 0}};
+        green.shading = {.ambient = {}, .diffuse = {}, .emission = {0, 1, 0}};
+        glm::mat4 left = face_camera, right = face_camera;
+        left[3] = {-0.8f, 0, 0, 1};
+        right[3] = {0.8f, 0, 0, 1};
+        scene.objects.push_back({{{square, red, left}, {square, green, right}}, "", glm::mat4(1.0f)});
+        raster::Renderer renderer(16, 8);
+        raster::draw_scene(renderer, scene);
+        CHECK(renderer.stats().triangles_in == 4);
+        CHECK(renderer.framebuffer().pixel(4, 4) == 0xff0000ffu);
+        CHECK(renderer.framebuffer().pixel(11, 4) == 0xff00ff00u);
+
+        scene.objects[0].parts[1].mesh = nullptr;
+        raster::Renderer again(16, 8);
+        CHECK_THROWS_WITH_AS(raster::draw_scene(again, scene), "draw_scene: objects[0].parts[1] has no mesh",
+                             raster::Error);
+    }
+
+    TEST_CASE("merge_parts applies each part's transform to positions and normals") {
+        raster::Model model;
+        const auto square = std::make_shared<const Mesh>(raster::make_plane(2.0f, 1));
+        glm::mat4 moved(1.0f);
+        moved[3] = {10, 0, 0, 1};
+        const glm::mat4 upside_down = glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);
+        model.parts.push_back({square, {}, moved});
+        model.parts.push_back({square, {}, upside_down});
+        const Mesh merged = raster::merge_parts(model);
+        REQUIRE(merged.positions.size() == 8);
+        CHECK(merged.triangle_count() == 4);
+        CHECK(model.triangle_count() == 4);
+        CHECK(merged.positions[0] == square->positions[0] + glm::vec3(10, 0, 0));
+        CHECK(merged.normals[0] == glm::vec3(0, 1, 0));
+        CHECK(merged.normals[4] == glm::vec3(0, -1, 0));
+        CHECK(merged.indices[6] == square->indices[0] + 4);
+    }
+}
+
+TEST_SUITE("mesh files") {
+    TEST_CASE("sample models: every file in demos/models/samples reads with what its README says") {
+        const std::filesystem::path samples = std::filesystem::path(RASTER_SOURCE_DIR) / "demos/models/samples";
+        const raster::Model cube = raster::load_model(samples / "checker_cube.gltf");
+        REQUIRE(cube.parts.size() == 1);
+        CHECK(cube.parts[0].mesh->triangle_count() == 12);
+        REQUIRE(cube.parts[0].material.diffuse_map);
+        CHECK(cube.parts[0].material.diffuse_map->levels.size() == 7);  // 64 x 64 down to 1 x 1
+
+        const raster::Model rings = raster::load_model(samples / "rings.glb");
+        REQUIRE(rings.parts.size() == 3);
+        CHECK(rings.parts[0].mesh == rings.parts[1].mesh);
+        CHECK(rings.parts[0].material.diffuse_map->wrap_t == raster::TextureWrap::mirror);
+        CHECK(rings.parts[2].material.alpha_mode == raster::AlphaMode::blend);
+        CHECK(rings.parts[2].material.double_sided);
+        CHECK(rings.parts[2].mesh->colors.size() == rings.parts[2].mesh->positions.size());
+
+        const raster::Model crate = raster::load_model(samples / "crate.obj");
+        REQUIRE(crate.parts.size() == 2);
+        CHECK(crate.parts[0].material.name == "wood");
+        REQUIRE(crate.parts[0].material.diffuse_map);
+        CHECK(crate.parts[0].material.diffuse_map->levels[0].width == 64);
+        CHECK(crate.parts[0].mesh->uvs.size() == 24);
+        CHECK(crate.parts[1].material.shading.shininess == 60.0f);
+        CHECK(crate.parts[1].mesh->colors.size() == 24);
+
+        const raster::Model sphere = raster::load_model(samples / "rainbow_sphere.ply");
+        REQUIRE(sphere.parts.size() == 1);
+        CHECK(sphere.parts[0].mesh->colors.size() == 17 * 33);
+        CHECK(sphere.parts[0].mesh->triangle_count() == 2 * 16 * 32);
+
+        const raster::Model pyramid = raster::load_model(samples / "stepped_pyramid.stl");
+        CHECK(pyramid.parts[0].mesh->triangle_count() == 36);
     }
 }

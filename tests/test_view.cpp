@@ -42,7 +42,8 @@ TEST_SUITE("view") {
     TEST_CASE("the camera stands at the azimuth and elevation and frames every vertex") {
         const raster::Scene base = raster::view_scene(bunny, {.width = 320, .height = 200});
         REQUIRE(base.objects.size() == 1);
-        const raster::Mesh& mesh = *base.objects[0].mesh;
+        REQUIRE(base.objects[0].parts.size() == 1);
+        const raster::Mesh& mesh = *base.objects[0].parts[0].mesh;
         for (const auto& [azimuth, elevation] :
              {std::pair{0.0f, 0.0f}, {90.0f, 0.0f}, {30.0f, 20.0f}, {-135.0f, -60.0f}}) {
             CAPTURE(azimuth);

@@ -44,20 +44,25 @@ void check_options(const ViewOptions& options) {
     }
 }
 
-// The sphere around the objects' common bounding box's center that holds
-// every position (bounding_sphere's rule, over all objects).
+// The sphere around the objects' parts' common bounding box's center that
+// holds every position (bounding_sphere's rule, over all of them).
 Sphere objects_sphere(const Scene& scene) {
     Box box{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
     for (const SceneObject& object : scene.objects) {
-        const Box b = bounding_box(*object.mesh, object.model);
-        box.min = glm::min(box.min, b.min);
-        box.max = glm::max(box.max, b.max);
+        for (const ModelPart& part : object.parts) {
+            const Box b = bounding_box(*part.mesh, object.model * part.transform);
+            box.min = glm::min(box.min, b.min);
+            box.max = glm::max(box.max, b.max);
+        }
     }
     Sphere sphere{box.center(), 0.0f};
     for (const SceneObject& object : scene.objects) {
-        for (const glm::vec3& p : object.mesh->positions)
-            sphere.radius =
-                std::max(sphere.radius, glm::length(glm::vec3(object.model * glm::vec4(p, 1.0f)) - sphere.center));
+        for (const ModelPart& part : object.parts) {
+            const glm::mat4 model = object.model * part.transform;
+            for (const glm::vec3& p : part.mesh->positions)
+                sphere.radius =
+                    std::max(sphere.radius, glm::length(glm::vec3(model * glm::vec4(p, 1.0f)) - sphere.center));
+        }
     }
     return sphere;
 }
