@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -31,31 +32,37 @@ namespace py = pybind11;
 
 namespace {
 
-// A C-contiguous (rows, 3) array of T with finite values, or a TypeError /
-// ValueError naming `what`; forcecast is off, so a float64 array is refused
-// rather than silently converted.
+// A C-contiguous (rows, columns) array of T, columns one of `widths`, or a
+// TypeError / ValueError naming `what`; forcecast is off, so a float64 array
+// is refused rather than silently converted.
 template <class T>
-py::array_t<T> rows_of_three(const py::handle& object, const char* what) {
+py::array_t<T> rows_of(const py::handle& object, const char* what, std::initializer_list<py::ssize_t> widths = {3}) {
     if (!py::isinstance<py::array>(object)) throw py::type_error(std::string(what) + ": expected a numpy array");
     const py::array array = py::reinterpret_borrow<py::array>(object);
     if (!array.dtype().is(py::dtype::of<T>()))
         throw py::type_error(std::string(what) + ": expected dtype " + std::string(py::str(py::dtype::of<T>())) +
                              ", got " + std::string(py::str(array.dtype())));
-    if (array.ndim() != 2 || array.shape(1) != 3)
-        throw py::value_error(std::string(what) + ": expected shape (N, 3), got " +
+    if (array.ndim() != 2 || std::find(widths.begin(), widths.end(), array.shape(1)) == widths.end()) {
+        std::string expected;
+        for (const py::ssize_t w : widths)
+            expected += (expected.empty() ? "(N, " : " or (N, ") + std::to_string(w) + ")";
+        throw py::value_error(std::string(what) + ": expected shape " + expected + ", got " +
                               std::string(py::str(py::tuple(
                                   py::cast(std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim()))))));
+    }
     if (!(array.flags() & py::array::c_style))
         throw py::value_error(std::string(what) + ": expected a C-contiguous array (numpy.ascontiguousarray)");
     return py::reinterpret_borrow<py::array_t<T>>(array);
 }
 
+// The rows of `array` as vectors V, its columns the first components; the
+// rest are `fill` (a color's alpha). Every value must be finite.
 template <class V>
-std::vector<V> copy_vectors(const py::array_t<float>& array, const char* what) {
+std::vector<V> copy_vectors(const py::array_t<float>& array, const char* what, V fill = V(0.0f)) {
     const auto view = array.unchecked<2>();
-    std::vector<V> out(std::size_t(view.shape(0)));
+    std::vector<V> out(std::size_t(view.shape(0)), fill);
     for (py::ssize_t i = 0; i < view.shape(0); ++i) {
-        for (py::ssize_t c = 0; c < 3; ++c) {
+        for (py::ssize_t c = 0; c < view.shape(1); ++c) {
             const float v = view(i, c);
             if (!std::isfinite(v))
                 throw py::value_error(std::string(what) + "[" + std::to_string(i) + "]: expected finite values");
@@ -65,10 +72,23 @@ std::vector<V> copy_vectors(const py::array_t<float>& array, const char* what) {
     return out;
 }
 
-raster::Mesh mesh_from_arrays(const py::handle& positions, const py::handle& indices, const py::handle& normals) {
+// An optional per-vertex attribute: none, or one row per position.
+template <class V>
+std::vector<V> vertex_attribute(const py::handle& object, const char* what, std::size_t vertices,
+                                std::initializer_list<py::ssize_t> widths, V fill = V(0.0f)) {
+    if (object.is_none()) return {};
+    std::vector<V> out = copy_vectors<V>(rows_of<float>(object, what, widths), what, fill);
+    if (out.size() != vertices)
+        throw py::value_error(std::string(what) + ": expected one per position (" + std::to_string(vertices) +
+                              "), got " + std::to_string(out.size()));
+    return out;
+}
+
+raster::Mesh mesh_from_arrays(const py::handle& positions, const py::handle& indices, const py::handle& normals,
+                              const py::handle& uvs, const py::handle& colors) {
     raster::Mesh mesh;
-    mesh.positions = copy_vectors<glm::vec3>(rows_of_three<float>(positions, "positions"), "positions");
-    const auto index_view = rows_of_three<std::uint32_t>(indices, "indices").unchecked<2>();
+    mesh.positions = copy_vectors<glm::vec3>(rows_of<float>(positions, "positions"), "positions");
+    const auto index_view = rows_of<std::uint32_t>(indices, "indices").unchecked<2>();
     mesh.indices.reserve(std::size_t(index_view.shape(0)) * 3);
     for (py::ssize_t t = 0; t < index_view.shape(0); ++t)
         for (py::ssize_t c = 0; c < 3; ++c) {
@@ -78,14 +98,11 @@ raster::Mesh mesh_from_arrays(const py::handle& positions, const py::handle& ind
                                       " does not exist (" + std::to_string(mesh.positions.size()) + " positions)");
             mesh.indices.push_back(index);
         }
-    if (normals.is_none()) {
-        raster::compute_vertex_normals(mesh);
-    } else {
-        mesh.normals = copy_vectors<glm::vec3>(rows_of_three<float>(normals, "normals"), "normals");
-        if (mesh.normals.size() != mesh.positions.size())
-            throw py::value_error("normals: expected one per position (" + std::to_string(mesh.positions.size()) +
-                                  "), got " + std::to_string(mesh.normals.size()));
-    }
+    const std::size_t vertices = mesh.positions.size();
+    mesh.normals = vertex_attribute<glm::vec3>(normals, "normals", vertices, {3});
+    if (mesh.normals.empty()) raster::compute_vertex_normals(mesh);
+    mesh.uvs = vertex_attribute<glm::vec2>(uvs, "uvs", vertices, {2});
+    mesh.colors = vertex_attribute<glm::vec4>(colors, "colors", vertices, {3, 4}, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     return mesh;
 }
 
@@ -177,11 +194,15 @@ PYBIND11_MODULE(_raster, m) {
 
     py::class_<raster::Mesh>(m, "Mesh", "A triangle mesh, copied from numpy arrays.")
         .def(py::init(&mesh_from_arrays),
-             "positions (N, 3) float32, indices (M, 3) uint32, normals (N, 3) float32 or None (from the faces); "
+             "positions (N, 3) float32, indices (M, 3) uint32, normals (N, 3) float32 or None (from the faces), "
+             "uvs (N, 2) float32 or None, colors (N, 3) or (N, 4) float32 linear RGB[A] or None; "
              "C-contiguous and finite",
-             py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none())
+             py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(), py::arg("uvs") = py::none(),
+             py::arg("colors") = py::none())
         .def_property_readonly("vertex_count", [](const raster::Mesh& mesh) { return mesh.positions.size(); })
-        .def_property_readonly("triangle_count", &raster::Mesh::triangle_count);
+        .def_property_readonly("triangle_count", &raster::Mesh::triangle_count)
+        .def_property_readonly("has_uvs", [](const raster::Mesh& mesh) { return !mesh.uvs.empty(); })
+        .def_property_readonly("has_colors", [](const raster::Mesh& mesh) { return !mesh.colors.empty(); });
 
     py::class_<raster::Scene>(m, "Scene", "A loaded scene (docs/scene-format.md).")
         .def_static(

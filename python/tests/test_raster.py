@@ -189,7 +189,18 @@ def test_mesh_input_is_checked():
         raster.Mesh(good, np.array([[0, 1, 3]], np.uint32))
     with pytest.raises(ValueError, match="normals: expected one per position"):
         raster.Mesh(good, tri, normals=np.zeros((2, 3), np.float32))
+    with pytest.raises(ValueError, match=r"uvs: expected shape \(N, 2\)"):
+        raster.Mesh(good, tri, uvs=np.zeros((3, 3), np.float32))
+    with pytest.raises(ValueError, match=r"colors: expected shape \(N, 3\) or \(N, 4\)"):
+        raster.Mesh(good, tri, colors=np.zeros((3, 2), np.float32))
+    with pytest.raises(ValueError, match="colors: expected one per position"):
+        raster.Mesh(good, tri, colors=np.zeros((2, 4), np.float32))
+    with pytest.raises(ValueError, match=r"uvs\[1\]: expected finite"):
+        raster.Mesh(good, tri, uvs=np.array([[0, 0], [np.inf, 0], [1, 1]], np.float32))
+    attributed = raster.Mesh(good, tri, uvs=np.zeros((3, 2), np.float32), colors=np.ones((3, 3), np.float32))
+    assert attributed.has_uvs and attributed.has_colors
     mesh = raster.Mesh(good, tri)
+    assert not mesh.has_uvs and not mesh.has_colors
     assert (mesh.vertex_count, mesh.triangle_count) == (3, 1)
     with pytest.raises(KeyError, match="no material named 'blue'"):
         small_scene().add_object(mesh, "blue")
