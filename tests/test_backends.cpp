@@ -5,6 +5,8 @@
 // triangle).
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <utility>
 #include <filesystem>
 #include <random>
 #include <vector>
@@ -13,6 +15,7 @@
 
 #include "isa_under_test.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/project.hpp"
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
@@ -133,6 +136,74 @@ TEST_SUITE("backends") {
         MESSAGE(test::isa_name(isa) << ": vertex colors differ from scalar by at most " << worst);
         CHECK(worst <= 1e-4f);  // a fortieth of an 8-bit step
         CHECK(lit > 10000);     // most vertices face some light
+    }
+
+    TEST_CASE("vertex transform and projection: every field bit for bit the scalar reference") {
+        const Isa isa = test::isa_under_test();
+        CAPTURE(test::isa_name(isa));
+        const Backend& candidate = backend_for(isa);
+        constexpr int w = 300, h = 200;
+        const GuardBand guard(w, h);
+        const Viewport viewport{w, h};
+        // A projection that passes a position (x, y, v) on as clip (x, y,
+        // 0.7 v + 0.1, v): so the test picks clip x, y and w exactly, on and
+        // beside every plane, the guard band's included (g w rounded and its
+        // neighbours, where lanes fall back to the reference outcode).
+        const glm::mat4 model = glm::mat4(glm::vec4(1.5f, 0.2f, 0, 0), glm::vec4(-0.3f, 0.8f, 0.1f, 0),
+                                          glm::vec4(0, 0.4f, 2.5f, 0), glm::vec4(3, -1, 0.5f, 1));
+        VertexTransform xf(model, glm::mat4(1.0f));
+        xf.view_projection =
+            glm::mat4(glm::vec4(1, 0, 0, 0), glm::vec4(0, 1, 0, 0), glm::vec4(0, 0, 0.7f, 1), glm::vec4(0, 0, 0.1f, 0));
+        constexpr float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+        std::mt19937 rng(99);
+        std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+        Mesh mesh;
+        const auto add = [&](float x, float y, float v) { mesh.positions.push_back({x, y, v}); };
+        for (const float v : {1.0f, 3.7f, 1e-3f, 1e-30f, 1e-40f, 2e38f, 0.0f, -0.0f, -2.0f, inf, nan})
+            for (const float g : {guard.x, guard.y, 1.0f})
+                for (const float sign : {1.0f, -1.0f}) {
+                    const float edge = sign * g * v;
+                    for (const float x : {edge, std::nextafter(edge, inf), std::nextafter(edge, -inf)}) {
+                        add(x, 0.5f * v, v);
+                        add(0.25f * v, x, v);
+                    }
+                }
+        for (int i = 0; i < 3000; ++i) {
+            const float v = i % 3 == 0 ? std::ldexp(unit(rng), -(i % 40)) : 1.0f + 10.0f * std::fabs(unit(rng));
+            const float spread = i % 5 == 0 ? 3000.0f : 1.2f;
+            add(spread * v * unit(rng), spread * v * unit(rng), v);
+        }
+        for (const bool normals : {true, false}) {
+            CAPTURE(normals);
+            mesh.normals.clear();
+            if (normals)
+                for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+                    mesh.normals.push_back(i % 97 == 0 ? glm::vec3(0.0f) : random_direction(rng));
+            const std::size_t n = mesh.positions.size();
+            std::vector<ClipVertex> want(n), got(n);
+            std::vector<ProjectedVertex> want_p(n), got_p(n);
+            std::memset(got.data(), 0xff, n * sizeof(ClipVertex));  // every field must be written
+            // Ranges as the renderer's work items cut them, and ragged ones.
+            for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 5}, {5, 1000}, {1000, n}}) {
+                transform_project_vertices(mesh, xf, viewport, guard, lo, hi, want, want_p);
+                candidate.transform_project(mesh, xf, viewport, guard, lo, hi, got, got_p);
+            }
+            int placed = 0, clipped = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                CAPTURE(i);
+                CHECK(std::memcmp(&got[i], &want[i], sizeof(ClipVertex)) == 0);
+                CHECK(got_p[i].code == want_p[i].code);
+                if ((want_p[i].code & (vertex_no_window | vertex_not_finite)) != 0) continue;
+                ++placed;
+                clipped += (want_p[i].code & outcode_clip_bits) != 0;
+                CHECK(got_p[i].window.x == want_p[i].window.x);
+                CHECK(got_p[i].window.y == want_p[i].window.y);
+                CHECK(std::memcmp(&got_p[i].window.z, &want_p[i].window.z, sizeof(float)) == 0);
+                CHECK(std::memcmp(&got_p[i].window.inv_w, &want_p[i].window.inv_w, sizeof(float)) == 0);
+            }
+            CHECK(placed > 1500);
+            CHECK(clipped > 300);
+        }
     }
 
     TEST_CASE("10^5 random triangles: same coverage and depth as scalar, colors within 1") {

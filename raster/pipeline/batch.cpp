@@ -150,13 +150,15 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
     projected_.resize(base + count);
     const std::span<ClipVertex> out = std::span(vertices_).subspan(base, count);
     const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, count);
-    const Shading shading = frame_.options.shading;
+    const bool lit = !mesh.normals.empty() && frame_.options.shading == Shading::gouraud;
     const std::span<const ShadeLight> lights = shade.lights_in(lights_);
     pool_.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
-        transform_vertices(mesh, xf, shading, shade, lights, first, last, out, backend_.light_vertices);
-        project_vertices(out, {width_, height_}, guard_, first, last, out_projected);
+        backend_.transform_project(mesh, xf, {width_, height_}, guard_, first, last, out, out_projected);
+        // Lit in a second pass over the range (4096 vertices, 208 KiB, still
+        // in cache), as transform_vertices does.
+        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first));
     });
 }
 

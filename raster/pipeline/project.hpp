@@ -31,4 +31,14 @@ struct ProjectedVertex {
 void project_vertices(std::span<const ClipVertex> vertices, const Viewport& viewport, const GuardBand& guard,
                       std::size_t first, std::size_t last, std::span<ProjectedVertex> out);
 
+// Transforms vertices [first, last) of `mesh` (transform_positions,
+// vertex.hpp: no lighting) into out[first, last) and projects them into
+// projected[first, last). This is the reference, one vertex at a time; each
+// SIMD backend's Backend::transform_project does the same over its lanes
+// (transform_lanes.inl), bit for bit.
+void transform_project_vertices(const Mesh& mesh, const VertexTransform& xf, const Viewport& viewport,
+                                const GuardBand& guard, std::size_t first, std::size_t last, std::span<ClipVertex> out,
+                                std::span<ProjectedVertex> projected);
+using TransformProject = decltype(&transform_project_vertices);
+
 }  // namespace raster::pipeline

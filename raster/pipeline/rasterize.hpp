@@ -10,6 +10,7 @@
 
 #include "pipeline/color.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/project.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
 #include "pipeline/vertex.hpp"
@@ -49,6 +50,10 @@ struct Backend {
     // reference, light_vertices; the others light a lane-set of vertices
     // at a time (light_vertices.inl).
     LightVertices light_vertices;
+    // Vertex transform and projection (project.hpp): the scalar backend's is
+    // the reference, transform_project_vertices; the others transform a
+    // lane-set of vertices at a time (transform_lanes.inl).
+    TransformProject transform_project;
     // The ISA the kernel was compiled for, read from the compiler's macros
     // inside the kernel's own translation unit (rasterize.inl); it must equal
     // `isa` (tests/test_dispatch.cpp), else the kernel was built with the

@@ -17,6 +17,14 @@ void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading sha
 void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
                         std::span<const ShadeLight> lights, std::size_t first, std::size_t last,
                         std::span<ClipVertex> out, LightVertices light) {
+    transform_positions(mesh, xf, first, last, out);
+    // Lit in a second pass over the range (4096 vertices, 208 KiB, still in
+    // cache), so a backend can light a lane-set of vertices at once.
+    if (!mesh.normals.empty() && shading == Shading::gouraud) light(shade, lights, out.subspan(first, last - first));
+}
+
+void transform_positions(const Mesh& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
+                         std::span<ClipVertex> out) {
     const bool has_normals = !mesh.normals.empty();
     for (std::size_t i = first; i < last; ++i) {
         const glm::vec4 p(mesh.positions[i], 1.0f);
@@ -26,9 +34,6 @@ void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading sha
         v.normal = has_normals ? glm::normalize(xf.normal_matrix * mesh.normals[i]) : glm::vec3(0.0f);
         v.color = glm::vec3(0.0f);
     }
-    // Lit in a second pass over the range (4096 vertices, 208 KiB, still in
-    // cache), so a backend can light a lane-set of vertices at once.
-    if (has_normals && shading == Shading::gouraud) light(shade, lights, out.subspan(first, last - first));
 }
 
 }  // namespace raster::pipeline

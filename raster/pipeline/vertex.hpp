@@ -50,4 +50,9 @@ void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading sha
                         std::span<const ShadeLight> lights, std::size_t first, std::size_t last,
                         std::span<ClipVertex> out, LightVertices light = light_vertices);
 
+// The transform alone, for vertices [first, last): every field but the
+// Gouraud color, which it sets to 0.
+void transform_positions(const Mesh& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
+                         std::span<ClipVertex> out);
+
 }  // namespace raster::pipeline

@@ -4,6 +4,7 @@
 // function can reach the other backends. Called only when dispatch has seen
 // the ISA on this CPU.
 #include <cstdint>
+#include <limits>
 
 #include "simd/avx512.hpp"
 #include "pipeline/rasterize.hpp"
@@ -13,6 +14,7 @@ namespace isa_avx512 {
 #include "pipeline/rasterize.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
+#include "pipeline/transform_lanes.inl"
 }  // namespace isa_avx512
 
 const Backend& avx512_backend() {
@@ -21,6 +23,7 @@ const Backend& avx512_backend() {
                                  &isa_avx512::clear_tile_depth_lanes<16>,
                                  &isa_avx512::store_tile_lanes<16>,
                                  &isa_avx512::light_vertices_lanes<16>,
+                                 &isa_avx512::transform_project_lanes<16>,
                                  &isa_avx512::compiled_isa};
     return backend;
 }

@@ -17,6 +17,7 @@ const Backend& scalar_backend() {
                                  &isa_scalar::clear_tile_depth_lanes<1>,
                                  &isa_scalar::store_tile_lanes<1>,
                                  &light_vertices,
+                                 &transform_project_vertices,
                                  &isa_scalar::compiled_isa};
     return backend;
 }

@@ -4,6 +4,7 @@
 // function can reach the other backends. Called only when dispatch has seen
 // the ISA on this CPU.
 #include <cstdint>
+#include <limits>
 
 #include "simd/sse4.hpp"
 #include "pipeline/rasterize.hpp"
@@ -13,6 +14,7 @@ namespace isa_sse4 {
 #include "pipeline/rasterize.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
+#include "pipeline/transform_lanes.inl"
 }  // namespace isa_sse4
 
 const Backend& sse4_backend() {
@@ -21,6 +23,7 @@ const Backend& sse4_backend() {
                                  &isa_sse4::clear_tile_depth_lanes<4>,
                                  &isa_sse4::store_tile_lanes<4>,
                                  &isa_sse4::light_vertices_lanes<4>,
+                                 &isa_sse4::transform_project_lanes<4>,
                                  &isa_sse4::compiled_isa};
     return backend;
 }
