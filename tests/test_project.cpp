@@ -22,6 +22,7 @@
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
 #include "pipeline/project.hpp"
+#include "pipeline/rasterize.hpp"
 #include "pipeline/setup.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/renderer.hpp"
@@ -245,6 +246,25 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                     for (std::size_t i = 0; i < actual.size(); ++i)
                         differing += !same_setup(actual[i], expected[i], shading);
                     CHECK(differing == 0);
+                    if (shading == Shading::flat) {
+                        // The ISA under test (RASTER_ISA) lights the triangles' points
+                        // on its lanes: the same triangles, colors within 10^-4.
+                        DrawContext lanes = draw;
+                        lanes.light = backend_for(Isa::automatic).light_vertices;
+                        SetupList lit(streaming);
+                        Bins lit_bins;
+                        lit_bins.resize(width, height);
+                        FrameStats lit_stats;
+                        assemble_triangles(lanes, 0, mesh.triangle_count(), lit, lit_bins, lit_stats);
+                        REQUIRE(lit.size() == expected.size());
+                        float worst = 0.0f;
+                        for (std::size_t i = 0; i < lit.size(); ++i) {
+                            CHECK(std::memcmp(&lit[i], &expected[i], offsetof(SetupTriangle, attributes)) == 0);
+                            for (int c = 0; c < 3; ++c)
+                                worst = std::max(worst, std::fabs(lit[i].attributes[c] - expected[i].attributes[c]));
+                        }
+                        CHECK(worst <= 1e-4f);
+                    }
                     // The bins assembly fills as it goes list what binning the
                     // finished triangles lists.
                     // Their occupancy bits are set exactly for the tiles with a list, and a

@@ -32,22 +32,78 @@ TriangleSources corners(const DrawContext& d, const std::uint32_t* index, ClipVe
     return {{&scratch[0], &scratch[1], &scratch[2]}};
 }
 
-// Flat shading: lit once, with the face normal, at the centroid.
-glm::vec3 flat_color(const DrawContext& d, const TriangleSources& s) {
-    if (d.options.shading != Shading::flat) return glm::vec3(0.0f);
+// Flat shading lights each triangle once, with the face normal, at the
+// centroid: the point it is lit at, as a vertex to light.
+ClipVertex flat_point(const TriangleSources& s) {
     const ClipVertex& a = *s.corner[0];
     const ClipVertex& b = *s.corner[1];
     const ClipVertex& c = *s.corner[2];
-    return light_point(*d.shade, d.lights, (a.world + b.world + c.world) / 3.0f, face_normal(a, b, c));
+    ClipVertex point{};
+    point.world = (a.world + b.world + c.world) / 3.0f;
+    point.normal = face_normal(a, b, c);
+    return point;
 }
+
+// Where set-up triangles go: straight to the chunk's list and bins, or with
+// flat shading through a queue, so that the lighting of their points runs
+// over the backend's lanes (DrawContext::light) a queue at a time; a
+// triangle's color is its point's, and the order is kept.
+class Output {
+public:
+    Output(const DrawContext& d, SetupList& out, Bins& bins) : d_(d), out_(out), bins_(bins) {}
+
+    // Called before each input triangle: room for all it may become.
+    void begin_input() {
+        if (queued_ + int(max_triangles_per_input) > queue_size || points_ == queue_size) flush();
+    }
+    // The triangle to set up next; kept by push() only.
+    SetupTriangle& slot() { return d_.options.shading == Shading::flat ? queue_[queued_] : single_; }
+    // With flat shading, the point the input triangle's pushed triangles are lit at.
+    void light_at(const TriangleSources& s) {
+        if (d_.options.shading == Shading::flat) point_[points_++] = flat_point(s);
+    }
+    void push() {
+        if (d_.options.shading != Shading::flat) {
+            out_.push_back(single_);
+            bins_.add(single_);
+            return;
+        }
+        lit_by_[queued_++] = std::uint8_t(points_ - 1);
+    }
+    // Lights and appends the queued triangles.
+    void flush() {
+        if (points_ > 0) d_.light(*d_.shade, d_.lights, std::span(point_, std::size_t(points_)));
+        for (int k = 0; k < queued_; ++k) {
+            SetupTriangle& t = queue_[k];
+            const glm::vec3& color = point_[lit_by_[k]].color;
+            t.attributes[0] = color.x;
+            t.attributes[1] = color.y;
+            t.attributes[2] = color.z;
+            out_.push_back(t);
+            bins_.add(t);
+        }
+        queued_ = points_ = 0;
+    }
+
+private:
+    static constexpr int queue_size = 64;
+    const DrawContext& d_;
+    SetupList& out_;
+    Bins& bins_;
+    SetupTriangle single_;
+    SetupTriangle queue_[queue_size];
+    ClipVertex point_[queue_size];
+    std::uint8_t lit_by_[queue_size];
+    int queued_ = 0, points_ = 0;
+};
 
 // A triangle no plane cuts, from its corners' projections: the cheap
 // rejections first, so a culled triangle never touches its attributes.
-void emit_unclipped(const DrawContext& d, const std::uint32_t* index, SetupList& out, Bins& bins, FrameStats& stats) {
+void emit_unclipped(const DrawContext& d, const std::uint32_t* index, Output& out, FrameStats& stats) {
     const ProjectedVertex& a = d.projected[index[0]];
     const ProjectedVertex& b = d.projected[index[1]];
     const ProjectedVertex& c = d.projected[index[2]];
-    SetupTriangle t;
+    SetupTriangle& t = out.slot();
     std::int64_t area = 0;
     if ((a.code | b.code | c.code) & vertex_no_window ||
         !place_triangle(a.window, b.window, c.window, d.viewport, d.options.cull, area, t)) {
@@ -56,29 +112,27 @@ void emit_unclipped(const DrawContext& d, const std::uint32_t* index, SetupList&
     }
     ClipVertex scratch[3];
     const TriangleSources sources = corners(d, index, scratch);
-    finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, flat_color(d, sources), d.draw, t);
-    out.push_back(t);
-    bins.add(t);
+    out.light_at(sources);
+    finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, glm::vec3(0.0f), d.draw, t);
+    out.push();
     ++stats.triangles_drawn;
 }
 
-void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon& polygon, SetupList& out, Bins& bins,
+void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon& polygon, Output& out,
                   FrameStats& stats) {
     ++stats.triangles_clipped;
     ClipVertex scratch[3];
     const TriangleSources s = corners(d, index, scratch);
     clip_polygon(*s.corner[0], *s.corner[1], *s.corner[2], d.projected[index[0]].code, d.projected[index[1]].code,
                  d.projected[index[2]].code, d.guard, polygon);
-    const glm::vec3 color = flat_color(d, s);
+    if (polygon.count >= 3) out.light_at(s);
     for (int k = 1; k + 1 < polygon.count; ++k) {
-        SetupTriangle t;
         if (!setup_triangle(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], d.viewport,
-                            d.options.cull, d.options.shading, color, d.draw, t)) {
+                            d.options.cull, d.options.shading, glm::vec3(0.0f), d.draw, out.slot())) {
             ++stats.triangles_culled;
             continue;
         }
-        out.push_back(t);
-        bins.add(t);
+        out.push();
         ++stats.triangles_drawn;
     }
 }
@@ -89,9 +143,12 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
                         FrameStats& stats) {
     const std::uint32_t* indices = d.indices.data();
     ClipPolygon polygon;
+    Output output(d, out, bins);
+    const bool flat = d.options.shading == Shading::flat;
     stats.triangles_in += last - first;
     for (std::size_t i = first * 3; i < last * 3; i += 3) {
         const std::uint32_t* index = indices + i;
+        if (flat) output.begin_input();
         const std::uint32_t ca = d.projected[index[0]].code, cb = d.projected[index[1]].code,
                             cc = d.projected[index[2]].code;
         if ((ca | cb | cc) & vertex_not_finite) {
@@ -100,10 +157,11 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
         }
         switch (classify(ca, cb, cc)) {
             case ClipResult::outside: ++stats.triangles_culled; break;
-            case ClipResult::inside: emit_unclipped(d, index, out, bins, stats); break;
-            case ClipResult::clipped: emit_clipped(d, index, polygon, out, bins, stats); break;
+            case ClipResult::inside: emit_unclipped(d, index, output, stats); break;
+            case ClipResult::clipped: emit_clipped(d, index, polygon, output, stats); break;
         }
     }
+    output.flush();
     out.publish();
 }
 

@@ -33,6 +33,8 @@ struct DrawContext {
     Viewport viewport;
     GuardBand guard;
     std::uint32_t draw;  // DrawRecord index stored in each SetupTriangle
+    // Lights flat-shaded triangles' points (Backend::light_vertices).
+    LightVertices light = light_vertices;
 };
 
 // Largest number of set-up triangles one input triangle can become: a

@@ -118,7 +118,8 @@ void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& mod
               options,
               {width_, height_},
               guard_,
-              draw});
+              draw,
+              backend_.light_vertices});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -223,7 +224,8 @@ void Batch::assemble_pending() {
                                        frame_.options,
                                        {width_, height_},
                                        guard_,
-                                       p->draw};
+                                       p->draw,
+                                       backend_.light_vertices};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                    std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
                                    chunk.bins, counts);
