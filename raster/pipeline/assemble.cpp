@@ -57,15 +57,15 @@ public:
         if (queued_ + int(max_triangles_per_input) > queue_size || points_ == queue_size) flush();
     }
     // The triangle to set up next; kept by push() only.
-    SetupTriangle& slot() { return d_.options.shading == Shading::flat ? queue_[queued_] : single_; }
+    SetupTriangle& slot() { return d_.options.shading == Shading::flat ? queue_[queued_] : out_.staging(); }
     // With flat shading, the point the input triangle's pushed triangles are lit at.
     void light_at(const TriangleSources& s) {
         if (d_.options.shading == Shading::flat) point_[points_++] = flat_point(s);
     }
     void push() {
         if (d_.options.shading != Shading::flat) {
-            out_.push_back(single_);
-            bins_.add(single_);
+            bins_.add(out_.staging());
+            out_.commit();
             return;
         }
         lit_by_[queued_++] = std::uint8_t(points_ - 1);
@@ -90,7 +90,6 @@ private:
     const DrawContext& d_;
     SetupList& out_;
     Bins& bins_;
-    SetupTriangle single_;
     SetupTriangle queue_[queue_size];
     ClipVertex point_[queue_size];
     std::uint8_t lit_by_[queue_size];

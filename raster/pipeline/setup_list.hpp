@@ -49,6 +49,20 @@ public:
     }
     void clear() { size_ = 0; }
 
+    // Where the next triangle is set up in place: the list's own next slot,
+    // or with streaming stores a staging triangle they copy from. commit()
+    // appends it; what is not committed is overwritten by the next one.
+    // Inline, as push_back: it runs for every set-up triangle.
+    SetupTriangle& staging() {
+        if (streaming_) return staging_;
+        if (size_ == capacity_) reserve(capacity_ * 2 + 16);
+        return data_[size_];
+    }
+    void commit() {
+        if (streaming_) push_back(staging_);
+        else ++size_;
+    }
+
     // Inline: it runs for every set-up triangle.
     void push_back(const SetupTriangle& t) {
         if (size_ == capacity_) reserve(capacity_ * 2 + 16);
@@ -72,6 +86,7 @@ private:
     std::unique_ptr<SetupTriangle[]> data_;
     std::size_t size_ = 0, capacity_ = 0;
     bool streaming_;
+    SetupTriangle staging_;
 };
 
 }  // namespace raster::pipeline
