@@ -81,8 +81,14 @@ void Renderer::Impl::check_indices(const Mesh& mesh) {
     const std::size_t none = mesh.indices.size();
     for (IndexCheck& c : index_checks) c.first_bad = none;
     pool.parallel_for((mesh.indices.size() + index_range - 1) / index_range, [&](std::size_t item, int worker) {
+        const std::size_t begin = item * index_range;
         const std::size_t last = std::min(mesh.indices.size(), (item + 1) * index_range);
-        for (std::size_t i = item * index_range; i < last; ++i) {
+        // The largest index first, a loop the compiler vectorizes; only a
+        // range that holds a bad one is searched for it.
+        std::uint32_t largest = 0;
+        for (std::size_t i = begin; i < last; ++i) largest = std::max(largest, mesh.indices[i]);
+        if (largest < vertex_count) return;
+        for (std::size_t i = begin; i < last; ++i) {
             if (mesh.indices[i] >= vertex_count) {
                 std::size_t& first = index_checks[std::size_t(worker)].first_bad;
                 first = std::min(first, i);
