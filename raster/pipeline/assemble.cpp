@@ -12,24 +12,30 @@ glm::vec3 face_normal(const ClipVertex& a, const ClipVertex& b, const ClipVertex
     return glm::normalize(glm::cross(b.world - a.world, c.world - a.world));
 }
 
-// The triangle's corners as clipping and setup see them: the transformed
-// vertices themselves, or, for a mesh without vertex normals, copies in
-// `scratch` that take the face normal (and are lit with it for Gouraud).
-TriangleSources corners(const DrawContext& d, const std::uint32_t* index, ClipVertex (&scratch)[3]) {
-    const ClipVertex& a = d.vertices[index[0]];
-    const ClipVertex& b = d.vertices[index[1]];
-    const ClipVertex& c = d.vertices[index[2]];
-    const Shading shading = d.options.shading;
-    if (d.has_normals || shading == Shading::flat) return {{&a, &b, &c}};
+// A mesh without vertex normals: copies of the corners in `scratch` that take
+// the face normal (and are lit with it for Gouraud). Out of line, so that
+// corners() stays small enough to inline for every other mesh.
+[[gnu::noinline]] TriangleSources face_normal_corners(const DrawContext& d, const ClipVertex& a, const ClipVertex& b,
+                                                      const ClipVertex& c, ClipVertex (&scratch)[3]) {
     const glm::vec3 n = face_normal(a, b, c);
     scratch[0] = a;
     scratch[1] = b;
     scratch[2] = c;
     for (ClipVertex& v : scratch) {
         v.normal = n;
-        if (shading == Shading::gouraud) v.color = light_point(*d.shade, d.lights, v.world, v.normal);
+        if (d.options.shading == Shading::gouraud) v.color = light_point(*d.shade, d.lights, v.world, v.normal);
     }
     return {{&scratch[0], &scratch[1], &scratch[2]}};
+}
+
+// The triangle's corners as clipping and setup see them: the transformed
+// vertices themselves, or face_normal_corners' copies.
+TriangleSources corners(const DrawContext& d, const std::uint32_t* index, ClipVertex (&scratch)[3]) {
+    const ClipVertex& a = d.vertices[index[0]];
+    const ClipVertex& b = d.vertices[index[1]];
+    const ClipVertex& c = d.vertices[index[2]];
+    if (d.has_normals || d.options.shading == Shading::flat) return {{&a, &b, &c}};
+    return face_normal_corners(d, a, b, c, scratch);
 }
 
 // Flat shading lights each triangle once, with the face normal, at the
