@@ -118,7 +118,8 @@ void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& mod
               options,
               {width_, height_},
               guard_,
-              draw});
+              draw,
+              backend_.light_vertices});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -150,13 +151,15 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
     projected_.resize(base + count);
     const std::span<ClipVertex> out = std::span(vertices_).subspan(base, count);
     const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, count);
-    const Shading shading = frame_.options.shading;
+    const bool lit = !mesh.normals.empty() && frame_.options.shading == Shading::gouraud;
     const std::span<const ShadeLight> lights = shade.lights_in(lights_);
     pool_.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
-        transform_vertices(mesh, xf, shading, shade, lights, first, last, out, backend_.light_vertices);
-        project_vertices(out, {width_, height_}, guard_, first, last, out_projected);
+        backend_.transform_project(mesh, xf, {width_, height_}, guard_, first, last, out, out_projected);
+        // Lit in a second pass over the range (4096 vertices, 208 KiB, still
+        // in cache), as transform_vertices does.
+        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first));
     });
 }
 
@@ -221,7 +224,8 @@ void Batch::assemble_pending() {
                                        frame_.options,
                                        {width_, height_},
                                        guard_,
-                                       p->draw};
+                                       p->draw,
+                                       backend_.light_vertices};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                    std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
                                    chunk.bins, counts);
