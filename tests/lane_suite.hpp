@@ -58,6 +58,8 @@ enum class LaneOp {
     stream,
     istream,
     load_halves,
+    gather,
+    srgb_encode8,
 };
 
 // n lanes of inputs (n a multiple of 16) and outputs; a mask result is
@@ -67,6 +69,8 @@ enum class LaneOp {
 // `stream` and `istream` stream a or i into an aligned buffer, then copy it
 // out. `load_halves` (width 16 only; nothing elsewhere) writes
 // load_halves(a + k, b + k) to f_out and load_halves(i + k, j + k) to i_out.
+// `gather` looks i up in j, masked to [0, n) (n a power of two here);
+// `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
 struct LaneArgs {
     const float *a, *b, *c;
     const std::int32_t *i, *j;

@@ -1,7 +1,8 @@
 // apply_lanes<N>: runs one lane operation over LaneArgs (lane_suite.hpp).
 // Included by tests/isa/lanes_*.cpp inside their own namespaces, after the
 // width's lane header; it uses nothing but the lane types, so no shared
-// inline function is instantiated with ISA flags.
+// inline function is instantiated with ISA flags (srgb_encode8 is a template
+// on the width, color.hpp).
 
 template <int N>
 void apply_lanes(LaneOp op, const LaneArgs& x) {
@@ -91,6 +92,8 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 for (int l = 0; l < N; ++l) x.i_out[k + l] = streamed[l];
                 break;
             }
+            case LaneOp::gather: put(gather(x.j, i & I(x.n - 1))); break;
+            case LaneOp::srgb_encode8: put(pipeline::srgb_encode8<N>(a, pipeline::srgb_table())); break;
             case LaneOp::load_halves:
                 if constexpr (N == 16) {
                     F::load_halves(x.a + k, x.b + k).store(fo);

@@ -270,7 +270,7 @@ TEST_SUITE("api") {
 
 TEST_CASE("sRGB: the background and a surface of the same linear color get the same bytes (one encoder)") {
     // The scalar ISA's fragment stage and the background fill both go through
-    // srgb_encode (pipeline/color.hpp); the wider ISAs' pow is within 1/255.
+    // srgb_encode8 (pipeline/color.hpp), the same table on every ISA.
     raster::Mesh mesh;
     mesh.positions = {{-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f}, {0.0f, 3.0f, 0.0f}};
     mesh.indices = {0, 1, 2};

@@ -3,7 +3,8 @@
 // IEEE-exact operations must give the scalar bits, madd and the hardware
 // estimates their documented error, and rcp, rsqrt, exp2, log2, pow and powi are
 // measured against the double-precision std functions over their whole
-// domains, the maximum error reported with MESSAGE.
+// domains, the maximum error reported with MESSAGE. The sRGB encoder by
+// table (pipeline/color.hpp) is held here to its std::pow reference.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +15,7 @@
 
 #include "isa_under_test.hpp"
 #include "lane_suite.hpp"
+#include "pipeline/color.hpp"
 #include "raster/renderer.hpp"
 
 using namespace raster;
@@ -156,7 +158,8 @@ TEST_SUITE("lanes") {
                        {LaneOp::sra, "sra"},         {LaneOp::ige, "ige"},
                        {LaneOp::ilt, "ilt"},         {LaneOp::istore_masked, "istore_masked"},
                        {LaneOp::as_int, "as_int"},   {LaneOp::iselect, "iselect"},
-                       {LaneOp::istore, "istore"},   {LaneOp::istream, "istream"}};
+                       {LaneOp::istore, "istore"},   {LaneOp::istream, "istream"},
+                       {LaneOp::gather, "gather"}};
         for (const auto& op : int_ops)
             check_same_ints(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
 
@@ -347,5 +350,68 @@ TEST_SUITE("lanes") {
         MESSAGE(isa_name(isa) << " powi: max relative error " << worst << " (e - 1) 2^-24 for e in [2, 256]");
         CHECK(bad == 0);
         CHECK(exact_bad == 0);
+    }
+
+    TEST_CASE("sRGB by table: the std::pow reference's 8-bit value at every float of [0, 1] that could differ") {
+        // Both are step functions of c: the encoder changes value only at a
+        // table entry's first float and at its step, the reference (if
+        // monotonic) only at its 255 steps. So this checks every float
+        // within 2^13 of each of the reference's steps (found by binary
+        // search, and the reference nondecreasing there), every float within
+        // 256 of each entry's start and of its step, and every 61st float of
+        // [0, 1] (0x0 to 0x3f800000: subnormals, the linear segment below
+        // 0.0031308 and 1 itself included) for a stretch wrong in between:
+        // 23 million floats, about a second. The encoder runs on saturated
+        // channels (shade.inl), so [0, 1] is its whole domain.
+        const Isa isa = isa_under_test();
+        CAPTURE(isa_name(isa));
+        const LaneApply simd = apply_for(isa);
+        const auto reference = [](std::uint32_t bits) {
+            return pipeline::srgb_encode8_reference(std::bit_cast<float>(bits));
+        };
+        const std::uint32_t one = std::bit_cast<std::uint32_t>(1.0f);
+        std::vector<std::uint32_t> checked;
+        int steps = 0, not_monotonic = 0;
+        for (int value = 1; value <= 255; ++value) {
+            std::uint32_t lo = 0, hi = one + 1;
+            while (lo < hi) {
+                const std::uint32_t mid = lo + (hi - lo) / 2;
+                if (reference(mid) >= value) hi = mid;
+                else lo = mid + 1;
+            }
+            steps += lo <= one;
+            constexpr std::uint32_t window = 1 << 13;
+            for (std::uint32_t b = lo - window; b < std::min(lo + window, one + 1); ++b) {
+                checked.push_back(b);
+                not_monotonic += reference(b) < reference(b - 1);
+            }
+        }
+        const pipeline::SrgbTable& table = pipeline::srgb_table();
+        for (int e = 0; e < pipeline::SrgbTable::entries; ++e) {
+            const std::uint32_t begin = std::uint32_t(pipeline::SrgbTable::first) + (std::uint32_t(e) << 16);
+            const std::uint32_t step = begin + 0x10000 - std::uint32_t(table.entry[e] & 0xffff);
+            for (const std::uint32_t at : {begin, step})
+                for (std::uint32_t b = at - 256; b < std::min(at + 256, one + 1); ++b) checked.push_back(b);
+        }
+        for (std::uint32_t b = 0; b <= one; b += 61) checked.push_back(b);
+        checked.push_back(one);
+
+        Inputs in = any_inputs(4);
+        long wrong = 0;
+        std::uint32_t first_wrong = 0;
+        for (std::size_t at = 0; at < checked.size(); at += lanes) {
+            const std::size_t count = std::min<std::size_t>(lanes, checked.size() - at);
+            for (int k = 0; k < lanes; ++k) in.a[k] = std::bit_cast<float>(k < int(count) ? checked[at + k] : 0u);
+            const Outputs got = run(simd, LaneOp::srgb_encode8, in);
+            for (std::size_t k = 0; k < count; ++k) {
+                if (got.i[k] == reference(checked[at + k])) continue;
+                if (wrong++ == 0) first_wrong = checked[at + k];
+            }
+        }
+        MESSAGE(isa_name(isa) << " sRGB: " << checked.size() << " floats checked, " << wrong << " wrong");
+        CAPTURE(std::bit_cast<float>(first_wrong));
+        CHECK(steps == 255);
+        CHECK(not_monotonic == 0);
+        CHECK(wrong == 0);
     }
 }

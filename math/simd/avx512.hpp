@@ -117,6 +117,7 @@ inline void stream_fence() { _mm_sfence(); }
 inline vint<16> round_to_int(vfloat<16> a) { return _mm512_cvtps_epi32(a.v); }
 inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
 inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
+inline vint<16> gather(const std::int32_t* p, vint<16> i) { return _mm512_i32gather_epi32(i.v, p, 4); }
 
 }  // namespace raster::simd
 

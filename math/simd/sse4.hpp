@@ -108,6 +108,11 @@ inline void stream_fence() { _mm_sfence(); }
 inline vint<4> round_to_int(vfloat<4> a) { return _mm_cvtps_epi32(a.v); }
 inline vint<4> as_int(vfloat<4> a) { return _mm_castps_si128(a.v); }
 inline vfloat<4> as_float(vint<4> a) { return _mm_castsi128_ps(a.v); }
+// SSE4 has no gather: four loads.
+inline vint<4> gather(const std::int32_t* p, vint<4> i) {
+    return _mm_setr_epi32(p[_mm_cvtsi128_si32(i.v)], p[_mm_extract_epi32(i.v, 1)], p[_mm_extract_epi32(i.v, 2)],
+                          p[_mm_extract_epi32(i.v, 3)]);
+}
 
 }  // namespace raster::simd
 

@@ -1,16 +1,57 @@
 #include "pipeline/color.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <stdexcept>
 
 #include "simd/scalar.hpp"
 
 namespace raster::pipeline {
 
+std::int32_t srgb_encode8_reference(float c) {
+    const float encoded = c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return static_cast<std::int32_t>(std::nearbyint(encoded * 255.0f));
+}
+
+namespace {
+
+SrgbTable build_srgb_table() {
+    constexpr std::int32_t span = 1 << SrgbTable::low_bits;
+    const auto reference = [](std::int32_t bits) { return srgb_encode8_reference(std::bit_cast<float>(bits)); };
+    SrgbTable table;
+    for (int i = 0; i < SrgbTable::entries; ++i) {
+        const std::int32_t begin = SrgbTable::first + i * span;
+        const std::int32_t end = std::min(begin + span, std::bit_cast<std::int32_t>(1.0f) + 1);
+        const std::int32_t value = reference(begin);
+        // The first float of the entry past its first value: the curve is
+        // monotonic, so a binary search finds it.
+        std::int32_t lo = begin, hi = end;
+        while (lo < hi) {
+            const std::int32_t mid = lo + (hi - lo) / 2;
+            if (reference(mid) > value) hi = mid;
+            else lo = mid + 1;
+        }
+        if (lo < end && reference(end - 1) > value + 1)
+            throw std::logic_error("srgb_table: an entry holds two steps of the curve");
+        const std::int32_t step = lo == end ? span : lo - begin;
+        table.entry[i] = value * span + (span - step);
+    }
+    return table;
+}
+
+}  // namespace
+
+const SrgbTable& srgb_table() {
+    static const SrgbTable table = build_srgb_table();
+    return table;
+}
+
 std::uint32_t pack_color(const glm::vec3& color, bool srgb) {
-    const auto channel = [srgb](float v) {
+    const SrgbTable& table = srgb_table();
+    const auto channel = [srgb, &table](float v) {
         v = std::clamp(std::isnan(v) ? 0.0f : v, 0.0f, 1.0f);
-        if (srgb) v = srgb_encode<1>(v).v;
+        if (srgb) return std::uint32_t(srgb_encode8<1>(v, table).v);
         return static_cast<std::uint32_t>(std::nearbyint(v * 255.0f));
     };
     return channel(color.x) | channel(color.y) << 8 | channel(color.z) << 16 | 0xff000000u;

@@ -1,7 +1,7 @@
 // The 8-bit color encoding, written once: the fragment stage (shade.inl, at
-// every lane width) and the background fill (pack_color) both go through
-// srgb_encode, so a background and a surface of the same linear color get
-// the same bytes.
+// every lane width), flat shading's one color per triangle and the
+// background fill (pack_color) all go through srgb_encode8, so a background
+// and a surface of the same linear color get the same bytes on every ISA.
 #pragma once
 
 #include <cstdint>
@@ -12,18 +12,41 @@
 
 namespace raster::pipeline {
 
-// IEC 61966-2-1 sRGB transfer curve, for c in [0, 1]. A template on the lane
-// width: each ISA instantiates it at its own width only (pipeline/isa/).
+// The reference: IEC 61966-2-1's sRGB transfer curve of c in [0, 1] in float
+// (std::pow), scaled by 255 and rounded to nearest. The table below is built
+// from it and tests/test_color.cpp holds every ISA's encoder to it.
+std::int32_t srgb_encode8_reference(float c);
+
+// The same by table, exact to the reference. A float c in [2^-13, 1] is
+// split by its bits: the exponent and the top 7 mantissa bits pick an entry,
+// the low 16 bits are the place in it. The curve's steps are at least 0.009
+// apart, and no entry is wider than 0.004, so an entry holds at most one
+// step: it stores the 8-bit value v at its first float and where the step
+// to v + 1 falls, as v 2^16 + (2^16 - t) for a step t floats in (2^16 if
+// none), so that (entry + low bits) >> 16 is v, plus 1 from t on. Below
+// 2^-13 the curve rounds to 0, as it does at 2^-13.
+struct SrgbTable {
+    static constexpr std::int32_t first = 0x39000000;  // the bits of 2^-13
+    static constexpr int low_bits = 16;
+    static constexpr int entries = ((0x3f800000 - first) >> low_bits) + 1;  // up to 1.0f
+    std::int32_t entry[entries];
+};
+// Built from the reference on first use (thread-safe; cheap: 1,665 binary
+// searches).
+const SrgbTable& srgb_table();
+
+// srgb_encode8_reference of each lane, c in [0, 1] (saturated: no NaN).
 template <int N>
-simd::vfloat<N> srgb_encode(simd::vfloat<N> c) {
-    using F = simd::vfloat<N>;
-    const F curve = F(1.055f) * pow(c, F(1.0f / 2.4f)) - F(0.055f);
-    return select(c <= F(0.0031308f), c * F(12.92f), curve);
+simd::vint<N> srgb_encode8(simd::vfloat<N> c, const SrgbTable& table) {
+    using I = simd::vint<N>;
+    const I bits = as_int(max(c, simd::vfloat<N>(0x1p-13f)));
+    const I low = bits & I((1 << SrgbTable::low_bits) - 1);
+    return (gather(table.entry, (bits - I(SrgbTable::first)) >> SrgbTable::low_bits) + low) >> SrgbTable::low_bits;
 }
 
 // A linear color packed as RGBA8, alpha 255: each channel clamped to [0, 1]
-// (NaN to 0), sRGB-encoded if `srgb`, rounded to nearest, as the scalar
-// fragment stage does (renderer.hpp, Conventions).
+// (NaN to 0), sRGB-encoded if `srgb`, rounded to nearest, as the fragment
+// stage does (renderer.hpp, Conventions).
 std::uint32_t pack_color(const glm::vec3& color, bool srgb);
 
 }  // namespace raster::pipeline

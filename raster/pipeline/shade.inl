@@ -42,18 +42,19 @@ template <int N>
            simd::vint<N>(std::int32_t(0xff000000u));
 }
 
-// Clamps to [0, 1], sRGB-encodes if Srgb (color.hpp) and rounds to 8 bits, alpha 255.
+// Clamps to [0, 1], sRGB-encodes if Srgb (color.hpp: by `table`, to 8 bits)
+// or else rounds to 8 bits, alpha 255.
 template <int N, bool Srgb>
-[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color) {
+[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, const SrgbTable* table) {
     using F = simd::vfloat<N>;
-    F r = saturate(color.x), g = saturate(color.y), b = saturate(color.z);
+    const F r = saturate(color.x), g = saturate(color.y), b = saturate(color.z);
     if constexpr (Srgb) {
-        r = srgb_encode<N>(r);
-        g = srgb_encode<N>(g);
-        b = srgb_encode<N>(b);
+        return srgb_encode8<N>(r, *table) | (srgb_encode8<N>(g, *table) << 8) | (srgb_encode8<N>(b, *table) << 16) |
+               simd::vint<N>(std::int32_t(0xff000000u));
+    } else {
+        const F scale(255.0f);
+        return round_rgba8<N>(r * scale, g * scale, b * scale);
     }
-    const F scale(255.0f);
-    return round_rgba8<N>(r * scale, g * scale, b * scale);
 }
 
 // The same for linear colors already scaled by 255.
@@ -68,10 +69,14 @@ template <int N>
 // per triangle. Gouraud without sRGB interpolates its colors times 255
 // (255 c0 + b1 255 (c1 - c0) + b2 255 (c2 - c0)), so rounding them to 8 bits
 // needs no multiply per lane (gouraud_lowpoly at 1 thread: ~3% faster).
+// Flat shading packs its one color here, by the encoder pack_rgba8 uses, and
+// not again for every lane group.
 template <Shading S, bool Srgb>
 struct FragmentSlots {
     static constexpr bool scaled = S == Shading::gouraud && !Srgb;
     const float* slots;
+    const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
+    std::uint32_t flat_rgba8 = 0;
     float scaled_colors[scaled ? 9 : 1];
 
     explicit FragmentSlots(const SetupTriangle& t) : slots(t.attributes) {
@@ -79,6 +84,7 @@ struct FragmentSlots {
             for (int i = 0; i < 9; ++i) scaled_colors[i] = t.attributes[i] * 255.0f;
             slots = scaled_colors;
         }
+        if constexpr (S == Shading::flat) flat_rgba8 = pack_color({slots[0], slots[1], slots[2]}, Srgb);
     }
     FragmentSlots(const FragmentSlots&) = delete;  // `slots` may point into it
     FragmentSlots& operator=(const FragmentSlots&) = delete;
@@ -90,20 +96,20 @@ template <int N, Shading S, bool Srgb>
 [[gnu::always_inline]] inline simd::vint<N> shade_fragments(const FragmentSlots<S, Srgb>& slots, const DrawRecord& d,
                                                             std::span<const ShadeLight> lights,
                                                             const PerspectivePlanes<N>& planes, simd::vbool<N> live) {
-    using F = simd::vfloat<N>;
-    const float* a = slots.slots;
     if constexpr (S == Shading::flat) {
-        return pack_rgba8<N, Srgb>(V3<F>{F(a[0]), F(a[1]), F(a[2])});
+        return simd::vint<N>(std::int32_t(slots.flat_rgba8));
     } else {
+        using F = simd::vfloat<N>;
+        const float* a = slots.slots;
         const Barycentrics<N> b = perspective_barycentrics<N>(planes);
         if constexpr (S == Shading::gouraud) {
             if constexpr (FragmentSlots<S, Srgb>::scaled) return pack_scaled_rgba8<N>(interpolate<N>(a, b));
-            else return pack_rgba8<N, Srgb>(interpolate<N>(a, b));
+            else return pack_rgba8<N, Srgb>(interpolate<N>(a, b), slots.table);
         } else {
             const V3<F> p = interpolate<N>(a, b);
             const V3<F> n = normalize(interpolate<N>(a + 9, b));
             const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
-            return pack_rgba8<N, Srgb>(evaluate_lighting<N>(d.shade, lights, p, n, v, live));
+            return pack_rgba8<N, Srgb>(evaluate_lighting<N>(d.shade, lights, p, n, v, live), slots.table);
         }
     }
 }

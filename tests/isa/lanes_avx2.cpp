@@ -2,6 +2,7 @@
 #include <cstdint>
 
 #include "lane_suite.hpp"
+#include "pipeline/color.hpp"
 #include "simd/avx2.hpp"
 
 namespace raster::test {

@@ -2,6 +2,7 @@
 #include <cstdint>
 
 #include "lane_suite.hpp"
+#include "pipeline/color.hpp"
 #include "simd/scalar.hpp"
 
 namespace raster::test {
