@@ -255,6 +255,20 @@ bool reference_covers(const std::int64_t (&x)[3], const std::int64_t (&y)[3], in
     return true;
 }
 
+// The pixels reference_covers covers in a width x height image, sorted as
+// SingleTriangleRasterizer's are.
+std::vector<Pixel> reference_pixels(const std::int64_t (&x)[3], const std::int64_t (&y)[3], int width, int height) {
+    std::vector<Pixel> covered;
+    const auto lo_x = std::max<std::int64_t>(0, *std::min_element(x, x + 3) / 256 - 1);
+    const auto hi_x = std::min<std::int64_t>(width - 1, *std::max_element(x, x + 3) / 256 + 1);
+    const auto lo_y = std::max<std::int64_t>(0, *std::min_element(y, y + 3) / 256 - 1);
+    const auto hi_y = std::min<std::int64_t>(height - 1, *std::max_element(y, y + 3) / 256 + 1);
+    for (auto py = lo_y; py <= hi_y; ++py)
+        for (auto px = lo_x; px <= hi_x; ++px)
+            if (reference_covers(x, y, int(px), int(py))) covered.push_back({int(px), int(py)});
+    return covered;
+}
+
 // Renderer helpers: emission-only materials make a triangle's color its own,
 // and a model matrix of inverse(P V) turns mesh positions into clip space.
 FrameSetup unlit_frame() {
@@ -362,14 +376,7 @@ TEST_CASE("coverage equals an independent reference rasterizer on random triangl
             y[i] = std::llround(vy * 256);
         }
         CAPTURE(trial);
-        std::vector<Pixel> expected;
-        const auto lo_x = std::max<std::int64_t>(0, *std::min_element(x, x + 3) / 256 - 1);
-        const auto hi_x = std::min<std::int64_t>(width - 1, *std::max_element(x, x + 3) / 256 + 1);
-        const auto lo_y = std::max<std::int64_t>(0, *std::min_element(y, y + 3) / 256 - 1);
-        const auto hi_y = std::min<std::int64_t>(height - 1, *std::max_element(y, y + 3) / 256 + 1);
-        for (auto py = lo_y; py <= hi_y; ++py)
-            for (auto px = lo_x; px <= hi_x; ++px)
-                if (reference_covers(x, y, int(px), int(py))) expected.push_back({int(px), int(py)});
+        const std::vector<Pixel> expected = reference_pixels(x, y, width, height);
 
         ClipVertex v[3];
         for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
@@ -388,6 +395,47 @@ TEST_CASE("coverage equals an independent reference rasterizer on random triangl
     }
     MESSAGE(trials, " triangles, ", covered_triangles, " covering pixels (", covered_pixels, " in all), ", rejected,
             " rejected by setup");
+    CHECK(mismatched == 0);
+    CHECK(covered_triangles > trials / 3);
+}
+
+TEST_CASE("slivers: long thin triangles in every direction cover what the reference covers") {
+    // Slivers 0.05 to 4 pixels wide and 40 to 600 long, at every angle,
+    // reaching past the image's sides, some with their long edge's ends on
+    // pixel centers: bounds of many blocks, of which the edges reject most
+    // (rasterize.inl, BlockEdges::classify), against the brute-force
+    // reference.
+    constexpr int width = 256, height = 128;
+    SingleTriangleRasterizer raster(width, height);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), angle(0.0, 2 * std::numbers::pi);
+    int mismatched = 0, covered_triangles = 0;
+    constexpr int trials = 3000;
+    for (int trial = 0; trial < trials; ++trial) {
+        const double a = angle(rng), length = 40.0 * std::exp2(4.0 * unit(rng)), thick = 0.05 + 4.0 * unit(rng);
+        const double x0 = -32 + unit(rng) * (width + 64), y0 = -32 + unit(rng) * (height + 64);
+        const double dx = std::cos(a), dy = std::sin(a), along = unit(rng) * length;
+        const double vx[3] = {x0, x0 + length * dx, x0 + along * dx - thick * dy};
+        const double vy[3] = {y0, y0 + length * dy, y0 + along * dy + thick * dx};
+        std::int64_t x[3], y[3];
+        for (int i = 0; i < 3; ++i) {
+            const bool on_center = trial % 4 == 1 && i < 2;
+            x[i] = std::llround((on_center ? std::floor(vx[i]) + 0.5 : vx[i]) * 256);
+            y[i] = std::llround((on_center ? std::floor(vy[i]) + 0.5 : vy[i]) * 256);
+        }
+        CAPTURE(trial);
+        const std::vector<Pixel> expected = reference_pixels(x, y, width, height);
+        ClipVertex v[3];
+        for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
+        SetupTriangle t;
+        std::vector<Pixel> actual;
+        if (raster.setup(v[0], v[1], v[2], t)) actual = raster.rasterize(t);
+        std::sort(actual.begin(), actual.end());
+        covered_triangles += !expected.empty();
+        if (actual != expected && ++mismatched <= 5)
+            MESSAGE("sliver (", x[0], ", ", y[0], ") (", x[1], ", ", y[1], ") (", x[2], ", ", y[2],
+                    ") /256: ", actual.size(), " pixels, reference ", expected.size());
+    }
     CHECK(mismatched == 0);
     CHECK(covered_triangles > trials / 3);
 }
