@@ -93,7 +93,7 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 break;
             }
             case LaneOp::gather: put(gather(x.j, i & I(x.n - 1))); break;
-            case LaneOp::srgb_encode8: put(pipeline::srgb_encode8<N>(a, pipeline::srgb_table())); break;
+            case LaneOp::srgb_encode8: put(pipeline::srgb_encode8<N>(a, pipeline::srgb_table(), M(true))); break;
             case LaneOp::load_halves:
                 if constexpr (N == 16) {
                     F::load_halves(x.a + k, x.b + k).store(fo);

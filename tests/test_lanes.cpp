@@ -361,8 +361,13 @@ TEST_SUITE("lanes") {
         // 256 of each entry's start and of its step, and every 61st float of
         // [0, 1] (0x0 to 0x3f800000: subnormals, the linear segment below
         // 0.0031308 and 1 itself included) for a stretch wrong in between:
-        // 23 million floats, about a second. The encoder runs on saturated
-        // channels (shade.inl), so [0, 1] is its whole domain.
+        // 23 million floats, about a second. Width 16 rounds a polynomial
+        // instead (color.hpp), within 6e-4 of 255 times the curve: wrong only
+        // within that of a rounding boundary, which the windows around the
+        // reference's steps cover (2^13 floats are 4e-4 of the 8-bit scale
+        // at the lowest step, in the linear part, where its error is 1e-6,
+        // and over 0.01 on the curve). The encoder runs on saturated channels
+        // (shade.inl), so [0, 1] is its whole domain.
         const Isa isa = isa_under_test();
         CAPTURE(isa_name(isa));
         const LaneApply simd = apply_for(isa);

@@ -27,7 +27,9 @@
 //   the caches) to p aligned to N * 4 bytes, a plain store at width 1;
 //   stream_fence() orders such stores before later ones (sfence);
 //   at width 16 only, load_halves(lo, hi) for vfloat and vint: lanes 0-7
-//   from lo, 8-15 from hi (two 8-pixel block rows as one image row).
+//   from lo, 8-15 from hi (two 8-pixel block rows as one image row);
+//   and permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
+//   table in a register).
 //
 // Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
 // tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each

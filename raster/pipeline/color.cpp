@@ -19,7 +19,7 @@ namespace {
 SrgbTable build_srgb_table() {
     constexpr std::int32_t span = 1 << SrgbTable::low_bits;
     const auto reference = [](std::int32_t bits) { return srgb_encode8_reference(std::bit_cast<float>(bits)); };
-    SrgbTable table;
+    SrgbTable table{};
     for (int i = 0; i < SrgbTable::entries; ++i) {
         const std::int32_t begin = SrgbTable::first + i * span;
         const std::int32_t end = std::min(begin + span, std::bit_cast<std::int32_t>(1.0f) + 1);
@@ -37,6 +37,7 @@ SrgbTable build_srgb_table() {
         const std::int32_t step = lo == end ? span : lo - begin;
         table.entry[i] = value * span + (span - step);
     }
+    for (int e = -9; e <= 0; ++e) table.binade_scale[e + 9] = float(255.0 * 1.055 * std::exp2(5.0 * e / 12.0));
     return table;
 }
 
@@ -51,7 +52,7 @@ std::uint32_t pack_color(const glm::vec3& color, bool srgb) {
     const SrgbTable& table = srgb_table();
     const auto channel = [srgb, &table](float v) {
         v = std::clamp(std::isnan(v) ? 0.0f : v, 0.0f, 1.0f);
-        if (srgb) return std::uint32_t(srgb_encode8<1>(v, table).v);
+        if (srgb) return std::uint32_t(srgb_encode8_by_table<1>(v, table).v);
         return static_cast<std::uint32_t>(std::nearbyint(v * 255.0f));
     };
     return channel(color.x) | channel(color.y) << 8 | channel(color.z) << 16 | 0xff000000u;

@@ -45,12 +45,13 @@ template <int N>
 // Clamps to [0, 1], sRGB-encodes if Srgb (color.hpp: by `table`, to 8 bits)
 // or else rounds to 8 bits, alpha 255.
 template <int N, bool Srgb>
-[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, const SrgbTable* table) {
+[[gnu::always_inline]] inline simd::vint<N> pack_rgba8(const V3<simd::vfloat<N>>& color, const SrgbTable* table,
+                                                       simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const F r = saturate(color.x), g = saturate(color.y), b = saturate(color.z);
     if constexpr (Srgb) {
-        return srgb_encode8<N>(r, *table) | (srgb_encode8<N>(g, *table) << 8) | (srgb_encode8<N>(b, *table) << 16) |
-               simd::vint<N>(std::int32_t(0xff000000u));
+        return srgb_encode8<N>(r, *table, live) | (srgb_encode8<N>(g, *table, live) << 8) |
+               (srgb_encode8<N>(b, *table, live) << 16) | simd::vint<N>(std::int32_t(0xff000000u));
     } else {
         const F scale(255.0f);
         return round_rgba8<N>(r * scale, g * scale, b * scale);
@@ -104,12 +105,12 @@ template <int N, Shading S, bool Srgb>
         const Barycentrics<N> b = perspective_barycentrics<N>(planes);
         if constexpr (S == Shading::gouraud) {
             if constexpr (FragmentSlots<S, Srgb>::scaled) return pack_scaled_rgba8<N>(interpolate<N>(a, b));
-            else return pack_rgba8<N, Srgb>(interpolate<N>(a, b), slots.table);
+            else return pack_rgba8<N, Srgb>(interpolate<N>(a, b), slots.table, live);
         } else {
             const V3<F> p = interpolate<N>(a, b);
             const V3<F> n = normalize(interpolate<N>(a + 9, b));
             const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
-            return pack_rgba8<N, Srgb>(evaluate_lighting<N>(d.shade, lights, p, n, v, live), slots.table);
+            return pack_rgba8<N, Srgb>(evaluate_lighting<N>(d.shade, lights, p, n, v, live), slots.table, live);
         }
     }
 }
