@@ -48,8 +48,9 @@ template <int N>
     return (gather(table.entry, (bits - I(SrgbTable::first)) >> SrgbTable::low_bits) + low) >> SrgbTable::low_bits;
 }
 
-// The same, the lanes that matter being `live`. At width 16, where a gather
-// costs about as much as 40 vector operations (Zen 5), by arithmetic: c =
+// The same, the lanes that matter being `live`. At width 16, where three
+// gathers cost more than the arithmetic (docs/llvmpipe.md, "The kernel's
+// measured choices"), by arithmetic: c =
 // 2^e m with m in [1, 2) gives c^(5/12) = 2^(5e/12) m^(5/12), the first
 // factor from a register (permute), the second a degree-5 polynomial in
 // m - 1.5 (relative error 1.8e-6, so 255 times the curve is within 6e-4 with
