@@ -632,6 +632,52 @@ TEST_CASE("pixels past an image edge that is not a multiple of 8 are never writt
     }
 }
 
+TEST_CASE("a reloaded tile: the store changes the pixels a triangle drew and keeps every other") {
+    // A tile an earlier batch drew is loaded block by block as triangles
+    // reach them, and the store leaves out the blocks none reached
+    // (render_target.hpp): on the tile at (64, 0) of a 100 x 70 image, cut
+    // by both image edges, a triangle over a few of its blocks.
+    constexpr int width = 100, height = 70;
+    const std::uint32_t background = 0xff204060u;
+    Framebuffer fb(width, height);
+    std::mt19937 rng(5);
+    for (int k = 0; k < width * height; ++k) {
+        const bool drawn = rng() % 2 == 0;  // else far, and so the background
+        fb.color()[k] = drawn ? std::uint32_t(rng()) | 0xff000000u : background;
+        fb.depth()[k] = drawn ? 0.75f : 1.0f;
+    }
+    const Framebuffer before = fb;
+    const std::int64_t x[3] = {70 * 256 + 17, 90 * 256 + 3, 75 * 256 + 200}, y[3] = {3 * 256, 12 * 256 + 99, 30 * 256};
+    SingleTriangleRasterizer raster(width, height);
+    ClipVertex v[3];
+    for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
+    SetupTriangle t;
+    REQUIRE(raster.setup(v[0], v[1], v[2], t));
+    DrawRecord draw;
+    draw.shading = Shading::flat;
+    const std::uint32_t index = 0;
+    RenderTarget tile;
+    tile.resize(tile_size, tile_size);
+    tile.place(64, 0);
+    tile.load(fb);
+    const TileWork work{64, 0, width, tile_size, width, height, std::span(&index, 1), &t, &draw, {}, &tile};
+    const Backend& backend = backend_for(Isa::automatic);
+    const std::uint64_t shaded = backend.rasterize_tile(work);
+    backend.store_tile(tile, fb, background, true);
+    const std::vector<Pixel> covered = reference_pixels(x, y, width, height);
+    CHECK(shaded == covered.size());
+    long wrong = 0;
+    for (int py = 0; py < height; ++py)
+        for (int px = 0; px < width; ++px) {
+            const int k = py * width + px;
+            const bool in = std::binary_search(covered.begin(), covered.end(), Pixel{px, py});
+            wrong += fb.color()[k] != (in ? 0xffffffffu : before.color()[k]);
+            wrong += fb.depth()[k] != (in ? 0.5f : before.depth()[k]);
+        }
+    CHECK(covered.size() > 50);
+    CHECK(wrong == 0);
+}
+
 TEST_CASE("a large image drawn by many chunks and batches: every tile gets its triangles") {
     // 16 x 10 tiles, so the busy tiles are found in three words of
     // occupancy bits (bin.hpp); 80,000 triangles in submission order fill

@@ -187,6 +187,14 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
             else block_edges.next_block();
             EdgeAtBlock edges;
             if (!block_edges.classify(edges)) continue;
+            // A tile an earlier batch drew copies a block from the image
+            // when a triangle first reaches it (render_target.hpp).
+            if (const std::uint64_t unloaded = work.target->unloaded_blocks(); unloaded != 0) {
+                const int bit =
+                    RenderTarget::block_bit((px - work.target->origin_x()) / block_size,
+                                            (py - work.target->origin_y()) / block_size, work.target->blocks_x());
+                if (unloaded >> bit & 1) work.target->load_block(bit);
+            }
             // Blocks reaching past the image's right or bottom edge mask
             // those pixels (the target is padded to whole blocks).
             const bool clipped = px + block_size > work.width || py + block_size > work.height;

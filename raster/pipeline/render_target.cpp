@@ -35,18 +35,43 @@ void RenderTarget::for_each_run(int width, int height, Fn&& fn) const {
 }
 
 void RenderTarget::load(const Framebuffer& fb) {
-    for_each_run(fb.width(), fb.height(), [&](std::size_t pixel, std::size_t image, int count) {
-        // A whole block row is a copy of constant size, inlined: a call to
-        // memmove per 32-byte run was 7% of geometry_heavy's frame, whose
-        // batches reload the tiles along their edges.
-        if (count == block_size) {
-            std::memcpy(color_.data() + pixel, fb.color() + image, block_size * sizeof(std::uint32_t));
-            std::memcpy(depth_.data() + pixel, fb.depth() + image, block_size * sizeof(float));
-            return;
-        }
-        std::copy_n(fb.color() + image, count, color_.data() + pixel);
-        std::copy_n(fb.depth() + image, count, depth_.data() + pixel);
-    });
+    if (blocks_x_ * blocks_y_ <= 64 && blocks_x_ % 2 == 0) {
+        source_ = &fb;
+        const int rows = std::min(blocks_y_, (fb.height() - origin_y_ + block_size - 1) / block_size);
+        const int cols = std::min(blocks_x_, (fb.width() - origin_x_ + block_size - 1) / block_size);
+        unloaded_ = 0;
+        for (int by = 0; by < rows; ++by)
+            for (int bx = 0; bx < cols; ++bx) unloaded_ |= std::uint64_t(1) << block_bit(bx, by, blocks_x_);
+        return;
+    }
+    for_each_run(fb.width(), fb.height(),
+                 [&](std::size_t pixel, std::size_t image, int count) { copy_run(fb, pixel, image, count); });
+}
+
+void RenderTarget::load_block(int bit) {
+    unloaded_ &= ~(std::uint64_t(1) << bit);
+    const int bx = bit % blocks_x_, by = bit / blocks_x_;
+    const int x = origin_x_ + bx * block_size;
+    const int rows = std::min(block_size, source_->height() - (origin_y_ + by * block_size));
+    const int count = std::min(block_size, source_->width() - x);
+    for (int r = 0; r < rows; ++r) {
+        const std::size_t pixel = std::size_t(bit) * block_pixels + std::size_t(r) * block_size;
+        const std::size_t image = std::size_t(origin_y_ + by * block_size + r) * source_->width() + x;
+        copy_run(*source_, pixel, image, count);
+    }
+}
+
+void RenderTarget::copy_run(const Framebuffer& fb, std::size_t pixel, std::size_t image, int count) {
+    // A whole block row is a copy of constant size, inlined: a call to
+    // memmove per 32-byte run was 7% of geometry_heavy's frame, whose
+    // batches reload the tiles along their edges.
+    if (count == block_size) {
+        std::memcpy(color_.data() + pixel, fb.color() + image, block_size * sizeof(std::uint32_t));
+        std::memcpy(depth_.data() + pixel, fb.depth() + image, block_size * sizeof(float));
+        return;
+    }
+    std::copy_n(fb.color() + image, count, color_.data() + pixel);
+    std::copy_n(fb.depth() + image, count, depth_.data() + pixel);
 }
 
 // Tiles no triangle touched go to the framebuffer with non-temporal stores

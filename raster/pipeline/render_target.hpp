@@ -9,8 +9,8 @@
 // of color and depth, so it stays in L1/L2) and moves it from tile to tile:
 // its depth cleared when a tile is first drawn in a frame (by the store of
 // its previous tile, tile_memory.inl), loaded from the framebuffer when a
-// later batch draws the tile again, stored back once the batch's triangles
-// are drawn. Each framebuffer pixel is so written once per batch
+// later batch draws the tile again (a block when a triangle first reaches
+// it), stored back once the batch's triangles are drawn (the blocks it has). Each framebuffer pixel is so written once per batch
 // that touches it, with no separate clear or resolve pass over the image.
 #pragma once
 
@@ -74,8 +74,18 @@ public:
 
     // Copies the target's pixels that lie in `fb` (the image) into it, before
     // drawing over a part of the image an earlier batch drew. The way back,
-    // after drawing, is the backend's store_tile (tile_memory.inl).
+    // after drawing, is the backend's store_tile (tile_memory.inl). A target
+    // of at most 64 blocks, an even number across (a tile), copies a block only when a triangle
+    // first reaches it (load_block), and the store leaves out the blocks
+    // none reached: the image holds their pixels already.
     void load(const Framebuffer& fb);
+    // The blocks load left to copy, bit by * blocks_x + bx; 0 once stored.
+    std::uint64_t unloaded_blocks() const { return unloaded_; }
+    static int block_bit(int bx, int by, int blocks_x) { return by * blocks_x + bx; }
+    // Copies block `bit` (one set in unloaded_blocks) from the image.
+    void load_block(int bit);
+    // After the store: every block is the target's own again.
+    void forget_unloaded() { unloaded_ = 0; }
 
 private:
     std::size_t offset(int px, int py) const {
@@ -83,6 +93,8 @@ private:
         return (std::size_t(by) * blocks_x_ + bx) * block_pixels;
     }
     static std::size_t in_block(int py) { return std::size_t(unsigned(py) % block_size) * block_size; }
+    // Copies `count` pixels of image row run `image` to the target's `pixel`.
+    void copy_run(const Framebuffer& fb, std::size_t pixel, std::size_t image, int count);
     // Calls fn(target_pixels, image_offset, count) for each row run of
     // pixels the target shares with a width x height image.
     template <class Fn>
@@ -90,6 +102,8 @@ private:
 
     int blocks_x_ = 0, blocks_y_ = 0;
     int origin_x_ = 0, origin_y_ = 0;
+    std::uint64_t unloaded_ = 0;
+    const Framebuffer* source_ = nullptr;  // the image load copies from
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> color_;
     std::vector<float, LineAligned<float>> depth_;
 };

@@ -48,8 +48,22 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
     const int rows = min_int(tile.blocks_y() * block_size, fb.height() - y0);
     const int cols = min_int(tile.blocks_x() * block_size, fb.width() - x0);
     const I fill(static_cast<std::int32_t>(background));
+    // The blocks of a reloaded tile no triangle reached hold the image's
+    // pixels already and are left out (render_target.hpp). A vector of 16
+    // spans two blocks: one such beside a drawn one is copied in first.
+    if constexpr (N > block_size) {
+        for (std::uint64_t pairs = tile.unloaded_blocks(); pairs != 0;) {
+            const int bit = __builtin_ctzll(pairs), partner = bit ^ 1;
+            pairs &= ~(std::uint64_t(3) << (bit & ~1));
+            if ((tile.unloaded_blocks() >> partner & 1) == 0) tile.load_block(bit);
+        }
+    }
+    const std::uint64_t unloaded = tile.unloaded_blocks();
+    const std::uint64_t row_mask =
+        tile.blocks_x() >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << tile.blocks_x()) - 1;
     for (int y = 0; y < rows; ++y) {
         const int py = y0 + y;
+        const std::uint64_t row_unloaded = unloaded >> (y / block_size * tile.blocks_x()) & row_mask;
         const std::size_t row = std::size_t(py) * std::size_t(fb.width()) + std::size_t(x0);
         // uint32 and int32 may alias each other; depth stays float.
         auto* color = reinterpret_cast<std::int32_t*>(fb.color() + row);
@@ -61,6 +75,7 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
         const float* depth_in = tile.depth_row(py);
         int x = 0;
         for (; x + N <= cols; x += N) {
+            if (row_unloaded >> (x / block_size) & 1) continue;
             const std::size_t at = RenderTarget::row_pixel(x);
             F d;
             I c;
@@ -81,6 +96,7 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
             }
         }
         for (; x < cols; ++x) {
+            if (row_unloaded >> (x / block_size) & 1) continue;
             const std::size_t at = RenderTarget::row_pixel(x);
             color[x] = depth_in[at] < far_depth ? color_in[at] : static_cast<std::int32_t>(background);
             if (keep_depth) depth[x] = depth_in[at];
@@ -90,6 +106,7 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
         if (y % block_size == block_size - 1) clear_depth_block_rows<N>(tile, y / block_size, y / block_size + 1);
     }
     clear_depth_block_rows<N>(tile, rows / block_size, tile.blocks_y());
+    tile.forget_unloaded();
     // Streamed stores are weakly ordered: fenced before another thread (or
     // the caller, after the pool's barrier) reads the framebuffer.
     simd::stream_fence();
