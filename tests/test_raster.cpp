@@ -57,6 +57,19 @@ public:
         return setup_triangle(a, b, c, {width_, height_}, Cull::none, Shading::flat, glm::vec3(1.0f), 0, t);
     }
 
+    // Sets up the triangle of window vertices (x, y) / 256 at depth 0.5 and
+    // rasterizes it: its pixels sorted, none if setup rejected it.
+    std::vector<Pixel> rasterize_snapped(const std::int64_t (&x)[3], const std::int64_t (&y)[3], bool& accepted) {
+        ClipVertex v[3];
+        for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width_, height_);
+        SetupTriangle t;
+        std::vector<Pixel> pixels;
+        accepted = setup(v[0], v[1], v[2], t);
+        if (accepted) pixels = rasterize(t);
+        std::sort(pixels.begin(), pixels.end());
+        return pixels;
+    }
+
     std::vector<Pixel> rasterize(const SetupTriangle& t) {
         bins_.build(std::span(&t, 1));
         std::uint64_t shaded = 0;
@@ -377,14 +390,9 @@ TEST_CASE("coverage equals an independent reference rasterizer on random triangl
         }
         CAPTURE(trial);
         const std::vector<Pixel> expected = reference_pixels(x, y, width, height);
-
-        ClipVertex v[3];
-        for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
-        SetupTriangle t;
-        std::vector<Pixel> actual;
-        if (raster.setup(v[0], v[1], v[2], t)) actual = raster.rasterize(t);
-        else ++rejected;
-        std::sort(actual.begin(), actual.end());
+        bool accepted = false;
+        const std::vector<Pixel> actual = raster.rasterize_snapped(x, y, accepted);
+        rejected += !accepted;
         covered_triangles += !expected.empty();
         covered_pixels += expected.size();
         if (actual != expected) {
@@ -425,12 +433,8 @@ TEST_CASE("slivers: long thin triangles in every direction cover what the refere
         }
         CAPTURE(trial);
         const std::vector<Pixel> expected = reference_pixels(x, y, width, height);
-        ClipVertex v[3];
-        for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
-        SetupTriangle t;
-        std::vector<Pixel> actual;
-        if (raster.setup(v[0], v[1], v[2], t)) actual = raster.rasterize(t);
-        std::sort(actual.begin(), actual.end());
+        bool accepted = false;
+        const std::vector<Pixel> actual = raster.rasterize_snapped(x, y, accepted);
         covered_triangles += !expected.empty();
         if (actual != expected && ++mismatched <= 5)
             MESSAGE("sliver (", x[0], ", ", y[0], ") (", x[1], ", ", y[1], ") (", x[2], ", ", y[2],
