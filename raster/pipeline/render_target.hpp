@@ -10,8 +10,9 @@
 // its depth cleared when a tile is first drawn in a frame (by the store of
 // its previous tile, tile_memory.inl), loaded from the framebuffer when a
 // later batch draws the tile again (a block when a triangle first reaches
-// it), stored back once the batch's triangles are drawn (the blocks it has). Each framebuffer pixel is so written once per batch
-// that touches it, with no separate clear or resolve pass over the image.
+// it), stored back once the batch's triangles are drawn (the blocks it
+// has). Each framebuffer pixel is so written once per batch that touches
+// it, with no separate clear or resolve pass over the image.
 #pragma once
 
 #include <cstddef>
@@ -75,9 +76,9 @@ public:
     // Copies the target's pixels that lie in `fb` (the image) into it, before
     // drawing over a part of the image an earlier batch drew. The way back,
     // after drawing, is the backend's store_tile (tile_memory.inl). A target
-    // of at most 64 blocks, an even number across (a tile), copies a block only when a triangle
-    // first reaches it (load_block), and the store leaves out the blocks
-    // none reached: the image holds their pixels already.
+    // of at most 64 blocks, an even number across (a tile), copies a block
+    // only when a triangle first reaches it (load_block), and the store
+    // leaves out the blocks none reached: the image holds their pixels.
     void load(const Framebuffer& fb);
     // The blocks load left to copy, bit by * blocks_x + bx; 0 once stored.
     std::uint64_t unloaded_blocks() const { return unloaded_; }
