@@ -57,6 +57,19 @@ public:
         return setup_triangle(a, b, c, {width_, height_}, Cull::none, Shading::flat, glm::vec3(1.0f), 0, t);
     }
 
+    // Sets up the triangle of window vertices (x, y) / 256 at depth 0.5 and
+    // rasterizes it: its pixels sorted, none if setup rejected it.
+    std::vector<Pixel> rasterize_snapped(const std::int64_t (&x)[3], const std::int64_t (&y)[3], bool& accepted) {
+        ClipVertex v[3];
+        for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width_, height_);
+        SetupTriangle t;
+        std::vector<Pixel> pixels;
+        accepted = setup(v[0], v[1], v[2], t);
+        if (accepted) pixels = rasterize(t);
+        std::sort(pixels.begin(), pixels.end());
+        return pixels;
+    }
+
     std::vector<Pixel> rasterize(const SetupTriangle& t) {
         bins_.build(std::span(&t, 1));
         std::uint64_t shaded = 0;
@@ -255,6 +268,20 @@ bool reference_covers(const std::int64_t (&x)[3], const std::int64_t (&y)[3], in
     return true;
 }
 
+// The pixels reference_covers covers in a width x height image, sorted as
+// SingleTriangleRasterizer's are.
+std::vector<Pixel> reference_pixels(const std::int64_t (&x)[3], const std::int64_t (&y)[3], int width, int height) {
+    std::vector<Pixel> covered;
+    const auto lo_x = std::max<std::int64_t>(0, *std::min_element(x, x + 3) / 256 - 1);
+    const auto hi_x = std::min<std::int64_t>(width - 1, *std::max_element(x, x + 3) / 256 + 1);
+    const auto lo_y = std::max<std::int64_t>(0, *std::min_element(y, y + 3) / 256 - 1);
+    const auto hi_y = std::min<std::int64_t>(height - 1, *std::max_element(y, y + 3) / 256 + 1);
+    for (auto py = lo_y; py <= hi_y; ++py)
+        for (auto px = lo_x; px <= hi_x; ++px)
+            if (reference_covers(x, y, int(px), int(py))) covered.push_back({int(px), int(py)});
+    return covered;
+}
+
 // Renderer helpers: emission-only materials make a triangle's color its own,
 // and a model matrix of inverse(P V) turns mesh positions into clip space.
 FrameSetup unlit_frame() {
@@ -362,22 +389,10 @@ TEST_CASE("coverage equals an independent reference rasterizer on random triangl
             y[i] = std::llround(vy * 256);
         }
         CAPTURE(trial);
-        std::vector<Pixel> expected;
-        const auto lo_x = std::max<std::int64_t>(0, *std::min_element(x, x + 3) / 256 - 1);
-        const auto hi_x = std::min<std::int64_t>(width - 1, *std::max_element(x, x + 3) / 256 + 1);
-        const auto lo_y = std::max<std::int64_t>(0, *std::min_element(y, y + 3) / 256 - 1);
-        const auto hi_y = std::min<std::int64_t>(height - 1, *std::max_element(y, y + 3) / 256 + 1);
-        for (auto py = lo_y; py <= hi_y; ++py)
-            for (auto px = lo_x; px <= hi_x; ++px)
-                if (reference_covers(x, y, int(px), int(py))) expected.push_back({int(px), int(py)});
-
-        ClipVertex v[3];
-        for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
-        SetupTriangle t;
-        std::vector<Pixel> actual;
-        if (raster.setup(v[0], v[1], v[2], t)) actual = raster.rasterize(t);
-        else ++rejected;
-        std::sort(actual.begin(), actual.end());
+        const std::vector<Pixel> expected = reference_pixels(x, y, width, height);
+        bool accepted = false;
+        const std::vector<Pixel> actual = raster.rasterize_snapped(x, y, accepted);
+        rejected += !accepted;
         covered_triangles += !expected.empty();
         covered_pixels += expected.size();
         if (actual != expected) {
@@ -388,6 +403,43 @@ TEST_CASE("coverage equals an independent reference rasterizer on random triangl
     }
     MESSAGE(trials, " triangles, ", covered_triangles, " covering pixels (", covered_pixels, " in all), ", rejected,
             " rejected by setup");
+    CHECK(mismatched == 0);
+    CHECK(covered_triangles > trials / 3);
+}
+
+TEST_CASE("slivers: long thin triangles in every direction cover what the reference covers") {
+    // Slivers 0.05 to 4 pixels wide and 40 to 600 long, at every angle,
+    // reaching past the image's sides, some with their long edge's ends on
+    // pixel centers: bounds of many blocks, of which the edges reject most
+    // (rasterize.inl, BlockEdges::classify), against the brute-force
+    // reference.
+    constexpr int width = 256, height = 128;
+    SingleTriangleRasterizer raster(width, height);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), angle(0.0, 2 * std::numbers::pi);
+    int mismatched = 0, covered_triangles = 0;
+    constexpr int trials = 3000;
+    for (int trial = 0; trial < trials; ++trial) {
+        const double a = angle(rng), length = 40.0 * std::exp2(4.0 * unit(rng)), thick = 0.05 + 4.0 * unit(rng);
+        const double x0 = -32 + unit(rng) * (width + 64), y0 = -32 + unit(rng) * (height + 64);
+        const double dx = std::cos(a), dy = std::sin(a), along = unit(rng) * length;
+        const double vx[3] = {x0, x0 + length * dx, x0 + along * dx - thick * dy};
+        const double vy[3] = {y0, y0 + length * dy, y0 + along * dy + thick * dx};
+        std::int64_t x[3], y[3];
+        for (int i = 0; i < 3; ++i) {
+            const bool on_center = trial % 4 == 1 && i < 2;
+            x[i] = std::llround((on_center ? std::floor(vx[i]) + 0.5 : vx[i]) * 256);
+            y[i] = std::llround((on_center ? std::floor(vy[i]) + 0.5 : vy[i]) * 256);
+        }
+        CAPTURE(trial);
+        const std::vector<Pixel> expected = reference_pixels(x, y, width, height);
+        bool accepted = false;
+        const std::vector<Pixel> actual = raster.rasterize_snapped(x, y, accepted);
+        covered_triangles += !expected.empty();
+        if (actual != expected && ++mismatched <= 5)
+            MESSAGE("sliver (", x[0], ", ", y[0], ") (", x[1], ", ", y[1], ") (", x[2], ", ", y[2],
+                    ") /256: ", actual.size(), " pixels, reference ", expected.size());
+    }
     CHECK(mismatched == 0);
     CHECK(covered_triangles > trials / 3);
 }
@@ -582,6 +634,52 @@ TEST_CASE("pixels past an image edge that is not a multiple of 8 are never writt
         for (int y = 0; y < image.height; ++y)
             for (int x = 0; x < image.width; ++x) CHECK(renderer.framebuffer().pixel(x, y) == red);
     }
+}
+
+TEST_CASE("a reloaded tile: the store changes the pixels a triangle drew and keeps every other") {
+    // A tile an earlier batch drew is loaded block by block as triangles
+    // reach them, and the store leaves out the blocks none reached
+    // (render_target.hpp): on the tile at (64, 0) of a 100 x 70 image, cut
+    // by both image edges, a triangle over a few of its blocks.
+    constexpr int width = 100, height = 70;
+    const std::uint32_t background = 0xff204060u;
+    Framebuffer fb(width, height);
+    std::mt19937 rng(5);
+    for (int k = 0; k < width * height; ++k) {
+        const bool drawn = rng() % 2 == 0;  // else far, and so the background
+        fb.color()[k] = drawn ? std::uint32_t(rng()) | 0xff000000u : background;
+        fb.depth()[k] = drawn ? 0.75f : 1.0f;
+    }
+    const Framebuffer before = fb;
+    const std::int64_t x[3] = {70 * 256 + 17, 90 * 256 + 3, 75 * 256 + 200}, y[3] = {3 * 256, 12 * 256 + 99, 30 * 256};
+    SingleTriangleRasterizer raster(width, height);
+    ClipVertex v[3];
+    for (int i = 0; i < 3; ++i) v[i] = window_vertex(x[i] / 256.0, y[i] / 256.0, 0.5, width, height);
+    SetupTriangle t;
+    REQUIRE(raster.setup(v[0], v[1], v[2], t));
+    DrawRecord draw;
+    draw.shading = Shading::flat;
+    const std::uint32_t index = 0;
+    RenderTarget tile;
+    tile.resize(tile_size, tile_size);
+    tile.place(64, 0);
+    tile.load(fb);
+    const TileWork work{64, 0, width, tile_size, width, height, std::span(&index, 1), &t, &draw, {}, &tile};
+    const Backend& backend = backend_for(Isa::automatic);
+    const std::uint64_t shaded = backend.rasterize_tile(work);
+    backend.store_tile(tile, fb, background, true);
+    const std::vector<Pixel> covered = reference_pixels(x, y, width, height);
+    CHECK(shaded == covered.size());
+    long wrong = 0;
+    for (int py = 0; py < height; ++py)
+        for (int px = 0; px < width; ++px) {
+            const int k = py * width + px;
+            const bool in = std::binary_search(covered.begin(), covered.end(), Pixel{px, py});
+            wrong += fb.color()[k] != (in ? 0xffffffffu : before.color()[k]);
+            wrong += fb.depth()[k] != (in ? 0.5f : before.depth()[k]);
+        }
+    CHECK(covered.size() > 50);
+    CHECK(wrong == 0);
 }
 
 TEST_CASE("a large image drawn by many chunks and batches: every tile gets its triangles") {
