@@ -356,6 +356,9 @@ TEST_SUITE("gltf") {
                          "expected a scene index from 0 to 0, got 4");
         check_gltf_error(edited(g, [](json& d) { d["asset"]["version"] = "1.0"; }), "/asset/version",
                          "expected \"2.0\"");
+        check_gltf_error(edited(g, [](json& d) { d["extensionsRequired"] = {"KHR_draco_mesh_compression"}; }),
+                         "/extensionsRequired/0",
+                         "expected no required extension (none is read), got \"KHR_draco_mesh_compression\"");
         check_gltf_error(edited(g, [](json& d) { d["nodes"][0].erase("mesh"); }), "top level",
                          "expected at least one triangle primitive");
         std::vector<float> infinite{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
@@ -533,6 +536,15 @@ TEST_SUITE("textures") {
                           "image", "expected a PNG or JPEG image");
         check_input_error([&] { raster::load_texture(folder.path / "none.png", true); },
                           (folder.path / "none.png").string(), "open", "cannot read file");
+        // Fuzz finding (fuzz/corpus/obj_mtl/png-chunk-past-end.txt): an IDAT
+        // chunk claiming ~2 GB made stb_image allocate that much before it
+        // saw the end of the file; such a chunk is refused first.
+        std::string huge_chunk = png_of(2, 2, std::vector<std::uint8_t>(16, 9));
+        const std::size_t idat = huge_chunk.find("IDAT") - 4;
+        huge_chunk.replace(idat, 4, "\x76\x6e\x20\x13");
+        std::ofstream(folder.path / "c.png", std::ios::binary) << huge_chunk;
+        check_input_error([&] { raster::load_texture(folder.path / "c.png", true); }, (folder.path / "c.png").string(),
+                          "image", "got a PNG chunk of 1986928659 bytes at byte 33, past the end of the");
     }
 
     TEST_CASE("gltf: scenes take a glTF file's materials unless the object names one") {

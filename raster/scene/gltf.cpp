@@ -267,6 +267,13 @@ private:
             if (!it->is_array()) fail(std::string("/") + key, "expected an array");
             return *it;
         };
+        // A required extension changes what the data means (Draco, quantized
+        // attributes): drawing without it would be wrong, so it is refused.
+        const json& required = array("extensionsRequired");
+        for (std::size_t i = 0; i < required.size(); ++i) {
+            fail(pointer("extensionsRequired", i),
+                 "expected no required extension (none is read), got " + required[i].dump());
+        }
         const json& buffers = array("buffers");
         const json& views = array("bufferViews");
         for (std::size_t i = 0; i < views.size(); ++i) {

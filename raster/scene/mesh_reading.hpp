@@ -37,6 +37,19 @@ inline float srgb_to_linear(double encoded) {
     return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
 }
 
+// Calls line(LINE, NUMBER) for each line of `text`, without its '\n',
+// numbered from 1.
+template <class Line>
+void for_each_line(std::string_view text, Line&& line) {
+    std::size_t number = 0;
+    for (std::size_t begin = 0; begin < text.size();) {
+        std::size_t end = text.find('\n', begin);
+        if (end == std::string_view::npos) end = text.size();
+        line(text.substr(begin, end - begin), ++number);
+        begin = end + 1;
+    }
+}
+
 // A model of one part with the default material (a PLY or STL file, a
 // primitive, an OBJ file read for its geometry only).
 inline Model one_part(Mesh mesh) {

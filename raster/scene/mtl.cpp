@@ -41,16 +41,11 @@ public:
         : text_(text), file_(file), name_(file.string()), read_(read), textures_(textures) {}
 
     std::map<std::string, SurfaceMaterial> parse() {
-        std::size_t begin = 0;
-        while (begin < text_.size()) {
-            std::size_t end = text_.find('\n', begin);
-            if (end == std::string_view::npos) end = text_.size();
-            ++line_;
-            std::string_view line = text_.substr(begin, end - begin);
+        for_each_line(text_, [&](std::string_view line, std::size_t number) {
+            line_ = number;
             line = trim(line.substr(0, line.find('#')));
             if (!line.empty()) parse_line(line);
-            begin = end + 1;
-        }
+        });
         finish();
         return std::move(materials_);
     }

@@ -104,18 +104,12 @@ public:
 private:
     void read_lines() {
         reserve_records();
-        std::size_t begin = 0;
-        while (begin < text_.size()) {
-            std::size_t end = text_.find('\n', begin);
-            if (end == std::string_view::npos) end = text_.size();
-            ++line_;
-            std::string_view line = text_.substr(begin, end - begin);
-            // A comment may also end a record ("v 1 2 3 # tip"); names after
-            // o, g or usemtl may contain '#', but those records are skipped.
-            line = line.substr(0, line.find('#'));
-            parse_line(line);
-            begin = end + 1;
-        }
+        scene::for_each_line(text_, [&](std::string_view line, std::size_t number) {
+            line_ = number;
+            // A comment may also end a record ("v 1 2 3 # tip"), and so a
+            // material name (as MTL files read it).
+            parse_line(line.substr(0, line.find('#')));
+        });
     }
 
     // Sizes the position and corner arrays from a count of the `v` and `f`

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "raster/error.hpp"
 #include "raster/mesh_io.hpp"
@@ -71,6 +72,26 @@ bool within_limits(int width, int height) {
            std::size_t(width) * std::size_t(height) <= max_texture_texels;
 }
 
+// stb_image grows a PNG's compressed data to the length a chunk claims
+// (up to 1 GiB) before it sees the file end, so a few hundred hostile bytes
+// could cost a gigabyte: every chunk must fit in the bytes first.
+// Returns "" or what is wrong.
+std::string check_png_chunks(std::string_view bytes) {
+    static constexpr std::string_view signature("\x89PNG\r\n\x1a\n", 8);
+    if (bytes.substr(0, 8) != signature) return "";
+    std::size_t offset = 8;
+    while (offset + 12 <= bytes.size()) {
+        const auto length = std::size_t(scene::load_number<std::uint32_t>(bytes, offset, true));
+        if (length > bytes.size() - offset - 12) {
+            return "a PNG chunk of " + std::to_string(length) + " bytes at byte " + std::to_string(offset) +
+                   ", past the end of the " + std::to_string(bytes.size()) + " bytes";
+        }
+        if (bytes.substr(offset + 4, 4) == "IEND") return "";
+        offset += 12 + length;
+    }
+    return "";
+}
+
 }  // namespace
 
 Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, bool srgb, TextureFilter filter,
@@ -117,6 +138,7 @@ Texture decode_texture(std::string_view bytes, const std::string& source, const 
     };
     if (bytes.empty()) throw fail("got no bytes");
     if (bytes.size() > std::size_t(INT32_MAX)) throw fail("got more than 2^31 bytes");
+    if (const std::string bad = check_png_chunks(bytes); !bad.empty()) throw fail("got " + bad);
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int length = int(bytes.size());
     int width = 0, height = 0, channels = 0;
