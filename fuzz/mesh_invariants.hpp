@@ -1,14 +1,17 @@
-// What the mesh readers' fuzz targets check (fuzz_ply, fuzz_stl): a mesh
-// that satisfies raster::Mesh's invariants (types.hpp), or an InputError
-// naming a place in the file.
+// What the mesh readers' fuzz targets check (fuzz_ply, fuzz_stl, fuzz_gltf,
+// fuzz_obj_mtl): a mesh that satisfies raster::Mesh's invariants
+// (types.hpp), a model of such meshes with consistent textures, or an
+// InputError naming a place in the file.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 
 #include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
 #include "raster/types.hpp"
 
 inline void check_mesh(const raster::Mesh& mesh) {
@@ -27,8 +30,36 @@ inline void check_mesh(const raster::Mesh& mesh) {
             if (!(c[k] >= 0.0f && c[k] <= 1.0f)) std::abort();
 }
 
-// "line N", "byte N" or "facet N (byte M)".
+// "line N", "byte N" or "facet N (byte M)"; a glTF file's JSON pointer or
+// "top level"; a texture's "image"; "open" for a file a model names.
 inline void check_place(const raster::InputError& e) {
     const std::string& place = e.place();
-    if (place.rfind("line ", 0) != 0 && place.rfind("byte ", 0) != 0 && place.rfind("facet ", 0) != 0) std::abort();
+    for (const char* start : {"line ", "byte ", "facet ", "/", "top level", "image", "open"})
+        if (place.rfind(start, 0) == 0) return;
+    std::abort();
+}
+
+// A model's parts and their textures: each level half the one above
+// (rounding down, at least 1), its texels as many as its size.
+inline void check_model(const raster::Model& model) {
+    if (model.parts.empty()) std::abort();
+    for (const raster::ModelPart& part : model.parts) {
+        if (!part.mesh) std::abort();
+        check_mesh(*part.mesh);
+        const raster::SurfaceMaterial& m = part.material;
+        for (const auto* map : {&m.diffuse_map, &m.specular_map, &m.emission_map, &m.alpha_map}) {
+            if (!*map) continue;
+            const raster::Texture& t = **map;
+            if (t.levels.empty()) std::abort();
+            for (std::size_t k = 0; k < t.levels.size(); ++k) {
+                const raster::TextureLevel& level = t.levels[k];
+                if (level.width < 1 || level.height < 1 ||
+                    level.texels.size() != std::size_t(level.width) * std::size_t(level.height))
+                    std::abort();
+                if (k > 0 && (level.width != std::max(1, t.levels[k - 1].width / 2) ||
+                              level.height != std::max(1, t.levels[k - 1].height / 2)))
+                    std::abort();
+            }
+        }
+    }
 }

@@ -16,7 +16,11 @@
 namespace {
 
 // A 1 x 1 RGBA PNG (stored, uncompressed): sRGB (188, 188, 188), alpha 255.
-const unsigned char png_bytes[] = {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x06, 0x00, 0x00, 0x00, 0x1f, 0x15, 0xc4, 0x89, 0x00, 0x00, 0x00, 0x10, 0x49, 0x44, 0x41, 0x54, 0x78, 0x01, 0x01, 0x05, 0x00, 0xfa, 0xff, 0x00, 0xbc, 0xbc, 0xbc, 0xff, 0x07, 0xa0, 0x03, 0x34, 0x9a, 0x62, 0x57, 0x54, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+const unsigned char png_bytes[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00, 0x00, 0x00,
+    0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x06, 0x00, 0x00, 0x00, 0x1f, 0x15, 0xc4, 0x89, 0x00, 0x00, 0x00, 0x10, 0x49,
+    0x44, 0x41, 0x54, 0x78, 0x01, 0x01, 0x05, 0x00, 0xfa, 0xff, 0x00, 0xbc, 0xbc, 0xbc, 0xff, 0x07, 0xa0, 0x03, 0x34,
+    0x9a, 0x62, 0x57, 0x54, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
 const std::string one_texel_png(reinterpret_cast<const char*>(png_bytes), sizeof png_bytes);
 
 struct ObjFiles {
@@ -86,7 +90,7 @@ TEST_SUITE("obj with mtl") {
         CHECK(red.uvs[4] == glm::vec2(0.0f));  // "f 4 3 6": no vt, a new vertex for 4 without one
         REQUIRE(red.colors.size() == red.positions.size());
         CHECK(red.colors[0].y == doctest::Approx(0.2140).epsilon(0.001));  // sRGB 0.5
-        CHECK(red.colors[3] == glm::vec4(1.0f));                          // vertex 4 has none
+        CHECK(red.colors[3] == glm::vec4(1.0f));                           // vertex 4 has none
         CHECK(red.normals[0] == glm::vec3(0, 0, 1));
         const raster::SurfaceMaterial& r = model.parts[1].material;
         CHECK(r.name == "red");
@@ -105,7 +109,7 @@ TEST_SUITE("obj with mtl") {
         CHECK(g.diffuse_map->levels[0].texels[0].x == doctest::Approx(0.5029).epsilon(0.001));
         REQUIRE(g.emission_map);
         CHECK(g.emission_map->wrap_s == raster::TextureWrap::repeat);  // another texture: no -clamp
-        CHECK(g.shading.emission == glm::vec3(1.0f));                   // map_Ke without Ke
+        CHECK(g.shading.emission == glm::vec3(1.0f));                  // map_Ke without Ke
         CHECK(model.parts[2].mesh->uvs[0] == glm::vec2(1, 0));
 
         // load_obj still reads the geometry only, all parts in one mesh.
@@ -124,13 +128,14 @@ TEST_SUITE("obj with mtl") {
         ObjFiles files;
         files.write("m.mtl", "newmtl a\nTr 0.75\nmap_d t.png\nmap_Kd t.png\nnewmtl b\nd 1\nTr 0.5\nmap_Kd t.png\n");
         files.write("t.png", one_texel_png);
-        const raster::Model model = files.load("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 1\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\n");
+        const raster::Model model =
+            files.load("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 1\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\n");
         REQUIRE(model.parts.size() == 2);
         CHECK(model.parts[0].material.alpha == 0.25f);
         CHECK(model.parts[0].material.alpha_mode == raster::AlphaMode::blend);
         REQUIRE(model.parts[0].material.alpha_map);
         CHECK(!model.parts[0].material.alpha_map->srgb);
-        CHECK(model.parts[1].material.alpha == 1.0f);  // d wins over Tr
+        CHECK(model.parts[1].material.alpha == 1.0f);                                       // d wins over Tr
         CHECK(model.parts[0].material.diffuse_map == model.parts[1].material.diffuse_map);  // decoded once
         // Vertices 1 and 3 are in both parts and have the same smooth normal in each.
         CHECK(model.parts[0].mesh->normals[0] == model.parts[1].mesh->normals[0]);
@@ -148,10 +153,12 @@ TEST_SUITE("obj with mtl") {
         refused("v 0 0 0\nmtllib gone.mtl\n", obj, "line 2", "expected a readable MTL file");
         refused("mtllib\n", obj, "line 1", "expected an MTL file name after mtllib");
         files.write("m.mtl", "newmtl a\nKd 1 0 0\n");
-        refused("mtllib m.mtl\nv 0 0 0\nusemtl b\n", obj, "line 3", "expected a material of the mtllib files (a), got \"b\"");
+        refused("mtllib m.mtl\nv 0 0 0\nusemtl b\n", obj, "line 3",
+                "expected a material of the mtllib files (a), got \"b\"");
         refused("usemtl a\n", obj, "line 1", "(none is defined)");
         refused("mtllib m.mtl\nvt\n", obj, "line 2", "expected texture coordinates (u [v [w]]), got none");
-        refused("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2 3\n", obj, "line 6", "texture coordinate index from 1 to 1");
+        refused("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2 3\n", obj, "line 6",
+                "texture coordinate index from 1 to 1");
         refused("mtllib m.mtl\n", obj, "line 1", "expected at least one face, got none");
         const auto mtl_refused = [&](const std::string& mtl_text, const std::string& file, const std::string& place,
                                      const std::string& expected) {
@@ -160,7 +167,8 @@ TEST_SUITE("obj with mtl") {
         };
         mtl_refused("Kd 1 1 1\n", mtl, "line 1", "expected newmtl before Kd");
         mtl_refused("newmtl a\nKd 1 1\n", mtl, "line 2", "expected a color of 1 or 3 numbers (r g b), got 2");
-        mtl_refused("newmtl a\nKd spectral x.rfl\n", mtl, "line 2", "expected a color component >= 0 (r g b), got \"spectral\"");
+        mtl_refused("newmtl a\nKd spectral x.rfl\n", mtl, "line 2",
+                    "expected a color component >= 0 (r g b), got \"spectral\"");
         mtl_refused("newmtl a\n\n d 1.5\n", mtl, "line 3", "expected an opacity from 0 to 1, got \"1.5\"");
         mtl_refused("newmtl a\nNs -1\n", mtl, "line 2", "expected a shininess >= 0");
         mtl_refused("newmtl a\nnewmtl a\n", mtl, "line 2", "expected a new material name, got \"a\" again");
@@ -169,6 +177,7 @@ TEST_SUITE("obj with mtl") {
         mtl_refused("newmtl a\nmap_Kd -clamp on\n", mtl, "line 2", "expected a texture file name");
         mtl_refused("newmtl a\nmap_Kd gone.png\n", mtl, "line 2", "expected a readable texture file");
         files.write("text.png", "not an image");
-        mtl_refused("newmtl a\nmap_Kd text.png\n", (files.folder.path / "text.png").string(), "image", "expected a PNG or JPEG image");
+        mtl_refused("newmtl a\nmap_Kd text.png\n", (files.folder.path / "text.png").string(), "image",
+                    "expected a PNG or JPEG image");
     }
 }

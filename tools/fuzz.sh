@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene obj geometry jobs ply stl)
+[ ${#targets[@]} -gt 0 ] || targets=(scene obj geometry jobs ply stl gltf obj_mtl)
 
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
