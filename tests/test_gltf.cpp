@@ -382,6 +382,11 @@ TEST_SUITE("gltf") {
         deep.insert(deep.size() - 1, ", \"extras\": " + std::string(100, '[') + std::string(100, ']'));
         check_gltf_error(deep, "top level", "expected JSON nested at most 64 levels, got more");
         check_gltf_error("{\"asset\": ", "byte 11", "expected glTF JSON");
+        // Fuzz finding (fuzz/corpus/gltf/number-overflow.gltf): nlohmann
+        // reports a number past double's range as out_of_range, which
+        // escaped as an exception other than InputError.
+        check_gltf_error("{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5122e3333333333333}", "top level",
+                         "number overflow parsing '5122e3333333333333'");
         raster::test::TemporaryFolder folder;
         std::ofstream(folder.path / "big.gltf", std::ios::binary) << g.embedded();
         options = {};

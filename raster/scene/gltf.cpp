@@ -250,6 +250,9 @@ private:
             root = json::parse(text.begin(), text.end(), limit);
         } catch (const json::parse_error& e) {
             fail("byte " + std::to_string(e.byte), std::string("expected glTF JSON: ") + e.what());
+        } catch (const json::exception& e) {
+            // A number too large for any type (out_of_range.406) is not a parse_error.
+            fail("top level", std::string("expected glTF JSON: ") + e.what());
         }
         if (too_deep)
             fail("top level",
