@@ -550,6 +550,16 @@ TEST_SUITE("textures") {
         std::ofstream(folder.path / "c.png", std::ios::binary) << huge_chunk;
         check_input_error([&] { raster::load_texture(folder.path / "c.png", true); }, (folder.path / "c.png").string(),
                           "image", "got a PNG chunk of 1986928659 bytes at byte 33, past the end of the");
+        // Fuzz finding (fuzz/corpus/obj_mtl/png-empty-idat.txt): an empty
+        // IDAT chunk first made stb_image memcpy to a null pointer (UBSan);
+        // empty IDAT chunks are dropped, and the image still decodes.
+        std::string empty_idat = png_of(8, 8, rgba);
+        const std::size_t first_idat = empty_idat.find("IDAT") - 4;
+        const std::string empty_chunk("\0\0\0\0IDAT\x35\xaf\x06\x1e", 12);  // CRC-32 of "IDAT"
+        empty_idat.insert(first_idat, empty_chunk);
+        std::ofstream(folder.path / "d.png", std::ios::binary) << empty_idat;
+        CHECK(raster::load_texture(folder.path / "d.png", false).levels[0].texels[5].x ==
+              doctest::Approx(200.0 / 255.0));
     }
 
     TEST_CASE("gltf: scenes take a glTF file's materials unless the object names one") {

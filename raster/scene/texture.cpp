@@ -74,9 +74,11 @@ bool within_limits(int width, int height) {
 
 // stb_image grows a PNG's compressed data to the length a chunk claims
 // (up to 1 GiB) before it sees the file end, so a few hundred hostile bytes
-// could cost a gigabyte: every chunk must fit in the bytes first.
-// Returns "" or what is wrong.
-std::string check_png_chunks(std::string_view bytes) {
+// could cost a gigabyte: every chunk must fit in the bytes first. And an
+// empty IDAT chunk first makes it memcpy to a null pointer (undefined,
+// though it copies nothing): empty IDAT chunks, which hold no data, are
+// left out of `kept`, a copy made only then. Returns "" or what is wrong.
+std::string check_png_chunks(std::string_view bytes, std::string& kept) {
     static constexpr std::string_view signature("\x89PNG\r\n\x1a\n", 8);
     if (bytes.substr(0, 8) != signature) return "";
     std::size_t offset = 8;
@@ -86,9 +88,16 @@ std::string check_png_chunks(std::string_view bytes) {
             return "a PNG chunk of " + std::to_string(length) + " bytes at byte " + std::to_string(offset) +
                    ", past the end of the " + std::to_string(bytes.size()) + " bytes";
         }
-        if (bytes.substr(offset + 4, 4) == "IEND") return "";
+        const std::string_view type = bytes.substr(offset + 4, 4);
+        if (length == 0 && type == "IDAT") {
+            if (kept.empty()) kept.assign(bytes.substr(0, offset));
+        } else if (!kept.empty()) {
+            kept.append(bytes.substr(offset, 12 + length));
+        }
+        if (type == "IEND") return "";
         offset += 12 + length;
     }
+    if (!kept.empty()) kept.append(bytes.substr(offset));
     return "";
 }
 
@@ -138,7 +147,9 @@ Texture decode_texture(std::string_view bytes, const std::string& source, const 
     };
     if (bytes.empty()) throw fail("got no bytes");
     if (bytes.size() > std::size_t(INT32_MAX)) throw fail("got more than 2^31 bytes");
-    if (const std::string bad = check_png_chunks(bytes); !bad.empty()) throw fail("got " + bad);
+    std::string kept;
+    if (const std::string bad = check_png_chunks(bytes, kept); !bad.empty()) throw fail("got " + bad);
+    if (!kept.empty()) bytes = kept;
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int length = int(bytes.size());
     int width = 0, height = 0, channels = 0;
