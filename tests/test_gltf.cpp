@@ -560,6 +560,12 @@ TEST_SUITE("textures") {
         std::ofstream(folder.path / "d.png", std::ios::binary) << empty_idat;
         CHECK(raster::load_texture(folder.path / "d.png", false).levels[0].texels[5].x ==
               doctest::Approx(200.0 / 255.0));
+        // Fuzz finding (fuzz/corpus/obj_mtl/png-cut-in-empty-idat.txt): the
+        // same empty IDAT as the file's last, cut short, 9 bytes of it.
+        const std::string cut = png_of(2, 2, std::vector<std::uint8_t>(16, 9)).substr(0, 33) + empty_chunk.substr(0, 9);
+        std::ofstream(folder.path / "e.png", std::ios::binary) << cut;
+        check_input_error([&] { raster::load_texture(folder.path / "e.png", true); }, (folder.path / "e.png").string(),
+                          "image", "got a PNG whose chunks end at byte 33 of 42 without an IEND chunk");
     }
 
     TEST_CASE("gltf: scenes take a glTF file's materials unless the object names one") {

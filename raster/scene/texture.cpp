@@ -77,7 +77,8 @@ bool within_limits(int width, int height) {
 // could cost a gigabyte: every chunk must fit in the bytes first. And an
 // empty IDAT chunk first makes it memcpy to a null pointer (undefined,
 // though it copies nothing): empty IDAT chunks, which hold no data, are
-// left out of `kept`, a copy made only then. Returns "" or what is wrong.
+// left out of `kept`, a copy made only then. A PNG must end with its IEND
+// chunk. Returns "" or what is wrong.
 std::string check_png_chunks(std::string_view bytes, std::string& kept) {
     static constexpr std::string_view signature("\x89PNG\r\n\x1a\n", 8);
     if (bytes.substr(0, 8) != signature) return "";
@@ -97,8 +98,10 @@ std::string check_png_chunks(std::string_view bytes, std::string& kept) {
         if (type == "IEND") return "";
         offset += 12 + length;
     }
-    if (!kept.empty()) kept.append(bytes.substr(offset));
-    return "";
+    // Cut short: stb_image would read the missing bytes as zeros (an empty
+    // chunk of type 0, or an empty IDAT).
+    return "a PNG whose chunks end at byte " + std::to_string(offset) + " of " + std::to_string(bytes.size()) +
+           " without an IEND chunk";
 }
 
 }  // namespace
