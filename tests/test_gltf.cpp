@@ -356,6 +356,9 @@ TEST_SUITE("gltf") {
                          "expected a scene index from 0 to 0, got 4");
         check_gltf_error(edited(g, [](json& d) { d["asset"]["version"] = "1.0"; }), "/asset/version",
                          "expected \"2.0\"");
+        check_gltf_error(edited(g, [](json& d) { d["extensionsRequired"] = {"KHR_draco_mesh_compression"}; }),
+                         "/extensionsRequired/0",
+                         "expected no required extension (none is read), got \"KHR_draco_mesh_compression\"");
         check_gltf_error(edited(g, [](json& d) { d["nodes"][0].erase("mesh"); }), "top level",
                          "expected at least one triangle primitive");
         std::vector<float> infinite{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
@@ -379,6 +382,11 @@ TEST_SUITE("gltf") {
         deep.insert(deep.size() - 1, ", \"extras\": " + std::string(100, '[') + std::string(100, ']'));
         check_gltf_error(deep, "top level", "expected JSON nested at most 64 levels, got more");
         check_gltf_error("{\"asset\": ", "byte 11", "expected glTF JSON");
+        // Fuzz finding (fuzz/corpus/gltf/number-overflow.gltf): nlohmann
+        // reports a number past double's range as out_of_range, which
+        // escaped as an exception other than InputError.
+        check_gltf_error("{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5122e3333333333333}", "top level",
+                         "number overflow parsing '5122e3333333333333'");
         raster::test::TemporaryFolder folder;
         std::ofstream(folder.path / "big.gltf", std::ios::binary) << g.embedded();
         options = {};
@@ -533,6 +541,31 @@ TEST_SUITE("textures") {
                           "image", "expected a PNG or JPEG image");
         check_input_error([&] { raster::load_texture(folder.path / "none.png", true); },
                           (folder.path / "none.png").string(), "open", "cannot read file");
+        // Fuzz finding (fuzz/corpus/obj_mtl/png-chunk-past-end.txt): an IDAT
+        // chunk claiming ~2 GB made stb_image allocate that much before it
+        // saw the end of the file; such a chunk is refused first.
+        std::string huge_chunk = png_of(2, 2, std::vector<std::uint8_t>(16, 9));
+        const std::size_t idat = huge_chunk.find("IDAT") - 4;
+        huge_chunk.replace(idat, 4, "\x76\x6e\x20\x13");
+        std::ofstream(folder.path / "c.png", std::ios::binary) << huge_chunk;
+        check_input_error([&] { raster::load_texture(folder.path / "c.png", true); }, (folder.path / "c.png").string(),
+                          "image", "got a PNG chunk of 1986928659 bytes at byte 33, past the end of the");
+        // Fuzz finding (fuzz/corpus/obj_mtl/png-empty-idat.txt): an empty
+        // IDAT chunk first made stb_image memcpy to a null pointer (UBSan);
+        // empty IDAT chunks are dropped, and the image still decodes.
+        std::string empty_idat = png_of(8, 8, rgba);
+        const std::size_t first_idat = empty_idat.find("IDAT") - 4;
+        const std::string empty_chunk("\0\0\0\0IDAT\x35\xaf\x06\x1e", 12);  // CRC-32 of "IDAT"
+        empty_idat.insert(first_idat, empty_chunk);
+        std::ofstream(folder.path / "d.png", std::ios::binary) << empty_idat;
+        CHECK(raster::load_texture(folder.path / "d.png", false).levels[0].texels[5].x ==
+              doctest::Approx(200.0 / 255.0));
+        // Fuzz finding (fuzz/corpus/obj_mtl/png-cut-in-empty-idat.txt): the
+        // same empty IDAT as the file's last, cut short, 9 bytes of it.
+        const std::string cut = png_of(2, 2, std::vector<std::uint8_t>(16, 9)).substr(0, 33) + empty_chunk.substr(0, 9);
+        std::ofstream(folder.path / "e.png", std::ios::binary) << cut;
+        check_input_error([&] { raster::load_texture(folder.path / "e.png", true); }, (folder.path / "e.png").string(),
+                          "image", "got a PNG whose chunks end at byte 33 of 42 without an IEND chunk");
     }
 
     TEST_CASE("gltf: scenes take a glTF file's materials unless the object names one") {

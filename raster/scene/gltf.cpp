@@ -250,6 +250,9 @@ private:
             root = json::parse(text.begin(), text.end(), limit);
         } catch (const json::parse_error& e) {
             fail("byte " + std::to_string(e.byte), std::string("expected glTF JSON: ") + e.what());
+        } catch (const json::exception& e) {
+            // A number too large for any type (out_of_range.406) is not a parse_error.
+            fail("top level", std::string("expected glTF JSON: ") + e.what());
         }
         if (too_deep)
             fail("top level",
@@ -267,6 +270,13 @@ private:
             if (!it->is_array()) fail(std::string("/") + key, "expected an array");
             return *it;
         };
+        // A required extension changes what the data means (Draco, quantized
+        // attributes): drawing without it would be wrong, so it is refused.
+        const json& required = array("extensionsRequired");
+        for (std::size_t i = 0; i < required.size(); ++i) {
+            fail(pointer("extensionsRequired", i),
+                 "expected no required extension (none is read), got " + required[i].dump());
+        }
         const json& buffers = array("buffers");
         const json& views = array("bufferViews");
         for (std::size_t i = 0; i < views.size(); ++i) {

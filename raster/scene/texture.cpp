@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "raster/error.hpp"
 #include "raster/mesh_io.hpp"
@@ -71,6 +72,38 @@ bool within_limits(int width, int height) {
            std::size_t(width) * std::size_t(height) <= max_texture_texels;
 }
 
+// stb_image grows a PNG's compressed data to the length a chunk claims
+// (up to 1 GiB) before it sees the file end, so a few hundred hostile bytes
+// could cost a gigabyte: every chunk must fit in the bytes first. And an
+// empty IDAT chunk first makes it memcpy to a null pointer (undefined,
+// though it copies nothing): empty IDAT chunks, which hold no data, are
+// left out of `kept`, a copy made only then. A PNG must end with its IEND
+// chunk. Returns "" or what is wrong.
+std::string check_png_chunks(std::string_view bytes, std::string& kept) {
+    static constexpr std::string_view signature("\x89PNG\r\n\x1a\n", 8);
+    if (bytes.substr(0, 8) != signature) return "";
+    std::size_t offset = 8;
+    while (offset + 12 <= bytes.size()) {
+        const auto length = std::size_t(scene::load_number<std::uint32_t>(bytes, offset, true));
+        if (length > bytes.size() - offset - 12) {
+            return "a PNG chunk of " + std::to_string(length) + " bytes at byte " + std::to_string(offset) +
+                   ", past the end of the " + std::to_string(bytes.size()) + " bytes";
+        }
+        const std::string_view type = bytes.substr(offset + 4, 4);
+        if (length == 0 && type == "IDAT") {
+            if (kept.empty()) kept.assign(bytes.substr(0, offset));
+        } else if (!kept.empty()) {
+            kept.append(bytes.substr(offset, 12 + length));
+        }
+        if (type == "IEND") return "";
+        offset += 12 + length;
+    }
+    // Cut short: stb_image would read the missing bytes as zeros (an empty
+    // chunk of type 0, or an empty IDAT).
+    return "a PNG whose chunks end at byte " + std::to_string(offset) + " of " + std::to_string(bytes.size()) +
+           " without an IEND chunk";
+}
+
 }  // namespace
 
 Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, bool srgb, TextureFilter filter,
@@ -117,6 +150,9 @@ Texture decode_texture(std::string_view bytes, const std::string& source, const 
     };
     if (bytes.empty()) throw fail("got no bytes");
     if (bytes.size() > std::size_t(INT32_MAX)) throw fail("got more than 2^31 bytes");
+    std::string kept;
+    if (const std::string bad = check_png_chunks(bytes, kept); !bad.empty()) throw fail("got " + bad);
+    if (!kept.empty()) bytes = kept;
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int length = int(bytes.size());
     int width = 0, height = 0, channels = 0;
