@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -153,23 +154,18 @@ float component(const unsigned char* p, int component_type, bool normalized) {
         std::memcpy(&value, p, sizeof value);
         return value;
     };
+    // glTF's normalized integers: c / max, and at least -1 for signed types.
+    const auto integer = [&]<class T>(T type) {
+        const float c = float(load(type));
+        if (!normalized) return c;
+        const float n = c / float(std::numeric_limits<T>::max());
+        return std::is_signed_v<T> ? std::max(n, -1.0f) : n;
+    };
     switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            const float c = float(load(std::int8_t{}));
-            return normalized ? std::max(c / 127.0f, -1.0f) : c;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-            const float c = float(load(std::uint8_t{}));
-            return normalized ? c / 255.0f : c;
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            const float c = float(load(std::int16_t{}));
-            return normalized ? std::max(c / 32767.0f, -1.0f) : c;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            const float c = float(load(std::uint16_t{}));
-            return normalized ? c / 65535.0f : c;
-        }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return integer(std::int8_t{});
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return integer(std::uint8_t{});
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return integer(std::int16_t{});
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return integer(std::uint16_t{});
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return float(load(std::uint32_t{}));
         default: return load(float{});
     }
