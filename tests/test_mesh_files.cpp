@@ -317,8 +317,8 @@ TEST_SUITE("mesh files") {
 
         const raster::Model sphere = raster::load_model(samples / "rainbow_sphere.ply");
         REQUIRE(sphere.parts.size() == 1);
-        CHECK(sphere.parts[0].mesh->colors.size() == 17 * 33);
-        CHECK(sphere.parts[0].mesh->triangle_count() == 2 * 16 * 32);
+        CHECK(sphere.parts[0].mesh->colors.size() == 2 + 15 * 32);               // the poles, then 15 rings
+        CHECK(sphere.parts[0].mesh->triangle_count() == 32 + 2 * 14 * 32 + 32);  // two fans, 14 bands of quads
 
         const raster::Model pyramid = raster::load_model(samples / "stepped_pyramid.stl");
         CHECK(pyramid.parts[0].mesh->triangle_count() == 36);

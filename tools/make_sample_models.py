@@ -259,29 +259,38 @@ def obj_mtl(out):
 
 def ply(out):
     """rainbow_sphere.ply: a binary little-endian sphere with per-vertex
-    uchar colors (a hue sweep), no normals (the reader computes them)."""
+    uchar colors (a hue sweep around it, white at the poles), no normals (the
+    reader computes them). Every point of the surface is one vertex: the
+    seam column and the poles are shared, not repeated, so the normals the
+    reader averages over a vertex's faces are smooth across them (a
+    repeated column showed as a lit seam)."""
     stacks, slices = 16, 32
-    vertices = []
-    for i in range(stacks + 1):
+    vertices = [((0.0, 1.0, 0.0), [255, 255, 255])]
+    for i in range(1, stacks):
         theta = math.pi * i / stacks
-        for j in range(slices + 1):
+        for j in range(slices):
             phi = 2 * math.pi * j / slices
             p = (math.sin(theta) * math.sin(phi), math.cos(theta), math.sin(theta) * math.cos(phi))
             hue = j / slices
             rgb = [int(255 * (0.5 + 0.5 * math.cos(2 * math.pi * (hue - k / 3)))) for k in range(3)]
             vertices.append((p, rgb))
-    row = slices + 1
-    faces = []
-    for i in range(stacks):
+    vertices.append(((0.0, -1.0, 0.0), [255, 255, 255]))
+    south = len(vertices) - 1
+
+    def ring(i, j):  # vertex j (mod slices) of ring i, 1 <= i < stacks
+        return 1 + (i - 1) * slices + j % slices
+
+    faces = [(0, ring(1, j), ring(1, j + 1)) for j in range(slices)]
+    for i in range(1, stacks - 1):
         for j in range(slices):
-            a = i * row + j
-            faces.append((a, a + row, a + row + 1, a + 1))
+            faces.append((ring(i, j), ring(i + 1, j), ring(i + 1, j + 1), ring(i, j + 1)))
+    faces += [(ring(stacks - 1, j), south, ring(stacks - 1, j + 1)) for j in range(slices)]
     header = ("ply\nformat binary_little_endian 1.0\ncomment tools/make_sample_models.py\n"
               "element vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
               "property uchar red\nproperty uchar green\nproperty uchar blue\n"
               "element face %d\nproperty list uchar int vertex_indices\nend_header\n" % (len(vertices), len(faces)))
     body = b"".join(struct.pack("<3f3B", *p, *c) for p, c in vertices)
-    body += b"".join(struct.pack("<B4i", 4, *f) for f in faces)
+    body += b"".join(struct.pack("<B%di" % len(f), len(f), *f) for f in faces)
     with open(os.path.join(out, "rainbow_sphere.ply"), "wb") as f:
         f.write(header.encode() + body)
 
