@@ -24,11 +24,11 @@
 namespace {
 
 constexpr const char* usage = R"(Usage:
-  raster render SCENE.json -o OUT.png [--size WxH] [--frames N] [--threads N] [--isa ISA] [--png MODE]
-                [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
+  raster render SCENE.json -o OUT.png [--size WxH] [--samples N] [--frames N] [--threads N] [--isa ISA]
+                [--png MODE] [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
   raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B]
-                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--depth FILE [--depth-scale S]]
-                [--camera-json FILE] [--stats]
+                [--samples N] [--frames N] [--threads N] [--isa ISA] [--png MODE]
+                [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
   raster --help | --version
 
@@ -46,6 +46,8 @@ Options:
                       ending in other than .png is refused
   --size WxH          render a W x H image instead of the scene's image size
                       (each 1 to 16384), e.g. --size 320x240 for a preview
+  --samples N         samples per pixel, 1, 2, 4, 8 or 16, instead of the
+                      scene's render.samples (default 1): anti-aliased edges
   --frames N          render the frame N times (for timing) and write the last
                       (default 1)
   --threads N         render with N threads, this one included (1 to 256;
@@ -68,7 +70,7 @@ Options:
   --camera-json FILE  also write the camera as JSON: K, the pose, near, far,
                       the image size and the depth convention, enough to
                       back-project the depth map (docs/outputs.md)
-  --stats             print the ISA and thread count in use, triangle counts,
+  --stats             print the ISA, thread and sample counts in use, triangle counts,
                       pixels shaded and the median frame time (clear + all
                       draws + finish) over the frames
 
@@ -98,6 +100,7 @@ constexpr raster::cli::Program program{"raster", usage};
 struct Options {
     raster::cli::RenderArgs args;
     int threads = 0;  // 0: RendererConfig's default
+    int samples = 0;  // --samples; 0: the scene's
     raster::Isa isa = raster::Isa::automatic;
     raster::PngOptions png{};
     int width = 0, height = 0;       // --size; 0: the scene's (view: ViewOptions')
@@ -153,6 +156,10 @@ bool parse_drawing_option(std::string_view arg, Value&& value, Options& o) {
         parse_size(value(), o);
     } else if (arg == "--threads") {
         o.threads = raster::cli::parse_count(program, arg, value(), 256);
+    } else if (arg == "--samples") {
+        o.samples = raster::cli::parse_count(program, arg, value(), raster::max_samples);
+        if (!raster::valid_sample_count(o.samples))
+            raster::cli::usage_error(program, "--samples: expected 1, 2, 4, 8 or 16, got " + std::to_string(o.samples));
     } else if (arg == "--isa") {
         const char* text = value();
         try {
@@ -229,13 +236,18 @@ std::filesystem::path output_path(const Options& o) {
 int draw(const Options& o, const raster::Scene& scene, const std::filesystem::path& output) {
     const int width = o.width > 0 ? o.width : scene.image.width;
     const int height = o.height > 0 ? o.height : scene.image.height;
-    raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads});
+    const int samples = o.samples > 0 ? o.samples : scene.samples;
+    raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads, .samples = samples});
     // Only a depth map needs the frame's depth written back.
     const bool keep_depth = !o.depth.empty();
     const std::vector<double> ms =
         raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, keep_depth); });
     const raster::Framebuffer& framebuffer = renderer.framebuffer();
-    raster::write_png(framebuffer, output, o.png);
+    // A transparent background makes the PNG RGBA even where geometry
+    // covers every pixel (docs/scene-format.md, "Alpha").
+    raster::PngOptions png = o.png;
+    png.alpha = png.alpha || scene.image.background_alpha < 1.0f;
+    raster::write_png(framebuffer, output, png);
     if (keep_depth) raster::write_depth(o.depth, {raster::camera_depth(framebuffer, scene.camera), width, height, 1});
     if (!o.camera_json.empty()) raster::write_camera_json(o.camera_json, scene.camera, width, height);
     if (o.args.stats) {
@@ -248,6 +260,7 @@ int draw(const Options& o, const raster::Scene& scene, const std::filesystem::pa
         std::fprintf(report, "triangles drawn   %llu\n", (unsigned long long)s.triangles_drawn);
         std::fprintf(report, "pixels shaded     %llu\n", (unsigned long long)s.pixels_shaded);
         std::fprintf(report, "threads           %d\n", renderer.threads());
+        std::fprintf(report, "samples           %d\n", renderer.samples());
         raster::cli::print_frame_times(ms, width, height, report);
     }
     return 0;

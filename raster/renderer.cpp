@@ -7,6 +7,7 @@
 #include "raster/renderer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
@@ -57,12 +58,13 @@ std::string gibibytes(std::uint64_t bytes) {
 }  // namespace
 
 struct Renderer::Impl {
-    Impl(int width, int height, int threads, const Backend& back_end)
+    Impl(int width, int height, int threads, int sample_count, const Backend& back_end)
         : framebuffer(width, height),
           backend(&back_end),
           pool(threads),
-          batch(framebuffer, pool, back_end),
-          index_checks(std::size_t(threads)) {}
+          batch(framebuffer, pool, back_end, sample_count),
+          index_checks(std::size_t(threads)),
+          samples(sample_count) {}
 
     // Throws unless every index of `mesh` is below its vertex count.
     void check_indices(const Mesh& mesh);
@@ -72,6 +74,7 @@ struct Renderer::Impl {
     ThreadPool pool;
     Batch batch;
     std::vector<IndexCheck> index_checks;  // per worker
+    int samples;                           // RendererConfig::samples
     mutable FrameStats stats;              // batch.stats(), formed by stats()
     bool in_frame = false;
 };
@@ -105,6 +108,13 @@ void Renderer::Impl::check_indices(const Mesh& mesh) {
 
 namespace {
 
+int checked_samples(const char* who, int samples) {
+    if (!valid_sample_count(samples))
+        throw Error(std::string(who) + ": " + std::to_string(samples) +
+                    " samples per pixel, expected 1, 2, 4, 8 or 16");
+    return samples;
+}
+
 // "WxH" if a renderer may be that size, else throws naming `who`.
 std::string checked_size(const char* who, int width, int height) {
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
@@ -119,22 +129,25 @@ std::string checked_size(const char* who, int width, int height) {
 Renderer::Renderer(int width, int height, const RendererConfig& config) {
     const std::string size = checked_size("Renderer", width, height);
     const int threads = thread_count(config.threads);
+    const int samples = checked_samples("Renderer", config.samples);
     const Backend& backend = backend_for(config.isa);
-    const std::uint64_t needed = memory_needed(width, height, threads);
+    const std::uint64_t needed = memory_needed(width, height, threads, samples);
     const std::uint64_t available = memory_available();
     if (needed > available)
         throw Error("Renderer: a " + size + " image needs " + gibibytes(needed) + ", more than the " +
                     gibibytes(available) + " this process may use (physical memory, RLIMIT_AS)");
     try {
-        impl_ = std::make_unique<Impl>(width, height, threads, backend);
+        impl_ = std::make_unique<Impl>(width, height, threads, samples, backend);
     } catch (const std::bad_alloc&) {
         throw Error("Renderer: cannot allocate " + gibibytes(needed) + " for a " + size + " image");
     }
 }
 
-std::uint64_t Renderer::memory_needed(int width, int height, int threads) {
+std::uint64_t Renderer::memory_needed(int width, int height, int threads, int samples) {
     checked_size("Renderer::memory_needed", width, height);
-    return Framebuffer::memory_needed(width, height) + Batch::memory_needed(width, height, thread_count(threads));
+    checked_samples("Renderer::memory_needed", samples);
+    return Framebuffer::memory_needed(width, height) +
+           Batch::memory_needed(width, height, thread_count(threads), samples);
 }
 
 Renderer::~Renderer() = default;
@@ -144,11 +157,20 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 void Renderer::begin_frame(const FrameSetup& setup) {
     Impl& r = *impl_;
     const int width = r.framebuffer.width(), height = r.framebuffer.height();
+    // Straight alpha: the color channels are the background's whatever its
+    // alpha (NaN is 0, as pack_color takes it).
+    const auto unit = [](float c) { return c > 0.0f ? std::min(c, 1.0f) : 0.0f; };
+    const float alpha = unit(setup.background_alpha);
+    const std::uint32_t background = (pack_color(setup.background, setup.options.srgb) & 0x00ffffffu) |
+                                     std::uint32_t(std::nearbyint(alpha * 255.0f)) << 24;
+    const auto premultiplied = [&](float c) { return unit(c) * alpha * 65535.0f; };
     r.batch.begin({.view_projection = setup.camera.projection(width, height) * setup.camera.view(),
                    .eye = setup.camera.position(),
                    .lights = setup.lights,
                    .options = setup.options,
-                   .background = pack_color(setup.background, setup.options.srgb),
+                   .background = background,
+                   .resolve = {premultiplied(setup.background.r), premultiplied(setup.background.g),
+                               premultiplied(setup.background.b), alpha, background, setup.options.srgb},
                    .keep_depth = setup.keep_depth});
     r.in_frame = true;
 }
@@ -186,5 +208,6 @@ const FrameStats& Renderer::stats() const {
 }
 Isa Renderer::isa() const { return impl_->backend->isa; }
 int Renderer::threads() const { return impl_->pool.size(); }
+int Renderer::samples() const { return impl_->samples; }
 
 }  // namespace raster

@@ -266,6 +266,26 @@ TEST_SUITE("api") {
               "Framebuffer: width is -5, expected >= 0");
         CHECK(raster::Framebuffer::memory_needed(0, 0) == 0);
     }
+
+    TEST_CASE("the sample count: refused outside 1, 2, 4, 8, 16; memory_needed counts 12 bytes a sample") {
+        using raster::Renderer;
+        for (const int samples : {0, 3, 32, -1}) {
+            CAPTURE(samples);
+            CHECK(error_of([&] { Renderer(16, 16, {.threads = 1, .samples = samples}); }) ==
+                  "Renderer: " + std::to_string(samples) + " samples per pixel, expected 1, 2, 4, 8 or 16");
+            CHECK(error_of([&] { Renderer::memory_needed(16, 16, 1, samples); }) ==
+                  "Renderer::memory_needed: " + std::to_string(samples) +
+                      " samples per pixel, expected 1, 2, 4, 8 or 16");
+        }
+        // 1920x1080 is 30 x 17 tiles of 64 x 64 pixels.
+        const std::uint64_t one = Renderer::memory_needed(1920, 1080, 2);
+        const std::uint64_t tile_pixels = 30 * 17 * 64 * 64;
+        for (const int samples : {2, 4, 8, 16})
+            CHECK(Renderer::memory_needed(1920, 1080, 2, samples) - one == tile_pixels * std::uint64_t(samples) * 12);
+        MESSAGE("1920x1080, 16 samples, 2 threads: ", Renderer::memory_needed(1920, 1080, 2, 16), " bytes");
+        CHECK(Renderer(8, 8, {.threads = 1, .samples = 4}).samples() == 4);
+        CHECK(Renderer(8, 8, {.threads = 1}).samples() == 1);
+    }
 }
 
 TEST_CASE("sRGB: the background and a surface of the same linear color get the same bytes (one encoder)") {

@@ -98,6 +98,36 @@ TEST_SUITE("backends") {
         CHECK(scenes >= 6);
     }
 
+    TEST_CASE("multisampled, every test scene renders like the scalar path: depth and counts exact, colors within 1") {
+        const Isa isa = test::isa_under_test();
+        CAPTURE(test::isa_name(isa));
+        for (const int samples : {4, 16}) {
+            CAPTURE(samples);
+            for (const auto& entry : fs::directory_iterator(fs::path(RASTER_SOURCE_DIR) / "tests/scenes")) {
+                if (entry.path().extension() != ".json") continue;
+                CAPTURE(entry.path().stem().string());
+                Scene scene = load_scene(entry.path());
+                scene.image.background_alpha = 0.25f;
+                Renderer reference(scene.image.width, scene.image.height, {.isa = Isa::scalar, .samples = samples});
+                Renderer candidate(scene.image.width, scene.image.height, {.isa = isa, .samples = samples});
+                draw_scene(reference, scene);
+                draw_scene(candidate, scene);
+                const Framebuffer& want = reference.framebuffer();
+                const Framebuffer& got = candidate.framebuffer();
+                const std::size_t pixels = std::size_t(want.width()) * want.height();
+                CHECK(candidate.stats().pixels_shaded == reference.stats().pixels_shaded);
+                CHECK(std::memcmp(got.depth(), want.depth(), pixels * sizeof(float)) == 0);
+                int worst = 0, alpha_differs = 0;
+                for (std::size_t p = 0; p < pixels; ++p) {
+                    worst = std::max(worst, channel_difference(got.color()[p], want.color()[p]));
+                    alpha_differs += (got.color()[p] >> 24) != (want.color()[p] >> 24);
+                }
+                CHECK(alpha_differs == 0);  // coverage is exact
+                CHECK(worst <= 1);
+            }
+        }
+    }
+
     TEST_CASE("Gouraud vertex lighting: each vertex's color within 10^-4 of the scalar reference") {
         const Isa isa = test::isa_under_test();
         CAPTURE(test::isa_name(isa));

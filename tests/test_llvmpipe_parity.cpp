@@ -88,7 +88,7 @@ Agreement compare(const raster::Framebuffer& a, const raster::Framebuffer& b, ra
 }
 
 raster::Framebuffer render_raster(const raster::Scene& scene) {
-    raster::Renderer renderer(scene.image.width, scene.image.height);
+    raster::Renderer renderer(scene.image.width, scene.image.height, {.samples = scene.samples});
     raster::draw_scene(renderer, scene);
     return renderer.framebuffer();
 }
@@ -103,18 +103,25 @@ raster::Framebuffer render_llvmpipe(const raster::Scene& scene,
 }
 
 // Renders every scene in `dir` both ways, writes the three pictures and checks the bounds.
-void check_parity(const fs::path& dir, std::size_t min_scenes) {
+void check_parity(const fs::path& dir, std::size_t min_scenes, int samples = 1) {
     const std::vector<fs::path> scenes = raster::test::scene_files(dir);
     CHECK(scenes.size() >= min_scenes);
     for (const fs::path& file : scenes) {
         const std::string name = file.stem().string();
         CAPTURE(name);
-        const raster::Scene scene = raster::load_scene(file);
+        raster::Scene scene = raster::load_scene(file);
+        scene.samples = samples;
         const raster::Framebuffer ours = render_raster(scene);
         const raster::Framebuffer theirs = render_llvmpipe(scene);
         raster::Framebuffer diff(ours.width(), ours.height());
         const Agreement a = compare(ours, theirs, diff);
-        const fs::path out = out_dir / dir.parent_path().filename();
+        std::string folder = dir.parent_path().filename().string();
+        if (samples > 1) {
+            folder += '_';
+            folder += std::to_string(samples);
+            folder += 'x';
+        }
+        const fs::path out = out_dir / folder;
         fs::create_directories(out);
         raster::write_png(ours, out / (name + ".raster.png"));
         raster::write_png(theirs, out / (name + ".llvmpipe.png"));
@@ -134,6 +141,13 @@ void check_parity(const fs::path& dir, std::size_t min_scenes) {
 
 TEST_SUITE("llvmpipe") {
     TEST_CASE("every test scene matches llvmpipe's picture") { check_parity(source_dir / "tests/scenes", 7); }
+
+    // llvmpipe's 4x pattern, drawn y-down (WindowOrigin::top), is the
+    // standard one; its resolve averages 8-bit samples where Raster's
+    // averages 16-bit linear ones, which moves edge pixels by a unit or so.
+    TEST_CASE("every test scene at 4 samples matches llvmpipe's 4x picture") {
+        check_parity(source_dir / "tests/scenes", 7, 4);
+    }
 
     // The benchmark scenes too (the procedural ones and the scanned and CAD
     // meshes of bench/models/), so bench/compare times two renderers drawing

@@ -113,6 +113,81 @@ private:
     DrawRecord draw_;
 };
 
+// The multisampled back end on one set-up triangle at a time, as
+// SingleTriangleRasterizer: every tile of the image in a SampleBuffer, its
+// depths cleared; reports the samples the triangle wrote, as
+// (y * width + x) * samples + s, and resets them.
+class SampleTriangleRasterizer {
+public:
+    SampleTriangleRasterizer(int width, int height, int samples) : width_(width), height_(height), samples_(samples) {
+        buffer_.resize(tiles_x() * tiles_y(), tile_size, samples);
+        bins_.resize(width, height);
+        draw_.shading = Shading::flat;
+    }
+
+    bool setup(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, SetupTriangle& t) const {
+        return setup_triangle(a, b, c, {width_, height_, fixed::half}, Cull::none, Shading::flat, glm::vec3(1.0f), 0,
+                              t);
+    }
+
+    std::vector<std::size_t> rasterize(const SetupTriangle& t) {
+        bins_.build(std::span(&t, 1));
+        std::uint64_t shaded = 0;
+        for (int ty = 0; ty < bins_.tiles_y(); ++ty)
+            for (int tx = 0; tx < bins_.tiles_x(); ++tx) {
+                const auto list = bins_.tile(ty * bins_.tiles_x() + tx);
+                if (list.empty()) continue;
+                const SampleTile tile = this->tile(tx, ty);
+                const TileWork work{tx * tile_size,
+                                    ty * tile_size,
+                                    std::min(width_, (tx + 1) * tile_size),
+                                    std::min(height_, (ty + 1) * tile_size),
+                                    width_,
+                                    height_,
+                                    list,
+                                    &t,
+                                    &draw_,
+                                    {},
+                                    nullptr,
+                                    &tile};
+                shaded += backend_for(Isa::automatic).rasterize_tile_samples(work);
+            }
+        std::vector<std::size_t> written;
+        std::size_t pixels = 0;
+        int wrong_depth = 0;
+        for (int y = t.min_y; y <= t.max_y; ++y)
+            for (int x = t.min_x; x <= t.max_x; ++x) {
+                const SampleTile tile = this->tile(x / tile_size, y / tile_size);
+                const std::size_t at = tile.block_at(x, y) + std::size_t(y % block_size * block_size + x % block_size);
+                bool any = false;
+                for (int s = 0; s < samples_; ++s) {
+                    float& depth = tile.depth[at + std::size_t(s) * block_pixels];
+                    if (depth == 1.0f) continue;
+                    wrong_depth += depth != 0.5f;
+                    written.push_back((std::size_t(y) * std::size_t(width_) + std::size_t(x)) * std::size_t(samples_) +
+                                      std::size_t(s));
+                    depth = 1.0f;
+                    any = true;
+                }
+                pixels += any;
+            }
+        REQUIRE(wrong_depth == 0);
+        REQUIRE(shaded == pixels);  // one shading per pixel with a sample drawn
+        std::sort(written.begin(), written.end());
+        return written;
+    }
+
+private:
+    int tiles_x() const { return (width_ + tile_size - 1) / tile_size; }
+    int tiles_y() const { return (height_ + tile_size - 1) / tile_size; }
+    SampleTile tile(int tx, int ty) { return buffer_.tile(ty * tiles_x() + tx, tx * tile_size, ty * tile_size); }
+
+    int width_, height_, samples_;
+    SampleBuffer buffer_;
+    Bins bins_;
+    DrawRecord draw_;
+};
+
 // The sign of a triangle's area in NDC, for checking the test meshes.
 int orientation(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
     const double ax = a.clip.x / a.clip.w, ay = a.clip.y / a.clip.w;
@@ -127,9 +202,9 @@ struct TestMesh {
     std::vector<std::array<std::uint32_t, 3>> triangles;
 };
 
-// Rasterizes every triangle alone; every pixel of the image must be written
-// exactly once. Returns the number of triangles.
-std::size_t check_watertight(const TestMesh& mesh, int width, int height) {
+// Rasterizes every triangle alone; every pixel of the image (every sample,
+// multisampled) must be written exactly once. Returns the number of triangles.
+std::size_t check_watertight(const TestMesh& mesh, int width, int height, int samples = 1) {
     // A tiling needs consistently oriented triangles (zero area allowed):
     // with a boundary around the image it then covers each point once.
     int positive = 0, negative = 0;
@@ -141,24 +216,32 @@ std::size_t check_watertight(const TestMesh& mesh, int width, int height) {
     REQUIRE((positive == 0 || negative == 0));
 
     SingleTriangleRasterizer raster(width, height);
-    std::vector<int> hits(std::size_t(width) * height, 0);
+    SampleTriangleRasterizer sample_raster(width, height, samples);
+    std::vector<int> hits(std::size_t(width) * std::size_t(height) * std::size_t(samples), 0);
     std::mt19937 rng(std::uint32_t(mesh.triangles.size()));
     for (const auto& tri : mesh.triangles) {
         // Either winding: cull none must draw both the same.
         const bool flip = rng() & 1;
+        const ClipVertex &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[flip ? 2 : 1]],
+                         &c = mesh.vertices[tri[flip ? 1 : 2]];
         SetupTriangle t;
-        if (!raster.setup(mesh.vertices[tri[0]], mesh.vertices[tri[flip ? 2 : 1]], mesh.vertices[tri[flip ? 1 : 2]], t))
-            continue;
-        for (const Pixel p : raster.rasterize(t)) ++hits[std::size_t(p.y) * width + p.x];
+        if (samples == 1) {
+            if (!raster.setup(a, b, c, t)) continue;
+            for (const Pixel p : raster.rasterize(t)) ++hits[std::size_t(p.y) * width + p.x];
+        } else {
+            if (!sample_raster.setup(a, b, c, t)) continue;
+            for (const std::size_t sample : sample_raster.rasterize(t)) ++hits[sample];
+        }
     }
     int holes = 0, doubles = 0;
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const int h = hits[std::size_t(y) * width + x];
-            if (h == 1) continue;
-            if (holes + doubles < 5) MESSAGE("pixel (", x, ", ", y, ") written ", h, " times");
-            (h == 0 ? holes : doubles) += 1;
-        }
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        const int h = hits[i];
+        if (h == 1) continue;
+        if (holes + doubles < 5)
+            MESSAGE("pixel (", i / samples % width, ", ", i / samples / width, ") sample ", i % samples, " written ", h,
+                    " times");
+        (h == 0 ? holes : doubles) += 1;
+    }
     CHECK(holes == 0);
     CHECK(doubles == 0);
     return mesh.triangles.size();
@@ -244,10 +327,10 @@ TestMesh fan(int width, int height, int ring, bool half_pixel, std::mt19937& rng
 // edge, or on an edge that is a top edge (horizontal, the third vertex below
 // it, y down) or a left edge (the third vertex right of it), in exact
 // integer arithmetic on the snapped 1/256-pixel vertices.
-bool reference_covers(const std::int64_t (&x)[3], const std::int64_t (&y)[3], int px, int py) {
+// The same at any point (cx, cy) in 1/256 pixel.
+bool reference_covers_point(const std::int64_t (&x)[3], const std::int64_t (&y)[3], std::int64_t cx, std::int64_t cy) {
     const std::int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
     if (area == 0) return false;
-    const std::int64_t cx = std::int64_t(px) * 256 + 128, cy = std::int64_t(py) * 256 + 128;
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3, k = (i + 2) % 3;
         const std::int64_t side = (x[j] - x[i]) * (cy - y[i]) - (y[j] - y[i]) * (cx - x[i]);
@@ -266,6 +349,10 @@ bool reference_covers(const std::int64_t (&x)[3], const std::int64_t (&y)[3], in
         }
     }
     return true;
+}
+
+bool reference_covers(const std::int64_t (&x)[3], const std::int64_t (&y)[3], int px, int py) {
+    return reference_covers_point(x, y, std::int64_t(px) * 256 + 128, std::int64_t(py) * 256 + 128);
 }
 
 // The pixels reference_covers covers in a width x height image, sorted as
@@ -346,6 +433,122 @@ TEST_CASE("watertight: jittered grids and fans cover every pixel exactly once") 
         }
         MESSAGE("fan triangles: ", triangles);
         CHECK(triangles >= 10000);
+    }
+}
+
+TEST_CASE("multisampled watertight: the tiling meshes cover every sample exactly once, at 4 and 16 samples") {
+    std::mt19937 rng(2025);
+    for (const int samples : {4, 16}) {
+        CAPTURE(samples);
+        std::size_t triangles = 0;
+        for (const double cell : {0.7, 1.3, 2.5, 6.0, 17.0}) {
+            CAPTURE(cell);
+            triangles += check_watertight(jittered_grid(100, 75, cell, 0.15, false, rng), 100, 75, samples);
+            if (cell >= 4.0)
+                triangles += check_watertight(jittered_grid(100, 75, cell, 0.1, true, rng), 100, 75, samples);
+        }
+        for (int trial = 0; trial < 10; ++trial) {
+            const int width = 16 + int(rng() % 120), height = 16 + int(rng() % 120);
+            CAPTURE(trial);
+            triangles +=
+                check_watertight(fan(width, height, 4 + int(rng() % 600), trial % 2 == 1, rng), width, height, samples);
+        }
+        MESSAGE(samples, " samples: ", triangles, " triangles");
+        CHECK(triangles >= 20000);
+    }
+}
+
+TEST_CASE("multisampled coverage oracle: alpha over a transparent background counts the samples a reference covers") {
+    // The sample positions of docs/scene-format.md, in 1/16 pixel, typed
+    // from the table (not from the renderer's).
+    struct Offsets {
+        int samples;
+        std::vector<std::array<int, 2>> at;
+    };
+    const Offsets tables[] = {
+        {2, {{4, 4}, {-4, -4}}},
+        {4, {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}}},
+        {8, {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}}},
+        {16,
+         {{1, 1},
+          {-1, -3},
+          {-3, 2},
+          {4, -1},
+          {-5, -2},
+          {2, 5},
+          {5, 3},
+          {3, -5},
+          {-2, 6},
+          {0, -7},
+          {-4, -6},
+          {-6, 4},
+          {-8, 0},
+          {7, -4},
+          {6, 7},
+          {-7, -8}}},
+    };
+    // One tile; w = 1 and vertices on the 1/256 grid, so the snapped
+    // vertices are the ones given.
+    constexpr int side = 64;
+    const Backend& backend = backend_for(Isa::automatic);
+    for (const Offsets& table : tables) {
+        CAPTURE(table.samples);
+        SampleBuffer buffer;
+        buffer.resize(1, tile_size, table.samples);
+        const SampleTile tile = buffer.tile(0, 0, 0);
+        Framebuffer fb(side, side);
+        DrawRecord draw;
+        draw.shading = Shading::flat;
+        const ResolveBackground transparent{0.0f, 0.0f, 0.0f, 0.0f, 0u, false};
+        std::mt19937 rng(std::uint32_t(7 + table.samples));
+        std::uniform_real_distribution<double> unit(0.0, 1.0), angle(0.0, 2 * std::numbers::pi);
+        int mismatched = 0, partial = 0;
+        constexpr int trials = 10000;
+        for (int trial = 0; trial < trials; ++trial) {
+            const double size = std::exp2(-3.0 + 10.0 * unit(rng));
+            const double cx = -8 + unit(rng) * (side + 16), cy = -8 + unit(rng) * (side + 16);
+            std::int64_t x[3], y[3];
+            ClipVertex v[3];
+            for (int i = 0; i < 3; ++i) {
+                const double a = angle(rng), r = size * unit(rng);
+                double vx = cx + r * std::cos(a), vy = cy + r * std::sin(a);
+                if (trial % 3 == 1) {  // on the 1/16 lattice: edges through samples
+                    vx = std::round(vx * 16) / 16;
+                    vy = std::round(vy * 16) / 16;
+                }
+                x[i] = std::llround(vx * 256);
+                y[i] = std::llround(vy * 256);
+                v[i] = window_vertex(double(x[i]) / 256, double(y[i]) / 256, 0.5, side, side);
+            }
+            backend.clear_sample_depth(tile);
+            SetupTriangle t;
+            if (setup_triangle(v[0], v[1], v[2], {side, side, fixed::half}, Cull::none, Shading::flat, glm::vec3(1.0f),
+                               0, t)) {
+                const std::uint32_t list[] = {0};
+                const TileWork work{0, 0, side, side, side, side, list, &t, &draw, {}, nullptr, &tile};
+                backend.rasterize_tile_samples(work);
+            }
+            backend.resolve_tile(tile, fb, transparent, false);
+            for (int py = 0; py < side; ++py)
+                for (int px = 0; px < side; ++px) {
+                    int covered = 0;
+                    for (const auto& o : table.at)
+                        covered += reference_covers_point(x, y, std::int64_t(px) * 256 + 128 + 16 * o[0],
+                                                          std::int64_t(py) * 256 + 128 + 16 * o[1]);
+                    const auto expected = std::uint32_t(std::lround(255.0 * covered / table.samples));
+                    const std::uint32_t alpha = fb.pixel(px, py) >> 24;
+                    partial += covered > 0 && covered < table.samples;
+                    if (alpha != expected && ++mismatched <= 5)
+                        MESSAGE("trial ", trial, " pixel (", px, ", ", py, "): alpha ", alpha, ", expected ", expected,
+                                " (", covered, " samples)");
+                    // Covered samples are white: straight alpha keeps it white.
+                    if (covered > 0 && (fb.pixel(px, py) & 0xffffffu) != 0xffffffu && ++mismatched <= 5)
+                        MESSAGE("trial ", trial, " pixel (", px, ", ", py, ") is not white");
+                }
+        }
+        MESSAGE(table.samples, " samples: ", partial, " partly covered pixels");
+        CHECK(mismatched == 0);
+        CHECK(partial > trials);
     }
 }
 

@@ -655,6 +655,90 @@ void intrinsics_camera(json& j) {
 
 }  // namespace
 
+TEST_CASE("scene: render.samples and an RGBA background, format 2") {
+    json document = minimal();
+    document["format"] = 2;
+    CHECK(parse(document).samples == 1);
+    CHECK(parse(document).image.background_alpha == 1.0f);
+    for (const int samples : {1, 2, 4, 8, 16}) {
+        document["render"] = {{"samples", samples}};
+        CHECK(parse(document).samples == samples);
+    }
+    document["image"]["background"] = {0.1, 0.2, 0.3, 0.25};
+    const Scene scene = parse(document);
+    CHECK(scene.image.background == glm::vec3(0.1f, 0.2f, 0.3f));
+    CHECK(scene.image.background_alpha == 0.25f);
+
+    const std::string v2_message = "expected \"format\": 2 for this field (the file has \"format\": 1)";
+    const std::string samples = "expected 1, 2, 4, 8 or 16 samples per pixel, got ";
+    const auto v2 = [](json& j) { j["format"] = 2; };
+    check_refusals({
+        {[](json& j) {
+             j["render"] = {{"samples", 4}};
+         },
+         "render.samples", v2_message},
+        {[](json& j) {
+             j["image"]["background"] = {0, 0, 0, 0};
+         },
+         "image.background", "expected \"format\": 2 for an RGBA background (the file has \"format\": 1)"},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", 3}};
+         },
+         "render.samples", samples + "3"},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", 0}};
+         },
+         "render.samples", samples + "0"},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", 32}};
+         },
+         "render.samples", samples + "32"},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", -4}};
+         },
+         "render.samples", samples + "-4"},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", 4.0}};
+         },
+         "render.samples", samples + "4.0"},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", "4"}};
+         },
+         "render.samples", samples + "\"4\""},
+        {[&](json& j) {
+             v2(j);
+             j["render"] = {{"samples", 18446744073709551615u}};
+         },
+         "render.samples", samples + "18446744073709551615"},
+        {[&](json& j) {
+             v2(j);
+             j["image"]["background"] = {0, 0, 0, 1, 1};
+         },
+         "image.background", "expected an array of 3 or 4 numbers (RGB or RGBA), got an array of 5"},
+        {[&](json& j) {
+             v2(j);
+             j["image"]["background"] = {0, 0};
+         },
+         "image.background", "expected an array of 3 or 4 numbers (RGB or RGBA), got an array of 2"},
+        {[&](json& j) {
+             v2(j);
+             j["image"]["background"] = {0, 0, 0, 1.5};
+         },
+         "image.background[3]", "expected a number from 0 to 1, got 1.5"},
+        {[&](json& j) {
+             v2(j);
+             j["image"]["background"] = {0, 0, 0, "x"};
+         },
+         "image.background[3]", "expected a number, got \"x\""},
+    });
+}
+
 TEST_CASE("scene: an intrinsics camera") {
     json document = minimal();
     intrinsics_camera(document);

@@ -53,8 +53,10 @@ RendererConfig with_threads(int threads) {
     return config;
 }
 
-Snapshot render(const raster::Scene& scene, int width, int height, int threads) {
-    Renderer renderer(width, height, with_threads(threads));
+Snapshot render(const raster::Scene& scene, int width, int height, int threads, int samples = 1) {
+    RendererConfig config = with_threads(threads);
+    config.samples = samples;
+    Renderer renderer(width, height, config);
     raster::draw_scene(renderer, scene);
     return snapshot(renderer);
 }
@@ -286,6 +288,23 @@ TEST_SUITE("threads") {
             for (const int threads : {2, 3, 8, 17}) {
                 CAPTURE(threads);
                 check_identical(render(s.scene, s.scene.image.width, s.scene.image.height, threads), reference);
+            }
+        }
+    }
+
+    TEST_CASE("multisampled, every test scene is bit-identical at 1, 2, 3 and 8 threads (4 and 16 samples)") {
+        for (const int samples : {4, 16}) {
+            CAPTURE(samples);
+            for (NamedScene s : raster::test::thread_test_scenes()) {
+                CAPTURE(s.name);
+                s.scene.image.background_alpha = 0.5f;  // the resolve's alpha too
+                const Snapshot reference = render(s.scene, s.scene.image.width, s.scene.image.height, 1, samples);
+                CHECK(reference.stats.pixels_shaded > 0);
+                for (const int threads : {2, 3, 8}) {
+                    CAPTURE(threads);
+                    check_identical(render(s.scene, s.scene.image.width, s.scene.image.height, threads, samples),
+                                    reference);
+                }
             }
         }
     }

@@ -98,7 +98,9 @@ struct GlRenderer::Impl {
     OSMesaContext context = nullptr;
     unsigned char osmesa_buffer[4] = {};  // the context's 1x1 window; drawing goes to fbo
     GLuint fbo = 0, color_rb = 0, depth_rb = 0, program = 0;
-    int width = 0, height = 0;
+    // Multisampled: the single-sample framebuffer `fbo` is resolved into.
+    GLuint resolve_fbo = 0, resolve_rb = 0;
+    int width = 0, height = 0, samples = 1;
     WindowOrigin origin = WindowOrigin::top;
     glm::mat4 view_projection{1.0f};
     ObjectUniforms uniforms{};
@@ -127,6 +129,8 @@ GlRenderer::Impl::~Impl() {
     }
     glDeleteProgram(program);
     glDeleteFramebuffers(1, &fbo);
+    glDeleteFramebuffers(1, &resolve_fbo);
+    glDeleteRenderbuffers(1, &resolve_rb);
     glDeleteRenderbuffers(1, &color_rb);
     glDeleteRenderbuffers(1, &depth_rb);
     OSMesaDestroyContext(context);
@@ -155,20 +159,35 @@ void GlRenderer::Impl::create_context() {
 
 void GlRenderer::Impl::create_framebuffer() {
     // RGBA8 color (linear, as OpenGL's default framebuffer) and 32-bit float
-    // depth, the formats of raster::Framebuffer.
+    // depth, the formats of raster::Framebuffer; with `samples` per pixel
+    // when multisampled, resolved (glBlitFramebuffer) into an RGBA8 one.
+    const auto storage = [&](GLenum format) {
+        if (samples > 1) glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, width, height);
+        else glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+    };
     glGenRenderbuffers(1, &color_rb);
     glBindRenderbuffer(GL_RENDERBUFFER, color_rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    storage(GL_RGBA8);
     glGenRenderbuffers(1, &depth_rb);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+    storage(GL_DEPTH_COMPONENT32F);
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        fail("the " + std::to_string(width) + "x" + std::to_string(height) +
-             " RGBA8 + DEPTH32F framebuffer is incomplete");
+        fail("the " + std::to_string(width) + "x" + std::to_string(height) + " RGBA8 + DEPTH32F framebuffer at " +
+             std::to_string(samples) + " samples is incomplete");
+    if (samples == 1) return;
+    glGenRenderbuffers(1, &resolve_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, resolve_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glGenFramebuffers(1, &resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        fail("the " + std::to_string(width) + "x" + std::to_string(height) + " resolve framebuffer is incomplete");
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
 }
 
 void GlRenderer::Impl::create_program(const Scene& scene) {
@@ -268,12 +287,18 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
     r.origin = origin;
     r.width = scene.image.width;
     r.height = scene.image.height;
+    r.samples = scene.samples;
     r.view_projection = scene.camera.projection(r.width, r.height) * scene.camera.view();
     // Negating y is exact in float, so clip x, z and w are Raster's own and
     // window y is Raster's y_w = (1 - y_ndc) / 2 * height.
     if (origin == WindowOrigin::top)
         r.view_projection = glm::scale(glm::mat4(1.0f), {1.0f, -1.0f, 1.0f}) * r.view_projection;
     r.create_context();
+    GLint max_samples = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    if (r.samples > max_samples)
+        fail(std::to_string(r.samples) + " samples per pixel, more than GL_MAX_SAMPLES (" +
+             std::to_string(max_samples) + ")");
     r.create_framebuffer();
     r.create_program(scene);
 
@@ -303,6 +328,9 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
         background = {srgb_encode(background.x), srgb_encode(background.y), srgb_encode(background.z)};
     glClearColor(background.x, background.y, background.z, 1.0f);
     glClearDepth(1.0);
+    // Asked for explicitly: without it this context's llvmpipe rasterized
+    // once per pixel and copied the result to every sample.
+    if (r.samples > 1) glEnable(GL_MULTISAMPLE);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     // Counter-clockwise in Raster's NDC; the y flip turns it clockwise in GL's.
@@ -344,13 +372,19 @@ void GlRenderer::draw_frame() {
         if (item.mesh->indexed) glDrawElements(GL_TRIANGLES, item.mesh->count, GL_UNSIGNED_INT, nullptr);
         else glDrawArrays(GL_TRIANGLES, 0, item.mesh->count);
     }
+    if (r.samples > 1) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
+        glBlitFramebuffer(0, 0, r.width, r.height, 0, 0, r.width, r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, r.fbo);
+    }
     glFinish();
 }
 
 Framebuffer GlRenderer::read_color() const {
     const Impl& r = *impl_;
     std::vector<std::uint32_t> pixels(std::size_t(r.width) * r.height);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.samples > 1 ? r.resolve_fbo : r.fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadPixels(0, 0, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
     // glReadPixels returns window row 0 first: the image's top with

@@ -33,8 +33,12 @@ enum class WindowOrigin {
 class GlRenderer {
 public:
     // Creates the context, compiles the scene's program and uploads every
-    // mesh once. Throws raster::Error if no OpenGL 3.3 core context can be
-    // made or a shader fails to compile.
+    // mesh once. A scene of render.samples > 1 draws into a multisampled
+    // framebuffer of that many samples, resolved at the end of each frame
+    // (llvmpipe's 4x pattern is the standard one in image space with
+    // WindowOrigin::top; it has no other count above 1). Throws raster::Error
+    // if no OpenGL 3.3 core context can be made, a shader fails to compile or
+    // the sample count is past GL_MAX_SAMPLES.
     explicit GlRenderer(const Scene& scene, WindowOrigin origin = WindowOrigin::top);
     ~GlRenderer();
     GlRenderer(const GlRenderer&) = delete;

@@ -79,13 +79,15 @@ private:
 };
 
 // The image as PNG rows: RGB (color type 2) when every pixel is opaque, as
-// a render's are, else RGBA (type 6). Dropping a constant alpha byte is a
+// a render's over an opaque background are, and RGBA wanted, else RGBA
+// (type 6). Dropping a constant alpha byte is a
 // quarter less data to filter and deflate, which is most of writing a file.
 struct Image {
     const Framebuffer& fb;
     int channels;  // 3 or 4
 
-    explicit Image(const Framebuffer& framebuffer) : fb(framebuffer), channels(opaque(framebuffer) ? 3 : 4) {}
+    Image(const Framebuffer& framebuffer, bool alpha)
+        : fb(framebuffer), channels(!alpha && opaque(framebuffer) ? 3 : 4) {}
 
     static bool opaque(const Framebuffer& fb) {
         const std::uint32_t* p = fb.color();
@@ -296,7 +298,7 @@ void write_header(PngStream& out, int width, int height, unsigned char bit_depth
 Encoded encode(const Framebuffer& framebuffer, const PngOptions& options, const Write& write) {
     PngStream out(write);
     // Bit depth 8, color type 2 (RGB) or 6 (RGBA).
-    const Image image(framebuffer);
+    const Image image(framebuffer, options.alpha);
     write_header(out, framebuffer.width(), framebuffer.height(), 8, image.channels == 3 ? 2 : 6);
     const bool encoded =
         options.mode == PngMode::small ? write_image_data_small(out, image) : write_image_data(out, image);

@@ -37,7 +37,7 @@ int tiles_along(int pixels) { return (pixels + tile_size - 1) / tile_size; }
 
 }  // namespace
 
-Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend)
+Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend, int samples)
     : framebuffer_(framebuffer),
       pool_(pool),
       backend_(backend),
@@ -53,9 +53,10 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend)
     tile_drawn_.resize(std::size_t(tile_count()));
     tile_filled_.assign(tile_drawn_.size(), 1);
     busy_tiles_.reserve(tile_drawn_.size());
+    if (samples > 1) samples_.resize(tile_count(), tile_size, samples);
 }
 
-std::uint64_t Batch::memory_needed(int width, int height, int threads) {
+std::uint64_t Batch::memory_needed(int width, int height, int threads, int samples) {
     const std::uint64_t tiles = std::uint64_t(tiles_along(width)) * std::uint64_t(tiles_along(height));
     const std::uint64_t chunks = batch_chunks(threads);
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
@@ -65,7 +66,8 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads) {
         chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
-    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes;
+    const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), tile_size, samples) : 0;
+    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes + sample_bytes;
 }
 
 void Batch::begin(const BatchFrame& frame) {
@@ -109,17 +111,8 @@ void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& mod
         pending_triangles_ += triangles;
         return;
     }
-    assemble({mesh.indices,
-              !mesh.normals.empty(),
-              vertices_,
-              projected_,
-              &shade,
-              shade.lights_in(lights_),
-              options,
-              {width_, height_},
-              guard_,
-              draw,
-              backend_.light_vertices});
+    assemble({mesh.indices, !mesh.normals.empty(), vertices_, projected_, &shade, shade.lights_in(lights_), options,
+              viewport(), guard_, draw, backend_.light_vertices});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -156,7 +149,7 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
     pool_.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
-        backend_.transform_project(mesh, xf, {width_, height_}, guard_, first, last, out, out_projected);
+        backend_.transform_project(mesh, xf, viewport(), guard_, first, last, out, out_projected);
         // Lit in a second pass over the range (4096 vertices, 208 KiB, still
         // in cache), as transform_vertices does.
         if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first));
@@ -222,7 +215,7 @@ void Batch::assemble_pending() {
                                        &shade,
                                        shade.lights_in(lights_),
                                        frame_.options,
-                                       {width_, height_},
+                                       viewport(),
                                        guard_,
                                        p->draw,
                                        backend_.light_vertices};
@@ -274,10 +267,18 @@ void Batch::draw_tiles(bool last_of_frame) {
         std::size_t c = busy_tiles_[item].first_chunk;
         WorkerState& state = workers_[std::size_t(worker)];
         const PixelRect r = tile_rect(int(tile));
-        state.tile.place(r.x0, r.y0);
-        if (tile_drawn_[tile]) state.tile.load(framebuffer_);
-        else if (!state.tile_cleared) backend_.clear_tile_depth(state.tile);
-        state.tile_cleared = false;
+        // A multisampled tile is drawn in place in the SampleBuffer, which
+        // keeps it from batch to batch; resolved after each.
+        const bool multisampled = samples_.samples() > 1;
+        const SampleTile samples = multisampled ? samples_.tile(int(tile), r.x0, r.y0) : SampleTile{};
+        if (multisampled) {
+            if (!tile_drawn_[tile]) backend_.clear_sample_depth(samples);
+        } else {
+            state.tile.place(r.x0, r.y0);
+            if (tile_drawn_[tile]) state.tile.load(framebuffer_);
+            else if (!state.tile_cleared) backend_.clear_tile_depth(state.tile);
+            state.tile_cleared = false;
+        }
         // The first two triangles of each of the tile's lists are asked for
         // before any is drawn: with several threads they come from memory
         // (setup_list.hpp), and the lane loop's own prefetch only reaches
@@ -287,15 +288,21 @@ void Batch::draw_tiles(bool last_of_frame) {
             for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i)
                 chunks_[k].triangles.prefetch(list[i]);
         }
-        TileWork work{r.x0, r.y0, r.x1, r.y1, width_, height_, {}, nullptr, draws_.data(), lights_, &state.tile};
+        TileWork work{r.x0, r.y0,    r.x1,          r.y1,    width_,      height_,
+                      {},   nullptr, draws_.data(), lights_, &state.tile, multisampled ? &samples : nullptr};
+        const auto rasterize = multisampled ? backend_.rasterize_tile_samples : backend_.rasterize_tile;
         for (; c < used; ++c) {
             work.triangles = chunks_[c].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
             work.setup = chunks_[c].triangles.data();
-            state.stats.pixels_shaded += backend_.rasterize_tile(work);
+            state.stats.pixels_shaded += rasterize(work);
         }
-        backend_.store_tile(state.tile, framebuffer_, frame_.background, keep_depth);
-        state.tile_cleared = true;
+        if (multisampled) {
+            backend_.resolve_tile(samples, framebuffer_, frame_.resolve, keep_depth);
+        } else {
+            backend_.store_tile(state.tile, framebuffer_, frame_.background, keep_depth);
+            state.tile_cleared = true;
+        }
         tile_drawn_[tile] = 1;
         tile_filled_[tile] = 0;
     });

@@ -69,7 +69,8 @@ struct BatchFrame {
     glm::vec3 eye{0.0f};            // the camera's position, for lighting
     std::span<const Light> lights;  // alive and unchanged until finish()
     RenderOptions options{};
-    std::uint32_t background = 0;  // packed (color.hpp)
+    std::uint32_t background = 0;  // packed (color.hpp), with its alpha
+    ResolveBackground resolve{};   // the background as a multisampled frame's resolve takes it
     bool keep_depth = true;        // FrameSetup::keep_depth
 };
 
@@ -81,12 +82,14 @@ struct PixelRect {
 class Batch {
 public:
     // Draws into `framebuffer` with `pool`'s threads on `backend`; all three
-    // outlive the batch.
-    Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend);
+    // outlive the batch. Above 1 `samples` per pixel (valid_sample_count)
+    // it draws into its SampleBuffer and resolves each tile it stores.
+    Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend, int samples = 1);
 
-    // Bytes a batch for this image and thread count (>= 1) allocates up front
-    // or on first use, the framebuffer not included (Renderer::memory_needed).
-    static std::uint64_t memory_needed(int width, int height, int threads);
+    // Bytes a batch for this image, thread count (>= 1) and sample count
+    // allocates up front or on first use, the framebuffer not included
+    // (Renderer::memory_needed).
+    static std::uint64_t memory_needed(int width, int height, int threads, int samples = 1);
 
     // Starts a frame; an open frame's draws are discarded.
     void begin(const BatchFrame& frame);
@@ -149,6 +152,7 @@ private:
     };
 
     std::size_t capacity() const { return chunks_.size() * chunk_triangles; }
+    Viewport viewport() const { return {width_, height_, samples_.samples() > 1 ? fixed::half : 0}; }
     int tile_count() const { return tiles_x_ * tiles_y_; }
     // Tile `index`'s pixel rectangle, clipped to the image.
     PixelRect tile_rect(int index) const;
@@ -199,6 +203,7 @@ private:
     std::vector<std::uint8_t> tile_filled_;
     std::uint32_t filled_background_ = 0;
     std::vector<WorkerState> workers_;
+    SampleBuffer samples_;  // empty, 1 sample, unless multisampled
 };
 
 }  // namespace raster::pipeline

@@ -33,6 +33,19 @@ struct TileWork {
     const DrawRecord* draws;
     std::span<const ShadeLight> lights;  // the frame's, which each DrawRecord's shade indexes
     RenderTarget* target;                // holds (at least) the tile's pixels
+    // The tile's samples when the frame is multisampled (then `target` is
+    // not used), else null.
+    const SampleTile* samples = nullptr;
+};
+
+// What a multisampled tile's resolve needs of the background: its linear
+// RGB premultiplied by its alpha, in 16-bit unorm units (as the samples'
+// colors), its alpha, and its packed form (pack_color with the alpha).
+struct ResolveBackground {
+    float r, g, b;
+    float alpha;
+    std::uint32_t packed;
+    bool srgb;  // RenderOptions::srgb of the frame
 };
 
 struct Backend {
@@ -46,6 +59,13 @@ struct Backend {
     // which leaves the target's depth cleared.
     void (*clear_tile_depth)(RenderTarget& tile);
     void (*store_tile)(RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth);
+    // The same for a multisampled frame (rasterize_samples.inl,
+    // tile_memory.inl): drawing a tile of the SampleBuffer (TileWork::
+    // samples), clearing its depths before its first batch, and resolving
+    // it into the framebuffer after each batch.
+    std::uint64_t (*rasterize_tile_samples)(const TileWork& work);
+    void (*clear_sample_depth)(const SampleTile& tile);
+    void (*resolve_tile)(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth);
     // Gouraud vertex lighting (vertex.hpp): the scalar backend's is the
     // reference, light_vertices; the others light a lane-set of vertices
     // at a time (light_vertices.inl).

@@ -74,6 +74,39 @@ void RenderTarget::copy_run(const Framebuffer& fb, std::size_t pixel, std::size_
     std::copy_n(fb.depth() + image, count, depth_.data() + pixel);
 }
 
+std::span<const SampleOffset> sample_offsets(int samples) {
+    // The table of docs/scene-format.md, "Anti-aliasing".
+    static constexpr SampleOffset one[] = {{0, 0}};
+    static constexpr SampleOffset two[] = {{4, 4}, {-4, -4}};
+    static constexpr SampleOffset four[] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
+    static constexpr SampleOffset eight[] = {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}};
+    static constexpr SampleOffset sixteen[] = {{1, 1},  {-1, -3}, {-3, 2}, {4, -1}, {-5, -2}, {2, 5},
+                                               {5, 3},  {3, -5},  {-2, 6}, {0, -7}, {-4, -6}, {-6, 4},
+                                               {-8, 0}, {7, -4},  {6, 7},  {-7, -8}};
+    switch (samples) {
+        case 2: return two;
+        case 4: return four;
+        case 8: return eight;
+        case 16: return sixteen;
+        default: return one;
+    }
+}
+
+void SampleBuffer::resize(int tiles, int tile_side, int samples) {
+    samples_ = samples;
+    tile_side_ = tile_side;
+    const std::size_t n = std::size_t(tiles) * std::size_t(tile_side) * std::size_t(tile_side) * std::size_t(samples);
+    depth_.assign(n, far_depth);
+    rg_.assign(n, 0u);
+    b_.assign(n, 0u);
+}
+
+SampleTile SampleBuffer::tile(int index, int x, int y) {
+    const std::size_t first =
+        std::size_t(index) * std::size_t(tile_side_) * std::size_t(tile_side_) * std::size_t(samples_);
+    return {depth_.data() + first, rg_.data() + first, b_.data() + first, samples_, x, y, tile_side_ / block_size};
+}
+
 // Tiles no triangle touched go to the framebuffer with non-temporal stores
 // where the CPU has them: an image is larger than the caches and is not read
 // again this frame, so a normal store's read-for-ownership of each line

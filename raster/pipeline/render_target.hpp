@@ -18,9 +18,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <span>
 #include <vector>
 
 #include "raster/framebuffer.hpp"
+#include "raster/limits.hpp"
 
 namespace raster::pipeline {
 
@@ -107,6 +109,60 @@ private:
     const Framebuffer* source_ = nullptr;  // the image load copies from
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> color_;
     std::vector<float, LineAligned<float>> depth_;
+};
+
+// A sample position: 1/16 pixel from the pixel center, x right, y down.
+struct SampleOffset {
+    int x, y;
+};
+// The standard positions of Direct3D 11 and Vulkan for `samples`
+// (valid_sample_count), in their table's order (docs/scene-format.md).
+std::span<const SampleOffset> sample_offsets(int samples);
+
+// A tile's part of the SampleBuffer: a square of tile_pixels_side pixels
+// whose top-left pixel is (origin_x, origin_y), as 8x8 blocks in row-major
+// order. Block b holds, from block_at, `samples` planes of 64 depths
+// (pixels in the block's row-major order), and in the two color arrays the
+// same places hold the sample's linear color as 16-bit unorm: R | G << 16,
+// and B. A sample whose depth is still far_depth holds the background
+// (its color is not cleared), as in the single-sample target.
+struct SampleTile {
+    float* depth;
+    std::uint32_t* rg;
+    std::uint32_t* b;
+    int samples;
+    int origin_x, origin_y;
+    int blocks_side;  // blocks along each side of the tile
+    // The index of sample 0 of the first pixel of the block holding image
+    // pixel (px, py), which lies in the tile.
+    std::size_t block_at(int px, int py) const {
+        const int bx = (px - origin_x) / block_size, by = (py - origin_y) / block_size;
+        return (std::size_t(by) * std::size_t(blocks_side) + std::size_t(bx)) * std::size_t(samples) * block_pixels;
+    }
+};
+
+// The per-sample state of a multisampled frame, for the whole image: a tile
+// is drawn by one batch after another, and each must find the samples the
+// earlier ones left (a resolved 8-bit pixel cannot be split again). Each
+// tile's samples are contiguous (SampleTile), so a worker draws a tile in
+// place, with no load or store of its own: 12 bytes a sample.
+class SampleBuffer {
+public:
+    // Room for `tiles` tiles of tile_side x tile_side pixels (a multiple of
+    // block_size) at `samples` per pixel; depths far, colors 0.
+    void resize(int tiles, int tile_side, int samples);
+    static std::uint64_t bytes_needed(int tiles, int tile_side, int samples) {
+        return std::uint64_t(tiles) * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
+               (sizeof(float) + 2 * sizeof(std::uint32_t));
+    }
+    int samples() const { return samples_; }
+    // Tile `index`, whose top-left pixel is image pixel (x, y).
+    SampleTile tile(int index, int x, int y);
+
+private:
+    int samples_ = 1, tile_side_ = 0;
+    std::vector<float, LineAligned<float>> depth_;
+    std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
 };
 
 // Sets the pixels [x0, x1) x [y0, y1) of `fb` to color `rgba` and `depth`:

@@ -14,14 +14,16 @@ namespace {
 // at larger x (a > 0); a top edge is horizontal with the interior below it
 // (a == 0, b > 0). Pixel centers exactly on other edges are not covered, so
 // E must be > 0 there: subtracting 1 before flooring turns that into >= 0.
-EdgeFunction make_edge(const WindowVertex& vi, const WindowVertex& vj) {
+EdgeFunction make_edge(const WindowVertex& vi, const WindowVertex& vj, std::uint8_t& fraction) {
     const std::int32_t a = vi.y - vj.y;
     const std::int32_t b = vj.x - vi.x;
     const bool top_left = a > 0 || (a == 0 && b > 0);
     // E at the center of pixel (0, 0), in 1/256 pixel units squared.
     const std::int64_t e00 = std::int64_t(a) * (fixed::half - vi.x) + std::int64_t(b) * (fixed::half - vi.y);
     // E(px, py) = e00 + 256 (a px + b py), so floor(E / 256) steps by a, b per pixel.
-    return {a, b, fixed::floor_to_pixel(e00 - (top_left ? 0 : 1))};
+    const std::int64_t biased = e00 - (top_left ? 0 : 1);
+    fraction = std::uint8_t(biased & (fixed::one - 1));
+    return {a, b, fixed::floor_to_pixel(biased)};
 }
 
 // Plane through (x_i, y_i, u_i), relative to vertex 0: gradients by Cramer's
@@ -62,7 +64,7 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
     // v2 makes every edge function positive inside.
     const bool front = area < 0;
     const WindowVertex v[3] = {a, front ? c : b, front ? b : c};
-    for (int k = 0; k < 3; ++k) out.edges[k] = make_edge(v[k], v[(k + 1) % 3]);
+    for (int k = 0; k < 3; ++k) out.edges[k] = make_edge(v[k], v[(k + 1) % 3], out.edge_fraction[k]);
 
     const float x0 = fixed::to_float(v[0].x), y0 = fixed::to_float(v[0].y);
     const float dx1 = fixed::to_float(v[1].x - v[0].x), dy1 = fixed::to_float(v[1].y - v[0].y);

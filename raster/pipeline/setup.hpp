@@ -47,11 +47,20 @@ struct alignas(64) SetupTriangle {
     PlaneEquation bary1_w, bary2_w;  // screen barycentrics of v1, v2, over w
     std::uint32_t draw;              // index of the draw it belongs to
     float attributes[attribute_floats];
+    // Per edge, the low 8 bits floor dropped from E at pixel (0, 0)
+    // (e00 - bias in make_edge, setup.cpp): with them, E at a sample
+    // position 1/16 pixel steps away is exact (rasterize_samples.inl).
+    std::uint8_t edge_fraction[3];
 };
 static_assert(sizeof(SetupTriangle) == 192);
 
 struct Viewport {
     int width, height;
+    // How far past a pixel's center its coverage samples may lie, in 1/256
+    // pixel: 0 with one sample (at the center), half a pixel with more
+    // (their offsets are within -8/16 to 7/16), so that setup's bounds hold
+    // every pixel with a sample inside.
+    std::int32_t sample_reach = 0;
 };
 
 // A vertex after the perspective divide and viewport transform.
@@ -80,12 +89,14 @@ inline bool place_triangle(const WindowVertex& a, const WindowVertex& b, const W
     const bool front = area < 0;
     if (area == 0 || (cull == Cull::back && !front) || (cull == Cull::front && front)) return false;
 
-    // Bounding box of the pixel centers (256 px + 128) inside the triangle's extent.
-    const auto first_center = [](std::int32_t v) {
-        return std::max<std::int32_t>(0, std::int32_t(fixed::floor_to_pixel(v - fixed::half + fixed::one - 1)));
+    // Bounding box of the pixel centers (256 px + 128) inside the triangle's
+    // extent, widened by the samples' reach.
+    const std::int32_t near_edge = fixed::half + viewport.sample_reach, far_edge = fixed::half - viewport.sample_reach;
+    const auto first_center = [near_edge](std::int32_t v) {
+        return std::max<std::int32_t>(0, std::int32_t(fixed::floor_to_pixel(v - near_edge + fixed::one - 1)));
     };
-    const auto last_center = [](std::int32_t v, int size) {
-        return std::min<std::int32_t>(size - 1, std::int32_t(fixed::floor_to_pixel(v - fixed::half)));
+    const auto last_center = [far_edge](std::int32_t v, int size) {
+        return std::min<std::int32_t>(size - 1, std::int32_t(fixed::floor_to_pixel(v - far_edge)));
     };
     const std::int32_t x0 = first_center(std::min({a.x, b.x, c.x}));
     const std::int32_t x1 = last_center(std::max({a.x, b.x, c.x}), viewport.width);

@@ -91,6 +91,19 @@ struct FragmentSlots {
     FragmentSlots& operator=(const FragmentSlots&) = delete;
 };
 
+// Phong's lighting of the lanes: the interpolated world position and
+// renormalized normal, lit (lighting.hpp), not clamped.
+template <int N>
+[[gnu::always_inline]] inline V3<simd::vfloat<N>> phong_color(const float* a, const Barycentrics<N>& b,
+                                                              const DrawRecord& d, std::span<const ShadeLight> lights,
+                                                              simd::vbool<N> live) {
+    using F = simd::vfloat<N>;
+    const V3<F> p = interpolate<N>(a, b);
+    const V3<F> n = normalize(interpolate<N>(a + 9, b));
+    const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
+    return evaluate_lighting<N>(d.shade, lights, p, n, v, live);
+}
+
 // The draw's shading mode is S and its sRGB flag Srgb (rasterize.inl
 // dispatches per triangle); `lights` are the draw's own (Phong).
 template <int N, Shading S, bool Srgb>
@@ -100,17 +113,35 @@ template <int N, Shading S, bool Srgb>
     if constexpr (S == Shading::flat) {
         return simd::vint<N>(std::int32_t(slots.flat_rgba8));
     } else {
-        using F = simd::vfloat<N>;
         const float* a = slots.slots;
         const Barycentrics<N> b = perspective_barycentrics<N>(planes);
         if constexpr (S == Shading::gouraud) {
             if constexpr (FragmentSlots<S, Srgb>::scaled) return pack_scaled_rgba8<N>(interpolate<N>(a, b));
             else return pack_rgba8<N, Srgb>(interpolate<N>(a, b), slots.table, live);
         } else {
-            const V3<F> p = interpolate<N>(a, b);
-            const V3<F> n = normalize(interpolate<N>(a + 9, b));
-            const V3<F> v = normalize(splat<F>(d.shade.eye) - p);
-            return pack_rgba8<N, Srgb>(evaluate_lighting<N>(d.shade, lights, p, n, v, live), slots.table, live);
+            return pack_rgba8<N, Srgb>(phong_color<N>(a, b, d, lights, live), slots.table, live);
         }
     }
+}
+
+// The same shading as linear RGB clamped to [0, 1] and not rounded, for a
+// multisampled target (rasterize_samples.inl), whose samples are averaged
+// before they are rounded. Slots as FragmentSlots<S, true> prepares them
+// (colors not scaled).
+template <int N, Shading S>
+[[gnu::always_inline]] inline V3<simd::vfloat<N>> shade_linear(const FragmentSlots<S, true>& slots, const DrawRecord& d,
+                                                               std::span<const ShadeLight> lights,
+                                                               const PerspectivePlanes<N>& planes,
+                                                               simd::vbool<N> live) {
+    using F = simd::vfloat<N>;
+    const float* a = slots.slots;
+    V3<F> c;
+    if constexpr (S == Shading::flat) {
+        c = {F(a[0]), F(a[1]), F(a[2])};
+    } else {
+        const Barycentrics<N> b = perspective_barycentrics<N>(planes);
+        if constexpr (S == Shading::gouraud) c = interpolate<N>(a, b);
+        else c = phong_color<N>(a, b, d, lights, live);
+    }
+    return {saturate(c.x), saturate(c.y), saturate(c.z)};
 }

@@ -111,3 +111,84 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
     // the caller, after the pool's barrier) reads the framebuffer.
     simd::stream_fence();
 }
+
+// A multisampled tile's depths to far_depth, before the tile's first batch
+// of a frame (its colors need no clear: see resolve_tile_lanes).
+template <int N>
+void clear_sample_depth_lanes(const SampleTile& tile) {
+    const simd::vfloat<N> far(far_depth);
+    const std::size_t n = std::size_t(tile.blocks_side) * std::size_t(tile.blocks_side) * std::size_t(tile.samples) *
+                          std::size_t(block_pixels);
+    for (std::size_t k = 0; k < n; k += N) far.store(tile.depth + k);
+}
+
+// Resolves a multisampled tile into the framebuffer's pixels (the docs/
+// scene-format.md rule): the mean of the samples' premultiplied linear
+// RGBA, a sample whose depth is still far_depth holding the background;
+// alpha divided out; sRGB-encoded if `background.srgb`; rounded to 8 bits.
+// Sums of 16-bit samples and the counts are whole numbers below 2^24, so
+// exact in float, and the rest is the same float operations at every
+// width: every ISA resolves to the same bits. Where keep_depth, the pixel's
+// depth is its nearest sample's. A pixel no triangle reached is the packed
+// background exactly, as in a single-sample frame.
+template <int N>
+void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    const int rows = min_int(tile.blocks_side * block_size, fb.height() - tile.origin_y);
+    const int cols = min_int(tile.blocks_side * block_size, fb.width() - tile.origin_x);
+    const F count(float(tile.samples)), alpha_scale(255.0f / float(tile.samples)), unorm(65535.0f);
+    const F bg_alpha(background.alpha);
+    const I low16(0xffff);
+    const SrgbTable& table = srgb_table();
+    alignas(64) std::int32_t color[block_pixels];
+    alignas(64) float depth[block_pixels];
+    for (int by = 0; by * block_size < rows; ++by) {
+        for (int bx = 0; bx * block_size < cols; ++bx) {
+            const int px = tile.origin_x + bx * block_size, py = tile.origin_y + by * block_size;
+            const std::size_t block = tile.block_at(px, py);
+            for (int k = 0; k < block_pixels; k += N) {
+                F r(0.0f), g(0.0f), b(0.0f), covered(0.0f), nearest(far_depth);
+                for (int s = 0; s < tile.samples; ++s) {
+                    const std::size_t at = block + std::size_t(s) * block_pixels + std::size_t(k);
+                    const F d = F::load(tile.depth + at);
+                    const simd::vbool<N> drawn = d < F(far_depth);
+                    const I rg = I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at));
+                    const I blue = I::load(reinterpret_cast<const std::int32_t*>(tile.b + at));
+                    r += select(drawn, to_float(rg & low16), F(0.0f));
+                    g += select(drawn, to_float((rg >> 16) & low16), F(0.0f));
+                    b += select(drawn, to_float(blue), F(0.0f));
+                    covered += select(drawn, F(1.0f), F(0.0f));
+                    nearest = min(nearest, d);
+                }
+                const F uncovered = count - covered;
+                const F alpha = covered + uncovered * bg_alpha;  // in samples
+                const simd::vbool<N> visible = alpha > F(0.0f);
+                const F inverse = select(visible, F(1.0f) / (alpha * unorm), F(0.0f));
+                const auto straight = [&](F sum, float bg) { return saturate((sum + uncovered * F(bg)) * inverse); };
+                const F sr = straight(r, background.r), sg = straight(g, background.g), sb = straight(b, background.b);
+                I rgb;
+                if (background.srgb) {
+                    const simd::vbool<N> live(true);
+                    rgb = srgb_encode8<N>(sr, table, live) | (srgb_encode8<N>(sg, table, live) << 8) |
+                          (srgb_encode8<N>(sb, table, live) << 16);
+                } else {
+                    const F scale(255.0f);
+                    rgb = round_to_int(sr * scale) | (round_to_int(sg * scale) << 8) | (round_to_int(sb * scale) << 16);
+                }
+                const I packed = rgb | (round_to_int(alpha * alpha_scale) << 24);
+                select(covered > F(0.0f), packed, I(static_cast<std::int32_t>(background.packed))).store(color + k);
+                nearest.store(depth + k);
+            }
+            const int height = min_int(block_size, rows - by * block_size);
+            const int width = min_int(block_size, cols - bx * block_size);
+            for (int y = 0; y < height; ++y) {
+                const std::size_t row = std::size_t(py + y) * std::size_t(fb.width()) + std::size_t(px);
+                for (int x = 0; x < width; ++x) {
+                    fb.color()[row + std::size_t(x)] = static_cast<std::uint32_t>(color[y * block_size + x]);
+                    if (keep_depth) fb.depth()[row + std::size_t(x)] = depth[y * block_size + x];
+                }
+            }
+        }
+    }
+}

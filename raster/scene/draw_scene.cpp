@@ -10,7 +10,8 @@
 namespace raster {
 
 void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
-    const FrameSetup setup{scene.camera, scene.lights, scene.render, scene.image.background, keep_depth};
+    const FrameSetup setup{scene.camera,           scene.lights, scene.render,
+                           scene.image.background, keep_depth,   scene.image.background_alpha};
     renderer.begin_frame(setup);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];

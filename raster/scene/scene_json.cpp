@@ -216,7 +216,10 @@ public:
         Scene scene;
         scene.image = read_image(required(root, "image", "an object with width and height"));
         scene.camera = read_camera(required(root, "camera", "an object with eye and target"));
-        if (const auto render = member(root, "render")) scene.render = read_render(*render);
+        if (const auto render = member(root, "render")) {
+            scene.render = read_render(*render);
+            scene.samples = read_samples(*render);
+        }
         if (const auto lights = member(root, "lights")) {
             expect_array(*lights, "an array of lights");
             for (std::size_t i = 0; i < lights->value->size(); ++i) {
@@ -364,7 +367,20 @@ private:
         const std::string side = "an integer from 1 to " + std::to_string(max_image_side);
         image.width = integer(required(node, "width", side), 1, max_image_side);
         image.height = integer(required(node, "height", side), 1, max_image_side);
-        if (const auto background = member(node, "background")) image.background = vec3(*background);
+        if (const auto background = member(node, "background")) {
+            const Node& bg = *background;
+            // RGBA is version 2's; its alpha is a coverage, so in [0, 1].
+            if (bg->is_array() && bg->size() == 4) {
+                since(2, bg, "an RGBA background");
+                image.background = glm::vec3(numbers<4>(bg, "a number", [](float) { return true; }));
+                image.background_alpha =
+                    number(element(bg, 3), "a number from 0 to 1", [](float a) { return a >= 0.0f && a <= 1.0f; });
+            } else if (format_ >= 2 && !(bg->is_array() && bg->size() == 3)) {
+                fail(bg.path, "expected an array of 3 or 4 numbers (RGB or RGBA), got " + describe(*bg));
+            } else {
+                image.background = vec3(bg);
+            }
+        }
         return image;
     }
 
@@ -507,7 +523,7 @@ private:
 
     RenderOptions read_render(const Node& node) const {
         expect_object(node, "an object of render options");
-        check_keys(node, {"shading", "reflection", "two_sided", "cull", "srgb"});
+        check_keys(node, {"shading", "reflection", "two_sided", "cull", "srgb", v2("samples")});
         RenderOptions options;
         if (const auto shading = member(node, "shading")) {
             options.shading = choice<Shading>(
@@ -524,6 +540,19 @@ private:
         }
         if (const auto srgb = member(node, "srgb")) options.srgb = boolean(*srgb);
         return options;
+    }
+
+    // render.samples: read apart from the frame's options, since it sizes
+    // the renderer (RendererConfig::samples).
+    int read_samples(const Node& render) const {
+        const auto samples = member(render, "samples");
+        if (!samples) return 1;
+        const Node& n = *samples;
+        if (n->is_number_integer() && !(n->is_number_unsigned() && n->get<std::uint64_t>() > max_samples)) {
+            const std::int64_t count = n->get<std::int64_t>();
+            if (count > 0 && count <= max_samples && valid_sample_count(int(count))) return int(count);
+        }
+        fail(n.path, "expected 1, 2, 4, 8 or 16 samples per pixel, got " + describe(*n));
     }
 
     Light read_light(const Node& node) const {

@@ -35,12 +35,16 @@ public:
     // width() * height() packed pixels, row-major, row 0 at the top: pixel
     // (x, y) is color()[y * width() + x] = R | G << 8 | B << 16 | A << 24
     // (bytes R, G, B, A in memory on a little-endian machine). The renderer
-    // writes A = 255 and R, G, B as 8-bit values, sRGB-encoded when
-    // RenderOptions::srgb, linear otherwise.
+    // writes R, G, B as 8-bit values, sRGB-encoded when RenderOptions::srgb,
+    // linear otherwise, and A as the pixel's coverage: 255 where opaque
+    // surfaces cover it, the background's alpha where nothing does, between
+    // them at a multisampled edge; straight alpha (R, G, B not multiplied
+    // by it). A multisampled renderer's framebuffer holds the resolved image.
     const std::uint32_t* color() const { return color_; }
     std::uint32_t* color() { return color_; }
     // width() * height() window-space depths in [0, 1] in the same order:
-    // 0 at the near plane, 1 at the far plane and where nothing was drawn.
+    // 0 at the near plane, 1 at the far plane and where nothing was drawn;
+    // multisampled, a pixel's nearest sample's.
     const float* depth() const { return depth_; }
     float* depth() { return depth_; }
 

@@ -26,11 +26,16 @@ enum class PngMode : std::uint8_t {
 
 struct PngOptions {
     PngMode mode = PngMode::fast;
+    // RGBA even if every alpha is 255: the CLI asks for it when the scene's
+    // background is transparent, so that the file's kind does not depend on
+    // whether geometry happens to cover every pixel.
+    bool alpha = false;
 };
 
 // Writes the color buffer as an 8-bit PNG, RGB if every alpha is 255 (as a
-// renderer's are) and RGBA otherwise (the bytes as they are, no
-// color conversion), top row first; depth is not written. What is at `file`
+// renderer's over an opaque background are) and options.alpha is false,
+// RGBA otherwise (the bytes as they are, straight alpha as the renderer
+// writes it, no color conversion), top row first; depth is not written. What is at `file`
 // is never destroyed:
 //   - a regular file (or nothing): the PNG is written to a temporary file in
 //     the same folder, synced, and renamed into place, so a failure never

@@ -15,4 +15,10 @@ inline constexpr int max_image_side = 16384;
 inline constexpr std::size_t max_draw_vertices = std::size_t(1) << 26;
 inline constexpr std::size_t max_draw_triangles = std::size_t(1) << 28;
 
+// Samples per pixel (RendererConfig::samples, a scene's render.samples):
+// 1, 2, 4, 8 or 16, the counts whose standard positions the scene format
+// lists.
+inline constexpr int max_samples = 16;
+constexpr bool valid_sample_count(int n) { return n == 1 || n == 2 || n == 4 || n == 8 || n == 16; }
+
 }  // namespace raster

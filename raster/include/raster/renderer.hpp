@@ -16,6 +16,13 @@
 //   center on an edge is covered only if the edge is a top edge (horizontal,
 //   above the interior) or a left edge, so triangles sharing an edge or a
 //   vertex cover every pixel exactly once.
+// - Multisampling (RendererConfig::samples > 1): coverage and depth per
+//   sample at the standard Direct3D 11 / Vulkan positions (multiples of 1/16
+//   pixel, so exact at 8 subpixel bits), with the same fill rule, so shared
+//   edges cover every sample exactly once; shading once per pixel and
+//   triangle at the pixel center; the framebuffer gets the resolve: the mean
+//   of the samples' premultiplied linear RGBA, alpha divided out, encoded
+//   and rounded (docs/scene-format.md, "render").
 // - Facing: a triangle is front facing when its vertices wind
 //   counter-clockwise in NDC (x right, y up), as glFrontFace(GL_CCW).
 // - Limits: width and height 1 to max_image_side (16384, limits.hpp). Clip-space coordinates are
@@ -27,8 +34,9 @@
 // - Limits checked before any work: a draw takes at most max_draw_vertices
 //   positions and max_draw_triangles triangles; a renderer needs
 //   Renderer::memory_needed(width, height) bytes (8 per pixel, 2 GiB at
-//   16384 x 16384, plus about 7 MiB) and refuses (raster::Error) an image
-//   needing more than the machine's physical memory or the process's
+//   16384 x 16384, plus about 7 MiB; 12 more per sample when multisampled:
+//   1920 x 1080 at 16 samples is about 400 MB) and refuses (raster::Error)
+//   an image needing more than the machine's physical memory or the process's
 //   address-space limit (RLIMIT_AS), instead of failing or being killed later.
 // - Shading follows the lighting equation of docs/scene-format.md; colors are
 //   clamped to [0, 1] and rounded to 8 bits, sRGB-encoded first if asked.
@@ -60,6 +68,9 @@ struct FrameSetup {
     // the frame discards. Saves writing 4 of the 8 bytes per drawn pixel
     // at the end of the frame, for callers that read only color.
     bool keep_depth = true;
+    // The background's straight alpha in [0, 1]: below 1, the pixels no
+    // triangle covers fully are (partly) transparent (Framebuffer::color).
+    float background_alpha = 1.0f;
 };
 
 // How a renderer runs; fixed when it is created. The defaults suit most uses.
@@ -70,6 +81,12 @@ struct RendererConfig {
     // else std::thread::hardware_concurrency(). At most 256. The image is
     // bit-identical for every count.
     int threads = 0;
+    // Samples per pixel: 1, 2, 4, 8 or 16 (valid_sample_count, limits.hpp),
+    // at the standard positions (docs/scene-format.md, "render").
+    // Above 1 the renderer keeps a color and a depth per sample for the whole
+    // image (12 bytes a sample, memory_needed) and resolves each tile into
+    // the framebuffer as a batch finishes with it.
+    int samples = 1;
 };
 
 // Owns a framebuffer and draws into it, with its own worker threads (created
@@ -88,7 +105,8 @@ public:
     // raster::Error for a size outside the limits, more memory needed than is
     // available (memory_needed; Conventions, Limits), an ISA (asked for in
     // `config` or RASTER_ISA) that is not available, a thread count outside
-    // 0 to 256, or a RASTER_THREADS that is not a number from 1 to 256.
+    // 0 to 256, a RASTER_THREADS that is not a number from 1 to 256, or a
+    // sample count other than 1, 2, 4, 8 or 16.
     RASTER_API Renderer(int width, int height, const RendererConfig& config = {});
     RASTER_API ~Renderer();
     // Movable, not copyable. A moved-from renderer may only be destroyed or
@@ -137,7 +155,10 @@ public:
     // chunk. Tile lists grow with use on top of it. Throws raster::Error for
     // what the constructor refuses: a side outside 1 to 16384, threads
     // outside 0 to 256.
-    RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0);
+    // `samples` as RendererConfig::samples.
+    RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0, int samples = 1);
+    // The samples per pixel the renderer was created with.
+    RASTER_API int samples() const;
 
 private:
     struct Impl;

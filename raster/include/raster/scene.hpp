@@ -25,9 +25,10 @@ class Renderer;
 // The scene's `image` block: the size a renderer for it should have (the
 // scene does not create one) and the color it is cleared to.
 struct ImageSettings {
-    int width = 0;               // pixels, 1 to max_image_side once loaded
-    int height = 0;              // pixels, 1 to max_image_side once loaded
-    glm::vec3 background{0.0f};  // linear RGB
+    int width = 0;                  // pixels, 1 to max_image_side once loaded
+    int height = 0;                 // pixels, 1 to max_image_side once loaded
+    glm::vec3 background{0.0f};     // linear RGB
+    float background_alpha = 1.0f;  // straight alpha, in [0, 1] (an RGBA background, version 2)
 };
 
 // One entry of `objects`: its parts (a primitive is one part; a mesh file
@@ -50,6 +51,10 @@ struct Scene {
     std::vector<Light> lights;                  // in file order
     std::map<std::string, Material> materials;  // by name
     std::vector<SceneObject> objects;           // in file order
+    // render.samples: what a renderer for the scene takes as
+    // RendererConfig::samples (it sizes the renderer, so it is not one of
+    // the frame's RenderOptions).
+    int samples = 1;
 };
 
 // Limits of the scene reader beyond the format's own, so that a small hostile
@@ -80,7 +85,7 @@ RASTER_API Scene parse_scene(std::string_view json_text, const std::filesystem::
                              const LoadOptions& options = {});
 
 // One whole frame of `scene`: begin_frame() with the scene's camera, lights,
-// render options and background (and `keep_depth`, FrameSetup), one draw()
+// render options and background (color and alpha) (and `keep_depth`, FrameSetup), one draw()
 // per part of each object in order, end_frame().
 // The renderer's size is the caller's choice (scene.image gives the size the
 // file asks for). `scene` must outlive the call only. Throws raster::Error if

@@ -12,6 +12,7 @@
 namespace raster::pipeline {
 namespace isa_avx2 {
 #include "pipeline/rasterize.inl"
+#include "pipeline/rasterize_samples.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -22,6 +23,9 @@ const Backend& avx2_backend() {
                                  &isa_avx2::rasterize_tile_lanes<8>,
                                  &isa_avx2::clear_tile_depth_lanes<8>,
                                  &isa_avx2::store_tile_lanes<8>,
+                                 &isa_avx2::rasterize_tile_samples_lanes<8>,
+                                 &isa_avx2::clear_sample_depth_lanes<8>,
+                                 &isa_avx2::resolve_tile_lanes<8>,
                                  &isa_avx2::light_vertices_lanes<8>,
                                  &isa_avx2::transform_project_lanes<8>,
                                  &isa_avx2::compiled_isa};

@@ -8,6 +8,7 @@
 namespace raster::pipeline {
 namespace isa_scalar {
 #include "pipeline/rasterize.inl"
+#include "pipeline/rasterize_samples.inl"
 #include "pipeline/tile_memory.inl"
 }  // namespace isa_scalar
 
@@ -16,6 +17,9 @@ const Backend& scalar_backend() {
                                  &isa_scalar::rasterize_tile_lanes<1>,
                                  &isa_scalar::clear_tile_depth_lanes<1>,
                                  &isa_scalar::store_tile_lanes<1>,
+                                 &isa_scalar::rasterize_tile_samples_lanes<1>,
+                                 &isa_scalar::clear_sample_depth_lanes<1>,
+                                 &isa_scalar::resolve_tile_lanes<1>,
                                  &light_vertices,
                                  &transform_project_vertices,
                                  &isa_scalar::compiled_isa};

@@ -1,0 +1,161 @@
+// Stage 4b with several samples per pixel (RendererConfig::samples > 1),
+// written once over N-wide lanes like rasterize.inl, after which each
+// pipeline/isa/*.cpp includes it. It draws into the tile's part of the
+// frame's SampleBuffer (render_target.hpp) instead of the tile target.
+//
+// Coverage is decided per sample, at the standard offsets, which are whole
+// 1/16 pixels: 16/256 in setup's fixed point, so E at a sample is exact.
+// With c' = e00 - bias (setup.cpp, make_edge) = 256 c + f, f the fraction
+// setup keeps, E at sample offset (ox, oy) of pixel (px, py) is
+// floor((c' + 16 (a ox + b oy)) / 256) + a px + b py, the pixel's E plus a
+// per-triangle constant per sample: the fill rule (the bias in c') holds at
+// every sample as at the pixel center. A block's classification widens each
+// edge's extremes by the samples' least and greatest constants, so a block
+// inside all three edges at every sample (the common case in large
+// triangles) takes no edge test at all, only the per-sample depth test.
+//
+// Depth at a sample is the plane at the pixel center plus the plane's
+// change to the sample, one float add, the same operations at every width.
+// Shading runs once per pixel per triangle at the pixel center, for the
+// pixels with a sample that passed, and its linear color, quantized to 16
+// bits, goes to those samples.
+
+// A triangle's changes from the pixel center to each sample.
+struct SampleTerms {
+    std::int32_t edge[max_samples][3];  // of each edge function (exact)
+    float depth[max_samples];           // of the depth plane
+    std::int64_t least[3], most[3];     // of each edge, over the samples
+
+    SampleTerms(const SetupTriangle& t, std::span<const SampleOffset> offsets) {
+        for (int k = 0; k < 3; ++k) least[k] = most[k] = 0;
+        for (std::size_t s = 0; s < offsets.size(); ++s) {
+            const SampleOffset o = offsets[s];
+            for (int k = 0; k < 3; ++k) {
+                const EdgeFunction& e = t.edges[k];
+                // 16 (a ox + b oy) < 2^33: int64. Its floor after the
+                // fraction is below 2^25 in magnitude.
+                const std::int64_t step = 16 * (std::int64_t(e.a) * o.x + std::int64_t(e.b) * o.y);
+                const std::int64_t change = (std::int64_t(t.edge_fraction[k]) + step) >> fixed::subpixel_bits;
+                edge[s][k] = static_cast<std::int32_t>(change);
+                least[k] = change < least[k] ? change : least[k];
+                most[k] = change > most[k] ? change : most[k];
+            }
+            depth[s] = t.depth.dx * (float(o.x) / 16.0f) + t.depth.dy * (float(o.y) / 16.0f);
+        }
+    }
+};
+
+// The per-sample form of rasterize_triangle (rasterize.inl), which says
+// what is shared: block classification, the lazy terms of large
+// triangles, the image-edge mask.
+template <int N, Shading S, bool BlockTerms>
+std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    using M = simd::vbool<N>;
+    constexpr int planes = plane_count<S>;
+
+    const SampleTile& tile = *work.samples;
+    const int count = tile.samples;
+    const SampleTerms samples(t, sample_offsets(count));
+    [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
+    BlockEdges block_edges(t);
+    for (int k = 0; k < 3; ++k) {
+        block_edges.least[k] += samples.least[k];
+        block_edges.most[k] += samples.most[k];
+    }
+    const FragmentSlots<S, true> slots(t);
+    const std::span<const ShadeLight> lights = draw.shade.lights_in(work.lights);
+    std::uint64_t shaded = 0;
+    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
+        const int first = (max_int(y0 - py, 0) * block_size) / N * N;
+        const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
+        const int first_px = x0 & ~(block_size - 1);
+        for (int px = first_px; px < x1; px += block_size) {
+            if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
+            else block_edges.next_block();
+            EdgeAtBlock edges;
+            if (!block_edges.classify(edges)) continue;
+            const bool clipped = px + block_size > work.width || py + block_size > work.height;
+            [[maybe_unused]] float at_block[planes];
+            if constexpr (BlockTerms) terms.at_block(px, py, at_block);
+            const std::size_t block = tile.block_at(px, py);
+            float* depth = tile.depth + block;
+            std::uint32_t* rg = tile.rg + block;
+            std::uint32_t* blue = tile.b + block;
+            for (int k = first; k < last; k += N) {
+                const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
+                M inside(true);
+                if (clipped) inside = (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
+                // The crossing edges at the pixel centers of these lanes.
+                I at_center[3];
+                for (int e = 0; e < edges.count; ++e) {
+                    const int edge = edges.crossing[e];
+                    if constexpr (BlockTerms) at_center[e] = I(edges.value[e]) + I::load(terms.edge[edge] + k);
+                    else at_center[e] = I(edges.value[e]) + (I(t.edges[edge].a) * lx + I(t.edges[edge].b) * ly);
+                }
+                F fx, fy;
+                if constexpr (!BlockTerms) {
+                    fx = to_float(I(px) + lx) + F(t.offset_x);
+                    fy = to_float(I(py) + ly) + F(t.offset_y);
+                }
+                const auto plane = [&](int i) {
+                    if constexpr (BlockTerms) return F(at_block[i]) + F::load(terms.plane[i] + k);
+                    else return evaluate<N>(t.*plane_equations[i], fx, fy);
+                };
+                const F z_center = plane(0);
+                M pass[max_samples];
+                M shade(false);
+                for (int s = 0; s < count; ++s) {
+                    M covered = inside;
+                    for (int e = 0; e < edges.count; ++e)
+                        covered = covered & (at_center[e] + I(samples.edge[s][edges.crossing[e]]) >= I(0));
+                    // Clamped as rasterize.inl clamps.
+                    const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
+                    float* sample_depth = depth + std::size_t(s) * block_pixels + k;
+                    pass[s] = covered & (z < F::load(sample_depth));
+                    store_masked(sample_depth, pass[s], z);
+                    shade = shade | pass[s];
+                }
+                if (!any(shade)) continue;
+                PerspectivePlanes<N> perspective;
+                if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
+                const V3<F> color = shade_linear<N, S>(slots, draw, lights, perspective, shade);
+                const F unorm(65535.0f);
+                const I red_green = round_to_int(color.x * unorm) | (round_to_int(color.y * unorm) << 16);
+                const I b16 = round_to_int(color.z * unorm);
+                for (int s = 0; s < count; ++s) {
+                    if (!any(pass[s])) continue;
+                    store_masked(rg + std::size_t(s) * block_pixels + k, pass[s], red_green);
+                    store_masked(blue + std::size_t(s) * block_pixels + k, pass[s], b16);
+                }
+                shaded += popcount_mask(bits(shade));
+            }
+        }
+    }
+    return shaded;
+}
+
+template <int N, Shading S>
+std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true>(work, t, draw)
+                              : rasterize_triangle_samples<N, S, false>(work, t, draw);
+}
+
+// rasterize_tile_lanes for a multisampled tile.
+template <int N>
+std::uint64_t rasterize_tile_samples_lanes(const TileWork& work) {
+    std::uint64_t shaded = 0;
+    for (const std::uint32_t index : work.triangles) {
+        const SetupTriangle& t = work.setup[index];
+        const DrawRecord& draw = work.draws[t.draw];
+        switch (draw.shading) {
+            case Shading::flat: shaded += rasterize_shaded_samples<N, Shading::flat>(work, t, draw); break;
+            case Shading::gouraud: shaded += rasterize_shaded_samples<N, Shading::gouraud>(work, t, draw); break;
+            case Shading::phong: shaded += rasterize_shaded_samples<N, Shading::phong>(work, t, draw); break;
+        }
+    }
+    return shaded;
+}
