@@ -279,9 +279,10 @@ TEST_SUITE("api") {
         }
         // 1920x1080 is 30 x 17 tiles of 64 x 64 pixels.
         const std::uint64_t one = Renderer::memory_needed(1920, 1080, 2);
-        const std::uint64_t tile_pixels = 30 * 17 * 64 * 64;
+        const std::uint64_t tiles = 30 * 17, tile_pixels = tiles * 64 * 64;
         for (const int samples : {2, 4, 8, 16})
-            CHECK(Renderer::memory_needed(1920, 1080, 2, samples) - one == tile_pixels * std::uint64_t(samples) * 12);
+            CHECK(Renderer::memory_needed(1920, 1080, 2, samples) - one ==
+                  tile_pixels * std::uint64_t(samples) * 12 + tiles * 8);
         MESSAGE("1920x1080, 16 samples, 2 threads: ", Renderer::memory_needed(1920, 1080, 2, 16), " bytes");
         CHECK(Renderer(8, 8, {.threads = 1, .samples = 4}).samples() == 4);
         CHECK(Renderer(8, 8, {.threads = 1}).samples() == 1);

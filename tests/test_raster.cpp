@@ -180,9 +180,12 @@ public:
 private:
     int tiles_x() const { return (width_ + tile_size - 1) / tile_size; }
     int tiles_y() const { return (height_ + tile_size - 1) / tile_size; }
-    SampleTile tile(int tx, int ty) { return buffer_.tile(ty * tiles_x() + tx, tx * tile_size, ty * tile_size); }
+    SampleTile tile(int tx, int ty) {
+        return buffer_.tile(ty * tiles_x() + tx, tx * tile_size, ty * tile_size, &touched_);
+    }
 
     int width_, height_, samples_;
+    std::uint64_t touched_ = 0;  // not resolved: the test reads the samples
     SampleBuffer buffer_;
     Bins bins_;
     DrawRecord draw_;
@@ -495,7 +498,8 @@ TEST_CASE("multisampled coverage oracle: alpha over a transparent background cou
         CAPTURE(table.samples);
         SampleBuffer buffer;
         buffer.resize(1, tile_size, table.samples);
-        const SampleTile tile = buffer.tile(0, 0, 0);
+        std::uint64_t touched = 0;
+        const SampleTile tile = buffer.tile(0, 0, 0, &touched);
         Framebuffer fb(side, side);
         DrawRecord draw;
         draw.shading = Shading::flat;
@@ -520,7 +524,9 @@ TEST_CASE("multisampled coverage oracle: alpha over a transparent background cou
                 y[i] = std::llround(vy * 256);
                 v[i] = window_vertex(double(x[i]) / 256, double(y[i]) / 256, 0.5, side, side);
             }
-            backend.clear_sample_depth(tile);
+            // A new frame's first batch at the tile (batch.cpp).
+            *tile.live = 0;
+            touched = ~std::uint64_t(0);
             SetupTriangle t;
             if (setup_triangle(v[0], v[1], v[2], {side, side, fixed::half}, Cull::none, Shading::flat, glm::vec3(1.0f),
                                0, t)) {

@@ -270,9 +270,13 @@ void Batch::draw_tiles(bool last_of_frame) {
         // A multisampled tile is drawn in place in the SampleBuffer, which
         // keeps it from batch to batch; resolved after each.
         const bool multisampled = samples_.samples() > 1;
-        const SampleTile samples = multisampled ? samples_.tile(int(tile), r.x0, r.y0) : SampleTile{};
+        const SampleTile samples =
+            multisampled ? samples_.tile(int(tile), r.x0, r.y0, &state.touched_blocks) : SampleTile{};
         if (multisampled) {
-            if (!tile_drawn_[tile]) backend_.clear_sample_depth(samples);
+            // The frame's first batch here resolves every block, so those
+            // no triangle reaches get the background (SampleTile).
+            state.touched_blocks = tile_drawn_[tile] ? 0 : ~std::uint64_t(0);
+            if (!tile_drawn_[tile]) *samples.live = 0;
         } else {
             state.tile.place(r.x0, r.y0);
             if (tile_drawn_[tile]) state.tile.load(framebuffer_);

@@ -147,8 +147,9 @@ private:
     // Per-worker accumulators, a cache line apart so workers do not share lines.
     struct alignas(64) WorkerState {
         FrameStats stats;
-        RenderTarget tile;          // the tile being drawn
-        bool tile_cleared = false;  // its depth is all far (store_tile clears it)
+        RenderTarget tile;                 // the tile being drawn
+        bool tile_cleared = false;         // its depth is all far (store_tile clears it)
+        std::uint64_t touched_blocks = 0;  // multisampled: SampleTile::touched of the tile being drawn
     };
 
     std::size_t capacity() const { return chunks_.size() * chunk_triangles; }

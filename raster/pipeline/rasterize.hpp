@@ -61,10 +61,9 @@ struct Backend {
     void (*store_tile)(RenderTarget& tile, Framebuffer& fb, std::uint32_t background, bool keep_depth);
     // The same for a multisampled frame (rasterize_samples.inl,
     // tile_memory.inl): drawing a tile of the SampleBuffer (TileWork::
-    // samples), clearing its depths before its first batch, and resolving
-    // it into the framebuffer after each batch.
+    // samples), which clears the blocks it reaches first in the frame, and
+    // resolving the blocks it touched into the framebuffer after each batch.
     std::uint64_t (*rasterize_tile_samples)(const TileWork& work);
-    void (*clear_sample_depth)(const SampleTile& tile);
     void (*resolve_tile)(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth);
     // Gouraud vertex lighting (vertex.hpp): the scalar backend's is the
     // reference, light_vertices; the others light a lane-set of vertices

@@ -24,7 +24,7 @@
 struct SampleTerms {
     std::int32_t edge[max_samples][3];  // of each edge function (exact)
     float depth[max_samples];           // of the depth plane
-    std::int64_t least[3], most[3];     // of each edge, over the samples
+    std::int32_t least[3], most[3];     // of each edge, over the samples
 
     SampleTerms(const SetupTriangle& t, std::span<const SampleOffset> offsets) {
         for (int k = 0; k < 3; ++k) least[k] = most[k] = 0;
@@ -32,11 +32,11 @@ struct SampleTerms {
             const SampleOffset o = offsets[s];
             for (int k = 0; k < 3; ++k) {
                 const EdgeFunction& e = t.edges[k];
-                // 16 (a ox + b oy) < 2^33: int64. Its floor after the
-                // fraction is below 2^25 in magnitude.
-                const std::int64_t step = 16 * (std::int64_t(e.a) * o.x + std::int64_t(e.b) * o.y);
-                const std::int64_t change = (std::int64_t(t.edge_fraction[k]) + step) >> fixed::subpixel_bits;
-                edge[s][k] = static_cast<std::int32_t>(change);
+                // floor((f + 16 u) / 256) = (u + f / 16) >> 4 for whole u
+                // and 0 <= f < 256 (the low 4 bits of f never carry past a
+                // multiple of 256): int32, as |a ox + b oy| < 2^28.
+                const std::int32_t change = (e.a * o.x + e.b * o.y + (t.edge_fraction[k] >> 4)) >> 4;
+                edge[s][k] = change;
                 least[k] = change < least[k] ? change : least[k];
                 most[k] = change > most[k] ? change : most[k];
             }
@@ -81,7 +81,17 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
             const bool clipped = px + block_size > work.width || py + block_size > work.height;
             [[maybe_unused]] float at_block[planes];
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
-            const std::size_t block = tile.block_at(px, py);
+            // A block first reached this frame has its samples cleared
+            // (render_target.hpp, SampleTile).
+            const int bit = (py - tile.origin_y) / block_size * tile.blocks_side + (px - tile.origin_x) / block_size;
+            const std::size_t block = std::size_t(bit) * std::size_t(count) * block_pixels;
+            if ((*tile.live >> bit & 1) == 0) {
+                const F far(far_depth);
+                for (std::size_t k = 0; k < std::size_t(count) * block_pixels; k += N)
+                    far.store(tile.depth + block + k);
+                *tile.live |= std::uint64_t(1) << bit;
+            }
+            *tile.touched |= std::uint64_t(1) << bit;
             float* depth = tile.depth + block;
             std::uint32_t* rg = tile.rg + block;
             std::uint32_t* blue = tile.b + block;
@@ -112,6 +122,10 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     M covered = inside;
                     for (int e = 0; e < edges.count; ++e)
                         covered = covered & (at_center[e] + I(samples.edge[s][edges.crossing[e]]) >= I(0));
+                    pass[s] = covered;
+                    // Most samples of a small triangle's lanes are outside
+                    // it: they skip the depth buffer.
+                    if (!any(covered)) continue;
                     // Clamped as rasterize.inl clamps.
                     const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;

@@ -99,12 +99,21 @@ void SampleBuffer::resize(int tiles, int tile_side, int samples) {
     depth_.assign(n, far_depth);
     rg_.assign(n, 0u);
     b_.assign(n, 0u);
+    live_.assign(std::size_t(tiles), ~std::uint64_t(0));
 }
 
-SampleTile SampleBuffer::tile(int index, int x, int y) {
+SampleTile SampleBuffer::tile(int index, int x, int y, std::uint64_t* touched) {
     const std::size_t first =
         std::size_t(index) * std::size_t(tile_side_) * std::size_t(tile_side_) * std::size_t(samples_);
-    return {depth_.data() + first, rg_.data() + first, b_.data() + first, samples_, x, y, tile_side_ / block_size};
+    return {depth_.data() + first,
+            rg_.data() + first,
+            b_.data() + first,
+            samples_,
+            x,
+            y,
+            tile_side_ / block_size,
+            live_.data() + index,
+            touched};
 }
 
 // Tiles no triangle touched go to the framebuffer with non-temporal stores

@@ -119,20 +119,30 @@ struct SampleOffset {
 // (valid_sample_count), in their table's order (docs/scene-format.md).
 std::span<const SampleOffset> sample_offsets(int samples);
 
-// A tile's part of the SampleBuffer: a square of tile_pixels_side pixels
-// whose top-left pixel is (origin_x, origin_y), as 8x8 blocks in row-major
-// order. Block b holds, from block_at, `samples` planes of 64 depths
-// (pixels in the block's row-major order), and in the two color arrays the
-// same places hold the sample's linear color as 16-bit unorm: R | G << 16,
-// and B. A sample whose depth is still far_depth holds the background
-// (its color is not cleared), as in the single-sample target.
+// A tile's part of the SampleBuffer: a square of blocks_side 8x8 blocks
+// whose top-left pixel is (origin_x, origin_y), blocks in row-major order.
+// Block b holds, from block_at, `samples` planes of 64 depths (pixels in
+// the block's row-major order), and in the two color arrays the same places
+// hold the sample's linear color as 16-bit unorm: R | G << 16, and B. A
+// sample whose depth is still far_depth holds the background (its color is
+// not cleared), as in the single-sample target.
+//
+// A block's samples are cleared when a triangle first reaches it in a frame
+// (bit by * blocks_side + bx of `live`, which the frame's first batch at the
+// tile starts at 0), and the resolve after a batch reads only the blocks of
+// `touched`: those the batch reached, and on the tile's first batch of the
+// frame every block, the ones not live resolving to the background. So a
+// frame clears and resolves what its triangles reach, not whole tiles, as
+// the single-sample target loads and stores only the blocks triangles reach.
 struct SampleTile {
     float* depth;
     std::uint32_t* rg;
     std::uint32_t* b;
     int samples;
     int origin_x, origin_y;
-    int blocks_side;  // blocks along each side of the tile
+    int blocks_side;         // blocks along each side of the tile (at most 8)
+    std::uint64_t* live;     // the blocks this frame has cleared
+    std::uint64_t* touched;  // the blocks the resolve reads
     // The index of sample 0 of the first pixel of the block holding image
     // pixel (px, py), which lies in the tile.
     std::size_t block_at(int px, int py) const {
@@ -153,16 +163,19 @@ public:
     void resize(int tiles, int tile_side, int samples);
     static std::uint64_t bytes_needed(int tiles, int tile_side, int samples) {
         return std::uint64_t(tiles) * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
-               (sizeof(float) + 2 * sizeof(std::uint32_t));
+                   (sizeof(float) + 2 * sizeof(std::uint32_t)) +
+               std::uint64_t(tiles) * sizeof(std::uint64_t);
     }
     int samples() const { return samples_; }
-    // Tile `index`, whose top-left pixel is image pixel (x, y).
-    SampleTile tile(int index, int x, int y);
+    // Tile `index`, whose top-left pixel is image pixel (x, y), with
+    // its live mask (every block live after resize) and `touched`.
+    SampleTile tile(int index, int x, int y, std::uint64_t* touched);
 
 private:
     int samples_ = 1, tile_side_ = 0;
     std::vector<float, LineAligned<float>> depth_;
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
+    std::vector<std::uint64_t> live_;  // per tile
 };
 
 // Sets the pixels [x0, x1) x [y0, y1) of `fb` to color `rgba` and `depth`:

@@ -112,16 +112,6 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
     simd::stream_fence();
 }
 
-// A multisampled tile's depths to far_depth, before the tile's first batch
-// of a frame (its colors need no clear: see resolve_tile_lanes).
-template <int N>
-void clear_sample_depth_lanes(const SampleTile& tile) {
-    const simd::vfloat<N> far(far_depth);
-    const std::size_t n = std::size_t(tile.blocks_side) * std::size_t(tile.blocks_side) * std::size_t(tile.samples) *
-                          std::size_t(block_pixels);
-    for (std::size_t k = 0; k < n; k += N) far.store(tile.depth + k);
-}
-
 // Resolves a multisampled tile into the framebuffer's pixels (the docs/
 // scene-format.md rule): the mean of the samples' premultiplied linear
 // RGBA, a sample whose depth is still far_depth holding the background;
@@ -143,10 +133,19 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
     const SrgbTable& table = srgb_table();
     alignas(64) std::int32_t color[block_pixels];
     alignas(64) float depth[block_pixels];
-    for (int by = 0; by * block_size < rows; ++by) {
-        for (int bx = 0; bx * block_size < cols; ++bx) {
-            const int px = tile.origin_x + bx * block_size, py = tile.origin_y + by * block_size;
-            const std::size_t block = tile.block_at(px, py);
+    for (std::uint64_t blocks = *tile.touched; blocks != 0; blocks &= blocks - 1) {
+        const int bit = __builtin_ctzll(blocks);
+        const int bx = bit % tile.blocks_side, by = bit / tile.blocks_side;
+        if (bx * block_size >= cols || by * block_size >= rows) continue;
+        const int px = tile.origin_x + bx * block_size, py = tile.origin_y + by * block_size;
+        const std::size_t block = std::size_t(bit) * std::size_t(tile.samples) * block_pixels;
+        if ((*tile.live >> bit & 1) == 0) {
+            // No triangle reached it this frame.
+            for (int k = 0; k < block_pixels; ++k) {
+                color[k] = static_cast<std::int32_t>(background.packed);
+                depth[k] = far_depth;
+            }
+        } else {
             for (int k = 0; k < block_pixels; k += N) {
                 F r(0.0f), g(0.0f), b(0.0f), covered(0.0f), nearest(far_depth);
                 for (int s = 0; s < tile.samples; ++s) {
@@ -180,6 +179,8 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 select(covered > F(0.0f), packed, I(static_cast<std::int32_t>(background.packed))).store(color + k);
                 nearest.store(depth + k);
             }
+        }
+        {
             const int height = min_int(block_size, rows - by * block_size);
             const int width = min_int(block_size, cols - bx * block_size);
             for (int y = 0; y < height; ++y) {

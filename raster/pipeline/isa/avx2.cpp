@@ -24,7 +24,6 @@ const Backend& avx2_backend() {
                                  &isa_avx2::clear_tile_depth_lanes<8>,
                                  &isa_avx2::store_tile_lanes<8>,
                                  &isa_avx2::rasterize_tile_samples_lanes<8>,
-                                 &isa_avx2::clear_sample_depth_lanes<8>,
                                  &isa_avx2::resolve_tile_lanes<8>,
                                  &isa_avx2::light_vertices_lanes<8>,
                                  &isa_avx2::transform_project_lanes<8>,

@@ -24,7 +24,6 @@ const Backend& avx512_backend() {
                                  &isa_avx512::clear_tile_depth_lanes<16>,
                                  &isa_avx512::store_tile_lanes<16>,
                                  &isa_avx512::rasterize_tile_samples_lanes<16>,
-                                 &isa_avx512::clear_sample_depth_lanes<16>,
                                  &isa_avx512::resolve_tile_lanes<16>,
                                  &isa_avx512::light_vertices_lanes<16>,
                                  &isa_avx512::transform_project_lanes<16>,

@@ -18,7 +18,6 @@ const Backend& scalar_backend() {
                                  &isa_scalar::clear_tile_depth_lanes<1>,
                                  &isa_scalar::store_tile_lanes<1>,
                                  &isa_scalar::rasterize_tile_samples_lanes<1>,
-                                 &isa_scalar::clear_sample_depth_lanes<1>,
                                  &isa_scalar::resolve_tile_lanes<1>,
                                  &light_vertices,
                                  &transform_project_vertices,

@@ -24,7 +24,6 @@ const Backend& sse4_backend() {
                                  &isa_sse4::clear_tile_depth_lanes<4>,
                                  &isa_sse4::store_tile_lanes<4>,
                                  &isa_sse4::rasterize_tile_samples_lanes<4>,
-                                 &isa_sse4::clear_sample_depth_lanes<4>,
                                  &isa_sse4::resolve_tile_lanes<4>,
                                  &isa_sse4::light_vertices_lanes<4>,
                                  &isa_sse4::transform_project_lanes<4>,
