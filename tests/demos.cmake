@@ -26,9 +26,10 @@ raster_demo_test(two-sided ARGS --small EXPECT two_sided.png)
 raster_demo_test(turntable ARGS --small --frames 3
   EXPECT turntable/frame_0000.png turntable/frame_0001.png turntable/frame_0002.png)
 raster_demo_test(embed EXPECT embed.png)
+raster_demo_test(antialias ARGS --small EXPECT antialias.png bunny_transparent.png)
 
 # The shared command line, on every demo.
-foreach(name shading lights reflection two-sided turntable embed)
+foreach(name shading lights reflection two-sided turntable embed antialias)
   foreach(case help unknown out_is_file)
     add_test(NAME demo_cli_${name}_${case}
       COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:raster-demo-${name}>
