@@ -53,8 +53,9 @@ void antialias(const demo::Options& options) {
     const int side = options.size / 6, scale = 6;
     const int x = options.size * 9 / 16, y = options.size * 5 / 16;
     demo::Sheet sheet{.title = "Multisampling: 1, 4 and 16 samples per pixel",
-                      .caption = "Coverage and depth per sample at the standard positions, lighting once per pixel. "
-                                 "Below, a stretch of the silhouette magnified 6x.",
+                      .caption =
+                          "Coverage and depth per sample at the standard positions, lighting once per pixel. "
+                          "Below, a stretch of the silhouette magnified 6x.",
                       .rows = {{}, {}}};
     for (const int samples : {1, 4, 16}) {
         raster::Renderer renderer(options.size, options.size, {.samples = samples});

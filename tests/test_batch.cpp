@@ -39,7 +39,7 @@ std::vector<unsigned char> read_png(const fs::path& file, int& width, int& heigh
 }
 
 std::vector<unsigned char> render_alone(raster::Scene scene) {
-    raster::Renderer renderer(scene.image.width, scene.image.height, {.threads = 1});
+    raster::Renderer renderer(scene.image.width, scene.image.height, {.threads = 1, .samples = scene.samples});
     raster::draw_scene(renderer, scene);
     const auto* bytes = reinterpret_cast<const unsigned char*>(renderer.framebuffer().color());
     return {bytes, bytes + std::size_t(scene.image.width) * scene.image.height * 4};
@@ -145,6 +145,29 @@ TEST_SUITE("batch") {
         raster::BatchOptions force = options_for(jobs, out);
         force.force = true;
         CHECK(run(force).summary.done == 3);
+    }
+
+    TEST_CASE("a job's samples replace the scene's render.samples; bad counts fail alone") {
+        TemporaryFolder folder;
+        const std::string flat = scene_path("flat_cube.json");
+        const fs::path jobs =
+            write_jobs(folder.path, {
+                                        R"({"scene": ")" + flat + R"(", "output": "one.png"})",
+                                        R"({"scene": ")" + flat + R"(", "output": "four.png", "samples": 4})",
+                                        R"({"scene": ")" + flat + R"(", "output": "three.png", "samples": 3})",
+                                        R"({"scene": ")" + flat + R"(", "output": "text.png", "samples": "4"})",
+                                    });
+        const fs::path out = folder.path / "out";
+        const Run result = run(options_for(jobs, out));
+        CHECK(result.summary.done == 2);
+        CHECK(result.summary.failed == 2);
+        raster::Scene scene = raster::load_scene(flat);
+        int w = 0, h = 0;
+        CHECK(read_png(out / "one.png", w, h) == render_alone(scene));
+        scene.samples = 4;
+        CHECK(read_png(out / "four.png", w, h) == render_alone(scene));
+        CHECK(result.reports.at(3).error.find("samples: expected 1, 2, 4, 8 or 16, got 3") != std::string::npos);
+        CHECK(result.reports.at(4).error.find("samples: expected 1, 2, 4, 8 or 16, got \"4\"") != std::string::npos);
     }
 
     TEST_CASE("view jobs draw what view_scene frames at their angles and size; misuse fails alone") {

@@ -75,7 +75,7 @@ private:
 // merged in (a key set to null removes the scene's) and its materials and
 // objects replaced by one primitive, so that the checks and messages are the scene reader's
 // and no mesh is read again.
-Scene scene_for(const scene::Job& job, const CachedScene& cached) {
+Scene scene_for_view_or_camera(const scene::Job& job, const CachedScene& cached) {
     if (cached.view) {
         ViewOptions view;
         if (job.size) std::tie(view.width, view.height) = *job.size;
@@ -106,6 +106,13 @@ Scene scene_for(const scene::Job& job, const CachedScene& cached) {
     Scene scene = cached.scene;
     scene.image = checked.image;
     scene.camera = checked.camera;
+    return scene;
+}
+
+// The job's scene with its size, camera and samples.
+Scene scene_for(const scene::Job& job, const CachedScene& cached) {
+    Scene scene = scene_for_view_or_camera(job, cached);
+    if (job.samples) scene.samples = *job.samples;
     return scene;
 }
 
@@ -174,17 +181,21 @@ BatchSummary run_batch(const BatchOptions& options, const BatchProgress& progres
             } else {
                 const bool view = !job.view.empty();
                 const Scene scene = scene_for(job, scenes.get(view ? job.view : job.scene, view));
+                // The scene's render.samples sizes the renderer, as its image does.
+                RendererConfig config = options.renderer;
+                config.samples = scene.samples;
                 if (!renderer || renderer->framebuffer().width() != scene.image.width ||
-                    renderer->framebuffer().height() != scene.image.height) {
+                    renderer->framebuffer().height() != scene.image.height || renderer->samples() != scene.samples) {
                     renderer.reset();  // free the old one's memory before the new one takes its own
-                    renderer.emplace(scene.image.width, scene.image.height, options.renderer);
+                    renderer.emplace(scene.image.width, scene.image.height, config);
                 }
                 // Only a depth map needs the frame's depth written back.
                 const bool keep_depth = !job.depth.empty();
                 draw_scene(*renderer, scene, keep_depth);
                 const Framebuffer& framebuffer = renderer->framebuffer();
                 fs::create_directories(job.output.parent_path());
-                write_png(framebuffer, job.output);
+                // RGBA for a transparent background, as `raster render` writes it.
+                write_png(framebuffer, job.output, {.alpha = scene.image.background_alpha < 1.0f});
                 if (keep_depth) {
                     fs::create_directories(job.depth.parent_path());
                     write_depth(job.depth, {camera_depth(framebuffer, scene.camera), framebuffer.width(),

@@ -101,8 +101,10 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
             if (!member.is_object()) return fail("camera: expected an object of camera keys, got " + describe(member));
             job.camera = member;
         } else if (key == "samples") {
-            if (member != 1)
-                return fail("samples: expected 1 (this build has no multisampling), got " + describe(member));
+            if (!member.is_number_integer() || !(member >= 1 && member <= max_samples) ||
+                !valid_sample_count(member.get<int>()))
+                return fail("samples: expected 1, 2, 4, 8 or 16, got " + describe(member));
+            job.samples = member.get<int>();
         } else if (key == "normal" || key == "object_id") {
             return fail(key + ": not available in this build (docs/batch.md)");
         } else {

@@ -31,6 +31,7 @@ struct Job {
     std::filesystem::path depth;                       // the depth map's, likewise; empty: none
     nlohmann::json camera = nlohmann::json::object();  // the job's camera keys
     std::optional<std::pair<int, int>> size;
+    std::optional<int> samples;  // replaces the scene's render.samples
 };
 
 // The jobs of `text` in file order, one per non-blank line.

@@ -35,8 +35,8 @@ struct BatchOptions {
     std::filesystem::path jobs;  // the JOBS file; paths in a job resolve relative to its folder
     std::filesystem::path out;   // where outputs go (a job's "output" is relative to it); created if missing
     Shard shard;
-    bool force = false;  // redraw jobs whose outputs exist
-    RendererConfig renderer;
+    bool force = false;       // redraw jobs whose outputs exist
+    RendererConfig renderer;  // its samples are each job's scene's render.samples instead
 };
 
 enum class JobStatus : std::uint8_t { done, skipped, failed };
