@@ -111,7 +111,7 @@ target_compile_definitions(raster_alloc_tests PRIVATE RASTER_SOURCE_DIR="${PROJE
 add_test(NAME allocations COMMAND raster_alloc_tests)
 
 # The CLI's command line (tests/cli_args.sh).
-foreach(case help equals size counts view view_errors outputs)
+foreach(case help equals size counts view view_errors outputs samples)
   add_test(NAME cli_args_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_args.sh $<TARGET_FILE:raster_cli> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()

@@ -91,6 +91,27 @@ outputs)
   printf '{"format": 1}' >"$work/bad.json"
   run 1 "$raster" render "$work/bad.json" -o "$work/f.png" --depth "$work/f.npy" --camera-json "$work/f.json"
   [ ! -e "$work/f.png" ] && [ ! -e "$work/f.npy" ] && [ ! -e "$work/f.json" ] || fail "a refused scene wrote an output" ;;
+samples)
+  # --samples overrides render.samples; a transparent background makes the
+  # PNG RGBA (color type 6, byte 25), an opaque one RGB (2).
+  run 0 "$raster" render "$data/scene_basic.json" -o "$work/a.png" --samples 4 --stats
+  has stdout "samples           4"
+  [ "$(od -An -tu1 -j25 -N1 "$work/a.png" | tr -d ' ')" = "2" ] || fail "a.png is not RGB"
+  run 0 "$raster" view "$2/demos/models/bunny.obj" -o "$work/b.png" --size 32x32 --samples=16 --stats
+  has stdout "samples           16"
+  for bad in 3 5 12; do
+    run 2 "$raster" render "$data/scene_basic.json" -o "$work/c.png" --samples "$bad"
+    has stderr "raster: --samples: expected 1, 2, 4, 8 or 16, got $bad"
+  done
+  for bad in 0 32; do
+    run 2 "$raster" render "$data/scene_basic.json" -o "$work/c.png" --samples "$bad"
+    has stderr "raster: --samples: expected a whole number from 1 to 16, got '$bad'"
+  done
+  [ ! -e "$work/c.png" ] || fail "a refused --samples wrote an image"
+  sed -e 's/"format": 1/"format": 2/' -e 's/"height": 48/"height": 48, "background": [0, 0, 0, 0]/' \
+    -e "s|\"quad.obj\"|\"$data/quad.obj\"|" "$data/scene_basic.json" >"$work/clear.json"
+  run 0 "$raster" render "$work/clear.json" -o "$work/d.png" --samples 4
+  [ "$(od -An -tu1 -j25 -N1 "$work/d.png" | tr -d ' ')" = "6" ] || fail "d.png is not RGBA" ;;
 view_errors)
   bunny=$2/demos/models/bunny.obj
   run 2 "$raster" view -o "$work/a.png"
