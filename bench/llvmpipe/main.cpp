@@ -18,7 +18,7 @@
 namespace {
 
 constexpr const char* usage = R"(Usage:
-  raster-llvmpipe render SCENE.json -o OUT.png [--frames N] [--stats] [--malloc tuned|default]
+  raster-llvmpipe render SCENE.json -o OUT.png [--frames N] [--stats] [--malloc tuned|default] [--samples N]
 
 Draws a scene file with OpenGL 3.3 core through Mesa's OSMesa (llvmpipe) and
 writes a PNG, for comparison with `raster render`. Prints GL_RENDERER.
@@ -33,6 +33,8 @@ Options:
                       made, so the scene bins llvmpipe allocates and frees every
                       frame stay in the heap; default: glibc's own thresholds
                       (refused while MALLOC_*_ or GLIBC_TUNABLES is set)
+  --samples N         a multisampled framebuffer of N samples (1 to GL_MAX_SAMPLES,
+                      4 on llvmpipe) instead of the scene's render.samples
   -h, --help          this text
 
 LP_NUM_THREADS sets llvmpipe's rasterizer threads (0: none, draw on the
@@ -67,9 +69,10 @@ const char* describe(MallocMode mode) {
     return mode == MallocMode::tuned ? "tuned (M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 256 MiB)" : "glibc defaults";
 }
 
-int render(const raster::cli::RenderArgs& o, MallocMode mode) {
+int render(const raster::cli::RenderArgs& o, MallocMode mode, int samples) {
     apply(mode);
-    const raster::Scene scene = raster::load_scene(o.scene);
+    raster::Scene scene = raster::load_scene(o.scene);
+    if (samples > 0) scene.samples = samples;
     raster::llvmpipe::GlRenderer renderer(scene);
     std::printf("GL_RENDERER       %s\n", renderer.renderer_name().c_str());
     std::printf("malloc            %s\n", describe(mode));
@@ -86,8 +89,13 @@ int main(int argc, char** argv) {
         program, argc, argv,
         [&] {
             MallocMode mode = MallocMode::tuned;
+            int samples = 0;  // the scene's
             const raster::cli::RenderArgs args =
                 raster::cli::parse_render(program, argc, argv, [&](std::string_view arg, auto&& value) {
+                    if (arg == "--samples") {
+                        samples = raster::cli::parse_count(program, arg, value(), raster::max_samples);
+                        return true;
+                    }
                     if (arg != "--malloc") return false;
                     const std::string_view v = value();
                     if (v == "tuned") mode = MallocMode::tuned;
@@ -97,7 +105,7 @@ int main(int argc, char** argv) {
                                                  "--malloc expects tuned or default, got '" + std::string(v) + "'");
                     return true;
                 });
-            return render(args, mode);
+            return render(args, mode, samples);
         },
         [](std::string_view) { return -1; });
 }
