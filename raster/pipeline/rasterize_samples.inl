@@ -48,7 +48,7 @@ struct SampleTerms {
 // The per-sample form of rasterize_triangle (rasterize.inl), which says
 // what is shared: block classification, the lazy terms of large
 // triangles, the image-edge mask.
-template <int N, Shading S, bool BlockTerms>
+template <int N, Shading S, bool BlockTerms, int Count>
 std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
@@ -56,7 +56,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     constexpr int planes = plane_count<S>;
 
     const SampleTile& tile = *work.samples;
-    const int count = tile.samples;
+    constexpr int count = Count;
     const SampleTerms samples(t, sample_offsets(count));
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
     BlockEdges block_edges(t);
@@ -116,16 +116,12 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     else return evaluate<N>(t.*plane_equations[i], fx, fy);
                 };
                 const F z_center = plane(0);
-                M pass[max_samples];
+                M pass[Count];
                 M shade(false);
                 for (int s = 0; s < count; ++s) {
                     M covered = inside;
                     for (int e = 0; e < edges.count; ++e)
                         covered = covered & (at_center[e] + I(samples.edge[s][edges.crossing[e]]) >= I(0));
-                    pass[s] = covered;
-                    // Most samples of a small triangle's lanes are outside
-                    // it: they skip the depth buffer.
-                    if (!any(covered)) continue;
                     // Clamped as rasterize.inl clamps.
                     const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;
@@ -152,10 +148,22 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     return shaded;
 }
 
+template <int N, Shading S, int Count>
+std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true, Count>(work, t, draw)
+                              : rasterize_triangle_samples<N, S, false, Count>(work, t, draw);
+}
+
+// The sample count is a template argument, so the per-sample loops unroll
+// and their masks stay in registers.
 template <int N, Shading S>
 std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
-    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true>(work, t, draw)
-                              : rasterize_triangle_samples<N, S, false>(work, t, draw);
+    switch (work.samples->samples) {
+        case 2: return rasterize_counted_samples<N, S, 2>(work, t, draw);
+        case 4: return rasterize_counted_samples<N, S, 4>(work, t, draw);
+        case 8: return rasterize_counted_samples<N, S, 8>(work, t, draw);
+        default: return rasterize_counted_samples<N, S, 16>(work, t, draw);
+    }
 }
 
 // rasterize_tile_lanes for a multisampled tile.
