@@ -80,7 +80,8 @@ View options (docs/view.md):
                       (+Z) toward +X (default 30)
   --elevation DEG     the camera raised DEG degrees, -90 to 90 (default 20)
   --background R,G,B  linear RGB, each 0 to 1 (default 0.25,0.25,0.25: a
-                      mid gray)
+                      mid gray); R,G,B,A with an alpha below 1 writes an
+                      RGBA PNG, transparent where the model is not
 
 Batch options (docs/batch.md):
   --out DIR           the folder each job's "output" is relative to
@@ -133,18 +134,22 @@ float parse_number(std::string_view flag, std::string_view text) {
 }
 
 // --background R,G,B, each 0 to 1.
-glm::vec3 parse_color(std::string_view flag, std::string_view text) {
-    glm::vec3 color(0.0f);
+// R,G,B or R,G,B,A, each 0 to 1 (alpha 1 when not given).
+glm::vec4 parse_color(std::string_view flag, std::string_view text) {
+    const auto refuse = [&](const char* what) {
+        raster::cli::usage_error(program,
+                                 std::string(flag) + ": expected " + what + ", got '" + std::string(text) + "'");
+    };
+    glm::vec4 color(1.0f);
     std::string_view rest = text;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 4; ++c) {
         const std::size_t comma = rest.find(',');
-        if ((comma == std::string_view::npos) != (c == 2))
-            raster::cli::usage_error(program, std::string(flag) + ": expected R,G,B, got '" + std::string(text) + "'");
+        if (comma == std::string_view::npos && c < 2) refuse("R,G,B or R,G,B,A");
         color[c] = parse_number(flag, rest.substr(0, comma));
-        if (!(color[c] >= 0.0f && color[c] <= 1.0f))
-            raster::cli::usage_error(
-                program, std::string(flag) + ": expected each of R,G,B from 0 to 1, got '" + std::string(text) + "'");
-        if (comma != std::string_view::npos) rest = rest.substr(comma + 1);
+        if (!(color[c] >= 0.0f && color[c] <= 1.0f)) refuse("each of R,G,B(,A) from 0 to 1");
+        if (comma == std::string_view::npos) break;
+        if (c == 3) refuse("R,G,B or R,G,B,A");
+        rest = rest.substr(comma + 1);
     }
     return color;
 }
@@ -206,7 +211,9 @@ Options parse_view(int argc, char** argv) {
                 if (!(o.view.elevation_deg >= -90.0f && o.view.elevation_deg <= 90.0f))
                     raster::cli::usage_error(program, "--elevation: expected -90 to 90 degrees");
             } else if (arg == "--background") {
-                o.view.background = parse_color(arg, value());
+                const glm::vec4 color = parse_color(arg, value());
+                o.view.background = glm::vec3(color);
+                o.view.background_alpha = color.a;
             } else {
                 return parse_drawing_option(arg, value, o);
             }

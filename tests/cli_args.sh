@@ -111,7 +111,13 @@ samples)
   sed -e 's/"format": 1/"format": 2/' -e 's/"height": 48/"height": 48, "background": [0, 0, 0, 0]/' \
     -e "s|\"quad.obj\"|\"$data/quad.obj\"|" "$data/scene_basic.json" >"$work/clear.json"
   run 0 "$raster" render "$work/clear.json" -o "$work/d.png" --samples 4
-  [ "$(od -An -tu1 -j25 -N1 "$work/d.png" | tr -d ' ')" = "6" ] || fail "d.png is not RGBA" ;;
+  [ "$(od -An -tu1 -j25 -N1 "$work/d.png" | tr -d ' ')" = "6" ] || fail "d.png is not RGBA"
+  run 0 "$raster" view "$2/demos/models/bunny.obj" -o "$work/e.png" --size 32x32 --background 0,0,0,0.5
+  [ "$(od -An -tu1 -j25 -N1 "$work/e.png" | tr -d ' ')" = "6" ] || fail "e.png is not RGBA"
+  for bad in 0,0 0,0,0,0,0 0,0,0,2; do
+    run 2 "$raster" view "$2/demos/models/bunny.obj" -o "$work/f.png" --background "$bad"
+    has stderr "raster: --background: expected"
+  done ;;
 view_errors)
   bunny=$2/demos/models/bunny.obj
   run 2 "$raster" view -o "$work/a.png"
@@ -124,7 +130,7 @@ view_errors)
     run 2 "$raster" view "$bunny" -o "$work/a.png" --azimuth "$bad"
     has stderr "raster: --azimuth: expected a number, got '$bad'"
   done
-  for bad in 1,2 1,1,1,1 a,b,c 0,0.5,; do
+  for bad in 1,2 1,1,1,1,1 a,b,c 0,0.5, 1,1,1,2; do
     run 2 "$raster" view "$bunny" -o "$work/a.png" --background "$bad"
     has stderr "raster: --background: expected"
   done

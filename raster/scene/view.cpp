@@ -42,6 +42,8 @@ void check_options(const ViewOptions& options) {
             throw Error("view: the background's channel " + std::to_string(c) + " is " +
                         number_text(options.background[c]) + ", expected 0 to 1");
     }
+    if (!(options.background_alpha >= 0.0f && options.background_alpha <= 1.0f))
+        throw Error("view: the background's alpha is " + number_text(options.background_alpha) + ", expected 0 to 1");
 }
 
 // The sphere around the objects' parts' common bounding box's center that
@@ -88,6 +90,7 @@ void frame_view(Scene& scene, const ViewOptions& options) {
     scene.image.width = options.width;
     scene.image.height = options.height;
     scene.image.background = options.background;
+    scene.image.background_alpha = options.background_alpha;
     scene.camera = frame_sphere(sphere, options.width, options.height, -to_eye);
 
     // The rig turns with the camera, so every view of a model is lit alike:

@@ -22,7 +22,8 @@ struct ViewOptions {
     // (-90 to 90). 0 and 0 look along -Z, the front view of a Y-up model.
     float azimuth_deg = 30.0f;
     float elevation_deg = 20.0f;
-    glm::vec3 background{0.25f};  // linear RGB (a mid gray, 137 of 255 once sRGB-encoded)
+    glm::vec3 background{0.25f};    // linear RGB (a mid gray, 137 of 255 once sRGB-encoded)
+    float background_alpha = 1.0f;  // 0 to 1: below 1 the background is (partly) transparent
 };
 
 // The model's objects as `"objects": [{"mesh": MODEL}]` in a version 2 scene
