@@ -26,7 +26,7 @@ namespace {
 constexpr const char* usage = R"(Usage:
   raster render SCENE.json -o OUT.png [--size WxH] [--samples N] [--frames N] [--threads N] [--isa ISA]
                 [--png MODE] [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
-  raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B]
+  raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B[,A]]
                 [--samples N] [--frames N] [--threads N] [--isa ISA] [--png MODE]
                 [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
