@@ -689,6 +689,44 @@ TEST_CASE("watertight through the renderer: a ground plane cut by the near plane
     }
 }
 
+TEST_CASE("a transparent background: alpha 0 where nothing is drawn, 255 under surfaces, the edge between at 4x") {
+    constexpr int width = 48, height = 40;
+    FrameSetup frame = unlit_frame();
+    frame.background = {0.2f, 0.4f, 0.6f};
+    frame.background_alpha = 0.0f;
+    const glm::mat4 model = ndc_model(frame.camera, width, height);
+    const Mesh tri = ndc_triangle({-0.8f, -0.7f, 0.0f}, {0.9f, -0.9f, 0.0f}, {-0.1f, 0.8f, 0.0f});
+    const glm::vec3 color(1.0f, 0.5f, 0.25f);
+    const auto render = [&](int samples) {
+        Renderer renderer(width, height, {.threads = 2, .samples = samples});
+        renderer.begin_frame(frame);
+        renderer.draw(tri, emissive(color), model);
+        renderer.end_frame();
+        return renderer.framebuffer();
+    };
+    const Framebuffer one = render(1), four = render(4);
+    const std::uint32_t surface = 0xff4080ffu, background = 0x00996633u;  // 0.5 -> 128, 0.25 -> 64
+    int drawn = 0, empty = 0, partial = 0, wrong = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::uint32_t a = one.pixel(x, y), b = four.pixel(x, y);
+            drawn += a == surface;
+            empty += a == background;
+            wrong += a != surface && a != background;
+            // At 4x a pixel is the surface, the background, or the
+            // surface's own color with a partial alpha: straight alpha
+            // leaves no dark fringe.
+            const std::uint32_t alpha = b >> 24;
+            if (alpha == 0) wrong += b != background;
+            else wrong += (b & 0xffffffu) != (surface & 0xffffffu);
+            partial += alpha > 0 && alpha < 255;
+        }
+    CHECK(wrong == 0);
+    CHECK(drawn > 300);
+    CHECK(empty > 300);
+    CHECK(partial > 40);
+}
+
 TEST_CASE("depth test: LESS, before shading") {
     constexpr int width = 32, height = 32;
     Renderer renderer(width, height);
