@@ -126,8 +126,8 @@ public:
     }
 
     bool setup(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, SetupTriangle& t) const {
-        return setup_triangle(a, b, c, {width_, height_, fixed::half}, Cull::none, Shading::flat, glm::vec3(1.0f), 0,
-                              t);
+        return setup_triangle(a, b, c, {width_, height_, sample_reach(samples_)}, Cull::none, Shading::flat,
+                              glm::vec3(1.0f), 0, t);
     }
 
     std::vector<std::size_t> rasterize(const SetupTriangle& t) {
@@ -528,8 +528,8 @@ TEST_CASE("multisampled coverage oracle: alpha over a transparent background cou
             *tile.live = 0;
             touched = ~std::uint64_t(0);
             SetupTriangle t;
-            if (setup_triangle(v[0], v[1], v[2], {side, side, fixed::half}, Cull::none, Shading::flat, glm::vec3(1.0f),
-                               0, t)) {
+            if (setup_triangle(v[0], v[1], v[2], {side, side, sample_reach(table.samples)}, Cull::none, Shading::flat,
+                               glm::vec3(1.0f), 0, t)) {
                 const std::uint32_t list[] = {0};
                 const TileWork work{0, 0, side, side, side, side, list, &t, &draw, {}, nullptr, &tile};
                 backend.rasterize_tile_samples(work);

@@ -153,7 +153,7 @@ private:
     };
 
     std::size_t capacity() const { return chunks_.size() * chunk_triangles; }
-    Viewport viewport() const { return {width_, height_, samples_.samples() > 1 ? fixed::half : 0}; }
+    Viewport viewport() const { return {width_, height_, sample_reach(samples_.samples())}; }
     int tile_count() const { return tiles_x_ * tiles_y_; }
     // Tile `index`'s pixel rectangle, clipped to the image.
     PixelRect tile_rect(int index) const;

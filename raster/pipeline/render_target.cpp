@@ -1,6 +1,7 @@
 #include "pipeline/render_target.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 #include "simd/baseline.hpp"
@@ -90,6 +91,12 @@ std::span<const SampleOffset> sample_offsets(int samples) {
         case 16: return sixteen;
         default: return one;
     }
+}
+
+std::int32_t sample_reach(int samples) {
+    int reach = 0;
+    for (const SampleOffset o : sample_offsets(samples)) reach = std::max({reach, std::abs(o.x), std::abs(o.y)});
+    return reach * 16;
 }
 
 void SampleBuffer::resize(int tiles, int tile_side, int samples) {

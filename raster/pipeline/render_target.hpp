@@ -118,6 +118,10 @@ struct SampleOffset {
 // The standard positions of Direct3D 11 and Vulkan for `samples`
 // (valid_sample_count), in their table's order (docs/scene-format.md).
 std::span<const SampleOffset> sample_offsets(int samples);
+// How far from a pixel's center its farthest sample lies along x or y, in
+// 1/256 pixel (setup's Viewport::sample_reach): 0 for one sample, at most
+// half a pixel.
+std::int32_t sample_reach(int samples);
 
 // A tile's part of the SampleBuffer: a square of blocks_side 8x8 blocks
 // whose top-left pixel is (origin_x, origin_y), blocks in row-major order.

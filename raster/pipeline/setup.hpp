@@ -56,10 +56,10 @@ static_assert(sizeof(SetupTriangle) == 192);
 
 struct Viewport {
     int width, height;
-    // How far past a pixel's center its coverage samples may lie, in 1/256
-    // pixel: 0 with one sample (at the center), half a pixel with more
-    // (their offsets are within -8/16 to 7/16), so that setup's bounds hold
-    // every pixel with a sample inside.
+    // How far past a pixel's center its coverage samples may lie along x or
+    // y, in 1/256 pixel: 0 with one sample (at the center), at most half a
+    // pixel with more (render_target.hpp, sample_reach), so that setup's
+    // bounds hold every pixel with a sample inside.
     std::int32_t sample_reach = 0;
 };
 
