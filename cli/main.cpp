@@ -24,11 +24,11 @@
 namespace {
 
 constexpr const char* usage = R"(Usage:
-  raster render SCENE.json -o OUT.png [--size WxH] [--frames N] [--threads N] [--isa ISA] [--png MODE]
+  raster render SCENE.json -o OUT.png [--size WxH] [--samples N] [--frames N] [--threads N] [--isa ISA]
+                [--png MODE] [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
+  raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B[,A]]
+                [--samples N] [--frames N] [--threads N] [--isa ISA] [--png MODE]
                 [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
-  raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B]
-                [--frames N] [--threads N] [--isa ISA] [--png MODE] [--depth FILE [--depth-scale S]]
-                [--camera-json FILE] [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
   raster --help | --version
 
@@ -46,6 +46,8 @@ Options:
                       ending in other than .png is refused
   --size WxH          render a W x H image instead of the scene's image size
                       (each 1 to 16384), e.g. --size 320x240 for a preview
+  --samples N         samples per pixel, 1, 2, 4, 8 or 16, instead of the
+                      scene's render.samples (default 1): anti-aliased edges
   --frames N          render the frame N times (for timing) and write the last
                       (default 1)
   --threads N         render with N threads, this one included (1 to 256;
@@ -68,7 +70,7 @@ Options:
   --camera-json FILE  also write the camera as JSON: K, the pose, near, far,
                       the image size and the depth convention, enough to
                       back-project the depth map (docs/outputs.md)
-  --stats             print the ISA and thread count in use, triangle counts,
+  --stats             print the ISA, thread and sample counts in use, triangle counts,
                       pixels shaded and the median frame time (clear + all
                       draws + finish) over the frames
 
@@ -78,7 +80,8 @@ View options (docs/view.md):
                       (+Z) toward +X (default 30)
   --elevation DEG     the camera raised DEG degrees, -90 to 90 (default 20)
   --background R,G,B  linear RGB, each 0 to 1 (default 0.25,0.25,0.25: a
-                      mid gray)
+                      mid gray); R,G,B,A with an alpha below 1 writes an
+                      RGBA PNG, transparent where the model is not
 
 Batch options (docs/batch.md):
   --out DIR           the folder each job's "output" is relative to
@@ -98,6 +101,7 @@ constexpr raster::cli::Program program{"raster", usage};
 struct Options {
     raster::cli::RenderArgs args;
     int threads = 0;  // 0: RendererConfig's default
+    int samples = 0;  // --samples; 0: the scene's
     raster::Isa isa = raster::Isa::automatic;
     raster::PngOptions png{};
     int width = 0, height = 0;       // --size; 0: the scene's (view: ViewOptions')
@@ -130,18 +134,22 @@ float parse_number(std::string_view flag, std::string_view text) {
 }
 
 // --background R,G,B, each 0 to 1.
-glm::vec3 parse_color(std::string_view flag, std::string_view text) {
-    glm::vec3 color(0.0f);
+// R,G,B or R,G,B,A, each 0 to 1 (alpha 1 when not given).
+glm::vec4 parse_color(std::string_view flag, std::string_view text) {
+    const auto refuse = [&](const char* what) {
+        raster::cli::usage_error(program,
+                                 std::string(flag) + ": expected " + what + ", got '" + std::string(text) + "'");
+    };
+    glm::vec4 color(1.0f);
     std::string_view rest = text;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 4; ++c) {
         const std::size_t comma = rest.find(',');
-        if ((comma == std::string_view::npos) != (c == 2))
-            raster::cli::usage_error(program, std::string(flag) + ": expected R,G,B, got '" + std::string(text) + "'");
+        if (comma == std::string_view::npos && c < 2) refuse("R,G,B or R,G,B,A");
         color[c] = parse_number(flag, rest.substr(0, comma));
-        if (!(color[c] >= 0.0f && color[c] <= 1.0f))
-            raster::cli::usage_error(
-                program, std::string(flag) + ": expected each of R,G,B from 0 to 1, got '" + std::string(text) + "'");
-        if (comma != std::string_view::npos) rest = rest.substr(comma + 1);
+        if (!(color[c] >= 0.0f && color[c] <= 1.0f)) refuse("each of R,G,B(,A) from 0 to 1");
+        if (comma == std::string_view::npos) break;
+        if (c == 3) refuse("R,G,B or R,G,B,A");
+        rest = rest.substr(comma + 1);
     }
     return color;
 }
@@ -153,6 +161,10 @@ bool parse_drawing_option(std::string_view arg, Value&& value, Options& o) {
         parse_size(value(), o);
     } else if (arg == "--threads") {
         o.threads = raster::cli::parse_count(program, arg, value(), 256);
+    } else if (arg == "--samples") {
+        o.samples = raster::cli::parse_count(program, arg, value(), raster::max_samples);
+        if (!raster::valid_sample_count(o.samples))
+            raster::cli::usage_error(program, "--samples: expected 1, 2, 4, 8 or 16, got " + std::to_string(o.samples));
     } else if (arg == "--isa") {
         const char* text = value();
         try {
@@ -199,7 +211,9 @@ Options parse_view(int argc, char** argv) {
                 if (!(o.view.elevation_deg >= -90.0f && o.view.elevation_deg <= 90.0f))
                     raster::cli::usage_error(program, "--elevation: expected -90 to 90 degrees");
             } else if (arg == "--background") {
-                o.view.background = parse_color(arg, value());
+                const glm::vec4 color = parse_color(arg, value());
+                o.view.background = glm::vec3(color);
+                o.view.background_alpha = color.a;
             } else {
                 return parse_drawing_option(arg, value, o);
             }
@@ -229,13 +243,18 @@ std::filesystem::path output_path(const Options& o) {
 int draw(const Options& o, const raster::Scene& scene, const std::filesystem::path& output) {
     const int width = o.width > 0 ? o.width : scene.image.width;
     const int height = o.height > 0 ? o.height : scene.image.height;
-    raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads});
+    const int samples = o.samples > 0 ? o.samples : scene.samples;
+    raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads, .samples = samples});
     // Only a depth map needs the frame's depth written back.
     const bool keep_depth = !o.depth.empty();
     const std::vector<double> ms =
         raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, keep_depth); });
     const raster::Framebuffer& framebuffer = renderer.framebuffer();
-    raster::write_png(framebuffer, output, o.png);
+    // A transparent background makes the PNG RGBA even where geometry
+    // covers every pixel (docs/scene-format.md, "Alpha").
+    raster::PngOptions png = o.png;
+    png.alpha = png.alpha || scene.image.background_alpha < 1.0f;
+    raster::write_png(framebuffer, output, png);
     if (keep_depth) raster::write_depth(o.depth, {raster::camera_depth(framebuffer, scene.camera), width, height, 1});
     if (!o.camera_json.empty()) raster::write_camera_json(o.camera_json, scene.camera, width, height);
     if (o.args.stats) {
@@ -248,6 +267,7 @@ int draw(const Options& o, const raster::Scene& scene, const std::filesystem::pa
         std::fprintf(report, "triangles drawn   %llu\n", (unsigned long long)s.triangles_drawn);
         std::fprintf(report, "pixels shaded     %llu\n", (unsigned long long)s.pixels_shaded);
         std::fprintf(report, "threads           %d\n", renderer.threads());
+        std::fprintf(report, "samples           %d\n", renderer.samples());
         raster::cli::print_frame_times(ms, width, height, report);
     }
     return 0;

@@ -18,9 +18,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <span>
 #include <vector>
 
 #include "raster/framebuffer.hpp"
+#include "raster/limits.hpp"
 
 namespace raster::pipeline {
 
@@ -107,6 +109,77 @@ private:
     const Framebuffer* source_ = nullptr;  // the image load copies from
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> color_;
     std::vector<float, LineAligned<float>> depth_;
+};
+
+// A sample position: 1/16 pixel from the pixel center, x right, y down.
+struct SampleOffset {
+    int x, y;
+};
+// The standard positions of Direct3D 11 and Vulkan for `samples`
+// (valid_sample_count), in their table's order (docs/scene-format.md).
+std::span<const SampleOffset> sample_offsets(int samples);
+// How far from a pixel's center its farthest sample lies along x or y, in
+// 1/256 pixel (setup's Viewport::sample_reach): 0 for one sample, at most
+// half a pixel.
+std::int32_t sample_reach(int samples);
+
+// A tile's part of the SampleBuffer: a square of blocks_side 8x8 blocks
+// whose top-left pixel is (origin_x, origin_y), blocks in row-major order.
+// Block b holds, from block_at, `samples` planes of 64 depths (pixels in
+// the block's row-major order), and in the two color arrays the same places
+// hold the sample's linear color as 16-bit unorm: R | G << 16, and B. A
+// sample whose depth is still far_depth holds the background (its color is
+// not cleared), as in the single-sample target.
+//
+// A block's samples are cleared when a triangle first reaches it in a frame
+// (bit by * blocks_side + bx of `live`, which the frame's first batch at the
+// tile starts at 0), and the resolve after a batch reads only the blocks of
+// `touched`: those the batch reached, and on the tile's first batch of the
+// frame every block, the ones not live resolving to the background. So a
+// frame clears and resolves what its triangles reach, not whole tiles, as
+// the single-sample target loads and stores only the blocks triangles reach.
+struct SampleTile {
+    float* depth;
+    std::uint32_t* rg;
+    std::uint32_t* b;
+    int samples;
+    int origin_x, origin_y;
+    int blocks_side;         // blocks along each side of the tile (at most 8)
+    std::uint64_t* live;     // the blocks this frame has cleared
+    std::uint64_t* touched;  // the blocks the resolve reads
+    // The index of sample 0 of the first pixel of the block holding image
+    // pixel (px, py), which lies in the tile.
+    std::size_t block_at(int px, int py) const {
+        const int bx = (px - origin_x) / block_size, by = (py - origin_y) / block_size;
+        return (std::size_t(by) * std::size_t(blocks_side) + std::size_t(bx)) * std::size_t(samples) * block_pixels;
+    }
+};
+
+// The per-sample state of a multisampled frame, for the whole image: a tile
+// is drawn by one batch after another, and each must find the samples the
+// earlier ones left (a resolved 8-bit pixel cannot be split again). Each
+// tile's samples are contiguous (SampleTile), so a worker draws a tile in
+// place, with no load or store of its own: 12 bytes a sample.
+class SampleBuffer {
+public:
+    // Room for `tiles` tiles of tile_side x tile_side pixels (a multiple of
+    // block_size) at `samples` per pixel; depths far, colors 0.
+    void resize(int tiles, int tile_side, int samples);
+    static std::uint64_t bytes_needed(int tiles, int tile_side, int samples) {
+        return std::uint64_t(tiles) * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
+                   (sizeof(float) + 2 * sizeof(std::uint32_t)) +
+               std::uint64_t(tiles) * sizeof(std::uint64_t);
+    }
+    int samples() const { return samples_; }
+    // Tile `index`, whose top-left pixel is image pixel (x, y), with
+    // its live mask (every block live after resize) and `touched`.
+    SampleTile tile(int index, int x, int y, std::uint64_t* touched);
+
+private:
+    int samples_ = 1, tile_side_ = 0;
+    std::vector<float, LineAligned<float>> depth_;
+    std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
+    std::vector<std::uint64_t> live_;  // per tile
 };
 
 // Sets the pixels [x0, x1) x [y0, y1) of `fb` to color `rgba` and `depth`:
