@@ -962,3 +962,56 @@ TEST_CASE("write_png: a failure throws, names the file, and leaves no file") {
     CHECK_THROWS_AS(raster::write_png(raster::Framebuffer(), folder.path / "empty.png"), raster::Error);
     CHECK(folder.entries() == std::vector<std::string>{"taken.png"});
 }
+
+TEST_CASE("scene: shadow on directional and spot lights (format 2), its defaults and refusals") {
+    json j = minimal();
+    j["format"] = 2;
+    j["lights"] = json::parse(R"([
+        {"type": "directional", "direction": [0, -1, 0], "color": [1, 1, 1], "shadow": true},
+        {"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "cutoff": 30, "color": [1, 1, 1],
+         "shadow": {"resolution": 512, "bias": 0.01, "pcf": 5}},
+        {"type": "directional", "direction": [0, -1, 0], "color": [1, 1, 1], "shadow": false},
+        {"type": "directional", "direction": [0, -1, 0], "color": [1, 1, 1]}
+    ])");
+    const Scene scene = parse(j);
+    const raster::ShadowMapping& d = scene.lights[0].shadow;
+    CHECK(d.enabled);
+    CHECK(d.resolution == 2048);
+    CHECK(d.bias == 0.001f);
+    CHECK(d.pcf == 3);
+    const raster::ShadowMapping& s = scene.lights[1].shadow;
+    CHECK(s.enabled);
+    CHECK(s.resolution == 512);
+    CHECK(s.bias == 0.01f);
+    CHECK(s.pcf == 5);
+    CHECK_FALSE(scene.lights[2].shadow.enabled);
+    CHECK_FALSE(scene.lights[3].shadow.enabled);
+
+    const auto refused = [&](const json& shadow, int format, const std::string& type) {
+        json k = minimal();
+        k["format"] = format;
+        json light = type == "point" ? point_light({{"color", {1, 1, 1}}})
+                                     : json{{"type", "directional"}, {"direction", {0, -1, 0}}, {"color", {1, 1, 1}}};
+        light["shadow"] = shadow;
+        k["lights"] = {light};
+        return scene_error(k.dump());
+    };
+    const auto expect = [](const std::optional<raster::InputError>& e, const std::string& path,
+                           const std::string& message) {
+        REQUIRE(e.has_value());
+        CHECK(e->place() == path);
+        CHECK(std::string(e->what()).find(message) != std::string::npos);
+    };
+    expect(refused(true, 1, "directional"), "lights[0].shadow", "expected \"format\": 2");
+    expect(refused(true, 2, "point"), "lights[0].shadow", "unknown key for a point light");
+    expect(refused(3, 2, "directional"), "lights[0].shadow", "expected true, false or an object");
+    expect(refused({{"resolution", 0}}, 2, "directional"), "lights[0].shadow.resolution",
+           "expected an integer from 1 to 16384, got 0");
+    expect(refused({{"resolution", 16385}}, 2, "directional"), "lights[0].shadow.resolution",
+           "expected an integer from 1 to 16384, got 16385");
+    expect(refused({{"bias", -0.1}}, 2, "directional"), "lights[0].shadow.bias", "expected a number >= 0");
+    expect(refused({{"pcf", 2}}, 2, "directional"), "lights[0].shadow.pcf", "expected 1, 3 or 5, got 2");
+    expect(refused({{"pcf", 7}}, 2, "directional"), "lights[0].shadow.pcf", "expected an integer from 1 to 5");
+    expect(refused({{"size", 7}}, 2, "directional"), "lights[0].shadow.size",
+           "unknown key for a shadow; expected one of: resolution, bias, pcf");
+}

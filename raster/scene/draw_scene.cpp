@@ -1,7 +1,9 @@
 // Drawing a scene read by load_scene: one frame, every object in file order,
 // one draw per part with its own material.
+#include <algorithm>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "raster/error.hpp"
 #include "raster/renderer.hpp"
@@ -10,20 +12,29 @@
 namespace raster {
 
 void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
-    const FrameSetup setup{scene.camera, scene.lights, scene.render, scene.image.background, keep_depth};
-    renderer.begin_frame(setup);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];
         for (std::size_t p = 0; p < object.parts.size(); ++p) {
-            const ModelPart& part = object.parts[p];
             // Only a Scene assembled by hand can lack a mesh; load_scene always sets one.
-            if (!part.mesh) {
+            if (!object.parts[p].mesh) {
                 throw Error("draw_scene: objects[" + std::to_string(i) + "].parts[" + std::to_string(p) +
                             "] has no mesh");
             }
-            renderer.draw(*part.mesh, part.material.shading, object.model * part.transform);
         }
     }
+    // Every part drawn casts shadows (the scene format: every object casts);
+    // listed only when a light asks, so an unshadowed frame allocates nothing.
+    std::vector<ShadowCaster> casters;
+    if (std::any_of(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
+        for (const SceneObject& object : scene.objects)
+            for (const ModelPart& part : object.parts)
+                casters.push_back({part.mesh.get(), object.model * part.transform});
+    }
+    const FrameSetup setup{scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, casters};
+    renderer.begin_frame(setup);
+    for (const SceneObject& object : scene.objects)
+        for (const ModelPart& part : object.parts)
+            renderer.draw(*part.mesh, part.material.shading, object.model * part.transform);
     renderer.end_frame();
 }
 

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "raster/error.hpp"
+#include "raster/limits.hpp"
 #include "raster/types.hpp"
 
 namespace raster {
@@ -37,6 +38,17 @@ void check_lights(std::span<const Light> lights) {
         if ((light.type == LightType::directional || light.type == LightType::spot) &&
             (light.direction == glm::vec3(0.0f) || !finite(light.direction)))
             fail("has a zero or non-finite direction");
+        const ShadowMapping& shadow = light.shadow;
+        if (!shadow.enabled) continue;
+        if (light.type != LightType::directional && light.type != LightType::spot)
+            fail("has a shadow; expected one on directional and spot lights only");
+        if (shadow.resolution < 1 || shadow.resolution > max_shadow_resolution)
+            fail("has shadow.resolution " + std::to_string(shadow.resolution) + ", expected 1 to " +
+                 std::to_string(max_shadow_resolution));
+        if (!(shadow.bias >= 0.0f && std::isfinite(shadow.bias)))
+            fail("has shadow.bias " + std::to_string(shadow.bias) + ", expected a finite number >= 0");
+        if (shadow.pcf != 1 && shadow.pcf != 3 && shadow.pcf != 5)
+            fail("has shadow.pcf " + std::to_string(shadow.pcf) + ", expected 1, 3 or 5");
     }
 }
 

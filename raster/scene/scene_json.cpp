@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "raster/error.hpp"
+#include "raster/limits.hpp"
 #include "raster/mesh_io.hpp"
 #include "scene/mesh_reading.hpp"
 #include "raster/scene.hpp"
@@ -542,7 +543,7 @@ private:
                 light.ambient = vec3(required(node, "color", "an RGB color: an array of 3 numbers"));
                 return light;
             case LightType::directional:
-                check_keys(node, {"type", "direction", "color", "diffuse", "specular", "ambient"},
+                check_keys(node, {"type", "direction", "color", "diffuse", "specular", "ambient", v2("shadow")},
                            "a directional light");
                 light.direction = direction(required(node, "direction", "a direction: an array of 3 numbers"));
                 break;
@@ -553,7 +554,7 @@ private:
             case LightType::spot:
                 check_keys(node,
                            {"type", "position", "direction", "cutoff", "exponent", "attenuation", "color", "diffuse",
-                            "specular", "ambient"},
+                            "specular", "ambient", v2("shadow")},
                            "a spot light");
                 break;
         }
@@ -580,7 +581,30 @@ private:
             }
         }
         read_light_colors(node, light);
+        if (const auto shadow = member(node, "shadow")) light.shadow = read_shadow(*shadow);
         return light;
+    }
+
+    // `true`, `false`, or an object of the settings that differ from the defaults.
+    ShadowMapping read_shadow(const Node& node) const {
+        ShadowMapping shadow;
+        if (node->is_boolean()) {
+            shadow.enabled = node->get<bool>();
+            return shadow;
+        }
+        if (!node->is_object())
+            fail(node.path, "expected true, false or an object of resolution, bias and pcf, got " + describe(*node));
+        check_keys(node, {"resolution", "bias", "pcf"}, "a shadow");
+        shadow.enabled = true;
+        if (const auto resolution = member(node, "resolution"))
+            shadow.resolution = integer(*resolution, 1, max_shadow_resolution);
+        if (const auto bias = member(node, "bias"))
+            shadow.bias = number(*bias, "a number >= 0", [](float x) { return x >= 0.0f; });
+        if (const auto pcf = member(node, "pcf")) {
+            shadow.pcf = integer(*pcf, 1, 5);
+            if (shadow.pcf % 2 == 0) fail(pcf->path, "expected 1, 3 or 5, got " + std::to_string(shadow.pcf));
+        }
+        return shadow;
     }
 
     // `color` sets diffuse and specular; giving it with either of them would

@@ -10,6 +10,11 @@ namespace raster {
 // file's `image` block are 1 to max_image_side pixels a side.
 inline constexpr int max_image_side = 16384;
 
+// Largest shadow map side (ShadowMapping::resolution): a 16384^2 map of
+// floats is 1 GiB, which begin_frame also checks against the memory the
+// process may use.
+inline constexpr int max_shadow_resolution = 16384;
+
 // Per draw: the transformed vertices take 52 bytes each, so at most 3.25 GiB;
 // 3 * max_draw_triangles indices fit 32 bits with room to spare.
 inline constexpr std::size_t max_draw_vertices = std::size_t(1) << 26;

@@ -46,6 +46,13 @@
 
 namespace raster {
 
+// An object that casts shadows (FrameSetup::shadow_casters): a mesh and its
+// model matrix. The mesh must stay alive until begin_frame() returns.
+struct ShadowCaster {
+    const Mesh* mesh = nullptr;
+    glm::mat4 model{1.0f};
+};
+
 // What every draw of a frame shares.
 struct FrameSetup {
     Camera camera;
@@ -60,6 +67,12 @@ struct FrameSetup {
     // the frame discards. Saves writing 4 of the 8 bytes per drawn pixel
     // at the end of the frame, for callers that read only color.
     bool keep_depth = true;
+    // What casts shadows for the lights with shadow.enabled: begin_frame()
+    // draws their maps from these (every triangle, no culling) before any
+    // draw(), in the light frame of docs/scene-format.md ("Shadows"), whose
+    // scene bounds are these meshes' world-space box. A scene's casters are
+    // every object it draws (draw_scene). Only read by begin_frame().
+    std::span<const ShadowCaster> shadow_casters{};
 };
 
 // How a renderer runs; fixed when it is created. The defaults suit most uses.
@@ -102,7 +115,10 @@ public:
     // intrinsics camera's K is in this image's pixels. The camera is not checked:
     // one outside the ranges documented on Camera gives a meaningless,
     // possibly empty image. Calling it while a frame is open discards
-    // that frame's draws.
+    // that frame's draws. With shadowed lights it first draws their maps
+    // (FrameSetup::shadow_casters); it throws raster::Error, drawing
+    // nothing, for a light check_lights() refuses, a caster without a mesh
+    // or with bad indices, or maps needing more memory than is available.
     RASTER_API void begin_frame(const FrameSetup& setup);
     // Draws a mesh with a material and model matrix (object to world space),
     // between begin_frame() and end_frame(). Throws raster::Error, drawing

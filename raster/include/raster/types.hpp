@@ -70,6 +70,16 @@ struct Material {
 // limited to a cone around its direction.
 enum class LightType : std::uint8_t { ambient, directional, point, spot };
 
+// A light's shadow map (docs/scene-format.md, version 2, "Shadows"): an
+// N x N map of linear depth in the contract's light frame, looked up with
+// pcf x pcf percentage-closer filtering. Directional and spot lights only.
+struct ShadowMapping {
+    bool enabled = false;
+    int resolution = 2048;  // N, 1 to 16384 (max_shadow_resolution)
+    float bias = 0.001f;    // in linear depth units, >= 0
+    int pcf = 3;            // 1, 3 or 5
+};
+
 // One light of the lighting equation (docs/scene-format.md, "The lighting
 // equation"). An ambient light uses only `ambient` (its color); the others use
 // all three color terms, scaled by attenuation and spot factor. `direction`
@@ -84,6 +94,7 @@ struct Light {
     glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // point, spot: 1 / (a + b d + c d^2), d in world units
     float cutoff_deg = 180.0f;                // spot: half-angle of the cone, degrees
     float exponent = 0.0f;                    // spot: falloff exponent, >= 0
+    ShadowMapping shadow{};                   // directional, spot: off unless enabled
 };
 
 // The scene format's `color` shortcut: `light` with diffuse and specular
@@ -99,7 +110,9 @@ inline Light with_color(Light light, const glm::vec3& color) {
 // otherwise draw a meaningless or silently black picture: a directional,
 // point or spot light with diffuse, specular and ambient all zero (it adds
 // nothing: the light's color was forgotten; set it with with_color), a zero
-// or non-finite direction (directional, spot), or a non-finite color.
+// or non-finite direction (directional, spot), a non-finite color, or a
+// shadow on a point or ambient light or with a resolution, bias or pcf
+// outside ShadowMapping's ranges.
 // Renderer::begin_frame takes the lights as they are; load_scene has
 // checked a scene file's already.
 RASTER_API void check_lights(std::span<const Light> lights);
@@ -214,12 +227,18 @@ struct FrameStats {
     std::uint64_t triangles_culled = 0;   // facing, zero area, outside the frustum, non-finite
     std::uint64_t triangles_drawn = 0;    // reached the rasterizer (after clipping)
     std::uint64_t pixels_shaded = 0;      // passed the depth test
+    // The frame's shadow maps (begin_frame draws them): triangles that
+    // reached their rasterizer, texels whose depth a triangle wrote, and the
+    // wall-clock milliseconds of the pass.
+    std::uint64_t shadow_triangles = 0;
+    std::uint64_t shadow_texels = 0;
+    double shadow_ms = 0.0;
 };
 // The API structs' layout as the library was built (see the glm check above;
 // a change here is an ABI change, docs/api.md "Versions and ABI").
 static_assert(sizeof(Material) == 52 && offsetof(Material, shininess) == 48, "Raster: Material's layout changed");
-static_assert(sizeof(Light) == 84 && offsetof(Light, position) == 4 && offsetof(Light, attenuation) == 64 &&
-                  offsetof(Light, exponent) == 80,
+static_assert(sizeof(Light) == 100 && offsetof(Light, position) == 4 && offsetof(Light, attenuation) == 64 &&
+                  offsetof(Light, exponent) == 80 && offsetof(Light, shadow) == 84,
               "Raster: Light's layout changed");
 static_assert(sizeof(Intrinsics) == 20, "Raster: Intrinsics' layout changed");
 static_assert(sizeof(Camera) == 136 && offsetof(Camera, intrinsics) == 48 && offsetof(Camera, extrinsics) == 72,
