@@ -247,6 +247,9 @@ int draw(const Options& o, const raster::Scene& scene, const std::filesystem::pa
         std::fprintf(report, "triangles culled  %llu\n", (unsigned long long)s.triangles_culled);
         std::fprintf(report, "triangles drawn   %llu\n", (unsigned long long)s.triangles_drawn);
         std::fprintf(report, "pixels shaded     %llu\n", (unsigned long long)s.pixels_shaded);
+        if (s.shadow_triangles > 0 || s.shadow_texels > 0 || s.shadow_ms > 0.0)
+            std::fprintf(report, "shadow maps       %llu triangles, %llu texels written, %.2f ms\n",
+                         (unsigned long long)s.shadow_triangles, (unsigned long long)s.shadow_texels, s.shadow_ms);
         std::fprintf(report, "threads           %d\n", renderer.threads());
         raster::cli::print_frame_times(ms, width, height, report);
     }

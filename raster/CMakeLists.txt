@@ -35,6 +35,7 @@ set(raster_core_sources
   pipeline/project.cpp
   pipeline/clip.cpp
   pipeline/setup.cpp
+  pipeline/shadow_map.cpp
   pipeline/assemble.cpp
   pipeline/bin.cpp
   pipeline/batch.cpp

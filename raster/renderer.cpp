@@ -18,6 +18,7 @@
 #include "pipeline/color.hpp"
 #include "pipeline/platform.hpp"
 #include "pipeline/rasterize.hpp"
+#include "pipeline/shadow_map.hpp"
 #include "pipeline/thread_pool.hpp"
 #include "raster/error.hpp"
 
@@ -62,6 +63,7 @@ struct Renderer::Impl {
           backend(&back_end),
           pool(threads),
           batch(framebuffer, pool, back_end),
+          shadows(pool, back_end),
           index_checks(std::size_t(threads)) {}
 
     // Throws unless every index of `mesh` is below its vertex count.
@@ -71,6 +73,7 @@ struct Renderer::Impl {
     const Backend* backend;
     ThreadPool pool;
     Batch batch;
+    ShadowMaps shadows;
     std::vector<IndexCheck> index_checks;  // per worker
     mutable FrameStats stats;              // batch.stats(), formed by stats()
     bool in_frame = false;
@@ -144,9 +147,25 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 void Renderer::begin_frame(const FrameSetup& setup) {
     Impl& r = *impl_;
     const int width = r.framebuffer.width(), height = r.framebuffer.height();
+    r.in_frame = false;
+    std::uint64_t available = 0;  // for shadow maps, what the renderer leaves
+    if (std::any_of(setup.lights.begin(), setup.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
+        check_lights(setup.lights);
+        for (std::size_t i = 0; i < setup.shadow_casters.size(); ++i) {
+            const Mesh* mesh = setup.shadow_casters[i].mesh;
+            if (mesh == nullptr || mesh->indices.size() % 3 != 0)
+                throw Error("Renderer::begin_frame: shadow_casters[" + std::to_string(i) +
+                            "] has no mesh or an index count not a multiple of 3");
+            r.check_indices(*mesh);
+        }
+        const std::uint64_t used = memory_needed(width, height, r.pool.size()), total = memory_available();
+        available = total > used ? total - used : 0;
+    }
+    r.shadows.render(setup.lights, setup.shadow_casters, available);
     r.batch.begin({.view_projection = setup.camera.projection(width, height) * setup.camera.view(),
                    .eye = setup.camera.position(),
                    .lights = setup.lights,
+                   .shadows = r.shadows.lookups(),
                    .options = setup.options,
                    .background = pack_color(setup.background, setup.options.srgb),
                    .keep_depth = setup.keep_depth});
@@ -182,6 +201,9 @@ void Renderer::end_frame() {
 const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
 const FrameStats& Renderer::stats() const {
     impl_->stats = impl_->batch.stats();
+    impl_->stats.shadow_triangles = impl_->shadows.triangles();
+    impl_->stats.shadow_texels = impl_->shadows.texels();
+    impl_->stats.shadow_ms = impl_->shadows.milliseconds();
     return impl_->stats;
 }
 Isa Renderer::isa() const { return impl_->backend->isa; }

@@ -80,7 +80,7 @@ void Batch::begin(const BatchFrame& frame) {
 
 void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& model) {
     const RenderOptions& options = frame_.options;
-    const ShadeParams shade = make_shade_params(material, frame_.lights, frame_.eye, options, lights_);
+    const ShadeParams shade = make_shade_params(material, frame_.lights, frame_.eye, options, lights_, frame_.shadows);
     draws_.push_back({shade, options.shading, options.srgb});
 
     const auto draw = static_cast<std::uint32_t>(draws_.size() - 1);

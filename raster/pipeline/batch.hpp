@@ -68,6 +68,8 @@ struct BatchFrame {
     glm::mat4 view_projection{1.0f};
     glm::vec3 eye{0.0f};            // the camera's position, for lighting
     std::span<const Light> lights;  // alive and unchanged until finish()
+    // Per light, its shadow map or nullptr (or empty: none), alive until finish().
+    std::span<const ShadowLookup* const> shadows;
     RenderOptions options{};
     std::uint32_t background = 0;  // packed (color.hpp)
     bool keep_depth = true;        // FrameSetup::keep_depth

@@ -19,7 +19,8 @@ PowerTerm make_power_term(float exponent) {
 }
 
 ShadeParams make_shade_params(const Material& material, std::span<const Light> lights, const glm::vec3& eye,
-                              const RenderOptions& options, std::vector<ShadeLight>& storage) {
+                              const RenderOptions& options, std::vector<ShadeLight>& storage,
+                              std::span<const ShadowLookup* const> shadows) {
     ShadeParams sp;
     sp.base = material.emission;
     sp.eye = eye;
@@ -28,7 +29,8 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
     sp.two_sided = options.two_sided;
     const std::size_t first = storage.size();
     const bool specular = options.reflection != Reflection::lambert;
-    for (const Light& light : lights) {
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const Light& light = lights[i];
         if (light.type == LightType::ambient) {
             sp.base += material.ambient * light.ambient;
             continue;
@@ -46,6 +48,7 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
         s.spot = make_power_term(light.exponent);
         s.has_ambient = s.ka != glm::vec3(0.0f);
         s.has_specular = specular && s.ks != glm::vec3(0.0f);
+        if (i < shadows.size()) s.shadow = shadows[i];
         storage.push_back(s);
     }
     sp.first_light = std::uint32_t(first);

@@ -19,6 +19,7 @@
 #include <glm/vec3.hpp>
 
 #include "simd/lanes.hpp"
+#include "pipeline/shadow_lookup.hpp"
 #include "raster/types.hpp"
 
 namespace raster::pipeline {
@@ -53,6 +54,7 @@ struct ShadeLight {
     PowerTerm spot;            // the spot exponent
     bool has_ambient = false;  // ka != 0
     bool has_specular = false;
+    const ShadowLookup* shadow = nullptr;  // its shadow map, if it has one (shadow_visibility)
 };
 
 // Everything the lighting equation needs for one draw.
@@ -75,8 +77,10 @@ struct ShadeParams {
 
 // Folds `material` into `lights`; the ShadeLight records are appended to
 // `storage` (reused across draws), and the result's light range says where.
+// `shadows`, if not empty, holds each light's shadow map or nullptr.
 ShadeParams make_shade_params(const Material& material, std::span<const Light> lights, const glm::vec3& eye,
-                              const RenderOptions& options, std::vector<ShadeLight>& storage);
+                              const RenderOptions& options, std::vector<ShadeLight>& storage,
+                              std::span<const ShadowLookup* const> shadows = {});
 
 template <class F>
 struct V3 {
@@ -132,6 +136,52 @@ template <int N>
         const F y = p.integer >= 0 ? powi(max(x, F(p.floor)), unsigned(p.integer)) : pow(x, F(p.exponent));
         return select(x > F(p.floor), y, F(0.0f));
     }
+}
+
+// A shadowed light's visibility V at world points `p` (docs/scene-format.md,
+// "Shadows"): the fraction of the pcf x pcf texels centred on p's texel
+// (indices clamped to the map) whose depth is at least z_p - bias; 1 outside
+// the map or [near, far]. Light-space coordinates take separate multiplies
+// and adds (no madd), so ISAs differ here only where `p` does.
+template <int N>
+simd::vfloat<N> shadow_visibility(const ShadowLookup& m, const V3<simd::vfloat<N>>& p) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    const V3<F> d = p - splat<F>(m.origin);
+    const auto along = [&](const glm::vec3& axis) { return (d.x * F(axis.x) + d.y * F(axis.y)) + d.z * F(axis.z); };
+    const F x = along(m.x), y = along(m.y), z = -along(m.z);
+    const F k = m.perspective ? F(m.scale) / z : F(m.scale);
+    const F half(0.5f * float(m.resolution)), size(float(m.resolution));
+    const F s = (F(1.0f) + x * k) * half, t = (F(1.0f) - y * k) * half;
+    const auto inside = (z >= F(m.near)) & (z <= F(m.far)) & (s >= F(0.0f)) & (s < size) & (t >= F(0.0f)) & (t < size);
+    if (!any(inside)) return F(1.0f);
+    const F reference = (z - F(m.near)) / F(m.far - m.near) - F(m.bias);
+    // floor() of the coordinates inside the map (others read texel 0).
+    const auto texel = [&](F c) {
+        c = select(inside, c, F(0.0f));
+        const I r = round_to_int(c);
+        return select(to_float(r) > c, r - I(1), r);
+    };
+    const I i = texel(s), j = texel(t);
+    const auto clamped = [&](I v) {
+        v = select(v < I(0), I(0), v);
+        return select(v >= I(m.resolution), I(m.resolution - 1), v);
+    };
+    const int reach = m.pcf / 2;
+    alignas(64) std::int32_t index[N];
+    alignas(64) float stored[N];
+    F lit(0.0f);
+    for (int dj = -reach; dj <= reach; ++dj) {
+        const I jj = clamped(j + I(dj));
+        const I row = (jj >> 3) * I(m.blocks_x) * I(64) + (jj & I(7)) * I(8);
+        for (int di = -reach; di <= reach; ++di) {
+            const I ii = clamped(i + I(di));
+            (row + (ii >> 3) * I(64) + (ii & I(7))).store(index);
+            for (int lane = 0; lane < N; ++lane) stored[lane] = m.texels[index[lane]];
+            lit = lit + select(F::load(stored) >= reference, F(1.0f), F(0.0f));
+        }
+    }
+    return select(inside, lit * F(1.0f / float(m.pcf * m.pcf)), F(1.0f));
 }
 
 // Lights one lane-set of surface points with `lights`, sp's own
@@ -193,7 +243,9 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const Sha
             const F falloff = power<N>(max(cos_angle, zero), light.spot);
             scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
         }
-        const F diffuse = max(n_dot_l, zero);
+        // A shadowed light's diffuse and specular terms are scaled by V.
+        const F visible = light.shadow ? shadow_visibility<N>(*light.shadow, p) : one;
+        const F diffuse = max(n_dot_l, zero) * visible;
         V3<F> term = madd(splat<F>(light.kd), diffuse, splat<F>(light.ka));
         if (light.has_specular && any(lit)) {
             F spec_base;
@@ -206,7 +258,7 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const Sha
                 spec_base = max(dot(nn, h), zero);
             }
             if (N == 1 || any(lit & (spec_base > F(sp.specular.floor)))) {
-                const F spec = select(n_dot_l > zero, power<N>(spec_base, sp.specular), zero);
+                const F spec = select(n_dot_l > zero, power<N>(spec_base, sp.specular), zero) * visible;
                 term = madd(splat<F>(light.ks), spec, term);
             }
         }

@@ -35,6 +35,21 @@ struct TileWork {
     RenderTarget* target;                // holds (at least) the tile's pixels
 };
 
+// One tile of a shadow map (shadow_map.hpp) for the depth-only kernel
+// (rasterize_depth.inl).
+struct DepthTileWork {
+    int x0, y0, x1, y1;                        // texel rectangle [x0, x1) x [y0, y1), 8-aligned origin, inside the map
+    int size;                                  // the map's resolution N
+    int blocks_x;                              // 8x8 blocks per map row
+    std::span<const std::uint32_t> triangles;  // indices into `setup`
+    const SetupTriangle* setup;
+    float* texels;  // the whole map (shadow_lookup.hpp's layout)
+    // Spot: depth is (1 / (1/w) - near) / (far - near), 1/w interpolated
+    // (w = Z); directional: the depth plane, which is linear already.
+    bool perspective;
+    float near, range;  // range = far - near
+};
+
 struct Backend {
     Isa isa;  // what dispatch chose this backend as
     // Rasterizes and shades every triangle of the tile; returns how many
@@ -59,6 +74,10 @@ struct Backend {
     // `isa` (tests/test_dispatch.cpp), else the kernel was built with the
     // wrong flags or the linker merged its functions with another ISA's.
     Isa (*compiled_isa)();
+    // The depth-only pass of shadow maps: every triangle of the tile into the
+    // map, least depth kept, no attribute, shading or color (rasterize_depth.inl).
+    // Returns how many texels it wrote.
+    std::uint64_t (*rasterize_depth)(const DepthTileWork& work);
 };
 
 const Backend& scalar_backend();

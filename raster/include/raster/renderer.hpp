@@ -46,13 +46,6 @@
 
 namespace raster {
 
-// An object that casts shadows (FrameSetup::shadow_casters): a mesh and its
-// model matrix. The mesh must stay alive until begin_frame() returns.
-struct ShadowCaster {
-    const Mesh* mesh = nullptr;
-    glm::mat4 model{1.0f};
-};
-
 // What every draw of a frame shares.
 struct FrameSetup {
     Camera camera;

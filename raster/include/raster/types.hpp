@@ -80,6 +80,13 @@ struct ShadowMapping {
     int pcf = 3;            // 1, 3 or 5
 };
 
+// An object that casts shadows (FrameSetup::shadow_casters, renderer.hpp): a mesh and its
+// model matrix. The mesh must stay alive until begin_frame() returns.
+struct ShadowCaster {
+    const Mesh* mesh = nullptr;
+    glm::mat4 model{1.0f};
+};
+
 // One light of the lighting equation (docs/scene-format.md, "The lighting
 // equation"). An ambient light uses only `ambient` (its color); the others use
 // all three color terms, scaled by attenuation and spot factor. `direction`

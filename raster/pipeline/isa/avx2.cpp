@@ -12,6 +12,7 @@
 namespace raster::pipeline {
 namespace isa_avx2 {
 #include "pipeline/rasterize.inl"
+#include "pipeline/rasterize_depth.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -24,7 +25,8 @@ const Backend& avx2_backend() {
                                  &isa_avx2::store_tile_lanes<8>,
                                  &isa_avx2::light_vertices_lanes<8>,
                                  &isa_avx2::transform_project_lanes<8>,
-                                 &isa_avx2::compiled_isa};
+                                 &isa_avx2::compiled_isa,
+                                 &isa_avx2::rasterize_depth_tile_lanes<8>};
     return backend;
 }
 

@@ -12,6 +12,7 @@
 namespace raster::pipeline {
 namespace isa_avx512 {
 #include "pipeline/rasterize.inl"
+#include "pipeline/rasterize_depth.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -24,7 +25,8 @@ const Backend& avx512_backend() {
                                  &isa_avx512::store_tile_lanes<16>,
                                  &isa_avx512::light_vertices_lanes<16>,
                                  &isa_avx512::transform_project_lanes<16>,
-                                 &isa_avx512::compiled_isa};
+                                 &isa_avx512::compiled_isa,
+                                 &isa_avx512::rasterize_depth_tile_lanes<16>};
     return backend;
 }
 

@@ -8,6 +8,7 @@
 namespace raster::pipeline {
 namespace isa_scalar {
 #include "pipeline/rasterize.inl"
+#include "pipeline/rasterize_depth.inl"
 #include "pipeline/tile_memory.inl"
 }  // namespace isa_scalar
 
@@ -18,7 +19,8 @@ const Backend& scalar_backend() {
                                  &isa_scalar::store_tile_lanes<1>,
                                  &light_vertices,
                                  &transform_project_vertices,
-                                 &isa_scalar::compiled_isa};
+                                 &isa_scalar::compiled_isa,
+                                 &isa_scalar::rasterize_depth_tile_lanes<1>};
     return backend;
 }
 

@@ -12,6 +12,7 @@
 namespace raster::pipeline {
 namespace isa_sse4 {
 #include "pipeline/rasterize.inl"
+#include "pipeline/rasterize_depth.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -24,7 +25,8 @@ const Backend& sse4_backend() {
                                  &isa_sse4::store_tile_lanes<4>,
                                  &isa_sse4::light_vertices_lanes<4>,
                                  &isa_sse4::transform_project_lanes<4>,
-                                 &isa_sse4::compiled_isa};
+                                 &isa_sse4::compiled_isa,
+                                 &isa_sse4::rasterize_depth_tile_lanes<4>};
     return backend;
 }
 

@@ -1,0 +1,64 @@
+// The depth-only rasterizer of shadow maps (shadow_map.hpp), written once
+// over N-wide lanes and included by each pipeline/isa/*.cpp after
+// rasterize.inl, whose block classification (BlockEdges) and plane
+// evaluation it shares: the same coverage, fill rule and float operations,
+// with no attribute planes, shading or color. A texel keeps the least
+// depth, so the result does not depend on the order of the triangles.
+
+template <int N, bool Perspective>
+std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTriangle& t) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    using M = simd::vbool<N>;
+    BlockEdges block_edges(t);
+    std::uint64_t written = 0;
+    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
+        // Only the lane groups holding rows of the triangle's bounds.
+        const int first = (max_int(y0 - py, 0) * block_size) / N * N;
+        const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
+        for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
+            block_edges.place(t, px, py);
+            EdgeAtBlock edges;
+            if (!block_edges.classify(edges)) continue;
+            const bool clipped = px + block_size > work.size || py + block_size > work.size;
+            float* depth = work.texels + (std::size_t(py / block_size) * std::size_t(work.blocks_x) +
+                                          std::size_t(px / block_size)) *
+                                             block_pixels;
+            for (int k = first; k < last; k += N) {
+                const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
+                M covered(true);
+                for (int e = 0; e < edges.count; ++e) {
+                    const EdgeFunction& f = t.edges[edges.crossing[e]];
+                    covered = covered & (I(edges.value[e]) + I(f.a) * lx + I(f.b) * ly >= I(0));
+                }
+                if (clipped) covered = covered & (I(px) + lx < I(work.size)) & (I(py) + ly < I(work.size));
+                if (!any(covered)) continue;
+                const F fx = to_float(I(px) + lx) + F(t.offset_x);
+                const F fy = to_float(I(py) + ly) + F(t.offset_y);
+                F z;
+                if constexpr (Perspective) z = (F(1.0f) / evaluate<N>(t.inv_w, fx, fy) - F(work.near)) / F(work.range);
+                else z = evaluate<N>(t.depth, fx, fy);
+                // Clamped to [0, 1] as the color pass clamps (rasterize.inl).
+                z = min(max(z, F(0.0f)), F(1.0f));
+                const M pass = covered & (z < F::load(depth + k));
+                if (!any(pass)) continue;
+                store_masked(depth + k, pass, z);
+                written += popcount_mask(bits(pass));
+            }
+        }
+    }
+    return written;
+}
+
+template <int N>
+std::uint64_t rasterize_depth_tile_lanes(const DepthTileWork& work) {
+    std::uint64_t written = 0;
+    for (const std::uint32_t index : work.triangles) {
+        const SetupTriangle& t = work.setup[index];
+        written += work.perspective ? rasterize_depth_triangle<N, true>(work, t)
+                                    : rasterize_depth_triangle<N, false>(work, t);
+    }
+    return written;
+}
