@@ -23,9 +23,9 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
             EdgeAtBlock edges;
             if (!block_edges.classify(edges)) continue;
             const bool clipped = px + block_size > work.size || py + block_size > work.size;
-            float* depth = work.texels + (std::size_t(py / block_size) * std::size_t(work.blocks_x) +
-                                          std::size_t(px / block_size)) *
-                                             block_pixels;
+            float* depth = work.texels +
+                           (std::size_t(py / block_size) * std::size_t(work.blocks_x) + std::size_t(px / block_size)) *
+                               block_pixels;
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M covered(true);
@@ -57,8 +57,8 @@ std::uint64_t rasterize_depth_tile_lanes(const DepthTileWork& work) {
     std::uint64_t written = 0;
     for (const std::uint32_t index : work.triangles) {
         const SetupTriangle& t = work.setup[index];
-        written += work.perspective ? rasterize_depth_triangle<N, true>(work, t)
-                                    : rasterize_depth_triangle<N, false>(work, t);
+        written +=
+            work.perspective ? rasterize_depth_triangle<N, true>(work, t) : rasterize_depth_triangle<N, false>(work, t);
     }
     return written;
 }

@@ -126,8 +126,7 @@ std::uint64_t shadow_memory_needed(std::span<const Light> lights) {
     return bytes;
 }
 
-void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCaster> casters,
-                        std::uint64_t available) {
+void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCaster> casters, std::uint64_t available) {
     const auto start = std::chrono::steady_clock::now();
     triangles_ = texels_ = 0;
     lookups_.assign(lights.size(), nullptr);
