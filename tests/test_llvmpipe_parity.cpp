@@ -135,6 +135,13 @@ void check_parity(const fs::path& dir, std::size_t min_scenes) {
 TEST_SUITE("llvmpipe") {
     TEST_CASE("every test scene matches llvmpipe's picture") { check_parity(source_dir / "tests/scenes", 7); }
 
+    // Shadowed scenes (docs/scene-format.md, "Shadows"): the reference draws
+    // the same maps (a depth FBO, the contract's projection and linear
+    // depth) and looks them up with texelFetch.
+    TEST_CASE("every shadowed scene matches llvmpipe's picture") {
+        check_parity(source_dir / "tests/shadow_scenes", 2);
+    }
+
     // The benchmark scenes too (the procedural ones and the scanned and CAD
     // meshes of bench/models/), so bench/compare times two renderers drawing
     // one picture.
@@ -144,10 +151,15 @@ TEST_SUITE("llvmpipe") {
     // scene with one render option changed on our side fails them.
     TEST_CASE("a one-option change fails the parity bounds") {
         raster::Scene scene = raster::load_scene(source_dir / "tests/scenes/sphere_phong.json");
-        const raster::Framebuffer theirs = render_llvmpipe(scene);
+        raster::Framebuffer theirs = render_llvmpipe(scene);
         SUBCASE("Blinn-Phong instead of Phong") { scene.render.reflection = raster::Reflection::blinn_phong; }
         SUBCASE("Gouraud instead of Phong") { scene.render.shading = raster::Shading::gouraud; }
         SUBCASE("sRGB encoded") { scene.render.srgb = true; }
+        SUBCASE("unshadowed") {
+            scene = raster::load_scene(source_dir / "tests/shadow_scenes/sphere_directional.json");
+            theirs = render_llvmpipe(scene);
+            scene.lights[1].shadow.enabled = false;
+        }
         const raster::Framebuffer ours = render_raster(scene);
         raster::Framebuffer diff(ours.width(), ours.height());
         const Agreement a = compare(ours, theirs, diff);

@@ -49,9 +49,8 @@ Light directional_light(int resolution, int pcf = 1) {
 
 Light spot_light(int resolution, float cutoff = 60.0f, int pcf = 1) {
     const glm::vec3 position{0.5f, 5.0f, 0.3f};
-    Light l = with_color(
-        {.type = LightType::spot, .position = position, .direction = -position, .cutoff_deg = cutoff},
-        glm::vec3(1.0f));
+    Light l = with_color({.type = LightType::spot, .position = position, .direction = -position, .cutoff_deg = cutoff},
+                         glm::vec3(1.0f));
     l.shadow = {.enabled = true, .resolution = resolution, .pcf = pcf};
     return l;
 }
@@ -98,9 +97,8 @@ OracleResult oracle(const Framebuffer& fb, const Light& light, double texel) {
             const glm::dvec3 p = eye + dir * (-eye.y / dir.y);
             if (std::fabs(p.x) > plane_size / 2 - 0.05 || std::fabs(p.z) > plane_size / 2 - 0.05) continue;
             ++r.plane_pixels;
-            const glm::dvec3 l = light.type == LightType::directional
-                                     ? -glm::normalize(glm::dvec3(light.direction))
-                                     : glm::normalize(glm::dvec3(light.position) - p);
+            const glm::dvec3 l = light.type == LightType::directional ? -glm::normalize(glm::dvec3(light.direction))
+                                                                      : glm::normalize(glm::dvec3(light.position) - p);
             const glm::dvec3 cp = c - p;
             const double distance = glm::dot(cp, l) > 0.0 ? glm::length(glm::cross(cp, l)) : 1e9;
             const bool shadowed = distance < sphere_radius;
@@ -215,9 +213,8 @@ TEST_SUITE("shadows") {
             const Light lights[] = {directional_light(resolution)};
             Renderer renderer(512, 512);
             const OracleResult o = oracle(draw(renderer, scene, lights, casters), lights[0], 2.0 * r / resolution);
-            MESSAGE("directional: " << o.plane_pixels << " plane pixels, " << o.checked << " checked, "
-                                    << o.mismatches << " disagree, all within " << o.widest_mismatch
-                                    << " texels of the boundary");
+            MESSAGE("directional: " << o.plane_pixels << " plane pixels, " << o.checked << " checked, " << o.mismatches
+                                    << " disagree, all within " << o.widest_mismatch << " texels of the boundary");
             CHECK(o.checked > 100000);
             CHECK(o.mismatches == o.mismatches_in_band);
         }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 #include <GL/glext.h>
 
 #include <glm/geometric.hpp>
+#include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
@@ -49,6 +51,17 @@ struct DrawItem {
 // Locations of the uniforms set once per object per frame.
 struct ObjectUniforms {
     GLint mvp, model, normal_matrix, ka, kd, ks, ke, shininess;
+};
+
+// A shadowed light's map (docs/scene-format.md, "Shadows"): linear depth
+// in an R32F texture over a 32-bit float depth buffer, drawn in the light's
+// frame with y negated, so GL's row 0 is the map's top row (t = 0) and
+// texelFetch(s, t) reads texel (s, t) as the contract numbers it.
+struct ShadowTarget {
+    GLuint fbo = 0, texture = 0, depth = 0;
+    int size = 1;
+    glm::mat4 view{1.0f}, clip{1.0f};  // world to the light's eye space; to its (y-negated) clip space
+    float near = 0.0f, far = 1.0f;
 };
 
 float srgb_encode(float c) { return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f; }
@@ -104,6 +117,11 @@ struct GlRenderer::Impl {
     ObjectUniforms uniforms{};
     std::vector<std::unique_ptr<GpuMesh>> meshes;
     std::vector<DrawItem> items;
+    std::vector<ShadowTarget> shadows;
+    GLuint depth_program = 0;
+    GLint depth_mvp = -1, depth_model_view = -1, depth_near = -1, depth_far = -1;
+    glm::vec3 clear_color{0.0f};
+    Cull cull = Cull::back;
 
     Impl() = default;
     Impl(const Impl&) = delete;
@@ -115,6 +133,9 @@ struct GlRenderer::Impl {
     void create_context();
     void create_framebuffer();
     void create_program(const Scene& scene);
+    void create_shadows(const Scene& scene);
+    void draw_shadow_maps();
+    void set_cull() const;
     const GpuMesh* indexed_mesh(const Mesh& mesh);
     const GpuMesh* deindexed_mesh(const Mesh& mesh, const glm::mat4& model, bool flat);
 };
@@ -126,6 +147,12 @@ GlRenderer::Impl::~Impl() {
         glDeleteBuffers(4, m->buffers);  // zero names are ignored
     }
     glDeleteProgram(program);
+    glDeleteProgram(depth_program);
+    for (const ShadowTarget& t : shadows) {
+        glDeleteFramebuffers(1, &t.fbo);
+        glDeleteTextures(1, &t.texture);
+        glDeleteRenderbuffers(1, &t.depth);
+    }
     glDeleteFramebuffers(1, &fbo);
     glDeleteRenderbuffers(1, &color_rb);
     glDeleteRenderbuffers(1, &depth_rb);
@@ -205,6 +232,137 @@ void GlRenderer::Impl::create_program(const Scene& scene) {
         glUniform1f(at(prefix + "cos_cutoff"), std::cos(glm::radians(light.cutoff_deg)));
         glUniform1f(at(prefix + "exponent"), light.exponent);
     }
+}
+
+void GlRenderer::Impl::create_shadows(const Scene& scene) {
+    // Scene bounds: the box of every object's world-space vertices.
+    glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (const SceneObject& object : scene.objects)
+        for (const ModelPart& part : object.parts)
+            for (const glm::vec3& p : part.mesh->positions) {
+                const glm::vec3 w = glm::vec3(object.model * part.transform * glm::vec4(p, 1.0f));
+                lo = glm::min(lo, w);
+                hi = glm::max(hi, w);
+            }
+    const float r = 0.5f * glm::length(hi - lo);
+    const glm::vec3 c = (lo + hi) * 0.5f;
+    const GLuint vs = compile(GL_VERTEX_SHADER, depth_vertex_shader_source());
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, depth_fragment_shader_source());
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const Light& light = scene.lights[i];
+        if (!light.shadow.enabled || !(r > 0.0f)) continue;
+        ShadowTarget t;
+        t.size = light.shadow.resolution;
+        // The light frame: z = -d, x = normalize(cross(a, z)), y = cross(z, x),
+        // which is gluLookAt's toward d with up a.
+        const glm::vec3 d = glm::normalize(light.direction);
+        const glm::vec3 a = std::fabs(d.y) > 0.99f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+        glm::mat4 projection;
+        glm::vec3 o;
+        if (light.type == LightType::spot) {
+            o = light.position;
+            t.near = 0.01f * r;
+            t.far = glm::length(o - c) + r;
+            projection = glm::perspective(2.0f * glm::radians(std::min(light.cutoff_deg, 85.0f)), 1.0f, t.near, t.far);
+        } else {
+            o = c - 2.0f * r * d;
+            t.near = r;
+            t.far = 3.0f * r;
+            projection = glm::ortho(-r, r, -r, r, t.near, t.far);
+        }
+        t.view = glm::lookAt(o, o + d, a);
+        t.clip = glm::scale(glm::mat4(1.0f), {1.0f, -1.0f, 1.0f}) * projection * t.view;
+        glGenTextures(1, &t.texture);
+        glActiveTexture(GLenum(GL_TEXTURE0 + shadows.size()));
+        glBindTexture(GL_TEXTURE_2D, t.texture);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, t.size, t.size, 0, GL_RED, GL_FLOAT, nullptr);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glGenRenderbuffers(1, &t.depth);
+        glBindRenderbuffer(GL_RENDERBUFFER, t.depth);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, t.size, t.size);
+        glGenFramebuffers(1, &t.fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.texture, 0);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            fail("the " + std::to_string(t.size) + "^2 R32F + DEPTH32F shadow map framebuffer is incomplete");
+        // The lookup's uniforms in the scene's program.
+        const std::string n = std::to_string(i), prefix = "u_shadow" + n + ".";
+        auto at = [this](const std::string& name) { return glGetUniformLocation(program, name.c_str()); };
+        const glm::vec3 z = -d, x = glm::normalize(glm::cross(a, z)), y = glm::cross(z, x);
+        glUseProgram(program);
+        glUniform1i(at("u_shadow_map" + n), GLint(shadows.size()));
+        glUniform3fv(at(prefix + "origin"), 1, glm::value_ptr(o));
+        glUniform3fv(at(prefix + "x"), 1, glm::value_ptr(x));
+        glUniform3fv(at(prefix + "y"), 1, glm::value_ptr(y));
+        glUniform3fv(at(prefix + "z"), 1, glm::value_ptr(z));
+        glUniform1f(at(prefix + "scale"), light.type == LightType::spot
+                                              ? 1.0f / std::tan(glm::radians(std::min(light.cutoff_deg, 85.0f)))
+                                              : 1.0f / r);
+        glUniform1f(at(prefix + "near"), t.near);
+        glUniform1f(at(prefix + "far"), t.far);
+        glUniform1f(at(prefix + "bias"), light.shadow.bias);
+        glUniform1i(at(prefix + "size"), t.size);
+        glUniform1i(at(prefix + "pcf"), light.shadow.pcf);
+        glUniform1i(at(prefix + "perspective"), light.type == LightType::spot ? 1 : 0);
+        shadows.push_back(t);
+    }
+    if (shadows.empty()) {
+        glDeleteShader(vs);
+        glDeleteShader(fs);
+        return;
+    }
+    depth_program = glCreateProgram();
+    glAttachShader(depth_program, vs);
+    glAttachShader(depth_program, fs);
+    glLinkProgram(depth_program);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    check_status(depth_program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, "depth program link");
+    depth_mvp = glGetUniformLocation(depth_program, "u_light_mvp");
+    depth_model_view = glGetUniformLocation(depth_program, "u_light_model_view");
+    depth_near = glGetUniformLocation(depth_program, "u_near");
+    depth_far = glGetUniformLocation(depth_program, "u_far");
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+}
+
+void GlRenderer::Impl::set_cull() const {
+    if (cull == Cull::none) {
+        glDisable(GL_CULL_FACE);
+    } else {
+        glEnable(GL_CULL_FACE);
+        glCullFace(cull == Cull::back ? GL_BACK : GL_FRONT);
+    }
+}
+
+// Every object into every map, culling off; then the scene's state back.
+void GlRenderer::Impl::draw_shadow_maps() {
+    if (shadows.empty()) return;
+    glUseProgram(depth_program);
+    glDisable(GL_CULL_FACE);
+    glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    for (const ShadowTarget& t : shadows) {
+        glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+        glViewport(0, 0, t.size, t.size);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glUniform1f(depth_near, t.near);
+        glUniform1f(depth_far, t.far);
+        for (const DrawItem& item : items) {
+            if (item.mesh->count == 0) continue;
+            const glm::mat4 mvp = t.clip * item.model, mv = t.view * item.model;
+            glUniformMatrix4fv(depth_mvp, 1, GL_FALSE, glm::value_ptr(mvp));
+            glUniformMatrix4fv(depth_model_view, 1, GL_FALSE, glm::value_ptr(mv));
+            glBindVertexArray(item.mesh->vao);
+            if (item.mesh->indexed) glDrawElements(GL_TRIANGLES, item.mesh->count, GL_UNSIGNED_INT, nullptr);
+            else glDrawArrays(GL_TRIANGLES, 0, item.mesh->count);
+        }
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, width, height);
+    glClearColor(clear_color.x, clear_color.y, clear_color.z, 1.0f);
+    set_cull();
+    glUseProgram(program);
 }
 
 const GpuMesh* GlRenderer::Impl::indexed_mesh(const Mesh& mesh) {
@@ -301,18 +459,16 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
     glm::vec3 background = glm::clamp(scene.image.background, 0.0f, 1.0f);
     if (scene.render.srgb)
         background = {srgb_encode(background.x), srgb_encode(background.y), srgb_encode(background.z)};
+    r.clear_color = background;
     glClearColor(background.x, background.y, background.z, 1.0f);
     glClearDepth(1.0);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     // Counter-clockwise in Raster's NDC; the y flip turns it clockwise in GL's.
     glFrontFace(origin == WindowOrigin::top ? GL_CW : GL_CCW);
-    if (scene.render.cull == Cull::none) {
-        glDisable(GL_CULL_FACE);
-    } else {
-        glEnable(GL_CULL_FACE);
-        glCullFace(scene.render.cull == Cull::back ? GL_BACK : GL_FRONT);
-    }
+    r.cull = scene.render.cull;
+    r.set_cull();
+    r.create_shadows(scene);
     if (const GLenum error = glGetError(); error != GL_NO_ERROR)
         fail("OpenGL error " + std::to_string(error) + " during setup");
 }
@@ -326,6 +482,7 @@ std::string GlRenderer::renderer_name() const {
 
 void GlRenderer::draw_frame() {
     Impl& r = *impl_;
+    r.draw_shadow_maps();
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     for (const DrawItem& item : r.items) {
         if (item.mesh->count == 0) continue;

@@ -50,7 +50,9 @@ float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
 // One light's contribution at surface point p with unit normal n, v the unit
 // vector to the eye; type is raster::LightType (0 ambient, 1 directional,
 // 2 point, 3 spot).
-vec3 light_term(Light light, int type, vec3 p, vec3 n, vec3 v) {
+// `visible` is a shadowed light's visibility V (1 for the others), which
+// scales its diffuse and specular terms.
+vec3 light_term(Light light, int type, vec3 p, vec3 n, vec3 v, float visible) {
     if (type == 0) return u_ka * light.ambient;
     vec3 l;
     float scale = 1.0;
@@ -75,7 +77,7 @@ vec3 light_term(Light light, int type, vec3 p, vec3 n, vec3 v) {
         n_dot_l = -n_dot_l;
     }
 #endif
-    vec3 term = u_ka * light.ambient + u_kd * light.diffuse * max(n_dot_l, 0.0);
+    vec3 term = u_ka * light.ambient + u_kd * light.diffuse * (max(n_dot_l, 0.0) * visible);
 #if REFLECTION != REFLECT_LAMBERT
     if (n_dot_l > 0.0) {
 #if REFLECTION == REFLECT_PHONG
@@ -83,23 +85,65 @@ vec3 light_term(Light light, int type, vec3 p, vec3 n, vec3 v) {
 #else
         float base = max(dot(nn, normalize(l + v)), 0.0);
 #endif
-        term += u_ks * light.specular * power(base, u_shininess);
+        term += u_ks * light.specular * (power(base, u_shininess) * visible);
     }
 #endif
     return scale * term;
 }
 )";
 
+// Light i's shadow map lookup, from the contract's text (docs/scene-format.md,
+// "Shadows"): the light-space coordinates of p, its texel and the fraction
+// of the pcf x pcf texels around it, fetched with texelFetch, whose stored
+// linear depth is at least z_p - bias; 1 outside the map or [near, far].
+std::string visibility_glsl(std::size_t i) {
+    const std::string n = std::to_string(i);
+    return "uniform sampler2D u_shadow_map" + n + ";\nuniform ShadowMap u_shadow" + n + ";\nfloat visibility" + n +
+           "(vec3 p) { return visibility(u_shadow_map" + n + ", u_shadow" + n + ", p); }\n";
+}
+
+constexpr const char* shadow_glsl = R"(
+struct ShadowMap {
+    vec3 origin, x, y, z;  // the light frame
+    float scale;           // 1 / r (directional) or 1 / tan(h) (spot)
+    float near, far, bias;
+    int size, pcf, perspective;
+};
+
+float visibility(sampler2D map, ShadowMap m, vec3 p) {
+    vec3 d = p - m.origin;
+    float X = dot(d, m.x), Y = dot(d, m.y), Z = -dot(d, m.z);
+    float k = m.perspective != 0 ? m.scale / Z : m.scale;
+    float n = float(m.size);
+    float s = (1.0 + X * k) * 0.5 * n, t = (1.0 - Y * k) * 0.5 * n;
+    if (!(Z >= m.near && Z <= m.far && s >= 0.0 && s < n && t >= 0.0 && t < n)) return 1.0;
+    float reference = (Z - m.near) / (m.far - m.near) - m.bias;
+    ivec2 center = ivec2(floor(s), floor(t));
+    int reach = m.pcf / 2;
+    float lit = 0.0;
+    for (int dj = -reach; dj <= reach; ++dj)
+        for (int di = -reach; di <= reach; ++di) {
+            ivec2 q = clamp(center + ivec2(di, dj), ivec2(0), ivec2(m.size - 1));
+            lit += texelFetch(map, q, 0).r >= reference ? 1.0 : 0.0;
+        }
+    return lit / float(m.pcf * m.pcf);
+}
+)";
+
 // Unclamped color of surface point p with unit normal n: emission plus every
 // light's term, in the scene's order.
 std::string light_sum_glsl(std::span<const Light> lights) {
-    std::string s =
-        "vec3 light_surface(vec3 p, vec3 n) {\n"
-        "    vec3 v = normalize(u_eye - p);\n"
-        "    vec3 color = u_ke;\n";
+    std::string s = shadow_glsl;
     for (std::size_t i = 0; i < lights.size(); ++i)
+        if (lights[i].shadow.enabled) s += visibility_glsl(i);
+    s += "vec3 light_surface(vec3 p, vec3 n) {\n"
+         "    vec3 v = normalize(u_eye - p);\n"
+         "    vec3 color = u_ke;\n";
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const std::string visible = lights[i].shadow.enabled ? "visibility" + std::to_string(i) + "(p)" : "1.0";
         s += "    color += light_term(u_lights[" + std::to_string(i) + "], " + std::to_string(int(lights[i].type)) +
-             ", p, n, v);\n";
+             ", p, n, v, " + visible + ");\n";
+    }
     return s + "    return color;\n}\n";
 }
 
@@ -164,7 +208,32 @@ void main() {
 }
 )";
 
+// The depth-only pass: light clip space for the rasterizer, and the linear
+// depth (Z - near) / (far - near) written to the R32F map, Z interpolated
+// perspective-correctly as a varying is (w = Z for a spot, 1 otherwise).
+constexpr const char* depth_vertex_glsl = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+uniform mat4 u_light_mvp;
+uniform mat4 u_light_model_view;
+out float v_z;
+void main() {
+    gl_Position = u_light_mvp * vec4(a_position, 1.0);
+    v_z = -(u_light_model_view * vec4(a_position, 1.0)).z;
+}
+)";
+
+constexpr const char* depth_fragment_glsl = R"(#version 330 core
+in float v_z;
+uniform float u_near;
+uniform float u_far;
+out vec4 frag_depth;
+void main() { frag_depth = vec4(clamp((v_z - u_near) / (u_far - u_near), 0.0, 1.0), 0.0, 0.0, 1.0); }
+)";
+
 }  // namespace
+
+std::string depth_vertex_shader_source() { return depth_vertex_glsl; }
+std::string depth_fragment_shader_source() { return depth_fragment_glsl; }
 
 std::string vertex_shader_source(const RenderOptions& options, std::span<const Light> lights) {
     return prelude(options, lights.size()) + lighting_glsl + light_sum_glsl(lights) + vertex_glsl;

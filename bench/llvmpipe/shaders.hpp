@@ -18,5 +18,9 @@ namespace raster::llvmpipe {
 // lights' values stay uniforms (u_lights[i], in the order of `lights`).
 std::string vertex_shader_source(const RenderOptions& options, std::span<const Light> lights);
 std::string fragment_shader_source(const RenderOptions& options, std::span<const Light> lights);
+// The shadow maps' depth-only program (u_light_mvp, u_light_model_view,
+// u_near, u_far): linear depth into an R32F color target.
+std::string depth_vertex_shader_source();
+std::string depth_fragment_shader_source();
 
 }  // namespace raster::llvmpipe
