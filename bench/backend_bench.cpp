@@ -9,15 +9,19 @@
 //   output, two-sided lighting): what each costs over point lights;
 // - rasterize/area:A: batches of A-pixel triangles (random position and
 //   orientation, flat shading) in a 256x256 target, 256K covered pixels per
-//   batch: Mtris/s and Gpix/s.
+//   batch: Mtris/s and Gpix/s;
+// - rasterize_depth/area:A: the same triangles through the shadow maps'
+//   depth-only kernel into a 256x256 map.
 // Every triangle gets a depth below everything drawn before it, so each
 // covered pixel passes the depth test and is shaded and written, with no
 // clear inside the timed loop.
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -37,13 +41,14 @@ namespace {
 using namespace pipeline;
 
 // Hands out decreasing depths: the floats below 1, one per call, ~10^9 of
-// them; `target` is cleared when they run out so LESS keeps passing.
+// them; `clear` resets the depth to 1 when they run out so LESS keeps passing.
 class FallingDepth {
 public:
-    explicit FallingDepth(RenderTarget& target) : target_(target) {}
+    explicit FallingDepth(RenderTarget& target) : clear_([&target] { target.clear(0u, 1.0f); }) {}
+    explicit FallingDepth(std::function<void()> clear) : clear_(std::move(clear)) {}
     float next() {
         if (step_ == limit) {
-            target_.clear(0u, 1.0f);
+            clear_();
             step_ = 0;
         }
         return std::bit_cast<float>(std::bit_cast<std::uint32_t>(1.0f) - 1 - step_++);
@@ -51,7 +56,7 @@ public:
 
 private:
     static constexpr std::uint32_t limit = 1u << 29;
-    RenderTarget& target_;
+    std::function<void()> clear_;
     std::uint32_t step_ = 0;
 };
 
@@ -143,15 +148,10 @@ void shade_benchmark(benchmark::State& state, Isa isa, Shading shading, Reflecti
     state.counters["pixels"] = benchmark::Counter(double(pixels), benchmark::Counter::kIsRate);
 }
 
-void rasterize_benchmark(benchmark::State& state, Isa isa, int area) {
-    if (!isa_available(isa)) {
-        state.SkipWithError("ISA not available");
-        return;
-    }
-    constexpr int size = 256;
+// Right triangles of `area` pixels with legs sqrt(2 area), rotated at
+// random, inside a size x size target: 4 size^2 / area of them.
+std::vector<SetupTriangle> random_triangles(int area, int size) {
     const int count = 4 * size * size / area;
-    const DrawSet set = make_draw(Shading::flat, Reflection::phong, {});
-    // Right triangles with legs sqrt(2 area), rotated at random, inside the target.
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     const double leg = std::sqrt(2.0 * area);
@@ -168,6 +168,17 @@ void rasterize_benchmark(benchmark::State& state, Isa isa, int area) {
         if (setup_triangle(p0, p1, p2, {size, size}, Cull::none, Shading::flat, glm::vec3(0.5f), 0, t))
             triangles.push_back(t);
     }
+    return triangles;
+}
+
+void rasterize_benchmark(benchmark::State& state, Isa isa, int area) {
+    if (!isa_available(isa)) {
+        state.SkipWithError("ISA not available");
+        return;
+    }
+    constexpr int size = 256;
+    const DrawSet set = make_draw(Shading::flat, Reflection::phong, {});
+    std::vector<SetupTriangle> triangles = random_triangles(area, size);
     std::vector<std::uint32_t> order(triangles.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
     RenderTarget target;
@@ -184,6 +195,32 @@ void rasterize_benchmark(benchmark::State& state, Isa isa, int area) {
     const double tris = double(state.iterations()) * double(triangles.size());
     state.counters["triangles"] = benchmark::Counter(tris, benchmark::Counter::kIsRate);
     state.counters["pixels"] = benchmark::Counter(double(pixels), benchmark::Counter::kIsRate);
+}
+
+// The same triangles through the shadow maps' depth-only kernel
+// (Backend::rasterize_depth, directional: the depth plane) into a 256^2 map.
+void rasterize_depth_benchmark(benchmark::State& state, Isa isa, int area) {
+    if (!isa_available(isa)) {
+        state.SkipWithError("ISA not available");
+        return;
+    }
+    constexpr int size = 256;
+    std::vector<SetupTriangle> triangles = random_triangles(area, size);
+    std::vector<std::uint32_t> order(triangles.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
+    std::vector<float> map(std::size_t(size) * size, 1.0f);
+    FallingDepth depth([&map] { std::fill(map.begin(), map.end(), 1.0f); });
+    const DepthTileWork work{0,          0,     size, size, size, size / block_size, order, triangles.data(),
+                             map.data(), false, 0.0f, 1.0f};
+    const Backend& backend = backend_for(isa);
+    std::uint64_t texels = 0;
+    for (auto _ : state) {
+        for (SetupTriangle& t : triangles) t.depth = {depth.next(), 0.0f, 0.0f};
+        texels += backend.rasterize_depth(work);
+    }
+    const double tris = double(state.iterations()) * double(triangles.size());
+    state.counters["triangles"] = benchmark::Counter(tris, benchmark::Counter::kIsRate);
+    state.counters["pixels"] = benchmark::Counter(double(texels), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
@@ -229,6 +266,9 @@ void register_backend_benchmarks() {
         for (const Isa isa : isas) {
             const std::string name = "rasterize/area:" + std::to_string(area) + "/" + to_string(isa);
             benchmark::RegisterBenchmark(name.c_str(), rasterize_benchmark, isa, area)->Unit(benchmark::kMicrosecond);
+            const std::string depth_name = "rasterize_depth/area:" + std::to_string(area) + "/" + to_string(isa);
+            benchmark::RegisterBenchmark(depth_name.c_str(), rasterize_depth_benchmark, isa, area)
+                ->Unit(benchmark::kMicrosecond);
         }
 }
 

@@ -168,17 +168,28 @@ simd::vfloat<N> shadow_visibility(const ShadowLookup& m, const V3<simd::vfloat<N
         return select(v >= I(m.resolution), I(m.resolution - 1), v);
     };
     const int reach = m.pcf / 2;
-    alignas(64) std::int32_t index[N];
-    alignas(64) float stored[N];
+    // AVX2 and AVX-512 read the texels with the hardware gather (which may
+    // read any type) through the lanes' integer gather; narrower widths,
+    // whose gather is plain C++ loads, where an int read of a float would
+    // break aliasing, read them as floats one lane at a time.
+    const auto fetch = [&](const I& index) {
+        if constexpr (N >= 8) {
+            return as_float(gather(reinterpret_cast<const std::int32_t*>(m.texels), index));
+        } else {
+            alignas(16) std::int32_t at[N];
+            alignas(16) float value[N];
+            index.store(at);
+            for (int lane = 0; lane < N; ++lane) value[lane] = m.texels[at[lane]];
+            return F::load(value);
+        }
+    };
     F lit(0.0f);
     for (int dj = -reach; dj <= reach; ++dj) {
         const I jj = clamped(j + I(dj));
         const I row = (jj >> 3) * I(m.blocks_x) * I(64) + (jj & I(7)) * I(8);
         for (int di = -reach; di <= reach; ++di) {
             const I ii = clamped(i + I(di));
-            (row + (ii >> 3) * I(64) + (ii & I(7))).store(index);
-            for (int lane = 0; lane < N; ++lane) stored[lane] = m.texels[index[lane]];
-            lit = lit + select(F::load(stored) >= reference, F(1.0f), F(0.0f));
+            lit = lit + select(fetch(row + (ii >> 3) * I(64) + (ii & I(7))) >= reference, F(1.0f), F(0.0f));
         }
     }
     return select(inside, lit * F(1.0f / float(m.pcf * m.pcf)), F(1.0f));
