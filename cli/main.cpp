@@ -69,8 +69,9 @@ Options:
                       the image size and the depth convention, enough to
                       back-project the depth map (docs/outputs.md)
   --stats             print the ISA and thread count in use, triangle counts,
-                      pixels shaded and the median frame time (clear + all
-                      draws + finish) over the frames
+                      pixels shaded, the shadow maps' triangles, texels and
+                      ms, and the median frame time (clear + all draws +
+                      finish) over the frames
 
 View options (docs/view.md):
   --size WxH          the thumbnail's size (default 512x512)
