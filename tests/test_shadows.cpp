@@ -268,6 +268,23 @@ TEST_SUITE("shadows") {
         }
     }
 
+    TEST_CASE("several shadowed lights each keep their own map") {
+        // The lookups were taken while the maps were still being added, and
+        // pointed into storage that moved (a crash seen with two lights).
+        const ShadowScene scene;
+        const std::vector<ShadowCaster> casters = scene.casters();
+        ThreadPool pool(1);
+        ShadowMaps maps(pool, backend_for(test::isa_under_test()));
+        const Light lights[] = {spot_light(64), Light{}, directional_light(96), spot_light(32)};
+        maps.render(lights, casters, std::numeric_limits<std::uint64_t>::max());
+        REQUIRE(maps.lookups().size() == 4);
+        CHECK(maps.lookups()[0]->resolution == 64);
+        CHECK(maps.lookups()[1] == nullptr);
+        CHECK(maps.lookups()[2]->resolution == 96);
+        CHECK_FALSE(maps.lookups()[2]->perspective);
+        CHECK(maps.lookups()[3]->resolution == 32);
+    }
+
     TEST_CASE("the map is bit-identical across ISAs and thread counts") {
         const ShadowScene scene;
         const std::vector<ShadowCaster> casters = scene.casters();

@@ -175,8 +175,10 @@ void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCas
         }
         map.lookup.texels = map.texels.get();
         draw(map, casters);
-        lookups_[i] = &map.lookup;
     }
+    // Pointed to once every map is placed: maps_ may have moved as it grew.
+    for (std::size_t i = 0, k = 0; i < lights.size(); ++i)
+        if (lights[i].shadow.enabled) lookups_[i] = &maps_[k++].lookup;
     milliseconds_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
