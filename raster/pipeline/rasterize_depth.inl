@@ -4,12 +4,18 @@
 // evaluation it shares: the same coverage, fill rule and float operations,
 // with no attribute planes, shading or color. A texel keeps the least
 // depth, so the result does not depend on the order of the triangles.
+// Large triangles (rasterize_large) take their edges and planes from block
+// terms (LaneTerms) as the color pass does; the choice depends on the
+// triangle alone, so every ISA and thread count computes the same bits.
 
-template <int N, bool Perspective>
+template <int N, bool Perspective, bool BlockTerms>
 std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTriangle& t) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
+    // The plane read: depth (directional) or 1/w (spot), plane_equations' order.
+    constexpr int plane = Perspective ? 1 : 0;
+    [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, plane + 1>, NoLaneTerms> terms(t);
     BlockEdges block_edges(t);
     std::uint64_t written = 0;
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
@@ -18,28 +24,39 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
         // Only the lane groups holding rows of the triangle's bounds.
         const int first = (max_int(y0 - py, 0) * block_size) / N * N;
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
-        for (int px = x0 & ~(block_size - 1); px < x1; px += block_size) {
-            block_edges.place(t, px, py);
+        const int first_px = x0 & ~(block_size - 1);
+        for (int px = first_px; px < x1; px += block_size) {
+            if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
+            else block_edges.next_block();
             EdgeAtBlock edges;
             if (!block_edges.classify(edges)) continue;
+            [[maybe_unused]] float at_block[plane + 1];
+            if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             const bool clipped = px + block_size > work.size || py + block_size > work.size;
             float* depth = work.texels +
                            (std::size_t(py / block_size) * std::size_t(work.blocks_x) + std::size_t(px / block_size)) *
                                block_pixels;
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
+                const auto edge_term = [&](int e) {
+                    if constexpr (BlockTerms) return I::load(terms.edge[e] + k);
+                    else return I(t.edges[e].a) * lx + I(t.edges[e].b) * ly;
+                };
                 M covered(true);
-                for (int e = 0; e < edges.count; ++e) {
-                    const EdgeFunction& f = t.edges[edges.crossing[e]];
-                    covered = covered & (I(edges.value[e]) + I(f.a) * lx + I(f.b) * ly >= I(0));
-                }
+                for (int e = 0; e < edges.count; ++e)
+                    covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
                 if (clipped) covered = covered & (I(px) + lx < I(work.size)) & (I(py) + ly < I(work.size));
                 if (!any(covered)) continue;
-                const F fx = to_float(I(px) + lx) + F(t.offset_x);
-                const F fy = to_float(I(py) + ly) + F(t.offset_y);
-                F z;
-                if constexpr (Perspective) z = (F(1.0f) / evaluate<N>(t.inv_w, fx, fy) - F(work.near)) / F(work.range);
-                else z = evaluate<N>(t.depth, fx, fy);
+                F value;
+                if constexpr (BlockTerms) {
+                    value = F(at_block[plane]) + F::load(terms.plane[plane] + k);
+                } else {
+                    const F fx = to_float(I(px) + lx) + F(t.offset_x);
+                    const F fy = to_float(I(py) + ly) + F(t.offset_y);
+                    value = evaluate<N>(t.*plane_equations[plane], fx, fy);
+                }
+                F z = value;
+                if constexpr (Perspective) z = (F(1.0f) / value - F(work.near)) / F(work.range);
                 // Clamped to [0, 1] as the color pass clamps (rasterize.inl).
                 z = min(max(z, F(0.0f)), F(1.0f));
                 const M pass = covered & (z < F::load(depth + k));
@@ -57,8 +74,12 @@ std::uint64_t rasterize_depth_tile_lanes(const DepthTileWork& work) {
     std::uint64_t written = 0;
     for (const std::uint32_t index : work.triangles) {
         const SetupTriangle& t = work.setup[index];
-        written +=
-            work.perspective ? rasterize_depth_triangle<N, true>(work, t) : rasterize_depth_triangle<N, false>(work, t);
+        if (rasterize_large(t))
+            written += work.perspective ? rasterize_depth_triangle<N, true, true>(work, t)
+                                        : rasterize_depth_triangle<N, false, true>(work, t);
+        else
+            written += work.perspective ? rasterize_depth_triangle<N, true, false>(work, t)
+                                        : rasterize_depth_triangle<N, false, false>(work, t);
     }
     return written;
 }
