@@ -21,6 +21,7 @@ endfunction()
 
 raster_add_demo(shading shading.cpp)
 raster_add_demo(lights lights.cpp)
+raster_add_demo(shadows shadows.cpp)
 raster_add_demo(reflection reflection.cpp)
 raster_add_demo(two-sided two_sided.cpp)
 raster_add_demo(turntable turntable.cpp)

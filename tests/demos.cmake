@@ -21,6 +21,7 @@ endfunction()
 
 raster_demo_test(shading ARGS --small EXPECT shading.png)
 raster_demo_test(lights ARGS --small EXPECT lights.png)
+raster_demo_test(shadows ARGS --small EXPECT shadows.png)
 raster_demo_test(reflection ARGS --small EXPECT reflection_spheres.png reflection_bunny.png)
 raster_demo_test(two-sided ARGS --small EXPECT two_sided.png)
 raster_demo_test(turntable ARGS --small --frames 3
@@ -28,7 +29,7 @@ raster_demo_test(turntable ARGS --small --frames 3
 raster_demo_test(embed EXPECT embed.png)
 
 # The shared command line, on every demo.
-foreach(name shading lights reflection two-sided turntable embed)
+foreach(name shading lights shadows reflection two-sided turntable embed)
   foreach(case help unknown out_is_file)
     add_test(NAME demo_cli_${name}_${case}
       COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:raster-demo-${name}>
