@@ -57,16 +57,9 @@ void lights(const demo::Options& options) {
     const raster::Mesh sphere = raster::make_sphere(0.5f, 48, 96);
     const raster::Mesh torus = raster::make_torus(0.38f, 0.16f, 64, 32);
     const raster::Mesh marker = raster::make_sphere(0.05f, 8, 16);
-    const raster::Material floor_material{
-        .ambient = glm::vec3(0.6f), .diffuse = glm::vec3(0.6f), .specular = glm::vec3(0.1f), .shininess = 8.0f};
-    const raster::Material red{.ambient = {0.8f, 0.28f, 0.22f},
-                               .diffuse = {0.8f, 0.28f, 0.22f},
-                               .specular = glm::vec3(0.6f),
-                               .shininess = 40.0f};
-    const raster::Material blue{.ambient = {0.25f, 0.5f, 0.85f},
-                                .diffuse = {0.25f, 0.5f, 0.85f},
-                                .specular = glm::vec3(0.6f),
-                                .shininess = 40.0f};
+    const raster::Material& floor_material = demo::floor_material;
+    const raster::Material& red = demo::red_material;
+    const raster::Material& blue = demo::blue_material;
     // Unlit white (no reflectance, emission only): where a light sits.
     const raster::Material glow{.ambient = glm::vec3(0.0f), .diffuse = glm::vec3(0.0f), .emission = glm::vec3(1.0f)};
 

@@ -39,16 +39,9 @@ void shadows(const demo::Options& options) {
     const raster::Mesh sphere = raster::make_sphere(0.45f, 48, 96);
     const raster::Mesh cube = raster::make_cube(0.5f);
     const raster::Mesh torus = raster::make_torus(0.38f, 0.14f, 64, 32);
-    const raster::Material floor_material{
-        .ambient = glm::vec3(0.6f), .diffuse = glm::vec3(0.6f), .specular = glm::vec3(0.1f), .shininess = 8.0f};
-    const raster::Material red{.ambient = {0.8f, 0.28f, 0.22f},
-                               .diffuse = {0.8f, 0.28f, 0.22f},
-                               .specular = glm::vec3(0.6f),
-                               .shininess = 40.0f};
-    const raster::Material blue{.ambient = {0.25f, 0.5f, 0.85f},
-                                .diffuse = {0.25f, 0.5f, 0.85f},
-                                .specular = glm::vec3(0.6f),
-                                .shininess = 40.0f};
+    const raster::Material& floor_material = demo::floor_material;
+    const raster::Material& red = demo::red_material;
+    const raster::Material& blue = demo::blue_material;
     const std::vector<std::vector<Shot>> rows{
         {{spot(0.00002f, 1, 1024), "bias 0.00002: acne"},
          {{spot(0.002f, 1, 1024)}, "bias 0.002: about right"},
@@ -67,8 +60,9 @@ void shadows(const demo::Options& options) {
 
     raster::Renderer renderer(options.size, options.size);
     demo::Sheet sheet{.title = "Shadows: the bias, then percentage-closer filtering",
-                      .caption = "One shadowed spot light and an ambient one; per-pixel Phong shading. Bias is in "
-                                 "units of the map's linear depth; PCF k averages the k x k texels around a point's.",
+                      .caption =
+                          "One shadowed spot light and an ambient one; per-pixel Phong shading. Bias is in "
+                          "units of the map's linear depth; PCF k averages the k x k texels around a point's.",
                       .rows = {}};
     for (const auto& shots : rows) {
         auto& row = sheet.rows.emplace_back();
@@ -89,7 +83,8 @@ void shadows(const demo::Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    return demo::run(argc, argv,
-                     {.name = "shadows", .summary = "shadow maps: bias too small, right, too large; PCF 1, 3, 5 -> shadows.png"},
-                     shadows);
+    return demo::run(
+        argc, argv,
+        {.name = "shadows", .summary = "shadow maps: bias too small, right, too large; PCF 1, 3, 5 -> shadows.png"},
+        shadows);
 }
