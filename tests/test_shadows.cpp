@@ -375,7 +375,11 @@ TEST_SUITE("shadows") {
         draw(renderer, scene, lights, casters);
         CHECK(renderer.stats().shadow_texels > 16384ull * 16384ull / 4);
         // An address-space limit below the 1 GiB map: refused with the light
-        // named, before anything is drawn.
+        // named, before anything is drawn. Not under the sanitizers, whose
+        // shadow memory an address-space limit would starve.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+        return;
+#endif
         rlimit saved{};
         REQUIRE(::getrlimit(RLIMIT_AS, &saved) == 0);
         Renderer small(32, 32, {.threads = 1});
