@@ -195,10 +195,8 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     for (const ShadowCaster& caster : casters) vertex_total += caster.mesh->positions.size();
     vertices_.resize(vertex_total);
     projected_.resize(vertex_total);
-    struct Range {
-        std::size_t caster, first_vertex, first, last;  // triangles [first, last) of the caster
-    };
-    std::vector<Range> ranges;
+    std::vector<Range>& ranges = ranges_;
+    ranges.clear();
     std::size_t first_vertex = 0;
     for (std::size_t k = 0; k < casters.size(); ++k) {
         const Mesh& mesh = *casters[k].mesh;

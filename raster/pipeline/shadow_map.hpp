@@ -88,6 +88,10 @@ private:
         int bins_size = 0;  // the map resolution `bins` is sized for
         std::uint64_t drawn = 0;
     };
+    // A front-end work item: triangles [first, last) of one caster.
+    struct Range {
+        std::size_t caster, first_vertex, first, last;
+    };
     struct alignas(64) WorkerCount {
         std::uint64_t texels = 0;
     };
@@ -100,6 +104,7 @@ private:
     std::vector<const ShadowLookup*> lookups_;
     std::vector<ClipVertex> vertices_;
     std::vector<ProjectedVertex> projected_;
+    std::vector<Range> ranges_;
     std::vector<Chunk> chunks_;
     std::vector<WorkerCount> counts_;
     std::uint64_t triangles_ = 0, texels_ = 0;
