@@ -70,8 +70,9 @@ Options:
   --camera-json FILE  also write the camera as JSON: K, the pose, near, far,
                       the image size and the depth convention, enough to
                       back-project the depth map (docs/outputs.md)
-  --stats             print the ISA, thread and sample counts in use, triangle counts,
-                      pixels shaded and the median frame time (clear + all
+  --stats             print the ISA, thread and sample counts in use, triangle
+                      counts, pixels shaded, the shadow maps' triangles,
+                      texels and ms, and the median frame time (clear + all
                       draws + finish) over the frames
 
 View options (docs/view.md):
@@ -266,6 +267,9 @@ int draw(const Options& o, const raster::Scene& scene, const std::filesystem::pa
         std::fprintf(report, "triangles culled  %llu\n", (unsigned long long)s.triangles_culled);
         std::fprintf(report, "triangles drawn   %llu\n", (unsigned long long)s.triangles_drawn);
         std::fprintf(report, "pixels shaded     %llu\n", (unsigned long long)s.pixels_shaded);
+        if (s.shadow_triangles > 0 || s.shadow_texels > 0 || s.shadow_ms > 0.0)
+            std::fprintf(report, "shadow maps       %llu triangles, %llu texels written, %.2f ms\n",
+                         (unsigned long long)s.shadow_triangles, (unsigned long long)s.shadow_texels, s.shadow_ms);
         std::fprintf(report, "threads           %d\n", renderer.threads());
         std::fprintf(report, "samples           %d\n", renderer.samples());
         raster::cli::print_frame_times(ms, width, height, report);

@@ -38,18 +38,20 @@ void models(const demo::Options& options) {
     const std::filesystem::path folder = std::filesystem::path(RASTER_DEMO_MODELS) / "samples";
     raster::Renderer renderer(options.size, options.size);
     demo::Sheet sheet{.title = "Sample models, as raster view draws them",
-                      .caption = "One model of each file kind, framed on its bounding sphere and lit by the view "
-                                 "rig (docs/view.md).\nTop: the default view (azimuth 30, elevation 20); bottom: "
-                                 "from behind and above (210, 35).",
+                      .caption =
+                          "One model of each file kind, framed on its bounding sphere and lit by the view "
+                          "rig (docs/view.md).\nTop: the default view (azimuth 30, elevation 20); bottom: "
+                          "from behind and above (210, 35).",
                       .rows = {}};
     for (const Angle& angle : angles) {
         auto& row = sheet.rows.emplace_back();
         for (const Sample& sample : samples) {
-            const raster::Scene scene = raster::view_scene(folder / sample.file, {.width = options.size,
-                                                                                  .height = options.size,
-                                                                                  .azimuth_deg = angle.azimuth_deg,
-                                                                                  .elevation_deg = angle.elevation_deg,
-                                                                                  .background = demo::panel_background});
+            const raster::Scene scene =
+                raster::view_scene(folder / sample.file, {.width = options.size,
+                                                          .height = options.size,
+                                                          .azimuth_deg = angle.azimuth_deg,
+                                                          .elevation_deg = angle.elevation_deg,
+                                                          .background = demo::panel_background});
             raster::draw_scene(renderer, scene, false);
             row.push_back({renderer.framebuffer(), sample.label});
         }

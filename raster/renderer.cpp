@@ -19,6 +19,7 @@
 #include "pipeline/color.hpp"
 #include "pipeline/platform.hpp"
 #include "pipeline/rasterize.hpp"
+#include "pipeline/shadow_map.hpp"
 #include "pipeline/thread_pool.hpp"
 #include "raster/error.hpp"
 
@@ -63,6 +64,7 @@ struct Renderer::Impl {
           backend(&back_end),
           pool(threads),
           batch(framebuffer, pool, back_end, sample_count),
+          shadows(pool, back_end),
           index_checks(std::size_t(threads)),
           samples(sample_count) {}
 
@@ -73,6 +75,7 @@ struct Renderer::Impl {
     const Backend* backend;
     ThreadPool pool;
     Batch batch;
+    ShadowMaps shadows;
     std::vector<IndexCheck> index_checks;  // per worker
     int samples;                           // RendererConfig::samples
     mutable FrameStats stats;              // batch.stats(), formed by stats()
@@ -157,6 +160,21 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 void Renderer::begin_frame(const FrameSetup& setup) {
     Impl& r = *impl_;
     const int width = r.framebuffer.width(), height = r.framebuffer.height();
+    r.in_frame = false;
+    std::uint64_t available = 0;  // for shadow maps, what the renderer leaves
+    if (std::any_of(setup.lights.begin(), setup.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
+        check_lights(setup.lights);
+        for (std::size_t i = 0; i < setup.shadow_casters.size(); ++i) {
+            const Mesh* mesh = setup.shadow_casters[i].mesh;
+            if (mesh == nullptr || mesh->indices.size() % 3 != 0)
+                throw Error("Renderer::begin_frame: shadow_casters[" + std::to_string(i) +
+                            "] has no mesh or an index count not a multiple of 3");
+            r.check_indices(*mesh);
+        }
+        const std::uint64_t used = memory_needed(width, height, r.pool.size(), r.samples), total = memory_available();
+        available = total > used ? total - used : 0;
+    }
+    r.shadows.render(setup.lights, setup.shadow_casters, available);
     // Straight alpha: the color channels are the background's whatever its
     // alpha (NaN is 0, as pack_color takes it).
     const auto unit = [](float c) { return c > 0.0f ? std::min(c, 1.0f) : 0.0f; };
@@ -167,6 +185,7 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     r.batch.begin({.view_projection = setup.camera.projection(width, height) * setup.camera.view(),
                    .eye = setup.camera.position(),
                    .lights = setup.lights,
+                   .shadows = r.shadows.lookups(),
                    .options = setup.options,
                    .background = background,
                    .resolve = {premultiplied(setup.background.r), premultiplied(setup.background.g),
@@ -204,6 +223,9 @@ void Renderer::end_frame() {
 const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
 const FrameStats& Renderer::stats() const {
     impl_->stats = impl_->batch.stats();
+    impl_->stats.shadow_triangles = impl_->shadows.triangles();
+    impl_->stats.shadow_texels = impl_->shadows.texels();
+    impl_->stats.shadow_ms = impl_->shadows.milliseconds();
     return impl_->stats;
 }
 Isa Renderer::isa() const { return impl_->backend->isa; }

@@ -9,6 +9,7 @@ namespace raster::pipeline {
 namespace isa_scalar {
 #include "pipeline/rasterize.inl"
 #include "pipeline/rasterize_samples.inl"
+#include "pipeline/rasterize_depth.inl"
 #include "pipeline/tile_memory.inl"
 }  // namespace isa_scalar
 
@@ -21,7 +22,8 @@ const Backend& scalar_backend() {
                                  &isa_scalar::resolve_tile_lanes<1>,
                                  &light_vertices,
                                  &transform_project_vertices,
-                                 &isa_scalar::compiled_isa};
+                                 &isa_scalar::compiled_isa,
+                                 &isa_scalar::rasterize_depth_tile_lanes<1>};
     return backend;
 }
 
