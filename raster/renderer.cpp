@@ -48,6 +48,20 @@ struct alignas(64) IndexCheck {
     std::size_t first_bad = 0;  // the first out-of-range position seen
 };
 
+// Sampling reads a texture's levels by their sizes, so those must hold.
+void check_texture(const Texture& texture) {
+    if (texture.levels.empty()) throw Error("Renderer::draw: the texture '" + texture.source + "' has no levels");
+    for (std::size_t k = 0; k < texture.levels.size(); ++k) {
+        const TextureLevel& level = texture.levels[k];
+        if (level.width < 1 || level.height < 1 || level.width > max_texture_side || level.height > max_texture_side ||
+            level.texels.size() != std::size_t(level.width) * std::size_t(level.height))
+            throw Error("Renderer::draw: the texture '" + texture.source + "' level " + std::to_string(k) + " is " +
+                        std::to_string(level.width) + " x " + std::to_string(level.height) + " with " +
+                        std::to_string(level.texels.size()) + " texels, expected sides from 1 to " +
+                        std::to_string(max_texture_side) + " and width x height texels");
+    }
+}
+
 std::string gibibytes(std::uint64_t bytes) {
     char text[32];
     std::snprintf(text, sizeof text, "%.2f GiB", double(bytes) / double(1ull << 30));
@@ -154,6 +168,12 @@ void Renderer::begin_frame(const FrameSetup& setup) {
 }
 
 void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4& model) {
+    SurfaceMaterial surface;
+    surface.shading = material;
+    draw_surface(mesh, surface, model);
+}
+
+void Renderer::draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model) {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::draw: called outside begin_frame() / end_frame()");
     const std::size_t vertex_count = mesh.positions.size();
@@ -168,6 +188,14 @@ void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4&
     if (!mesh.normals.empty() && mesh.normals.size() != vertex_count)
         throw Error("Renderer::draw: " + std::to_string(mesh.normals.size()) + " normals for " +
                     std::to_string(vertex_count) + " positions");
+    if (!mesh.uvs.empty() && mesh.uvs.size() != vertex_count)
+        throw Error("Renderer::draw: " + std::to_string(mesh.uvs.size()) + " texture coordinates for " +
+                    std::to_string(vertex_count) + " positions");
+    if (!mesh.colors.empty() && mesh.colors.size() != vertex_count)
+        throw Error("Renderer::draw: " + std::to_string(mesh.colors.size()) + " colors for " +
+                    std::to_string(vertex_count) + " positions");
+    for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
+        if (*map) check_texture(**map);
     r.check_indices(mesh);
     r.batch.add(mesh, material, model);
 }

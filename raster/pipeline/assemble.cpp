@@ -1,5 +1,7 @@
 #include "pipeline/assemble.hpp"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 namespace raster::pipeline {
@@ -12,30 +14,46 @@ glm::vec3 face_normal(const ClipVertex& a, const ClipVertex& b, const ClipVertex
     return glm::normalize(glm::cross(b.world - a.world, c.world - a.world));
 }
 
+// Copies of a triangle's corners.
+struct Scratch {
+    ClipVertex corner[3];
+    VertexSurface surface[3];
+};
+
 // A mesh without vertex normals: copies of the corners in `scratch` that take
 // the face normal (and are lit with it for Gouraud). Out of line, so that
 // corners() stays small enough to inline for every other mesh.
-[[gnu::noinline]] TriangleSources face_normal_corners(const DrawContext& d, const ClipVertex& a, const ClipVertex& b,
-                                                      const ClipVertex& c, ClipVertex (&scratch)[3]) {
-    const glm::vec3 n = face_normal(a, b, c);
-    scratch[0] = a;
-    scratch[1] = b;
-    scratch[2] = c;
-    for (ClipVertex& v : scratch) {
+[[gnu::noinline]] TriangleSources face_normal_corners(const DrawContext& d, const TriangleSources& s,
+                                                      Scratch& scratch) {
+    const glm::vec3 n = face_normal(*s.corner[0], *s.corner[1], *s.corner[2]);
+    TriangleSources out = s;
+    for (int k = 0; k < 3; ++k) {
+        ClipVertex& v = scratch.corner[k];
+        v = *s.corner[k];
         v.normal = n;
-        if (d.options.shading == Shading::gouraud) v.color = light_point(*d.shade, d.lights, v.world, v.normal);
+        out.corner[k] = &v;
+        if (d.options.shading != Shading::gouraud) continue;
+        if (d.surface.empty()) {
+            v.color = light_point(*d.shade, d.lights, v.world, v.normal);
+            continue;
+        }
+        const LitParts lit = light_point_parts(*d.shade, d.lights, v.world, v.normal);
+        v.color = lit.diffuse;
+        scratch.surface[k] = *s.surface[k];
+        scratch.surface[k].specular = lit.specular;
+        out.surface[k] = &scratch.surface[k];
     }
-    return {{&scratch[0], &scratch[1], &scratch[2]}};
+    return out;
 }
 
 // The triangle's corners as clipping and setup see them: the transformed
 // vertices themselves, or face_normal_corners' copies.
-TriangleSources corners(const DrawContext& d, const std::uint32_t* index, ClipVertex (&scratch)[3]) {
-    const ClipVertex& a = d.vertices[index[0]];
-    const ClipVertex& b = d.vertices[index[1]];
-    const ClipVertex& c = d.vertices[index[2]];
-    if (d.has_normals || d.options.shading == Shading::flat) return {{&a, &b, &c}};
-    return face_normal_corners(d, a, b, c, scratch);
+TriangleSources corners(const DrawContext& d, const std::uint32_t* index, Scratch& scratch) {
+    TriangleSources s{{&d.vertices[index[0]], &d.vertices[index[1]], &d.vertices[index[2]]}};
+    if (!d.surface.empty())
+        for (int k = 0; k < 3; ++k) s.surface[k] = &d.surface[index[k]];
+    if (d.has_normals || d.options.shading == Shading::flat) return s;
+    return face_normal_corners(d, s, scratch);
 }
 
 // Flat shading lights each triangle once, with the face normal, at the
@@ -56,7 +74,8 @@ ClipVertex flat_point(const TriangleSources& s) {
 // triangle's color is its point's, and the order is kept.
 class Output {
 public:
-    Output(const DrawContext& d, SetupList& out, Bins& bins) : d_(d), out_(out), bins_(bins) {}
+    Output(const DrawContext& d, SetupList& out, Bins& bins, std::vector<SurfaceSetup>& surfaces)
+        : d_(d), out_(out), bins_(bins), surfaces_(surfaces) {}
 
     // Called before each input triangle: room for all it may become.
     void begin_input() {
@@ -64,12 +83,18 @@ public:
     }
     // The triangle to set up next; kept by push() only.
     SetupTriangle& slot() { return d_.options.shading == Shading::flat ? queue_[queued_] : out_.staging(); }
+    // Its surface attributes, for a surface draw; else null.
+    SurfaceSetup* surface_slot() {
+        if (d_.surface.empty()) return nullptr;
+        return d_.options.shading == Shading::flat ? &queue_surface_[queued_] : &surface_;
+    }
     // With flat shading, the point the input triangle's pushed triangles are lit at.
     void light_at(const TriangleSources& s) {
         if (d_.options.shading == Shading::flat) point_[points_++] = flat_point(s);
     }
     void push() {
         if (d_.options.shading != Shading::flat) {
+            if (!d_.surface.empty()) store_surface(surface_);
             bins_.add(out_.staging());
             out_.commit();
             return;
@@ -78,13 +103,26 @@ public:
     }
     // Lights and appends the queued triangles.
     void flush() {
-        if (points_ > 0) d_.light(*d_.shade, d_.lights, std::span(point_, std::size_t(points_)));
+        const bool surface = !d_.surface.empty();
+        if (points_ > 0 && !surface) d_.light(*d_.shade, d_.lights, std::span(point_, std::size_t(points_)));
+        for (int k = 0; k < points_ && surface; ++k) {
+            // A surface draw's face color in its two parts: the diffuse part
+            // in the point's color, the specular part beside it.
+            const LitParts lit = light_point_parts(*d_.shade, d_.lights, point_[k].world, point_[k].normal);
+            point_[k].color = lit.diffuse;
+            point_specular_[k] = lit.specular;
+        }
         for (int k = 0; k < queued_; ++k) {
             SetupTriangle& t = queue_[k];
             const glm::vec3& color = point_[lit_by_[k]].color;
             t.attributes[0] = color.x;
             t.attributes[1] = color.y;
             t.attributes[2] = color.z;
+            if (surface) {
+                const glm::vec3& specular = point_specular_[lit_by_[k]];
+                for (int c = 0; c < 3; ++c) queue_surface_[k].specular[c] = specular[c];
+                store_surface(queue_surface_[k]);
+            }
             out_.push_back(t);
             bins_.add(t);
         }
@@ -92,13 +130,25 @@ public:
     }
 
 private:
+    // At the index the triangle being pushed gets in out_.
+    void store_surface(const SurfaceSetup& s) {
+        const std::size_t at = out_.size();
+        if (surfaces_.size() <= at) surfaces_.resize(std::max(at + 1, 2 * surfaces_.size()));
+        surfaces_[at] = s;
+    }
+
     static constexpr int queue_size = 64;
     const DrawContext& d_;
     SetupList& out_;
     Bins& bins_;
+    std::vector<SurfaceSetup>& surfaces_;
     SetupTriangle queue_[queue_size];
     ClipVertex point_[queue_size];
     std::uint8_t lit_by_[queue_size];
+    // Surface draws only: the staged triangle's attributes, and the flat queue's.
+    SurfaceSetup surface_;
+    SurfaceSetup queue_surface_[queue_size];
+    glm::vec3 point_specular_[queue_size];
     int queued_ = 0, points_ = 0;
 };
 
@@ -115,10 +165,11 @@ void emit_unclipped(const DrawContext& d, const std::uint32_t* index, Output& ou
         ++stats.triangles_culled;
         return;
     }
-    ClipVertex scratch[3];
+    Scratch scratch;
     const TriangleSources sources = corners(d, index, scratch);
     out.light_at(sources);
-    finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, glm::vec3(0.0f), d.draw, t);
+    finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, glm::vec3(0.0f), d.draw, t,
+                 out.surface_slot());
     out.push();
     ++stats.triangles_drawn;
 }
@@ -126,14 +177,22 @@ void emit_unclipped(const DrawContext& d, const std::uint32_t* index, Output& ou
 void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon& polygon, Output& out,
                   FrameStats& stats) {
     ++stats.triangles_clipped;
-    ClipVertex scratch[3];
+    Scratch scratch;
     const TriangleSources s = corners(d, index, scratch);
+    const bool surface = !d.surface.empty();
     clip_polygon(*s.corner[0], *s.corner[1], *s.corner[2], d.projected[index[0]].code, d.projected[index[1]].code,
-                 d.projected[index[2]].code, d.guard, polygon);
+                 d.projected[index[2]].code, d.guard, polygon, surface ? s.surface : nullptr);
     if (polygon.count >= 3) out.light_at(s);
     for (int k = 1; k + 1 < polygon.count; ++k) {
+        TriangleSources fan{};
+        if (surface) {
+            fan.surface[0] = &polygon.surface[0];
+            fan.surface[1] = &polygon.surface[std::size_t(k)];
+            fan.surface[2] = &polygon.surface[std::size_t(k) + 1];
+        }
         if (!setup_triangle(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], d.viewport,
-                            d.options.cull, d.options.shading, glm::vec3(0.0f), d.draw, out.slot())) {
+                            d.options.cull, d.options.shading, glm::vec3(0.0f), d.draw, out.slot(), fan,
+                            out.surface_slot())) {
             ++stats.triangles_culled;
             continue;
         }
@@ -145,10 +204,10 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
 }  // namespace
 
 void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last, SetupList& out, Bins& bins,
-                        FrameStats& stats) {
+                        std::vector<SurfaceSetup>& surfaces, FrameStats& stats) {
     const std::uint32_t* indices = d.indices.data();
     ClipPolygon polygon;
-    Output output(d, out, bins);
+    Output output(d, out, bins, surfaces);
     const bool flat = d.options.shading == Shading::flat;
     stats.triangles_in += last - first;
     for (std::size_t i = first * 3; i < last * 3; i += 3) {

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
@@ -35,6 +36,9 @@ struct DrawContext {
     std::uint32_t draw;  // DrawRecord index stored in each SetupTriangle
     // Lights flat-shaded triangles' points (Backend::light_vertices).
     LightVertices light = light_vertices;
+    // A surface draw's (DrawRecord::surface) surface attributes, one per
+    // vertex; empty for every other draw.
+    std::span<const VertexSurface> surface = {};
 };
 
 // Largest number of set-up triangles one input triangle can become: a
@@ -44,10 +48,12 @@ inline constexpr std::size_t max_triangles_per_input = max_clipped_vertices - 2;
 // Assembles, clips and sets up triangles [first, last) of the draw,
 // appending the survivors to `out` in submission order (at most
 // max_triangles_per_input each) and adding each to `bins` (which indexes
-// `out`), and counting into `stats` (every field but pixels_shaded). Indices
-// must already be checked against the vertex count. Publishes `out`
-// (setup_list.hpp) before it returns.
+// `out`), and counting into `stats` (every field but pixels_shaded). A
+// surface draw's triangles have their SurfaceSetup at their index of `out`
+// in `surfaces` (grown to it; the entries of other draws' triangles are left
+// as they are). Indices must already be checked against the vertex count.
+// Publishes `out` (setup_list.hpp) before it returns.
 void assemble_triangles(const DrawContext& draw, std::size_t first, std::size_t last, SetupList& out, Bins& bins,
-                        FrameStats& stats);
+                        std::vector<SurfaceSetup>& surfaces, FrameStats& stats);
 
 }  // namespace raster::pipeline

@@ -72,16 +72,29 @@ void Batch::begin(const BatchFrame& frame) {
     frame_ = frame;
     lights_.clear();
     draws_.clear();
+    textures_.clear();
     triangles_ = 0;  // the chunks are emptied as the batch reaches them (for_each_chunk)
     clear_pending();
     for (WorkerState& w : workers_) w.stats = {};
     std::fill(tile_drawn_.begin(), tile_drawn_.end(), std::uint8_t{0});
 }
 
-void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& model) {
-    const RenderOptions& options = frame_.options;
-    const ShadeParams shade = make_shade_params(material, frame_.lights, frame_.eye, options, lights_);
-    draws_.push_back({shade, options.shading, options.srgb});
+void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model) {
+    RenderOptions options = frame_.options;
+    if (material.double_sided) options.cull = Cull::none;
+    const ShadeParams shade = make_shade_params(material.shading, frame_.lights, frame_.eye, options, lights_);
+    const SurfaceDraw maps{material.diffuse_map.get(),
+                           material.specular_map.get(),
+                           material.emission_map.get(),
+                           material.alpha_map.get(),
+                           material.alpha,
+                           material.alpha_mode == AlphaMode::mask,
+                           material.alpha_cutoff};
+    const bool surface = maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map || maps.mask ||
+                         !mesh.colors.empty();
+    draws_.push_back({shade, options.shading, options.srgb, surface, maps});
+    for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
+        if (surface && *map) textures_.push_back(*map);
 
     const auto draw = static_cast<std::uint32_t>(draws_.size() - 1);
     const std::size_t vertex_count = mesh.positions.size();
@@ -99,13 +112,13 @@ void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& mod
     if (!joins()) assemble_pending();
     const bool defer = joins();
     const std::size_t first_vertex = vertices_.size();
-    transform(mesh, VertexTransform(model, frame_.view_projection), shade);
+    transform(mesh, VertexTransform(model, frame_.view_projection), shade, surface);
     if (defer) {
         // Indices first: if either append throws, no entry refers to what is missing.
         const std::size_t first_index = pending_indices_.size();
         pending_indices_.insert(pending_indices_.end(), mesh.indices.begin(), mesh.indices.end());
         pending_.push_back({draw, triangles_ + pending_triangles_, triangles, first_index, first_vertex, vertex_count,
-                            !mesh.normals.empty()});
+                            !mesh.normals.empty(), surface, options.cull});
         pending_triangles_ += triangles;
         return;
     }
@@ -119,7 +132,9 @@ void Batch::add(const Mesh& mesh, const Material& material, const glm::mat4& mod
               {width_, height_},
               guard_,
               draw,
-              backend_.light_vertices});
+              backend_.light_vertices,
+              surface ? std::span<const VertexSurface>(surface_vertices_).subspan(first_vertex, vertex_count)
+                      : std::span<const VertexSurface>()});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -145,10 +160,11 @@ PixelRect Batch::tile_rect(int index) const {
     return {x, y, std::min(width_, x + tile_size), std::min(height_, y + tile_size)};
 }
 
-void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade) {
+void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface) {
     const std::size_t base = vertices_.size(), count = mesh.positions.size();
     vertices_.resize(base + count);
     projected_.resize(base + count);
+    if (surface) surface_vertices_.resize(base + count);
     const std::span<ClipVertex> out = std::span(vertices_).subspan(base, count);
     const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, count);
     const bool lit = !mesh.normals.empty() && frame_.options.shading == Shading::gouraud;
@@ -157,6 +173,20 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
         backend_.transform_project(mesh, xf, {width_, height_}, guard_, first, last, out, out_projected);
+        if (surface) {
+            // Lit, in two parts, one vertex at a time (light_point_parts).
+            for (std::size_t i = first; i < last; ++i) {
+                VertexSurface& s = surface_vertices_[base + i];
+                s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+                s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
+                s.specular = glm::vec3(0.0f);
+                if (!lit) continue;
+                const LitParts parts = light_point_parts(shade, lights, out[i].world, out[i].normal);
+                out[i].color = parts.diffuse;
+                s.specular = parts.specular;
+            }
+            return;
+        }
         // Lit in a second pass over the range (4096 vertices, 208 KiB, still
         // in cache), as transform_vertices does.
         if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first));
@@ -177,6 +207,7 @@ void Batch::for_each_chunk(std::size_t start, std::size_t count, Fn&& fn) {
         if (start <= begin) {
             chunks_[chunk].triangles.clear();
             chunks_[chunk].bins.clear();
+            chunks_[chunk].surfaces.clear();
         }
         fn(chunks_[chunk], std::max(begin, start), std::min(end, start + count), workers_[std::size_t(worker)].stats);
         // A chunk filled to its end takes no more triangles this batch: its
@@ -194,7 +225,8 @@ void Batch::assemble(const DrawContext& draw) {
         const std::size_t take = std::min(count - done, capacity() - triangles_);
         const std::size_t start = triangles_;
         for_each_chunk(start, take, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
-            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.reserved(), chunk.bins, counts);
+            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.reserved(), chunk.bins,
+                               chunk.surfaces, counts);
         });
         triangles_ += take;
         done += take;
@@ -215,20 +247,26 @@ void Batch::assemble_pending() {
             });
             for (; p != pending_.end() && p->first_triangle < hi; ++p) {
                 const ShadeParams& shade = draws_[p->draw].shade;
-                const DrawContext draw{std::span(pending_indices_).subspan(p->first_index, 3 * p->triangles),
-                                       p->has_normals,
-                                       std::span(vertices_).subspan(p->first_vertex, p->vertex_count),
-                                       std::span(projected_).subspan(p->first_vertex, p->vertex_count),
-                                       &shade,
-                                       shade.lights_in(lights_),
-                                       frame_.options,
-                                       {width_, height_},
-                                       guard_,
-                                       p->draw,
-                                       backend_.light_vertices};
+                RenderOptions options = frame_.options;
+                options.cull = p->cull;
+                const DrawContext draw{
+                    std::span(pending_indices_).subspan(p->first_index, 3 * p->triangles),
+                    p->has_normals,
+                    std::span(vertices_).subspan(p->first_vertex, p->vertex_count),
+                    std::span(projected_).subspan(p->first_vertex, p->vertex_count),
+                    &shade,
+                    shade.lights_in(lights_),
+                    options,
+                    {width_, height_},
+                    guard_,
+                    p->draw,
+                    backend_.light_vertices,
+                    p->surface
+                        ? std::span<const VertexSurface>(surface_vertices_).subspan(p->first_vertex, p->vertex_count)
+                        : std::span<const VertexSurface>()};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                    std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
-                                   chunk.bins, counts);
+                                   chunk.bins, chunk.surfaces, counts);
             }
         });
     triangles_ += pending_triangles_;
@@ -242,6 +280,7 @@ void Batch::clear_pending() {
     pending_triangles_ = 0;
     vertices_.clear();
     projected_.clear();
+    surface_vertices_.clear();
 }
 
 void Batch::draw_tiles(bool last_of_frame) {
@@ -292,6 +331,7 @@ void Batch::draw_tiles(bool last_of_frame) {
             work.triangles = chunks_[c].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
             work.setup = chunks_[c].triangles.data();
+            work.surface = chunks_[c].surfaces.data();
             state.stats.pixels_shaded += backend_.rasterize_tile(work);
         }
         backend_.store_tile(state.tile, framebuffer_, frame_.background, keep_depth);

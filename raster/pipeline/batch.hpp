@@ -36,6 +36,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -93,7 +94,8 @@ public:
     // Adds a draw whose input the caller has checked (indices in range, a
     // whole number of triangles, a normal per position if any, the limits of
     // raster/limits.hpp). The mesh may be released once add() returns.
-    void add(const Mesh& mesh, const Material& material, const glm::mat4& model);
+    // Its maps must stay alive until finish() (the batch keeps a reference).
+    void add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model);
     // Draws every triangle added so far into the framebuffer, depth kept.
     void flush();
     // The frame's last flush (depth kept only if the frame asked to), then
@@ -115,6 +117,7 @@ private:
 
         SetupList triangles;
         Bins bins;
+        std::vector<SurfaceSetup> surfaces;  // surface draws' triangles' (assemble_triangles)
 
         // Reserved on a chunk's first use, not up front: a small scene leaves
         // most chunks unused, and each reservation is a separate mapping (about
@@ -134,6 +137,8 @@ private:
         std::size_t first_vertex;  // into vertices_ and projected_
         std::size_t vertex_count;
         bool has_normals;
+        bool surface;  // its VertexSurface are in surface_vertices_
+        Cull cull;     // the frame's, or none for a double-sided material
     };
 
     // A tile the batch draws, and the first chunk with triangles in it.
@@ -154,7 +159,8 @@ private:
     PixelRect tile_rect(int index) const;
     // Transforms and projects the mesh's vertices, appended to vertices_ and
     // projected_ (after the pending draws').
-    void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade);
+    // A surface draw's VertexSurface go to surface_vertices_ at the same places.
+    void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface);
     void assemble(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
     void assemble_pending();
@@ -187,6 +193,11 @@ private:
     // resized: uninitialized.hpp.
     UninitializedVector<ClipVertex> vertices_;
     UninitializedVector<ProjectedVertex> projected_;  // vertices' outcodes and window positions
+    // Surface draws' surface attributes, at their vertices' places in
+    // vertices_ (the places of other draws' vertices are not set).
+    UninitializedVector<VertexSurface> surface_vertices_;
+    // The maps of the frame's surface draws, kept alive until finish().
+    std::vector<std::shared_ptr<const Texture>> textures_;
     std::vector<PendingDraw> pending_;
     std::vector<std::uint32_t> pending_indices_;
     std::size_t pending_triangles_ = 0;

@@ -38,11 +38,15 @@ glm::vec<L, float> mix(const glm::vec<L, float>& a, const glm::vec<L, float>& b,
 ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
     return {mix(a.clip, b.clip, t), mix(a.world, b.world, t), mix(a.normal, b.normal, t), mix(a.color, b.color, t)};
 }
+VertexSurface lerp(const VertexSurface& a, const VertexSurface& b, double t) {
+    return {mix(a.uv, b.uv, t), mix(a.color, b.color, t), mix(a.specular, b.specular, t)};
+}
 
 // Intersection of edge (a, b) with a plane, always interpolated from the
 // inside end, so two triangles sharing an edge get the very same point
 // whichever way round they walk it (no cracks along clipped edges).
-ClipVertex intersect(const ClipVertex& a, double da, const ClipVertex& b, double db) {
+template <class Vertex>
+Vertex intersect(const Vertex& a, double da, const Vertex& b, double db) {
     if (da >= 0.0) return lerp(a, b, da / (da - db));
     return lerp(b, a, db / (db - da));
 }
@@ -72,7 +76,8 @@ ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVer
 }
 
 void clip_polygon(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, std::uint32_t code_a,
-                  std::uint32_t code_b, std::uint32_t code_c, const GuardBand& guard, ClipPolygon& polygon) {
+                  std::uint32_t code_b, std::uint32_t code_c, const GuardBand& guard, ClipPolygon& polygon,
+                  const VertexSurface* const* surface) {
     const std::uint32_t cut = (code_a | code_b | code_c) & outcode_clip_bits;
     ClipPolygon scratch;
     ClipPolygon* in = &polygon;
@@ -80,6 +85,8 @@ void clip_polygon(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
     in->vertices[0] = a;
     in->vertices[1] = b;
     in->vertices[2] = c;
+    if (surface != nullptr)
+        for (int k = 0; k < 3; ++k) in->surface[std::size_t(k)] = *surface[k];
     in->count = 3;
     for (int plane = 0; plane < plane_count; ++plane) {
         if (!(cut & (1u << plane))) continue;
@@ -89,8 +96,18 @@ void clip_polygon(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
             const ClipVertex& q = in->vertices[(i + 1) % in->count];
             const double dp = distance(p.clip, plane, guard);
             const double dq = distance(q.clip, plane, guard);
-            if (dp >= 0.0) out->vertices[out->count++] = p;
-            if ((dp >= 0.0) != (dq >= 0.0)) out->vertices[out->count++] = intersect(p, dp, q, dq);
+            const std::size_t next = (std::size_t(i) + 1) % std::size_t(in->count);
+            if (dp >= 0.0) {
+                if (surface != nullptr) out->surface[std::size_t(out->count)] = in->surface[std::size_t(i)];
+                out->vertices[out->count++] = p;
+            }
+            if ((dp >= 0.0) != (dq >= 0.0)) {
+                if (surface != nullptr) {
+                    out->surface[std::size_t(out->count)] =
+                        intersect(in->surface[std::size_t(i)], dp, in->surface[next], dq);
+                }
+                out->vertices[out->count++] = intersect(p, dp, q, dq);
+            }
         }
         std::swap(in, out);
         if (in->count < 3) {

@@ -22,6 +22,7 @@ inline constexpr int max_clipped_vertices = 9;
 
 struct ClipPolygon {
     std::array<ClipVertex, max_clipped_vertices> vertices;
+    std::array<VertexSurface, max_clipped_vertices> surface;  // clipped along with them for a surface draw
     int count = 0;
 };
 
@@ -51,9 +52,12 @@ inline ClipResult classify(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     return ((a | b | c) & outcode_clip_bits) ? ClipResult::clipped : ClipResult::inside;
 }
 
-// Clips a triangle that classify() reported as clipped into `polygon`.
+// Clips a triangle that classify() reported as clipped into `polygon`;
+// with `surface` (a surface draw's corners, in the order a, b, c) their
+// VertexSurface too, into polygon.surface.
 void clip_polygon(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, std::uint32_t code_a,
-                  std::uint32_t code_b, std::uint32_t code_c, const GuardBand& guard, ClipPolygon& polygon);
+                  std::uint32_t code_b, std::uint32_t code_c, const GuardBand& guard, ClipPolygon& polygon,
+                  const VertexSurface* const* surface = nullptr);
 
 // Classifies a triangle and, when a plane cuts it, clips it into `polygon`.
 // A triangle entirely outside one frustum side plane (|x| > w, not just the

@@ -22,6 +22,7 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
                               const RenderOptions& options, std::vector<ShadeLight>& storage) {
     ShadeParams sp;
     sp.base = material.emission;
+    sp.emission = material.emission;
     sp.eye = eye;
     sp.specular = make_power_term(material.shininess);
     sp.reflection = options.reflection;
@@ -31,6 +32,7 @@ ShadeParams make_shade_params(const Material& material, std::span<const Light> l
     for (const Light& light : lights) {
         if (light.type == LightType::ambient) {
             sp.base += material.ambient * light.ambient;
+            sp.ambient += material.ambient * light.ambient;
             continue;
         }
         ShadeLight s;
@@ -61,6 +63,17 @@ glm::vec3 light_point(const ShadeParams& shade, std::span<const ShadeLight> ligh
     const V3<F> v = normalize(splat<F>(shade.eye) - p);
     const V3<F> c = evaluate_lighting<1>(shade, lights, p, n, v);
     return {saturate(c.x).v, saturate(c.y).v, saturate(c.z).v};
+}
+
+LitParts light_point_parts(const ShadeParams& shade, std::span<const ShadeLight> lights, const glm::vec3& position,
+                           const glm::vec3& normal) {
+    using F = simd::vfloat<1>;
+    const V3<F> p = splat<F>(position);
+    const V3<F> n = splat<F>(normal);
+    const V3<F> v = normalize(splat<F>(shade.eye) - p);
+    V3<F> s;
+    const V3<F> c = evaluate_lighting<1, true>(shade, lights, p, n, v, simd::vbool<1>(true), &s);
+    return {{saturate(c.x).v, saturate(c.y).v, saturate(c.z).v}, {saturate(s.x).v, saturate(s.y).v, saturate(s.z).v}};
 }
 
 void light_vertices(const ShadeParams& shade, std::span<const ShadeLight> lights, std::span<ClipVertex> vertices) {

@@ -58,6 +58,8 @@ struct ShadeLight {
 // Everything the lighting equation needs for one draw.
 struct ShadeParams {
     glm::vec3 base{0.0f};  // emission + R_a * (sum of ambient light colors)
+    // The two terms of `base` apart, for a surface draw's split (LitParts).
+    glm::vec3 emission{0.0f}, ambient{0.0f};
     glm::vec3 eye{0.0f};
     PowerTerm specular;  // the shininess
     Reflection reflection = Reflection::phong;
@@ -148,13 +150,19 @@ template <int N>
 // per-lane formula gives NaN, i.e. black, which no renderer means.
 // Wider than 1 lane the specular power is skipped, also exactly, where every
 // live lane has spec_base <= its floor (PowerTerm).
-template <int N>
+//
+// With Split, for a surface draw (docs/textures.md), the result leaves out
+// the emission and the specular terms go to `*specular` (set to their sum)
+// instead: the maps then scale each part.
+template <int N, bool Split = false>
 V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const ShadeLight> lights,
                                       const V3<simd::vfloat<N>>& p, const V3<simd::vfloat<N>>& n,
-                                      const V3<simd::vfloat<N>>& v, simd::vbool<N> live = simd::vbool<N>(true)) {
+                                      const V3<simd::vfloat<N>>& v, simd::vbool<N> live = simd::vbool<N>(true),
+                                      V3<simd::vfloat<N>>* specular = nullptr) {
     using F = simd::vfloat<N>;
     const F zero(0.0f), one(1.0f);
-    V3<F> color = splat<F>(sp.base);
+    V3<F> color = splat<F>(Split ? sp.ambient : sp.base);
+    if constexpr (Split) *specular = splat<F>(glm::vec3(0.0f));
     for (const ShadeLight& light : lights) {
         V3<F> l;
         F d = zero, d2 = zero;
@@ -207,7 +215,8 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const Sha
             }
             if (N == 1 || any(lit & (spec_base > F(sp.specular.floor)))) {
                 const F spec = select(n_dot_l > zero, power<N>(spec_base, sp.specular), zero);
-                term = madd(splat<F>(light.ks), spec, term);
+                if constexpr (Split) *specular = madd(splat<F>(light.ks), spec * scale, *specular);
+                else term = madd(splat<F>(light.ks), spec, term);
             }
         }
         color = madd(term, scale, color);
@@ -220,6 +229,14 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const Sha
 // for evaluate_lighting.
 glm::vec3 light_point(const ShadeParams& shade, std::span<const ShadeLight> lights, const glm::vec3& position,
                       const glm::vec3& normal);
+
+// The same in a surface draw's two parts, each clamped: the ambient +
+// diffuse sum (without emission) and the specular sum.
+struct LitParts {
+    glm::vec3 diffuse, specular;
+};
+LitParts light_point_parts(const ShadeParams& shade, std::span<const ShadeLight> lights, const glm::vec3& position,
+                           const glm::vec3& normal);
 
 // Sets each vertex's color from its world position and normal: light_point.
 // The scalar reference; each SIMD backend has a lane version of it

@@ -6,7 +6,9 @@
 
 #include <cstdint>
 #include <span>
+#include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "pipeline/color.hpp"
 #include "pipeline/lighting.hpp"
@@ -18,11 +20,28 @@
 
 namespace raster::pipeline {
 
-// What the fragment stage needs of the draw a triangle came from.
+// A surface draw's maps and alpha (docs/textures.md): a null map is white.
+// The textures live until the frame's end (Batch keeps them).
+struct SurfaceDraw {
+    const Texture* diffuse_map = nullptr;
+    const Texture* specular_map = nullptr;
+    const Texture* emission_map = nullptr;
+    const Texture* alpha_map = nullptr;  // its red channel multiplies alpha
+    float alpha = 1.0f;
+    bool mask = false;  // alpha_mode mask: fragments with alpha < alpha_cutoff are discarded
+    float alpha_cutoff = 0.5f;
+};
+
+// What the fragment stage needs of the draw a triangle came from. A
+// surface draw (one with texture coordinates and maps, vertex colors or an
+// alpha test) takes the fragment stage's surface path, whose triangles
+// have a SurfaceSetup beside them; every other draw takes the plain one.
 struct DrawRecord {
     ShadeParams shade;
     Shading shading = Shading::phong;
     bool srgb = false;
+    bool surface = false;
+    SurfaceDraw maps{};
 };
 
 struct TileWork {
@@ -31,8 +50,16 @@ struct TileWork {
     std::span<const std::uint32_t> triangles;  // indices into `setup`, in submission order
     const SetupTriangle* setup;
     const DrawRecord* draws;
-    std::span<const ShadeLight> lights;  // the frame's, which each DrawRecord's shade indexes
-    RenderTarget* target;                // holds (at least) the tile's pixels
+    std::span<const ShadeLight> lights;     // the frame's, which each DrawRecord's shade indexes
+    RenderTarget* target;                   // holds (at least) the tile's pixels
+    const SurfaceSetup* surface = nullptr;  // setup's surface attributes, at the same index (surface draws only)
+};
+
+// Where to sample a texture, as the fragment stage has it: the texture
+// coordinates and their quad derivatives (sample.inl).
+struct TexturePoint {
+    float u, v;
+    float du_dx, dv_dx, du_dy, dv_dy;
 };
 
 struct Backend {
@@ -54,6 +81,9 @@ struct Backend {
     // the reference, transform_project_vertices; the others transform a
     // lane-set of vertices at a time (transform_lanes.inl).
     TransformProject transform_project;
+    // The fragment stage's texture sampling (sample.inl) of `texture` at
+    // each point into out[i] (as long as points), linear RGBA: for tests.
+    void (*sample_texture)(const Texture& texture, std::span<const TexturePoint> points, std::span<glm::vec4> out);
     // The ISA the kernel was compiled for, read from the compiler's macros
     // inside the kernel's own translation unit (rasterize.inl); it must equal
     // `isa` (tests/test_dispatch.cpp), else the kernel was built with the

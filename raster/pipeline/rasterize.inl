@@ -22,8 +22,6 @@
 // Depth is clamped to [0, 1], tested LESS before shading (early z) and
 // written with the color.
 
-#include "pipeline/shade.inl"
-
 // Which ISA this copy was compiled for. Inline, like every function here, so
 // if this file were ever compiled outside an ISA namespace the linker would
 // keep one copy for all backends and the dispatch test would see it.
@@ -43,6 +41,9 @@ inline Isa compiled_isa() {
 // inline template shared with every other translation unit.
 inline int min_int(int a, int b) { return a < b ? a : b; }
 inline int max_int(int a, int b) { return a < b ? b : a; }
+
+#include "pipeline/sample.inl"
+#include "pipeline/shade.inl"
 
 struct EdgeAtBlock {
     std::int32_t value[3];  // E at the block's top-left pixel, for crossing edges
@@ -95,10 +96,11 @@ struct BlockEdges {
 
 inline int popcount_mask(std::uint32_t m) { return __builtin_popcount(m); }
 
-// The planes a shading mode reads, in this order: depth, then (not flat) 1/w
-// and the barycentrics over w that shade.inl divides by it.
-template <Shading S>
-inline constexpr int plane_count = S == Shading::flat ? 1 : 4;
+// The planes a shading mode reads, in this order: depth, then (not flat
+// unless a surface draw) 1/w and the barycentrics over w that shade.inl
+// divides by it.
+template <Shading S, bool Surface>
+inline constexpr int plane_count = S == Shading::flat && !Surface ? 1 : 4;
 inline constexpr PlaneEquation SetupTriangle::*plane_equations[] = {&SetupTriangle::depth, &SetupTriangle::inv_w,
                                                                     &SetupTriangle::bary1_w, &SetupTriangle::bary2_w};
 
@@ -155,17 +157,20 @@ struct NoLaneTerms {
     explicit NoLaneTerms(const SetupTriangle&) {}
 };
 
-// One triangle's part of the tile. The draw's shading mode and sRGB flag
-// are template arguments, so the lane loop carries no branch on them; so is
+// One triangle's part of the tile. The draw's shading mode, sRGB flag and
+// whether it is a surface draw (`surface` its triangle's attributes) are
+// template arguments, so the lane loop carries no branch on them; so is
 // whether edges and planes are evaluated from block terms (BlockTerms) or
-// at the pixel.
-template <int N, Shading S, bool Srgb, bool BlockTerms>
-std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+// at the pixel. A surface draw's depth is written after shading, which may
+// discard fragments (alpha test).
+template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface>
+std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
+                                 [[maybe_unused]] const SurfaceSetup* surface) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
     static_assert(block_pixels % N == 0, "a block is a whole number of lane groups");
-    constexpr int planes = plane_count<S>;
+    constexpr int planes = plane_count<S, Surface>;
 
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
     BlockEdges block_edges(t);
@@ -229,9 +234,17 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                 const F z = min(max(plane(0), F(0.0f)), F(1.0f));
                 const M pass = covered & (z < F::load(depth + k));
                 if (!any(pass)) continue;
-                store_masked(depth + k, pass, z);
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
+                if constexpr (Surface) {
+                    const SurfaceFragments<N> f =
+                        shade_surface<N, S, Srgb>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, pass);
+                    store_masked(depth + k, f.kept, z);
+                    store_masked(color + k, f.kept, f.rgba);
+                    shaded += popcount_mask(bits(f.kept));
+                    continue;
+                }
+                store_masked(depth + k, pass, z);
                 store_masked(color + k, pass, shade_fragments<N, S, Srgb>(slots, draw, lights, perspective, pass));
                 shaded += popcount_mask(bits(pass));
             }
@@ -252,14 +265,22 @@ inline bool rasterize_large(const SetupTriangle& t) {
     return (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) >= 1024;
 }
 
-template <int N, Shading S>
-std::uint64_t rasterize_shaded(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+template <int N, Shading S, bool Surface>
+std::uint64_t rasterize_shaded(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
+                               const SurfaceSetup* surface) {
     const bool large = rasterize_large(t);
     if (draw.srgb)
-        return large ? rasterize_triangle<N, S, true, true>(work, t, draw)
-                     : rasterize_triangle<N, S, true, false>(work, t, draw);
-    return large ? rasterize_triangle<N, S, false, true>(work, t, draw)
-                 : rasterize_triangle<N, S, false, false>(work, t, draw);
+        return large ? rasterize_triangle<N, S, true, true, Surface>(work, t, draw, surface)
+                     : rasterize_triangle<N, S, true, false, Surface>(work, t, draw, surface);
+    return large ? rasterize_triangle<N, S, false, true, Surface>(work, t, draw, surface)
+                 : rasterize_triangle<N, S, false, false, Surface>(work, t, draw, surface);
+}
+
+template <int N, Shading S>
+std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
+    const SetupTriangle& t = work.setup[index];
+    if (draw.surface) return rasterize_shaded<N, S, true>(work, t, draw, work.surface + index);
+    return rasterize_shaded<N, S, false>(work, t, draw, nullptr);
 }
 
 template <int N>
@@ -278,12 +299,12 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
             const auto* next = reinterpret_cast<const char*>(work.setup + work.triangles[i + ahead]);
             for (std::size_t line = 0; line < sizeof(SetupTriangle); line += 64) __builtin_prefetch(next + line, 0, 0);
         }
-        const SetupTriangle& t = work.setup[work.triangles[i]];
-        const DrawRecord& draw = work.draws[t.draw];
+        const std::uint32_t index = work.triangles[i];
+        const DrawRecord& draw = work.draws[work.setup[index].draw];
         switch (draw.shading) {
-            case Shading::flat: shaded += rasterize_shaded<N, Shading::flat>(work, t, draw); break;
-            case Shading::gouraud: shaded += rasterize_shaded<N, Shading::gouraud>(work, t, draw); break;
-            case Shading::phong: shaded += rasterize_shaded<N, Shading::phong>(work, t, draw); break;
+            case Shading::flat: shaded += rasterize_shaded<N, Shading::flat>(work, index, draw); break;
+            case Shading::gouraud: shaded += rasterize_shaded<N, Shading::gouraud>(work, index, draw); break;
+            case Shading::phong: shaded += rasterize_shaded<N, Shading::phong>(work, index, draw); break;
         }
     }
     return shaded;

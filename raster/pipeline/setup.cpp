@@ -57,7 +57,7 @@ bool to_window(const glm::vec4& clip, const Viewport& vp, WindowVertex& out) {
 
 void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c, const TriangleSources& sources,
                   std::int64_t area, Shading shading, const glm::vec3& flat_color, std::uint32_t draw,
-                  SetupTriangle& out) {
+                  SetupTriangle& out, SurfaceSetup* surface) {
     // Front-facing triangles are wound clockwise on screen: swapping v1 and
     // v2 makes every edge function positive inside.
     const bool front = area < 0;
@@ -96,16 +96,38 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
             store(out.attributes + 15, s2.normal - s0.normal);
             break;
     }
+    if (surface != nullptr) {
+        const VertexSurface& u0 = *sources.surface[0];
+        const VertexSurface& u1 = *sources.surface[front ? 2 : 1];
+        const VertexSurface& u2 = *sources.surface[front ? 1 : 2];
+        for (int k = 0; k < 2; ++k) {
+            surface->uv[3 * k] = u0.uv[k];
+            surface->uv[3 * k + 1] = u1.uv[k] - u0.uv[k];
+            surface->uv[3 * k + 2] = u2.uv[k] - u0.uv[k];
+        }
+        for (int k = 0; k < 4; ++k) {
+            surface->color[3 * k] = u0.color[k];
+            surface->color[3 * k + 1] = u1.color[k] - u0.color[k];
+            surface->color[3 * k + 2] = u2.color[k] - u0.color[k];
+        }
+        if (shading == Shading::gouraud) {
+            store(surface->specular, u0.specular);
+            store(surface->specular + 3, u1.specular - u0.specular);
+            store(surface->specular + 6, u2.specular - u0.specular);
+        }
+    }
 }
 
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const Viewport& viewport, Cull cull,
-                    Shading shading, const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out) {
+                    Shading shading, const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out,
+                    const TriangleSources& sources, SurfaceSetup* surface) {
     WindowVertex v[3];
     if (!to_window(a.clip, viewport, v[0]) || !to_window(b.clip, viewport, v[1]) || !to_window(c.clip, viewport, v[2]))
         return false;
     std::int64_t area = 0;
     if (!place_triangle(v[0], v[1], v[2], viewport, cull, area, out)) return false;
-    finish_setup(v[0], v[1], v[2], {{&a, &b, &c}}, area, shading, flat_color, draw, out);
+    const TriangleSources corners{{&a, &b, &c}, {sources.surface[0], sources.surface[1], sources.surface[2]}};
+    finish_setup(v[0], v[1], v[2], corners, area, shading, flat_color, draw, out, surface);
     return true;
 }
 

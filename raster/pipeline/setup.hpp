@@ -50,6 +50,15 @@ struct alignas(64) SetupTriangle {
 };
 static_assert(sizeof(SetupTriangle) == 192);
 
+// A surface draw's triangle has this beside its SetupTriangle (in a list of
+// the chunk's own, at the same index): each attribute as a0, a1 - a0, a2 - a0
+// in the SetupTriangle's corner order, interpolated by its barycentrics.
+struct SurfaceSetup {
+    float uv[6];        // u, then v
+    float color[12];    // r, g, b, a of the vertex colors
+    float specular[9];  // Gouraud: the specular part (x, y, z); flat: specular[0..2] the face's
+};
+
 struct Viewport {
     int width, height;
 };
@@ -102,20 +111,24 @@ inline bool place_triangle(const WindowVertex& a, const WindowVertex& b, const W
 // The attributes of a triangle's corners, in its input order.
 struct TriangleSources {
     const ClipVertex* corner[3];
+    const VertexSurface* surface[3] = {};  // a surface draw's, else null
 };
 
 // Setup's second half for a triangle place_triangle accepted with `area`:
 // edge functions, plane equations and attributes. `flat_color` is used with
-// flat shading only.
+// flat shading only. With `surface` (a surface draw: sources.surface set)
+// the surface attributes go there.
 void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c, const TriangleSources& sources,
                   std::int64_t area, Shading shading, const glm::vec3& flat_color, std::uint32_t draw,
-                  SetupTriangle& out);
+                  SetupTriangle& out, SurfaceSetup* surface = nullptr);
 
 // Sets up triangle (a, b, c) into `out`; returns false if it is culled by
 // facing, has zero area, covers no pixel center's bounding box inside the
 // image, or has a vertex with w <= 0, non-finite w or non-finite window coordinates.
-// `flat_color` is used with flat shading only.
+// `flat_color` is used with flat shading only; `sources` and `surface` as
+// finish_setup's (sources.corner is ignored: a, b, c are the corners).
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const Viewport& viewport, Cull cull,
-                    Shading shading, const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out);
+                    Shading shading, const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out,
+                    const TriangleSources& sources = {}, SurfaceSetup* surface = nullptr);
 
 }  // namespace raster::pipeline

@@ -114,3 +114,104 @@ template <int N, Shading S, bool Srgb>
         }
     }
 }
+
+// A surface draw's fragments (rasterize.hpp, DrawRecord::surface): the
+// colors, and the lanes kept (live, less those the alpha test discards).
+template <int N>
+struct SurfaceFragments {
+    simd::vint<N> rgba;
+    simd::vbool<N> kept;
+};
+
+// a0 + b1 (a1 - a0) + b2 (a2 - a0) of one scalar attribute.
+template <int N>
+simd::vfloat<N> interpolate1(const float* slot, const Barycentrics<N>& b) {
+    using F = simd::vfloat<N>;
+    return madd(b.b2, F(slot[2]), madd(b.b1, F(slot[1]), F(slot[0])));
+}
+
+template <int N>
+V3<simd::vfloat<N>> rgb(const Texel<N>& t) {
+    return {t.r, t.g, t.b};
+}
+template <int N>
+V3<simd::vfloat<N>> operator*(const V3<simd::vfloat<N>>& a, const V3<simd::vfloat<N>>& b) {
+    return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+
+// The texture coordinates' quad derivatives (sample.inl) at pixels (x, y),
+// from the planes at each quad's top-left, top-right and bottom-left pixel
+// centers: u/w, v/w and 1/w are affine, so this is exact for any pixel of
+// the quad, covered or not, and the same on every ISA.
+template <int N>
+QuadDerivatives<N> quad_derivatives(const SetupTriangle& t, const float* uv, simd::vint<N> x, simd::vint<N> y) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    const F fx = to_float(x & I(~1)) + F(t.offset_x), fy = to_float(y & I(~1)) + F(t.offset_y);
+    const F q = (F(t.inv_w.at_v0) + F(t.inv_w.dx) * fx) + F(t.inv_w.dy) * fy;
+    const F b1 = (F(t.bary1_w.at_v0) + F(t.bary1_w.dx) * fx) + F(t.bary1_w.dy) * fy;
+    const F b2 = (F(t.bary2_w.at_v0) + F(t.bary2_w.dx) * fx) + F(t.bary2_w.dy) * fy;
+    // (u, v) where the planes have the values q, b1, b2.
+    const auto at = [&](F qq, F bb1, F bb2) {
+        const Barycentrics<N> b = perspective_barycentrics<N>({qq, bb1, bb2});
+        return std::pair{interpolate1<N>(uv, b), interpolate1<N>(uv + 3, b)};
+    };
+    const auto [u00, v00] = at(q, b1, b2);
+    const auto [u10, v10] = at(q + F(t.inv_w.dx), b1 + F(t.bary1_w.dx), b2 + F(t.bary2_w.dx));
+    const auto [u01, v01] = at(q + F(t.inv_w.dy), b1 + F(t.bary1_w.dy), b2 + F(t.bary2_w.dy));
+    return {u10 - u00, v10 - v00, u01 - u00, v01 - v00};
+}
+
+// The surface path: I = emission * emission_map + A_D * m + S * specular_map,
+// m the vertex color times the diffuse map, A_D and S the lighting's
+// ambient + diffuse and specular parts (docs/textures.md): per pixel (Phong),
+// interpolated from the vertices' (Gouraud) or the face's (flat). Alpha is
+// the material's times the vertex color's, the diffuse map's and the alpha
+// map's red; with mask, lanes below the cutoff are discarded.
+template <int N, Shading S, bool Srgb>
+SurfaceFragments<N> shade_surface(const SetupTriangle& t, const SurfaceSetup& surface, const DrawRecord& d,
+                                  std::span<const ShadeLight> lights, const PerspectivePlanes<N>& planes,
+                                  simd::vint<N> x, simd::vint<N> y, simd::vbool<N> live) {
+    using F = simd::vfloat<N>;
+    const SurfaceDraw& maps = d.maps;
+    const Barycentrics<N> b = perspective_barycentrics<N>(planes);
+    const F u = interpolate1<N>(surface.uv, b), v = interpolate1<N>(surface.uv + 3, b);
+    QuadDerivatives<N> derivatives{};
+    const auto trilinear = [](const Texture* map) { return map && map->filter == TextureFilter::trilinear; };
+    if (trilinear(maps.diffuse_map) || trilinear(maps.specular_map) || trilinear(maps.emission_map) ||
+        trilinear(maps.alpha_map))
+        derivatives = quad_derivatives<N>(t, surface.uv, x, y);
+
+    V3<F> m{interpolate1<N>(surface.color, b), interpolate1<N>(surface.color + 3, b),
+            interpolate1<N>(surface.color + 6, b)};
+    F alpha = interpolate1<N>(surface.color + 9, b) * F(maps.alpha);
+    if (maps.diffuse_map) {
+        const Texel<N> texel = sample_texture<N>(*maps.diffuse_map, u, v, derivatives, live);
+        m = m * rgb<N>(texel);
+        alpha = alpha * texel.a;
+    }
+    if (maps.alpha_map) alpha = alpha * sample_texture<N>(*maps.alpha_map, u, v, derivatives, live).r;
+    const simd::vbool<N> kept = maps.mask ? andnot(alpha < F(maps.alpha_cutoff), live) : live;
+    if (!any(kept)) return {simd::vint<N>(0), kept};
+
+    V3<F> diffuse, specular;
+    if constexpr (S == Shading::phong) {
+        const float* a = t.attributes;
+        const V3<F> p = interpolate<N>(a, b);
+        const V3<F> n = normalize(interpolate<N>(a + 9, b));
+        const V3<F> view = normalize(splat<F>(d.shade.eye) - p);
+        diffuse = evaluate_lighting<N, true>(d.shade, lights, p, n, view, kept, &specular);
+    } else if constexpr (S == Shading::gouraud) {
+        diffuse = interpolate<N>(t.attributes, b);
+        specular = interpolate<N>(surface.specular, b);
+    } else {
+        diffuse = splat<F>(glm::vec3(t.attributes[0], t.attributes[1], t.attributes[2]));
+        specular = splat<F>(glm::vec3(surface.specular[0], surface.specular[1], surface.specular[2]));
+    }
+    if (maps.specular_map) specular = specular * rgb<N>(sample_texture<N>(*maps.specular_map, u, v, derivatives, kept));
+    V3<F> emission = splat<F>(d.shade.emission);
+    if (maps.emission_map) emission = emission * rgb<N>(sample_texture<N>(*maps.emission_map, u, v, derivatives, kept));
+    const V3<F> color = emission + diffuse * m + specular;
+    const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
+    return {pack_rgba8<N, Srgb>(color, table, kept), kept};
+}

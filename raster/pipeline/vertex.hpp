@@ -24,7 +24,16 @@ struct ClipVertex {
     glm::vec4 clip;
     glm::vec3 world;
     glm::vec3 normal;  // unit, world space
-    glm::vec3 color;   // Gouraud: lit and clamped to [0, 1]
+    glm::vec3 color;   // Gouraud: lit and clamped to [0, 1] (a surface draw's: the ambient + diffuse part)
+};
+
+// What a surface draw (rasterize.hpp, DrawRecord::surface) has besides
+// ClipVertex: kept apart, so untextured draws carry none of it through
+// the vertex stage, clipping and setup.
+struct VertexSurface {
+    glm::vec2 uv;        // texture coordinates ((0, 0) where the mesh has none)
+    glm::vec4 color;     // linear RGBA vertex color (white where the mesh has none)
+    glm::vec3 specular;  // Gouraud: the lit specular part, clamped to [0, 1]
 };
 
 struct VertexTransform {

@@ -21,7 +21,7 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
                 throw Error("draw_scene: objects[" + std::to_string(i) + "].parts[" + std::to_string(p) +
                             "] has no mesh");
             }
-            renderer.draw(*part.mesh, part.material.shading, object.model * part.transform);
+            renderer.draw_surface(*part.mesh, part.material, object.model * part.transform);
         }
     }
     renderer.end_frame();

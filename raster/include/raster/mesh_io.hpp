@@ -98,38 +98,6 @@ RASTER_API MeshFileKind mesh_file_kind(const std::filesystem::path& file);
 // transforms applied (merge_parts).
 RASTER_API Mesh load_mesh_file(const std::filesystem::path& file, const LoadOptions& options = {});
 
-// Textures (docs/scene-format.md, "Textures and vertex colors"): OpenGL's
-// GL_NEAREST, GL_LINEAR and GL_LINEAR_MIPMAP_LINEAR; GL_REPEAT,
-// GL_CLAMP_TO_EDGE and GL_MIRRORED_REPEAT.
-enum class TextureFilter : std::uint8_t { nearest, bilinear, trilinear };
-enum class TextureWrap : std::uint8_t { repeat, clamp, mirror };
-
-// One level of a texture: width x height linear RGBA texels, straight alpha,
-// rows from the bottom as OpenGL counts them: texel (i, j) is
-// texels[j * width + i], j = 0 the image's bottom row.
-struct TextureLevel {
-    int width = 0;
-    int height = 0;
-    std::vector<glm::vec4> texels;
-};
-
-// A decoded image with its sampling state. Texels are stored linear (an
-// sRGB-encoded image is decoded at load), so filtering needs no decode.
-struct Texture {
-    std::string source;                // where it came from, for messages: a file, or "model.glb: images[0]"
-    std::vector<TextureLevel> levels;  // levels[0] the image; trilinear: the whole chain down to 1 x 1
-    TextureFilter filter = TextureFilter::trilinear;
-    TextureWrap wrap_s = TextureWrap::repeat;  // along u (x)
-    TextureWrap wrap_t = TextureWrap::repeat;  // along v (y)
-    bool srgb = true;                          // the image was sRGB-encoded (and has been decoded)
-};
-
-// Limits of one image, so that a small hostile PNG or JPEG cannot ask for
-// gigabytes: each side at most 8192 texels, at most 2^24 texels (a
-// 4096 x 4096 image: 256 MiB of linear texels, 341 MiB with its mipmaps).
-inline constexpr int max_texture_side = 8192;
-inline constexpr std::size_t max_texture_texels = std::size_t(1) << 24;
-
 // A texture from 8-bit RGBA texels as image files store them (rows from the
 // top, 4 bytes per texel): decoded from sRGB when `srgb` (alpha is linear),
 // flipped to OpenGL's row order, and with its mipmap chain built when
@@ -147,24 +115,6 @@ RASTER_API Texture make_texture(int width, int height, std::span<const std::uint
 // limits.
 RASTER_API Texture load_texture(const std::filesystem::path& file, bool srgb,
                                 TextureFilter filter = TextureFilter::trilinear, std::uintmax_t max_bytes = 0);
-
-// How a surface's alpha is used (docs/scene-format.md, "Transparency").
-enum class AlphaMode : std::uint8_t { opaque, mask, blend };
-
-// A mesh file's material as the scene format maps it (docs/mesh-files.md):
-// the Phong terms, alpha, and maps, shared between the parts that use them.
-// A map's RGB multiplies its term (the diffuse map R_d and R_a, and its alpha
-// `alpha`); a missing map is white.
-struct SurfaceMaterial {
-    Material shading;
-    float alpha = 1.0f;
-    AlphaMode alpha_mode = AlphaMode::opaque;
-    float alpha_cutoff = 0.5f;  // mask: fragments with alpha below it are discarded
-    bool double_sided = false;  // true: drawn without culling (glTF doubleSided)
-    std::shared_ptr<const Texture> diffuse_map, specular_map, emission_map;
-    std::shared_ptr<const Texture> alpha_map;  // MTL map_d: its red channel multiplies alpha
-    std::string name;                          // as the file names it, or "" (for messages and tools)
-};
 
 // One part of a model: a mesh drawn with one material, placed by `transform`
 // (the file's own node transforms, object space of the file to the model's).

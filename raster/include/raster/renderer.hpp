@@ -111,6 +111,14 @@ public:
     // or the mesh is past max_draw_vertices or max_draw_triangles.
     // The mesh may be released as soon as draw() returns.
     RASTER_API void draw(const Mesh& mesh, const Material& material, const glm::mat4& model);
+    // draw() with a surface material (types.hpp): texture maps, vertex
+    // colors (Mesh::colors) and alpha (docs/textures.md). Also throws, drawing
+    // nothing, if there are texture coordinates or colors but not one per
+    // position, or a map has no levels. The maps must stay alive until
+    // end_frame() (the material's shared pointers may be dropped after
+    // draw(): the frame keeps its own). alpha_mode blend is drawn as opaque
+    // for now.
+    RASTER_API void draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model);
     // Finishes every pending draw and closes the frame; framebuffer() holds
     // the frame afterwards. Throws raster::Error if no frame is open.
     RASTER_API void end_frame();

@@ -24,6 +24,7 @@ const Backend& avx2_backend() {
                                  &isa_avx2::store_tile_lanes<8>,
                                  &isa_avx2::light_vertices_lanes<8>,
                                  &isa_avx2::transform_project_lanes<8>,
+                                 &isa_avx2::sample_texture_lanes<8>,
                                  &isa_avx2::compiled_isa};
     return backend;
 }

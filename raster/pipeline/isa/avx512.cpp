@@ -24,6 +24,7 @@ const Backend& avx512_backend() {
                                  &isa_avx512::store_tile_lanes<16>,
                                  &isa_avx512::light_vertices_lanes<16>,
                                  &isa_avx512::transform_project_lanes<16>,
+                                 &isa_avx512::sample_texture_lanes<16>,
                                  &isa_avx512::compiled_isa};
     return backend;
 }

@@ -18,6 +18,7 @@ const Backend& scalar_backend() {
                                  &isa_scalar::store_tile_lanes<1>,
                                  &light_vertices,
                                  &transform_project_vertices,
+                                 &isa_scalar::sample_texture_lanes<1>,
                                  &isa_scalar::compiled_isa};
     return backend;
 }

@@ -24,6 +24,7 @@ const Backend& sse4_backend() {
                                  &isa_sse4::store_tile_lanes<4>,
                                  &isa_sse4::light_vertices_lanes<4>,
                                  &isa_sse4::transform_project_lanes<4>,
+                                 &isa_sse4::sample_texture_lanes<4>,
                                  &isa_sse4::compiled_isa};
     return backend;
 }
