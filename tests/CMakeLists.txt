@@ -19,6 +19,7 @@ add_executable(raster_tests
   test_project.cpp
   test_raster.cpp
   test_lighting.cpp
+  test_sampling.cpp
   test_oracle.cpp
   test_api.cpp
   test_dispatch.cpp
