@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     raster::bench::register_backend_benchmarks();
     raster::bench::register_frame_benchmarks();
     raster::bench::register_png_benchmarks();
+    raster::bench::register_texture_benchmarks();
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

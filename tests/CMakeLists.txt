@@ -20,6 +20,7 @@ add_executable(raster_tests
   test_raster.cpp
   test_lighting.cpp
   test_sampling.cpp
+  test_surface.cpp
   test_oracle.cpp
   test_api.cpp
   test_dispatch.cpp

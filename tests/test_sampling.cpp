@@ -53,7 +53,8 @@ glm::dvec4 reference_level(const Texture& t, const TextureLevel& level, double u
 // texels; lambda <= 0 magnifies (GL_LINEAR); else GL_LINEAR_MIPMAP_LINEAR
 // blends levels floor(lambda) and the next by its fraction, both clamped to q.
 glm::dvec4 reference(const Texture& t, const TexturePoint& p) {
-    if (t.filter != TextureFilter::trilinear) return reference_level(t, t.levels[0], p.u, p.v, t.filter == TextureFilter::bilinear);
+    if (t.filter != TextureFilter::trilinear)
+        return reference_level(t, t.levels[0], p.u, p.v, t.filter == TextureFilter::bilinear);
     const double w = t.levels[0].width, h = t.levels[0].height;
     const double rho = std::max(std::hypot(p.du_dx * w, p.dv_dx * h), std::hypot(p.du_dy * w, p.dv_dy * h));
     const double lambda = std::log2(rho);

@@ -254,9 +254,9 @@ struct SurfaceMaterial {
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;  // mask: fragments with alpha below it are discarded
     bool double_sided = false;  // true: drawn without culling (glTF doubleSided)
-    std::shared_ptr<const Texture> diffuse_map, specular_map, emission_map;
-    std::shared_ptr<const Texture> alpha_map;  // MTL map_d: its red channel multiplies alpha
-    std::string name;                          // as the file names it, or "" (for messages and tools)
+    std::shared_ptr<const Texture> diffuse_map{}, specular_map{}, emission_map{};
+    std::shared_ptr<const Texture> alpha_map{};  // MTL map_d: its red channel multiplies alpha
+    std::string name{};                          // as the file names it, or "" (for messages and tools)
 };
 
 // What one frame did; counts are summed over its draws.

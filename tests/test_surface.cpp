@@ -1,0 +1,290 @@
+// Surface draws (docs/textures.md): maps and vertex colors scale the parts
+// of the lighting as the format says (a white map changes nothing, a
+// constant map or vertex color is the material scaled), texture
+// orientation, the alpha test per pixel, coverage and depth bit-identical
+// across ISAs and thread counts, and each sample model drawn with its
+// textures and colors.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "raster/renderer.hpp"
+#include "raster/view.hpp"
+
+namespace fs = std::filesystem;
+
+namespace raster {
+namespace {
+
+constexpr int side = 64;
+
+// A square of side 2 in the z = 0 plane facing +z, texture coordinates
+// (0, 0) at its bottom left and (1, 1) at its top right.
+Mesh square(float z = 0.0f, float half = 1.0f) {
+    Mesh m;
+    m.positions = {{-half, -half, z}, {half, -half, z}, {half, half, z}, {-half, half, z}};
+    m.normals.assign(4, glm::vec3(0, 0, 1));
+    m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    m.indices = {0, 1, 2, 0, 2, 3};
+    return m;
+}
+
+const std::vector<Light> lights{
+    {.type = LightType::ambient, .ambient = glm::vec3(0.2f)},
+    with_color({.type = LightType::point, .position = {0.5f, 0.8f, 2.0f}}, glm::vec3(0.6f)),
+};
+
+Material material() {
+    Material m;
+    m.ambient = glm::vec3(0.5f, 0.4f, 0.3f);
+    m.diffuse = glm::vec3(0.6f, 0.5f, 0.4f);
+    m.specular = glm::vec3(0.3f);
+    m.shininess = 20.0f;
+    return m;
+}
+
+struct Draw {
+    const Mesh* mesh;
+    SurfaceMaterial material;
+};
+
+// Draws `draws` into a side x side image seen from (0, 0, 3).
+std::unique_ptr<Renderer> render(const std::vector<Draw>& draws, Shading shading, RendererConfig config = {}) {
+    auto renderer = std::make_unique<Renderer>(side, side, config);
+    FrameSetup setup;
+    setup.camera.eye = {0, 0, 3};
+    setup.lights = lights;
+    setup.options.shading = shading;
+    setup.background = {0.0f, 0.0f, 0.1f};
+    renderer->begin_frame(setup);
+    for (const Draw& d : draws) renderer->draw_surface(*d.mesh, d.material, glm::mat4(1.0f));
+    renderer->end_frame();
+    return renderer;
+}
+
+std::shared_ptr<const Texture> texture(int width, int height, std::vector<std::uint8_t> rgba,
+                                       TextureFilter filter = TextureFilter::nearest,
+                                       TextureWrap wrap = TextureWrap::clamp) {
+    return std::make_shared<Texture>(make_texture(width, height, rgba, false, filter, wrap, wrap));
+}
+
+int channel(std::uint32_t rgba, int c) { return int(rgba >> (8 * c) & 0xff); }
+
+// The largest RGB difference between two frames, in 8-bit steps.
+int largest_difference(const Framebuffer& a, const Framebuffer& b) {
+    int worst = 0;
+    for (std::size_t i = 0; i < std::size_t(a.width()) * std::size_t(a.height()); ++i)
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(channel(a.color()[i], c) - channel(b.color()[i], c)));
+    return worst;
+}
+
+constexpr Shading shadings[] = {Shading::flat, Shading::gouraud, Shading::phong};
+
+TEST_CASE("surface: a white map, or white vertex colors, draw what the plain material draws") {
+    const Mesh plain = square();
+    Mesh colored = plain;
+    colored.colors.assign(4, glm::vec4(1.0f));
+    SurfaceMaterial mapped{.shading = material()};
+    mapped.diffuse_map = mapped.specular_map = texture(1, 1, {255, 255, 255, 255});
+    for (const Shading shading : shadings) {
+        CAPTURE(int(shading));
+        const auto expected = render({{&plain, {.shading = material()}}}, shading);
+        CHECK(largest_difference(render({{&plain, mapped}}, shading)->framebuffer(), expected->framebuffer()) <= 1);
+        CHECK(largest_difference(render({{&colored, {.shading = material()}}}, shading)->framebuffer(),
+                                 expected->framebuffer()) <= 1);
+        // Something was drawn, lit: the center is not the background.
+        CHECK(channel(expected->framebuffer().pixel(side / 2, side / 2), 0) > 40);
+    }
+}
+
+TEST_CASE("surface: a constant diffuse map or vertex color scales R_a and R_d, not R_s") {
+    const glm::vec3 c(128 / 255.0f, 64 / 255.0f, 1.0f);
+    Material scaled = material();
+    scaled.ambient *= c;
+    scaled.diffuse *= c;
+    const Mesh plain = square();
+    Mesh colored = plain;
+    colored.colors.assign(4, glm::vec4(c, 1.0f));
+    SurfaceMaterial mapped{.shading = material()};
+    mapped.diffuse_map = texture(1, 1, {128, 64, 255, 255});
+    for (const Shading shading : shadings) {
+        CAPTURE(int(shading));
+        const auto expected = render({{&plain, {.shading = scaled}}}, shading);
+        CHECK(largest_difference(render({{&plain, mapped}}, shading)->framebuffer(), expected->framebuffer()) <= 1);
+        CHECK(largest_difference(render({{&colored, {.shading = material()}}}, shading)->framebuffer(),
+                                 expected->framebuffer()) <= 1);
+    }
+}
+
+TEST_CASE("surface: texture coordinates follow OpenGL, (0, 0) at the bottom left, and are perspective-correct") {
+    // An image whose top row is red and bottom row green (image files store
+    // rows from the top), on a square: red at the top of the picture.
+    SurfaceMaterial m{.shading = {.ambient = glm::vec3(1.0f), .diffuse = glm::vec3(0.0f)}};
+    m.diffuse_map = texture(1, 2, {255, 0, 0, 255, 0, 255, 0, 255});
+    const Mesh quad = square();
+    const auto r = render({{&quad, m}}, Shading::phong);
+    const std::uint32_t top = r->framebuffer().pixel(side / 2, side / 2 - 8);
+    const std::uint32_t bottom = r->framebuffer().pixel(side / 2, side / 2 + 8);
+    CHECK(channel(top, 0) > 40);
+    CHECK(channel(top, 1) == 0);
+    CHECK(channel(bottom, 1) > 40);
+    CHECK(channel(bottom, 0) == 0);
+
+    // A square tilted away: with perspective the texture's halfway line
+    // (v = 0.5) is where the square's middle projects, not halfway down
+    // the square's image.
+    Mesh tilted = square();
+    for (glm::vec3& p : tilted.positions) p = {p.x, p.y * 0.8f, -p.y * 1.5f};  // the top goes back
+    const auto t = render({{&tilted, m}}, Shading::phong);
+    int first = -1, last = -1, change = -1;
+    for (int y = 0; y < side; ++y) {
+        const std::uint32_t p = t->framebuffer().pixel(side / 2, y);
+        const bool red = channel(p, 0) > 40, green = channel(p, 1) > 40;
+        if ((red || green) && first < 0) first = y;
+        if (red || green) last = y;
+        if (green && change < 0) change = y;
+    }
+    REQUIRE(first >= 0);
+    // The middle of the square (world y = 0, z = 0) projects to the image
+    // center row; the far (upper) half is shorter on screen.
+    CHECK(std::abs(change - side / 2) <= 1);
+    CHECK(change - first < last - change);
+}
+
+TEST_CASE("surface: alpha_mode mask discards fragments below the cutoff, which then write no depth") {
+    // Left texel transparent, right opaque, on a square in front of another.
+    SurfaceMaterial front{.shading = material(), .alpha_mode = AlphaMode::mask};
+    front.diffuse_map = texture(2, 1, {255, 255, 255, 0, 255, 255, 255, 255});
+    const Mesh near_square = square(0.5f, 0.6f), far_square = square(0.0f);
+    const SurfaceMaterial back{.shading = {.ambient = {1, 0, 0}, .diffuse = {0, 0, 0}}};
+    for (const Shading shading : shadings) {
+        CAPTURE(int(shading));
+        const auto both = render({{&far_square, back}, {&near_square, front}}, shading);
+        const auto only_back = render({{&far_square, back}}, shading);
+        const Framebuffer& fb = both->framebuffer();
+        int discarded = 0, kept = 0;
+        for (int y = 0; y < side; ++y) {
+            for (int x = 0; x < side; ++x) {
+                const std::size_t i = std::size_t(y) * side + std::size_t(x);
+                const bool behind = fb.depth()[i] == only_back->framebuffer().depth()[i];
+                if (fb.color()[i] == only_back->framebuffer().color()[i] && behind) ++discarded;
+                else ++kept;
+                // Left of the center the near square is transparent: the far one shows, with its depth.
+                if (x < side / 2 - 1) CHECK(behind);
+            }
+        }
+        CHECK(kept > 300);  // the near square's right half
+        CHECK(discarded > side * side / 2);
+    }
+    // The cutoff itself: alpha 0.5 is kept (below the cutoff is discarded).
+    SurfaceMaterial half{.shading = material(), .alpha = 0.5f, .alpha_mode = AlphaMode::mask};
+    half.alpha_map = texture(1, 1, {255, 255, 255, 255});
+    const Mesh q = square();
+    CHECK(render({{&q, half}}, Shading::phong)->framebuffer().depth()[side / 2 * side + side / 2] < 1.0f);
+    half.alpha_cutoff = 0.51f;
+    CHECK(render({{&q, half}}, Shading::phong)->framebuffer().depth()[side / 2 * side + side / 2] == 1.0f);
+}
+
+const fs::path samples = fs::path(RASTER_SOURCE_DIR) / "demos/models/samples";
+const char* const sample_files[] = {"checker_cube.gltf", "rings.glb", "crate.obj", "rainbow_sphere.ply",
+                                    "stepped_pyramid.stl"};
+
+std::unique_ptr<Renderer> render_view(const Scene& scene, RendererConfig config) {
+    auto r = std::make_unique<Renderer>(scene.image.width, scene.image.height, config);
+    draw_scene(*r, scene);
+    return r;
+}
+
+TEST_CASE("surface: coverage and depth are bit-identical across ISAs and thread counts, textures and masks too") {
+    const ViewOptions options{.width = 160, .height = 120};
+    std::vector<Scene> scenes;
+    for (const char* file : sample_files) scenes.push_back(view_scene(samples / file, options));
+    // The checker cube again, alpha-tested by a bilinear, repeating ramp.
+    Scene masked = scenes[0];
+    std::vector<std::uint8_t> ramp;
+    for (int i = 0; i < 16; ++i) ramp.insert(ramp.end(), {255, 255, 255, std::uint8_t(i * 17)});
+    for (ModelPart& part : masked.objects[0].parts) {
+        part.material.alpha_mode = AlphaMode::mask;
+        part.material.alpha_map = texture(16, 1, ramp, TextureFilter::trilinear, TextureWrap::repeat);
+    }
+    scenes.push_back(masked);
+    for (std::size_t s = 0; s < scenes.size(); ++s) {
+        CAPTURE(s);
+        const auto reference = render_view(scenes[s], {.isa = Isa::scalar, .threads = 1});
+        for (const int threads : {1, 3}) {
+            CAPTURE(threads);
+            const auto r = render_view(scenes[s], {.isa = Isa::automatic, .threads = threads});
+            const Framebuffer& a = reference->framebuffer();
+            const Framebuffer& b = r->framebuffer();
+            CHECK(std::memcmp(a.depth(), b.depth(), sizeof(float) * 160 * 120) == 0);
+            CHECK(largest_difference(a, b) <= 1);
+        }
+    }
+}
+
+TEST_CASE("surface: each sample model is drawn with its textures and vertex colors") {
+    // Counts, over the model's pixels (not the background), of those a test accepts.
+    const auto share = [](const Framebuffer& fb, auto&& accept) {
+        const std::uint32_t background = fb.pixel(0, 0);
+        int model = 0, accepted = 0;
+        for (int i = 0; i < fb.width() * fb.height(); ++i) {
+            const std::uint32_t p = fb.color()[i];
+            if (p == background) continue;
+            ++model;
+            accepted += accept(channel(p, 0), channel(p, 1), channel(p, 2));
+        }
+        return model > 0 ? double(accepted) / model : 0.0;
+    };
+    const auto frame = [&](const char* file) { return render_view(view_scene(samples / file, {.width = 128, .height = 128}), {}); };
+    {
+        // The checker's yellow (230, 180, 40) and blue (40, 60, 140) cells.
+        const auto r = frame("checker_cube.gltf");
+        CHECK(share(r->framebuffer(), [](int red, int green, int blue) { return red > blue + 60 && green > blue + 30; }) > 0.3);
+        CHECK(share(r->framebuffer(), [](int red, int, int blue) { return blue > red + 40; }) > 0.3);
+    }
+    {
+        // Wood (brown: red over green over blue) on the box, the red lid.
+        const auto r = frame("crate.obj");
+        CHECK(share(r->framebuffer(), [](int red, int green, int blue) { return red > green + 15 && green > blue + 15; }) > 0.5);
+        CHECK(share(r->framebuffer(), [](int red, int green, int) { return red > 2 * green + 20; }) > 0.1);
+    }
+    {
+        // The stripes: red (200, 60, 50) and cream (240, 235, 220).
+        const auto r = frame("rings.glb");
+        CHECK(share(r->framebuffer(), [](int red, int green, int) { return red > green + 60; }) > 0.1);
+        CHECK(share(r->framebuffer(), [](int red, int green, int blue) { return green > 120 && std::abs(red - green) < 40 && blue > 100; }) > 0.1);
+    }
+    {
+        // Vertex colors round the hue circle: at least three of six hue
+        // sectors on the side the camera sees.
+        const auto r = frame("rainbow_sphere.ply");
+        int sectors = 0;
+        for (int k = 0; k < 6; ++k) {
+            const double in_sector = share(r->framebuffer(), [k](int red, int green, int blue) {
+                const double h = std::atan2(std::sqrt(3.0) * (green - blue), 2.0 * red - green - blue);
+                const int sector = int(std::floor((h + M_PI) / (M_PI / 3.0))) % 6;
+                return sector == k && std::max({red, green, blue}) - std::min({red, green, blue}) > 30;
+            });
+            sectors += in_sector > 0.02;
+        }
+        CHECK(sectors >= 3);
+    }
+    {
+        // The STL has no colors: grey.
+        const auto r = frame("stepped_pyramid.stl");
+        CHECK(share(r->framebuffer(), [](int red, int green, int blue) {
+                  return std::max({red, green, blue}) - std::min({red, green, blue}) < 12;
+              }) > 0.95);
+    }
+}
+
+}  // namespace
+}  // namespace raster
