@@ -55,7 +55,8 @@ void register_variant(Variant variant, const char* name) {
             material.shading.specular = glm::vec3(0.4f);
             if (variant == Variant::bilinear) material.diffuse_map = noise_texture(TextureFilter::bilinear);
             if (variant == Variant::trilinear) material.diffuse_map = noise_texture(TextureFilter::trilinear);
-            if (variant == Variant::vertex_colors) mesh.colors.assign(mesh.positions.size(), glm::vec4(0.9f, 0.7f, 0.5f, 1.0f));
+            if (variant == Variant::vertex_colors)
+                mesh.colors.assign(mesh.positions.size(), glm::vec4(0.9f, 0.7f, 0.5f, 1.0f));
             const std::vector<Light> lights{
                 {.type = LightType::ambient, .ambient = glm::vec3(0.1f)},
                 with_color({.type = LightType::point, .position = {2, 3, 4}}, glm::vec3(0.9f)),

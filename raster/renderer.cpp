@@ -54,11 +54,13 @@ void check_texture(const Texture& texture) {
     for (std::size_t k = 0; k < texture.levels.size(); ++k) {
         const TextureLevel& level = texture.levels[k];
         if (level.width < 1 || level.height < 1 || level.width > max_texture_side || level.height > max_texture_side ||
-            level.texels.size() != std::size_t(level.width) * std::size_t(level.height))
+            level.texels.size() != std::size_t(level.width) * std::size_t(level.height) ||
+            level.packed.size() != 2 * level.texels.size())
             throw Error("Renderer::draw: the texture '" + texture.source + "' level " + std::to_string(k) + " is " +
                         std::to_string(level.width) + " x " + std::to_string(level.height) + " with " +
                         std::to_string(level.texels.size()) + " texels, expected sides from 1 to " +
-                        std::to_string(max_texture_side) + " and width x height texels");
+                        std::to_string(max_texture_side) + " and width x height texels, packed " +
+                        "(pack_texture_levels)");
     }
 }
 

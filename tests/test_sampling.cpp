@@ -118,7 +118,7 @@ TEST_CASE("sampling: nearest and bilinear at texel centers, texel corners and an
                 const std::vector<glm::vec4> at_centers = sample(t, centers);
                 for (std::size_t k = 0; k < centers.size(); ++k) {
                     const glm::dvec4 want = reference(t, centers[k]);
-                    for (int c = 0; c < 4; ++c) CHECK(std::abs(at_centers[k][c] - want[c]) <= 1e-6);
+                    for (int c = 0; c < 4; ++c) CHECK(std::abs(at_centers[k][c] - want[c]) <= 0.5 / 65535.0 + 1e-7);
                 }
                 CHECK(worst_error(t, corners) <= 1.0 / 255.0);
                 CHECK(worst_error(t, anywhere) <= 1.0 / 255.0);
@@ -186,14 +186,14 @@ TEST_CASE("sampling: an sRGB texture is filtered in linear space") {
     const std::vector<std::uint8_t> rgba{0, 0, 0, 255, 255, 255, 255, 255};
     const Texture t = make_texture(2, 1, rgba, true, TextureFilter::bilinear, TextureWrap::clamp, TextureWrap::clamp);
     const glm::vec4 mid = sample(t, {{0.5f, 0.5f, 0, 0, 0, 0}})[0];
-    CHECK(mid.r == doctest::Approx(0.5).epsilon(1e-6));
+    CHECK(mid.r == doctest::Approx(0.5).epsilon(1e-4));
     CHECK(mid.a == doctest::Approx(1.0).epsilon(1e-6));
     // A mid-grey sRGB texel decodes by the sRGB curve.
     const std::vector<std::uint8_t> grey{128, 128, 128, 128};
     const Texture g = make_texture(1, 1, grey, true, TextureFilter::nearest, TextureWrap::repeat, TextureWrap::repeat);
     const glm::vec4 texel = sample(g, {{0.5f, 0.5f, 0, 0, 0, 0}})[0];
     CHECK(texel.r == doctest::Approx(0.2158605).epsilon(1e-5));
-    CHECK(texel.a == doctest::Approx(128.0 / 255.0).epsilon(1e-6));  // alpha is linear
+    CHECK(texel.a == doctest::Approx(128.0 / 255.0).epsilon(1e-4));  // alpha is linear
 }
 
 }  // namespace

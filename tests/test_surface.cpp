@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "raster/error.hpp"
+#include "raster/mesh_io.hpp"
 #include "raster/renderer.hpp"
 #include "raster/view.hpp"
 
@@ -82,7 +84,8 @@ int channel(std::uint32_t rgba, int c) { return int(rgba >> (8 * c) & 0xff); }
 int largest_difference(const Framebuffer& a, const Framebuffer& b) {
     int worst = 0;
     for (std::size_t i = 0; i < std::size_t(a.width()) * std::size_t(a.height()); ++i)
-        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(channel(a.color()[i], c) - channel(b.color()[i], c)));
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(channel(a.color()[i], c) - channel(b.color()[i], c)));
     return worst;
 }
 
@@ -193,6 +196,28 @@ TEST_CASE("surface: alpha_mode mask discards fragments below the cutoff, which t
     CHECK(render({{&q, half}}, Shading::phong)->framebuffer().depth()[side / 2 * side + side / 2] == 1.0f);
 }
 
+TEST_CASE("surface: a texture whose levels do not hold their texels, or are not packed, is refused") {
+    Renderer renderer(8, 8);
+    renderer.begin_frame({});
+    const Mesh quad = square();
+    SurfaceMaterial m;
+    auto by_hand = std::make_shared<Texture>();
+    by_hand->source = "by hand";
+    by_hand->levels.push_back({2, 2, std::vector<glm::vec4>(4, glm::vec4(1.0f)), {}});
+    m.diffuse_map = by_hand;
+    CHECK_THROWS_WITH_AS(renderer.draw_surface(quad, m, glm::mat4(1.0f)),
+                         doctest::Contains("the texture 'by hand' level 0 is 2 x 2 with 4 texels"), Error);
+    pack_texture_levels(*by_hand);
+    CHECK_NOTHROW(renderer.draw_surface(quad, m, glm::mat4(1.0f)));
+    by_hand->levels[0].texels.pop_back();
+    CHECK_THROWS_AS(renderer.draw_surface(quad, m, glm::mat4(1.0f)), Error);
+    Mesh short_uvs = quad;
+    short_uvs.uvs.pop_back();
+    CHECK_THROWS_WITH_AS(renderer.draw_surface(short_uvs, {}, glm::mat4(1.0f)),
+                         "Renderer::draw: 3 texture coordinates for 4 positions", Error);
+    renderer.end_frame();
+}
+
 const fs::path samples = fs::path(RASTER_SOURCE_DIR) / "demos/models/samples";
 const char* const sample_files[] = {"checker_cube.gltf", "rings.glb", "crate.obj", "rainbow_sphere.ply",
                                     "stepped_pyramid.stl"};
@@ -243,24 +268,30 @@ TEST_CASE("surface: each sample model is drawn with its textures and vertex colo
         }
         return model > 0 ? double(accepted) / model : 0.0;
     };
-    const auto frame = [&](const char* file) { return render_view(view_scene(samples / file, {.width = 128, .height = 128}), {}); };
+    const auto frame = [&](const char* file) {
+        return render_view(view_scene(samples / file, {.width = 128, .height = 128}), {});
+    };
     {
         // The checker's yellow (230, 180, 40) and blue (40, 60, 140) cells.
         const auto r = frame("checker_cube.gltf");
-        CHECK(share(r->framebuffer(), [](int red, int green, int blue) { return red > blue + 60 && green > blue + 30; }) > 0.3);
+        CHECK(share(r->framebuffer(),
+                    [](int red, int green, int blue) { return red > blue + 60 && green > blue + 30; }) > 0.3);
         CHECK(share(r->framebuffer(), [](int red, int, int blue) { return blue > red + 40; }) > 0.3);
     }
     {
         // Wood (brown: red over green over blue) on the box, the red lid.
         const auto r = frame("crate.obj");
-        CHECK(share(r->framebuffer(), [](int red, int green, int blue) { return red > green + 15 && green > blue + 15; }) > 0.5);
+        CHECK(share(r->framebuffer(),
+                    [](int red, int green, int blue) { return red > green + 15 && green > blue + 15; }) > 0.5);
         CHECK(share(r->framebuffer(), [](int red, int green, int) { return red > 2 * green + 20; }) > 0.1);
     }
     {
         // The stripes: red (200, 60, 50) and cream (240, 235, 220).
         const auto r = frame("rings.glb");
         CHECK(share(r->framebuffer(), [](int red, int green, int) { return red > green + 60; }) > 0.1);
-        CHECK(share(r->framebuffer(), [](int red, int green, int blue) { return green > 120 && std::abs(red - green) < 40 && blue > 100; }) > 0.1);
+        CHECK(share(r->framebuffer(), [](int red, int green, int blue) {
+                  return green > 120 && std::abs(red - green) < 40 && blue > 100;
+              }) > 0.1);
     }
     {
         // Vertex colors round the hue circle: at least three of six hue

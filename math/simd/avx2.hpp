@@ -105,7 +105,6 @@ inline vint<8> round_to_int(vfloat<8> a) { return _mm256_cvtps_epi32(a.v); }
 inline vint<8> as_int(vfloat<8> a) { return _mm256_castps_si256(a.v); }
 inline vfloat<8> as_float(vint<8> a) { return _mm256_castsi256_ps(a.v); }
 inline vint<8> gather(const std::int32_t* p, vint<8> i) { return _mm256_i32gather_epi32(p, i.v, 4); }
-inline vfloat<8> gather(const float* p, vint<8> i) { return _mm256_i32gather_ps(p, i.v, 4); }
 
 }  // namespace raster::simd
 

@@ -118,7 +118,6 @@ inline vint<16> round_to_int(vfloat<16> a) { return _mm512_cvtps_epi32(a.v); }
 inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
 inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
 inline vint<16> gather(const std::int32_t* p, vint<16> i) { return _mm512_i32gather_epi32(i.v, p, 4); }
-inline vfloat<16> gather(const float* p, vint<16> i) { return _mm512_i32gather_ps(i.v, p, 4); }
 inline vfloat<16> permute(vfloat<16> t, vint<16> i) { return _mm512_permutexvar_ps(i.v, t.v); }
 
 }  // namespace raster::simd

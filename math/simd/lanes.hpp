@@ -22,7 +22,7 @@
 //   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is
 //   set (may read and rewrite the others: the caller owns all N);
 //   select(m, i, j) on vint too; i.store(p); gather(p, i): p[i] of each
-//   lane, p of int32 or float (a table lookup; the indices in bounds);
+//   lane (a table lookup; the indices in bounds);
 //   a.stream(p) and i.stream(p): a non-temporal store of all N lanes (past
 //   the caches) to p aligned to N * 4 bytes, a plain store at width 1;
 //   stream_fence() orders such stores before later ones (sfence);

@@ -111,6 +111,5 @@ inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std:
 inline vint<1> as_int(vfloat<1> a) { return std::bit_cast<std::int32_t>(a.v); }
 inline vfloat<1> as_float(vint<1> a) { return std::bit_cast<float>(a.v); }
 inline vint<1> gather(const std::int32_t* p, vint<1> i) { return p[i.v]; }
-inline vfloat<1> gather(const float* p, vint<1> i) { return p[i.v]; }
 
 }  // namespace raster::simd

@@ -113,10 +113,6 @@ inline vint<4> gather(const std::int32_t* p, vint<4> i) {
     return _mm_setr_epi32(p[_mm_cvtsi128_si32(i.v)], p[_mm_extract_epi32(i.v, 1)], p[_mm_extract_epi32(i.v, 2)],
                           p[_mm_extract_epi32(i.v, 3)]);
 }
-inline vfloat<4> gather(const float* p, vint<4> i) {
-    return _mm_setr_ps(p[_mm_cvtsi128_si32(i.v)], p[_mm_extract_epi32(i.v, 1)], p[_mm_extract_epi32(i.v, 2)],
-                       p[_mm_extract_epi32(i.v, 3)]);
-}
 
 }  // namespace raster::simd
 

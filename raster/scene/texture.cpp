@@ -3,6 +3,7 @@
 // colors", built once at load so that sampling only filters.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -49,7 +50,7 @@ const std::array<float, 256>& srgb_table() {
 // Level k + 1 from level k: the 2 x 2 box, the last column or row of an odd
 // size dropped (the format's rule).
 TextureLevel half(const TextureLevel& level) {
-    TextureLevel next{std::max(1, level.width / 2), std::max(1, level.height / 2), {}};
+    TextureLevel next{std::max(1, level.width / 2), std::max(1, level.height / 2), {}, {}};
     next.texels.resize(std::size_t(next.width) * std::size_t(next.height));
     const auto at = [&](int i, int j) {
         return level.texels[std::size_t(j) * std::size_t(level.width) + std::size_t(i)];
@@ -122,7 +123,7 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
     texture.wrap_s = wrap_s;
     texture.wrap_t = wrap_t;
     texture.srgb = srgb;
-    TextureLevel base{width, height, std::vector<glm::vec4>(texels)};
+    TextureLevel base{width, height, std::vector<glm::vec4>(texels), {}};
     const std::array<float, 256>& decode = srgb_table();
     for (int y = 0; y < height; ++y) {
         // Image row y (from the top) is OpenGL's row height - 1 - y.
@@ -140,7 +141,20 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
             texture.levels.push_back(half(texture.levels.back()));
         }
     }
+    pack_texture_levels(texture);
     return texture;
+}
+
+void pack_texture_levels(Texture& texture) {
+    const auto unorm16 = [](float c) { return std::uint32_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 65535.0f)); };
+    for (TextureLevel& level : texture.levels) {
+        level.packed.resize(2 * level.texels.size());
+        for (std::size_t i = 0; i < level.texels.size(); ++i) {
+            const glm::vec4& t = level.texels[i];
+            level.packed[2 * i] = unorm16(t.r) | unorm16(t.g) << 16;
+            level.packed[2 * i + 1] = unorm16(t.b) | unorm16(t.a) << 16;
+        }
+    }
 }
 
 Texture decode_texture(std::string_view bytes, const std::string& source, const std::string& place, bool srgb,

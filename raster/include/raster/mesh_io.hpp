@@ -108,6 +108,9 @@ RASTER_API Texture make_texture(int width, int height, std::span<const std::uint
                                 TextureFilter filter = TextureFilter::trilinear,
                                 TextureWrap wrap_s = TextureWrap::repeat, TextureWrap wrap_t = TextureWrap::repeat);
 
+// Sets every level's `packed` texels from its `texels` (TextureLevel).
+RASTER_API void pack_texture_levels(Texture& texture);
+
 // A PNG or JPEG file (by content, decoded with stb_image) as make_texture
 // makes it. Throws InputError(FILE, "open", ...) if it cannot be read or is
 // larger than `max_bytes` (0: max_obj_file_bytes), InputError(FILE, "image",

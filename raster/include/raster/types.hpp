@@ -218,10 +218,15 @@ enum class TextureWrap : std::uint8_t { repeat, clamp, mirror };
 // One level of a texture: width x height linear RGBA texels, straight alpha,
 // rows from the bottom as OpenGL counts them: texel (i, j) is
 // texels[j * width + i], j = 0 the image's bottom row.
+// `packed` is what sampling reads: the texels as 16-bit unsigned normalized
+// RGBA (clamped to [0, 1]), two words a texel, R | G << 16 and B | A << 16
+// (half the bytes and half the gathers of floats; 2^-17 from them).
+// make_texture fills it; pack_texture_levels does for a texture built by hand.
 struct TextureLevel {
     int width = 0;
     int height = 0;
     std::vector<glm::vec4> texels;
+    std::vector<std::uint32_t> packed;
 };
 
 // A decoded image with its sampling state. Texels are stored linear (an
