@@ -19,6 +19,8 @@ add_executable(raster_tests
   test_project.cpp
   test_raster.cpp
   test_lighting.cpp
+  test_sampling.cpp
+  test_surface.cpp
   test_oracle.cpp
   test_shadows.cpp
   test_api.cpp

@@ -36,7 +36,7 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
     renderer.begin_frame(setup);
     for (const SceneObject& object : scene.objects)
         for (const ModelPart& part : object.parts)
-            renderer.draw(*part.mesh, part.material.shading, object.model * part.transform);
+            renderer.draw_surface(*part.mesh, part.material, object.model * part.transform);
     renderer.end_frame();
 }
 

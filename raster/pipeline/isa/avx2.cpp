@@ -28,6 +28,7 @@ const Backend& avx2_backend() {
                                  &isa_avx2::resolve_tile_lanes<8>,
                                  &isa_avx2::light_vertices_lanes<8>,
                                  &isa_avx2::transform_project_lanes<8>,
+                                 &isa_avx2::sample_texture_lanes<8>,
                                  &isa_avx2::compiled_isa,
                                  &isa_avx2::rasterize_depth_tile_lanes<8>};
     return backend;

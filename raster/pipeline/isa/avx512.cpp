@@ -28,6 +28,7 @@ const Backend& avx512_backend() {
                                  &isa_avx512::resolve_tile_lanes<16>,
                                  &isa_avx512::light_vertices_lanes<16>,
                                  &isa_avx512::transform_project_lanes<16>,
+                                 &isa_avx512::sample_texture_lanes<16>,
                                  &isa_avx512::compiled_isa,
                                  &isa_avx512::rasterize_depth_tile_lanes<16>};
     return backend;

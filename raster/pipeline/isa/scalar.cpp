@@ -22,6 +22,7 @@ const Backend& scalar_backend() {
                                  &isa_scalar::resolve_tile_lanes<1>,
                                  &light_vertices,
                                  &transform_project_vertices,
+                                 &isa_scalar::sample_texture_lanes<1>,
                                  &isa_scalar::compiled_isa,
                                  &isa_scalar::rasterize_depth_tile_lanes<1>};
     return backend;
