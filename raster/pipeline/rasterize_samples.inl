@@ -48,12 +48,13 @@ struct SampleTerms {
 // The per-sample form of rasterize_triangle (rasterize.inl), which says
 // what is shared: block classification, the lazy terms of large
 // triangles, the image-edge mask.
-template <int N, Shading S, bool BlockTerms, int Count>
-std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+template <int N, Shading S, bool BlockTerms, int Count, bool Surface>
+std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
+                                         [[maybe_unused]] const SurfaceSetup* surface) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
-    constexpr int planes = plane_count<S>;
+    constexpr int planes = plane_count<S, Surface>;
 
     const SampleTile& tile = *work.samples;
     constexpr int count = Count;
@@ -126,13 +127,28 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;
                     pass[s] = covered & (z < F::load(sample_depth));
-                    store_masked(sample_depth, pass[s], z);
+                    // A surface draw's depth waits for its alpha test.
+                    if constexpr (!Surface) store_masked(sample_depth, pass[s], z);
                     shade = shade | pass[s];
                 }
                 if (!any(shade)) continue;
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
-                const V3<F> color = shade_linear<N, S>(slots, draw, lights, perspective, shade);
+                V3<F> color;
+                if constexpr (Surface) {
+                    const SurfaceColors<N> f =
+                        surface_colors<N, S>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, shade);
+                    for (int s = 0; s < count; ++s) {
+                        pass[s] = pass[s] & f.kept;
+                        const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
+                        store_masked(depth + std::size_t(s) * block_pixels + k, pass[s], z);
+                    }
+                    shade = f.kept;
+                    if (!any(shade)) continue;
+                    color = {saturate(f.color.x), saturate(f.color.y), saturate(f.color.z)};
+                } else {
+                    color = shade_linear<N, S>(slots, draw, lights, perspective, shade);
+                }
                 const F unorm(65535.0f);
                 const I red_green = round_to_int(color.x * unorm) | (round_to_int(color.y * unorm) << 16);
                 const I b16 = round_to_int(color.z * unorm);
@@ -148,22 +164,31 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     return shaded;
 }
 
-template <int N, Shading S, int Count>
-std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
-    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true, Count>(work, t, draw)
-                              : rasterize_triangle_samples<N, S, false, Count>(work, t, draw);
+template <int N, Shading S, int Count, bool Surface>
+std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
+                                        const SurfaceSetup* surface) {
+    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true, Count, Surface>(work, t, draw, surface)
+                              : rasterize_triangle_samples<N, S, false, Count, Surface>(work, t, draw, surface);
 }
 
 // The sample count is a template argument, so the per-sample loops unroll
 // and their masks stay in registers.
-template <int N, Shading S>
-std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw) {
+template <int N, Shading S, bool Surface>
+std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
+                                       const SurfaceSetup* surface) {
     switch (work.samples->samples) {
-        case 2: return rasterize_counted_samples<N, S, 2>(work, t, draw);
-        case 4: return rasterize_counted_samples<N, S, 4>(work, t, draw);
-        case 8: return rasterize_counted_samples<N, S, 8>(work, t, draw);
-        default: return rasterize_counted_samples<N, S, 16>(work, t, draw);
+        case 2: return rasterize_counted_samples<N, S, 2, Surface>(work, t, draw, surface);
+        case 4: return rasterize_counted_samples<N, S, 4, Surface>(work, t, draw, surface);
+        case 8: return rasterize_counted_samples<N, S, 8, Surface>(work, t, draw, surface);
+        default: return rasterize_counted_samples<N, S, 16, Surface>(work, t, draw, surface);
     }
+}
+
+template <int N, Shading S>
+std::uint64_t rasterize_shaded_samples(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
+    const SetupTriangle& t = work.setup[index];
+    if (draw.surface) return rasterize_shaded_samples<N, S, true>(work, t, draw, work.surface + index);
+    return rasterize_shaded_samples<N, S, false>(work, t, draw, nullptr);
 }
 
 // rasterize_tile_lanes for a multisampled tile.
@@ -171,12 +196,11 @@ template <int N>
 std::uint64_t rasterize_tile_samples_lanes(const TileWork& work) {
     std::uint64_t shaded = 0;
     for (const std::uint32_t index : work.triangles) {
-        const SetupTriangle& t = work.setup[index];
-        const DrawRecord& draw = work.draws[t.draw];
+        const DrawRecord& draw = work.draws[work.setup[index].draw];
         switch (draw.shading) {
-            case Shading::flat: shaded += rasterize_shaded_samples<N, Shading::flat>(work, t, draw); break;
-            case Shading::gouraud: shaded += rasterize_shaded_samples<N, Shading::gouraud>(work, t, draw); break;
-            case Shading::phong: shaded += rasterize_shaded_samples<N, Shading::phong>(work, t, draw); break;
+            case Shading::flat: shaded += rasterize_shaded_samples<N, Shading::flat>(work, index, draw); break;
+            case Shading::gouraud: shaded += rasterize_shaded_samples<N, Shading::gouraud>(work, index, draw); break;
+            case Shading::phong: shaded += rasterize_shaded_samples<N, Shading::phong>(work, index, draw); break;
         }
     }
     return shaded;

@@ -147,7 +147,15 @@ template <int N, Shading S>
 }
 
 // A surface draw's fragments (rasterize.hpp, DrawRecord::surface): the
-// colors, and the lanes kept (live, less those the alpha test discards).
+// linear colors, not clamped, and the lanes kept (live, less those the alpha
+// test discards).
+template <int N>
+struct SurfaceColors {
+    V3<simd::vfloat<N>> color;
+    simd::vbool<N> kept;
+};
+
+// The same packed to RGBA8, as the single-sample target stores them.
 template <int N>
 struct SurfaceFragments {
     simd::vint<N> rgba;
@@ -199,10 +207,10 @@ QuadDerivatives<N> quad_derivatives(const SetupTriangle& t, const float* uv, sim
 // interpolated from the vertices' (Gouraud) or the face's (flat). Alpha is
 // the material's times the vertex color's, the diffuse map's and the alpha
 // map's red; with mask, lanes below the cutoff are discarded.
-template <int N, Shading S, bool Srgb>
-SurfaceFragments<N> shade_surface(const SetupTriangle& t, const SurfaceSetup& surface, const DrawRecord& d,
-                                  std::span<const ShadeLight> lights, const PerspectivePlanes<N>& planes,
-                                  simd::vint<N> x, simd::vint<N> y, simd::vbool<N> live) {
+template <int N, Shading S>
+SurfaceColors<N> surface_colors(const SetupTriangle& t, const SurfaceSetup& surface, const DrawRecord& d,
+                                std::span<const ShadeLight> lights, const PerspectivePlanes<N>& planes, simd::vint<N> x,
+                                simd::vint<N> y, simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const SurfaceDraw& maps = d.maps;
     const Barycentrics<N> b = perspective_barycentrics<N>(planes);
@@ -223,7 +231,7 @@ SurfaceFragments<N> shade_surface(const SetupTriangle& t, const SurfaceSetup& su
     }
     if (maps.alpha_map) alpha = alpha * sample_texture<N>(*maps.alpha_map, u, v, derivatives, live).r;
     const simd::vbool<N> kept = maps.mask ? andnot(alpha < F(maps.alpha_cutoff), live) : live;
-    if (!any(kept)) return {simd::vint<N>(0), kept};
+    if (!any(kept)) return {{}, kept};
 
     V3<F> diffuse, specular;
     if constexpr (S == Shading::phong) {
@@ -242,7 +250,17 @@ SurfaceFragments<N> shade_surface(const SetupTriangle& t, const SurfaceSetup& su
     if (maps.specular_map) specular = specular * rgb<N>(sample_texture<N>(*maps.specular_map, u, v, derivatives, kept));
     V3<F> emission = splat<F>(d.shade.emission);
     if (maps.emission_map) emission = emission * rgb<N>(sample_texture<N>(*maps.emission_map, u, v, derivatives, kept));
-    const V3<F> color = emission + diffuse * m + specular;
+    return {emission + diffuse * m + specular, kept};
+}
+
+// surface_colors packed for the single-sample target (a multisampled one,
+// rasterize_samples.inl, keeps them linear for its resolve).
+template <int N, Shading S, bool Srgb>
+SurfaceFragments<N> shade_surface(const SetupTriangle& t, const SurfaceSetup& surface, const DrawRecord& d,
+                                  std::span<const ShadeLight> lights, const PerspectivePlanes<N>& planes,
+                                  simd::vint<N> x, simd::vint<N> y, simd::vbool<N> live) {
+    const SurfaceColors<N> f = surface_colors<N, S>(t, surface, d, lights, planes, x, y, live);
+    if (!any(f.kept)) return {simd::vint<N>(0), f.kept};
     const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
-    return {pack_rgba8<N, Srgb>(color, table, kept), kept};
+    return {pack_rgba8<N, Srgb>(f.color, table, f.kept), f.kept};
 }
