@@ -29,5 +29,5 @@ def scene_from_dict(scene, base_dir="."):
 
 
 def render(scene, threads=0, isa="auto"):
-    """Draws `scene` at its own size on a new renderer and returns the Frame."""
-    return Renderer(*scene.size, threads=threads, isa=isa).render(scene)
+    """Draws `scene` at its own size and sample count on a new renderer and returns the Frame."""
+    return Renderer(*scene.size, samples=scene.samples, threads=threads, isa=isa).render(scene)

@@ -222,6 +222,13 @@ PYBIND11_MODULE(_raster, m) {
                 s.image.width = size.first;
                 s.image.height = size.second;
             })
+        .def_property(
+            "samples", [](const raster::Scene& s) { return s.samples; },
+            [](raster::Scene& s, int samples) {
+                if (!raster::valid_sample_count(samples))
+                    throw py::value_error("samples: expected 1, 2, 4, 8 or 16, got " + std::to_string(samples));
+                s.samples = samples;
+            })
         .def_property_readonly("materials",
                                [](const raster::Scene& s) {
                                    py::list names;
@@ -248,21 +255,31 @@ PYBIND11_MODULE(_raster, m) {
     m.def(
         "view",
         [](const std::filesystem::path& path, std::pair<int, int> size, float azimuth, float elevation,
-           std::array<float, 3> background) {
+           const std::vector<float>& background, int samples) {
+            if (background.size() != 3 && background.size() != 4)
+                throw py::value_error("background: expected 3 numbers (RGB) or 4 (RGBA), got " +
+                                      std::to_string(background.size()));
+            if (!raster::valid_sample_count(samples))
+                throw py::value_error("samples: expected 1, 2, 4, 8 or 16, got " + std::to_string(samples));
             const raster::ViewOptions options{.width = size.first,
                                               .height = size.second,
                                               .azimuth_deg = azimuth,
                                               .elevation_deg = elevation,
-                                              .background = {background[0], background[1], background[2]}};
-            return raster::view_scene(path, options);
+                                              .background = {background[0], background[1], background[2]},
+                                              .background_alpha = background.size() == 4 ? background[3] : 1.0f};
+            raster::Scene scene = raster::view_scene(path, options);
+            scene.samples = samples;
+            return scene;
         },
         "A thumbnail's scene of a model file (.gltf, .glb, .obj, .ply, .stl), as `raster view` draws it "
         "(docs/view.md): "
-        "framed from `azimuth` and `elevation` degrees, lit by the view rig, `size` (width, height).",
+        "framed from `azimuth` and `elevation` degrees, lit by the view rig, `size` (width, height), "
+        "`background` RGB or RGBA (alpha below 1: a cut-out), `samples` per pixel.",
         py::arg("path"), py::arg("size") = std::pair<int, int>(view_defaults.width, view_defaults.height),
         py::arg("azimuth") = view_defaults.azimuth_deg, py::arg("elevation") = view_defaults.elevation_deg,
         py::arg("background") =
-            std::array<float, 3>{view_defaults.background.r, view_defaults.background.g, view_defaults.background.b});
+            std::vector<float>{view_defaults.background.r, view_defaults.background.g, view_defaults.background.b},
+        py::arg("samples") = 1);
 
     py::class_<Frame>(m, "Frame", "One render: read-only views of the renderer's memory, valid until its next render.")
         .def_property_readonly("color", [](const Frame& f) { return read_only(color_view(f)); })
@@ -305,11 +322,13 @@ PYBIND11_MODULE(_raster, m) {
         });
 
     py::class_<PyRenderer>(m, "Renderer", "Draws scenes at a fixed size; one thread at a time.")
-        .def(py::init([](int width, int height, int threads, const std::string& isa) {
-                 return std::make_unique<PyRenderer>(
-                     raster::Renderer(width, height, {.isa = raster::parse_isa(isa), .threads = threads}));
+        .def(py::init([](int width, int height, int samples, int threads, const std::string& isa) {
+                 return std::make_unique<PyRenderer>(raster::Renderer(
+                     width, height, {.isa = raster::parse_isa(isa), .threads = threads, .samples = samples}));
              }),
-             py::arg("width"), py::arg("height"), py::arg("threads") = 0, py::arg("isa") = "auto")
+             py::arg("width"), py::arg("height"), py::arg("samples") = 1, py::arg("threads") = 0,
+             py::arg("isa") = "auto")
+        .def_property_readonly("samples", [](const PyRenderer& r) { return r.renderer.samples(); })
         .def_property_readonly("width", [](const PyRenderer& r) { return r.renderer.framebuffer().width(); })
         .def_property_readonly("height", [](const PyRenderer& r) { return r.renderer.framebuffer().height(); })
         .def_property_readonly("isa", [](const PyRenderer& r) { return raster::to_string(r.renderer.isa()); })

@@ -223,6 +223,30 @@ def test_errors_name_the_file_and_place(tmp_path):
         raster.Renderer(-5, 8)
 
 
+def test_samples_smooth_edges_and_a_transparent_background_cuts_the_model_out():
+    """Renderer(samples=) anti-aliases; raster.view's RGBA background and samples reach the frame."""
+    bunny = ROOT / "demos/models/bunny.obj"
+    scene = raster.view(bunny, size=(64, 64), background=(0.2, 0.3, 0.4, 0.0), samples=4)
+    assert scene.samples == 4
+    frame = raster.render(scene, threads=1)
+    alpha = frame.color[:, :, 3]
+    assert alpha[0, 0] == 0 and alpha[32, 32] == 255
+    # The silhouette's pixels are partly covered: alpha strictly between.
+    assert np.count_nonzero((alpha > 0) & (alpha < 255)) > 20
+    renderer = raster.Renderer(64, 64, samples=16, threads=1)
+    assert renderer.samples == 16
+    sixteen = renderer.render(scene).color[:, :, 3]
+    assert len(np.unique(sixteen)) > len(np.unique(alpha))
+    aliased = raster.Renderer(64, 64, threads=1).render(scene).color[:, :, 3]
+    assert set(np.unique(aliased)) == {0, 255}
+    with pytest.raises(ValueError, match="samples"):
+        scene.samples = 3
+    with pytest.raises(ValueError, match="background"):
+        raster.view(bunny, background=(1, 2))
+    with pytest.raises(raster.Error, match="samples"):
+        raster.Renderer(8, 8, samples=5)
+
+
 def test_view_is_the_cli_thumbnail(tmp_path):
     """raster.view frames a model file at the size and angles given, on the background."""
     bunny = ROOT / "demos/models/bunny.obj"
