@@ -317,5 +317,68 @@ TEST_CASE("surface: each sample model is drawn with its textures and vertex colo
     }
 }
 
+TEST_CASE("surface: multisampled frames shade surface draws once per pixel and test the mask per pixel") {
+    std::vector<std::uint8_t> checker;
+    for (int i = 0; i < 64; ++i) {
+        const std::uint8_t v = ((i % 8 + i / 8) % 2) ? 230 : 40;
+        checker.insert(checker.end(), {v, std::uint8_t(255 - v), 128, 255});
+    }
+    const SurfaceMaterial textured{.shading = material(), .diffuse_map = texture(8, 8, checker)};
+    const Mesh quad = square();
+    for (const Shading shading : shadings) {
+        CAPTURE(int(shading));
+        const auto one = render({{&quad, textured}}, shading);
+        const Framebuffer& a = one->framebuffer();
+        for (const int count : {4, 16}) {
+            CAPTURE(count);
+            const auto many = render({{&quad, textured}}, shading, {.samples = count});
+            // Inside the square (its 3x3 neighbourhood drawn at one sample),
+            // every sample of a pixel takes the pixel's one shading, across
+            // the texel edges and (but flat: each triangle is lit at its own
+            // centroid) the diagonal x + y = side alike.
+            int inside = 0;
+            for (int y = 1; y + 1 < side; ++y) {
+                for (int x = 1; x + 1 < side; ++x) {
+                    bool covered = true;
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx)
+                            covered = covered && a.depth()[std::size_t(y + dy) * side + std::size_t(x + dx)] < 1.0f;
+                    if (!covered || (shading == Shading::flat && std::abs(x + y - side) <= 2)) continue;
+                    ++inside;
+                    const std::size_t i = std::size_t(y) * side + std::size_t(x);
+                    for (int c = 0; c < 3; ++c)
+                        CHECK(std::abs(channel(a.color()[i], c) - channel(many->framebuffer().color()[i], c)) <= 1);
+                }
+            }
+            CHECK(inside > side * side / 4);
+            // Every ISA and thread count resolves the same picture.
+            const auto reference =
+                render({{&quad, textured}}, shading, {.isa = Isa::scalar, .threads = 1, .samples = count});
+            const auto threaded = render({{&quad, textured}}, shading, {.threads = 3, .samples = count});
+            CHECK(largest_difference(reference->framebuffer(), many->framebuffer()) <= 1);
+            CHECK(largest_difference(reference->framebuffer(), threaded->framebuffer()) <= 1);
+        }
+    }
+    // The near square's left half is alpha-tested away, every sample of its
+    // pixels with it: there the picture is the far square's alone.
+    SurfaceMaterial front{.shading = material(), .alpha_mode = AlphaMode::mask};
+    front.diffuse_map = texture(2, 1, {255, 255, 255, 0, 255, 255, 255, 255});
+    const Mesh near_square = square(0.5f, 0.6f), far_square = square(0.0f);
+    const SurfaceMaterial back{.shading = {.ambient = {1, 0, 0}, .diffuse = {0, 0, 0}}};
+    const auto both = render({{&far_square, back}, {&near_square, front}}, Shading::phong, {.samples = 4});
+    const auto only_back = render({{&far_square, back}}, Shading::phong, {.samples = 4});
+    int differ_left = 0, differ_right = 0;
+    for (int y = 0; y < side; ++y) {
+        for (int x = 0; x < side; ++x) {
+            const std::size_t i = std::size_t(y) * side + std::size_t(x);
+            const bool same = both->framebuffer().color()[i] == only_back->framebuffer().color()[i];
+            if (x < side / 2 - 1) differ_left += !same;
+            else differ_right += !same;
+        }
+    }
+    CHECK(differ_left == 0);
+    CHECK(differ_right > 300);
+}
+
 }  // namespace
 }  // namespace raster
