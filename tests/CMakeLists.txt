@@ -21,6 +21,7 @@ add_executable(raster_tests
   test_lighting.cpp
   test_sampling.cpp
   test_surface.cpp
+  test_blend.cpp
   test_oracle.cpp
   test_shadows.cpp
   test_api.cpp

@@ -282,7 +282,7 @@ TEST_SUITE("api") {
         const std::uint64_t tiles = 30 * 17, tile_pixels = tiles * 64 * 64;
         for (const int samples : {2, 4, 8, 16})
             CHECK(Renderer::memory_needed(1920, 1080, 2, samples) - one ==
-                  tile_pixels * std::uint64_t(samples) * 12 + tiles * 8);
+                  tile_pixels * std::uint64_t(samples) * 12 + tiles * 16);  // per tile: live and composed masks
         MESSAGE("1920x1080, 16 samples, 2 threads: ", Renderer::memory_needed(1920, 1080, 2, 16), " bytes");
         CHECK(Renderer(8, 8, {.threads = 1, .samples = 4}).samples() == 4);
         CHECK(Renderer(8, 8, {.threads = 1}).samples() == 1);

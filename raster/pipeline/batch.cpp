@@ -84,8 +84,10 @@ void Batch::begin(const BatchFrame& frame) {
 void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model) {
     RenderOptions options = frame_.options;
     if (material.double_sided) options.cull = Cull::none;
-    const ShadeParams shade =
-        make_shade_params(material.shading, frame_.lights, frame_.eye, options, lights_, frame_.shadows);
+    // A blended draw receives no shadow (docs/scene-format.md, "Shadows").
+    const bool blend = material.alpha_mode == AlphaMode::blend;
+    const ShadeParams shade = make_shade_params(material.shading, frame_.lights, frame_.eye, options, lights_,
+                                                blend ? std::span<const ShadowLookup* const>() : frame_.shadows);
     const SurfaceDraw maps{material.diffuse_map.get(),
                            material.specular_map.get(),
                            material.emission_map.get(),
@@ -94,8 +96,8 @@ void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::ma
                            material.alpha_mode == AlphaMode::mask,
                            material.alpha_cutoff};
     const bool surface = maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map || maps.mask ||
-                         !mesh.colors.empty();
-    draws_.push_back({shade, options.shading, options.srgb, surface, maps});
+                         blend || !mesh.colors.empty();
+    draws_.push_back({shade, options.shading, options.srgb, surface, blend, maps});
     for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
         if (surface && *map) textures_.push_back(*map);
 
@@ -316,7 +318,7 @@ void Batch::draw_tiles(bool last_of_frame) {
             // The frame's first batch here resolves every block, so those
             // no triangle reaches get the background (SampleTile).
             state.touched_blocks = tile_drawn_[tile] ? 0 : ~std::uint64_t(0);
-            if (!tile_drawn_[tile]) *samples.live = 0;
+            if (!tile_drawn_[tile]) *samples.live = *samples.composed = 0;
         } else {
             state.tile.place(r.x0, r.y0);
             if (tile_drawn_[tile]) state.tile.load(framebuffer_);
@@ -332,8 +334,9 @@ void Batch::draw_tiles(bool last_of_frame) {
             for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i)
                 chunks_[k].triangles.prefetch(list[i]);
         }
-        TileWork work{r.x0, r.y0,    r.x1,          r.y1,    width_,      height_,
-                      {},   nullptr, draws_.data(), lights_, &state.tile, multisampled ? &samples : nullptr};
+        TileWork work{r.x0,    r.y0,           r.x1,          r.y1,    width_,      height_,
+                      {},      nullptr,        draws_.data(), lights_, &state.tile, multisampled ? &samples : nullptr,
+                      nullptr, &frame_.resolve};
         const auto rasterize = multisampled ? backend_.rasterize_tile_samples : backend_.rasterize_tile;
         for (; c < used; ++c) {
             work.triangles = chunks_[c].bins.tile(int(tile));

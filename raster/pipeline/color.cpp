@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 #include "simd/scalar.hpp"
@@ -45,6 +46,19 @@ SrgbTable build_srgb_table() {
 
 const SrgbTable& srgb_table() {
     static const SrgbTable table = build_srgb_table();
+    return table;
+}
+
+const SrgbDecodeTable& srgb_decode8_table() {
+    static const SrgbDecodeTable table = [] {
+        SrgbDecodeTable t{};
+        for (int i = 0; i < 256; ++i) {
+            const double c = double(i) / 255.0;
+            t.bits[i] =
+                std::bit_cast<std::int32_t>(float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4)));
+        }
+        return t;
+    }();
     return table;
 }
 

@@ -4,6 +4,7 @@
 // and a surface of the same linear color get the same bytes on every ISA.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 
 #include <glm/vec3.hpp>
@@ -83,6 +84,16 @@ template <int N>
         return srgb_encode8_by_table<N>(c, table);
     }
 }
+
+// The sRGB transfer curve's inverse at each 8-bit value, in float: what a
+// blend reads back from an sRGB-encoded target (shade.inl) and what an
+// sRGB texture's texels decode to (raster/scene/texture.cpp).
+// Kept as the floats' bits, so that the lanes gather them.
+struct SrgbDecodeTable {
+    alignas(64) std::int32_t bits[256];
+    float operator[](int i) const { return std::bit_cast<float>(bits[i]); }
+};
+const SrgbDecodeTable& srgb_decode8_table();
 
 // A linear color packed as RGBA8, alpha 255: each channel clamped to [0, 1]
 // (NaN to 0), sRGB-encoded if `srgb`, rounded to nearest, as the fragment

@@ -33,15 +33,31 @@ struct SurfaceDraw {
 };
 
 // What the fragment stage needs of the draw a triangle came from. A
-// surface draw (one with texture coordinates and maps, vertex colors or an
-// alpha test) takes the fragment stage's surface path, whose triangles
-// have a SurfaceSetup beside them; every other draw takes the plain one.
+// surface draw (one with texture coordinates and maps, vertex colors, an
+// alpha test or blending) takes the fragment stage's surface path, whose
+// triangles have a SurfaceSetup beside them; every other draw takes the
+// plain one.
 struct DrawRecord {
     ShadeParams shade;
     Shading shading = Shading::phong;
     bool srgb = false;
     bool surface = false;
+    // alpha_mode blend (a surface draw): depth-tested, no depth write, its
+    // premultiplied color over what the target holds (docs/textures.md,
+    // "Transparency"). The property that marks a draw as transparent to
+    // every stage that must leave such draws out (shadows, id buffers).
+    bool blend = false;
     SurfaceDraw maps{};
+};
+
+// What a multisampled tile's resolve needs of the background: its linear
+// RGB premultiplied by its alpha, in 16-bit unorm units (as the samples'
+// colors), its alpha, and its packed form (pack_color with the alpha).
+struct ResolveBackground {
+    float r, g, b;
+    float alpha;
+    std::uint32_t packed;
+    bool srgb;  // RenderOptions::srgb of the frame
 };
 
 struct TileWork {
@@ -56,16 +72,9 @@ struct TileWork {
     // not used), else null.
     const SampleTile* samples = nullptr;
     const SurfaceSetup* surface = nullptr;  // setup's surface attributes, at the same index (surface draws only)
-};
-
-// What a multisampled tile's resolve needs of the background: its linear
-// RGB premultiplied by its alpha, in 16-bit unorm units (as the samples'
-// colors), its alpha, and its packed form (pack_color with the alpha).
-struct ResolveBackground {
-    float r, g, b;
-    float alpha;
-    std::uint32_t packed;
-    bool srgb;  // RenderOptions::srgb of the frame
+    // The frame's background, which a blend draw blends over where no
+    // opaque triangle drew (its pixels' colors are not cleared).
+    const ResolveBackground* background = nullptr;
 };
 
 // One tile of a shadow map (shadow_map.hpp) for the depth-only kernel

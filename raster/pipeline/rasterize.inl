@@ -162,8 +162,9 @@ struct NoLaneTerms {
 // template arguments, so the lane loop carries no branch on them; so is
 // whether edges and planes are evaluated from block terms (BlockTerms) or
 // at the pixel. A surface draw's depth is written after shading, which may
-// discard fragments (alpha test).
-template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface>
+// discard fragments (alpha test); a blend draw's (Blend, a surface draw)
+// never, and its color goes over the target's (blend_rgba8).
+template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface, bool Blend = false>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                  [[maybe_unused]] const SurfaceSetup* surface) {
     using F = simd::vfloat<N>;
@@ -200,6 +201,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                                             (py - work.target->origin_y()) / block_size, work.target->blocks_x());
                 if (unloaded >> bit & 1) work.target->load_block(bit);
             }
+            if constexpr (Blend) work.target->compose_block(px, py, work.background->packed);
             // Blocks reaching past the image's right or bottom edge mask
             // those pixels (the target is padded to whole blocks).
             const bool clipped = px + block_size > work.width || py + block_size > work.height;
@@ -236,7 +238,14 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                 if (!any(pass)) continue;
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
-                if constexpr (Surface) {
+                if constexpr (Blend) {
+                    const SurfaceColors<N> f =
+                        surface_colors<N, S>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, pass);
+                    const I under = I::load(reinterpret_cast<const std::int32_t*>(color + k));
+                    store_masked(color + k, f.kept, blend_rgba8<N, Srgb>(f, under, slots.table));
+                    shaded += popcount_mask(bits(f.kept));
+                    continue;
+                } else if constexpr (Surface) {
                     const SurfaceFragments<N> f =
                         shade_surface<N, S, Srgb>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, pass);
                     store_masked(depth + k, f.kept, z);
@@ -265,22 +274,23 @@ inline bool rasterize_large(const SetupTriangle& t) {
     return (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) >= 1024;
 }
 
-template <int N, Shading S, bool Surface>
+template <int N, Shading S, bool Surface, bool Blend>
 std::uint64_t rasterize_shaded(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                const SurfaceSetup* surface) {
     const bool large = rasterize_large(t);
     if (draw.srgb)
-        return large ? rasterize_triangle<N, S, true, true, Surface>(work, t, draw, surface)
-                     : rasterize_triangle<N, S, true, false, Surface>(work, t, draw, surface);
-    return large ? rasterize_triangle<N, S, false, true, Surface>(work, t, draw, surface)
-                 : rasterize_triangle<N, S, false, false, Surface>(work, t, draw, surface);
+        return large ? rasterize_triangle<N, S, true, true, Surface, Blend>(work, t, draw, surface)
+                     : rasterize_triangle<N, S, true, false, Surface, Blend>(work, t, draw, surface);
+    return large ? rasterize_triangle<N, S, false, true, Surface, Blend>(work, t, draw, surface)
+                 : rasterize_triangle<N, S, false, false, Surface, Blend>(work, t, draw, surface);
 }
 
 template <int N, Shading S>
 std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
     const SetupTriangle& t = work.setup[index];
-    if (draw.surface) return rasterize_shaded<N, S, true>(work, t, draw, work.surface + index);
-    return rasterize_shaded<N, S, false>(work, t, draw, nullptr);
+    if (draw.blend) return rasterize_shaded<N, S, true, true>(work, t, draw, work.surface + index);
+    if (draw.surface) return rasterize_shaded<N, S, true, false>(work, t, draw, work.surface + index);
+    return rasterize_shaded<N, S, false, false>(work, t, draw, nullptr);
 }
 
 template <int N>

@@ -47,8 +47,10 @@ struct SampleTerms {
 
 // The per-sample form of rasterize_triangle (rasterize.inl), which says
 // what is shared: block classification, the lazy terms of large
-// triangles, the image-edge mask.
-template <int N, Shading S, bool BlockTerms, int Count, bool Surface>
+// triangles, the image-edge mask. A blend draw (Blend) writes no depth and
+// blends into each sample that passed (blend_samples), in blocks it has
+// composed first (render_target.hpp, SampleTile::composed).
+template <int N, Shading S, bool BlockTerms, int Count, bool Surface, bool Blend = false>
 std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                          [[maybe_unused]] const SurfaceSetup* surface) {
     using F = simd::vfloat<N>;
@@ -93,6 +95,13 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 *tile.live |= std::uint64_t(1) << bit;
             }
             *tile.touched |= std::uint64_t(1) << bit;
+            if constexpr (Blend) {
+                if ((*tile.composed >> bit & 1) == 0) {
+                    for (std::size_t i = block; i < block + std::size_t(count) * block_pixels; ++i)
+                        if (!(tile.depth[i] < far_depth)) tile.b[i] = background_sample;
+                    *tile.composed |= std::uint64_t(1) << bit;
+                }
+            }
             float* depth = tile.depth + block;
             std::uint32_t* rg = tile.rg + block;
             std::uint32_t* blue = tile.b + block;
@@ -138,6 +147,17 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 if constexpr (Surface) {
                     const SurfaceColors<N> f =
                         surface_colors<N, S>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, shade);
+                    if constexpr (Blend) {
+                        const BlendSource<N> source = blend_source<N>(f);
+                        for (int s = 0; s < count; ++s) {
+                            const M blended = pass[s] & f.kept;
+                            if (!any(blended)) continue;
+                            const std::size_t at = std::size_t(s) * block_pixels + k;
+                            blend_samples<N>(source, *work.background, rg + at, blue + at, blended);
+                        }
+                        shaded += popcount_mask(bits(f.kept));
+                        continue;
+                    }
                     for (int s = 0; s < count; ++s) {
                         pass[s] = pass[s] & f.kept;
                         const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
@@ -164,31 +184,32 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     return shaded;
 }
 
-template <int N, Shading S, int Count, bool Surface>
+template <int N, Shading S, int Count, bool Surface, bool Blend>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                         const SurfaceSetup* surface) {
-    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true, Count, Surface>(work, t, draw, surface)
-                              : rasterize_triangle_samples<N, S, false, Count, Surface>(work, t, draw, surface);
+    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true, Count, Surface, Blend>(work, t, draw, surface)
+                              : rasterize_triangle_samples<N, S, false, Count, Surface, Blend>(work, t, draw, surface);
 }
 
 // The sample count is a template argument, so the per-sample loops unroll
 // and their masks stay in registers.
-template <int N, Shading S, bool Surface>
+template <int N, Shading S, bool Surface, bool Blend>
 std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                        const SurfaceSetup* surface) {
     switch (work.samples->samples) {
-        case 2: return rasterize_counted_samples<N, S, 2, Surface>(work, t, draw, surface);
-        case 4: return rasterize_counted_samples<N, S, 4, Surface>(work, t, draw, surface);
-        case 8: return rasterize_counted_samples<N, S, 8, Surface>(work, t, draw, surface);
-        default: return rasterize_counted_samples<N, S, 16, Surface>(work, t, draw, surface);
+        case 2: return rasterize_counted_samples<N, S, 2, Surface, Blend>(work, t, draw, surface);
+        case 4: return rasterize_counted_samples<N, S, 4, Surface, Blend>(work, t, draw, surface);
+        case 8: return rasterize_counted_samples<N, S, 8, Surface, Blend>(work, t, draw, surface);
+        default: return rasterize_counted_samples<N, S, 16, Surface, Blend>(work, t, draw, surface);
     }
 }
 
 template <int N, Shading S>
 std::uint64_t rasterize_shaded_samples(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
     const SetupTriangle& t = work.setup[index];
-    if (draw.surface) return rasterize_shaded_samples<N, S, true>(work, t, draw, work.surface + index);
-    return rasterize_shaded_samples<N, S, false>(work, t, draw, nullptr);
+    if (draw.blend) return rasterize_shaded_samples<N, S, true, true>(work, t, draw, work.surface + index);
+    if (draw.surface) return rasterize_shaded_samples<N, S, true, false>(work, t, draw, work.surface + index);
+    return rasterize_shaded_samples<N, S, false, false>(work, t, draw, nullptr);
 }
 
 // rasterize_tile_lanes for a multisampled tile.

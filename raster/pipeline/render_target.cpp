@@ -36,6 +36,7 @@ void RenderTarget::for_each_run(int width, int height, Fn&& fn) const {
 }
 
 void RenderTarget::load(const Framebuffer& fb) {
+    reloaded_ = true;
     if (blocks_x_ * blocks_y_ <= 64 && blocks_x_ % 2 == 0) {
         source_ = &fb;
         const int rows = std::min(blocks_y_, (fb.height() - origin_y_ + block_size - 1) / block_size);
@@ -60,6 +61,16 @@ void RenderTarget::load_block(int bit) {
         const std::size_t image = std::size_t(origin_y_ + by * block_size + r) * source_->width() + x;
         copy_run(*source_, pixel, image, count);
     }
+}
+
+void RenderTarget::compose_block(int px, int py, std::uint32_t background) {
+    const int bx = (px - origin_x_) / block_size & ~1, by = (py - origin_y_) / block_size;
+    const std::uint64_t pair = std::uint64_t(3) << block_bit(bx, by, blocks_x_);
+    if ((composed_blocks() & pair) == pair) return;
+    composed_ |= pair;
+    const std::size_t first = std::size_t(block_bit(bx, by, blocks_x_)) * block_pixels;
+    for (std::size_t i = first; i < first + 2 * block_pixels; ++i)
+        if (!(depth_[i] < far_depth)) color_[i] = background;
 }
 
 void RenderTarget::copy_run(const Framebuffer& fb, std::size_t pixel, std::size_t image, int count) {
@@ -107,6 +118,7 @@ void SampleBuffer::resize(int tiles, int tile_side, int samples) {
     rg_.assign(n, 0u);
     b_.assign(n, 0u);
     live_.assign(std::size_t(tiles), ~std::uint64_t(0));
+    composed_.assign(std::size_t(tiles), 0);
 }
 
 SampleTile SampleBuffer::tile(int index, int x, int y, std::uint64_t* touched) {
@@ -120,7 +132,8 @@ SampleTile SampleBuffer::tile(int index, int x, int y, std::uint64_t* touched) {
             y,
             tile_side_ / block_size,
             live_.data() + index,
-            touched};
+            touched,
+            composed_.data() + index};
 }
 
 // Tiles no triangle touched go to the framebuffer with non-temporal stores

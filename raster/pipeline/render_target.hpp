@@ -87,8 +87,25 @@ public:
     static int block_bit(int bx, int by, int blocks_x) { return by * blocks_x + bx; }
     // Copies block `bit` (one set in unloaded_blocks) from the image.
     void load_block(int bit);
-    // After the store: every block is the target's own again.
-    void forget_unloaded() { unloaded_ = 0; }
+    // After the store: every block is the target's own again, none composed.
+    void forget_unloaded() {
+        unloaded_ = 0;
+        composed_ = 0;
+        reloaded_ = false;
+    }
+
+    // A blend draw reads the colors it blends over, so the blocks it reaches
+    // must hold their colors outright, not "background where depth is far"
+    // (the store's rule, which would also undo a blend over the background,
+    // since blending writes no depth). compose_block gives the pixels of the
+    // block holding (px, py), and of its horizontal partner (the store's
+    // 16-lane vectors span two blocks), whose depth is far the `background`
+    // color, unless the tile was reloaded (whose colors are the image's);
+    // the store then copies composed blocks' colors as they are. A target
+    // of at most 64 blocks, an even number across (a tile).
+    void compose_block(int px, int py, std::uint32_t background);
+    // The blocks whose colors are explicit, bit by * blocks_x + bx.
+    std::uint64_t composed_blocks() const { return reloaded_ ? ~std::uint64_t(0) : composed_; }
 
 private:
     std::size_t offset(int px, int py) const {
@@ -106,6 +123,8 @@ private:
     int blocks_x_ = 0, blocks_y_ = 0;
     int origin_x_ = 0, origin_y_ = 0;
     std::uint64_t unloaded_ = 0;
+    std::uint64_t composed_ = 0;           // compose_block's blocks
+    bool reloaded_ = false;                // load() since the last store
     const Framebuffer* source_ = nullptr;  // the image load copies from
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> color_;
     std::vector<float, LineAligned<float>> depth_;
@@ -147,6 +166,13 @@ struct SampleTile {
     int blocks_side;         // blocks along each side of the tile (at most 8)
     std::uint64_t* live;     // the blocks this frame has cleared
     std::uint64_t* touched;  // the blocks the resolve reads
+    // The blocks a blend draw reached this frame (reset with `live`): their
+    // samples hold what they show outright, a sample no triangle drew
+    // holding background_sample in `b`, not just a far depth, so that a
+    // blend, which writes no depth, can tell the background it blended over
+    // from one it did not reach. A blended sample's `b` is B | (1 - A) << 16
+    // (premultiplied B, 16-bit unorm); an opaque one's (1 - A) is 0.
+    std::uint64_t* composed;
     // The index of sample 0 of the first pixel of the block holding image
     // pixel (px, py), which lies in the tile.
     std::size_t block_at(int px, int py) const {
@@ -154,6 +180,10 @@ struct SampleTile {
         return (std::size_t(by) * std::size_t(blocks_side) + std::size_t(bx)) * std::size_t(samples) * block_pixels;
     }
 };
+
+// The `b` word of a composed block's sample that no triangle drew: B 65535
+// at alpha 0 (1 - A = 65535), which premultiplied color never is.
+inline constexpr std::uint32_t background_sample = 0xffffffffu;
 
 // The per-sample state of a multisampled frame, for the whole image: a tile
 // is drawn by one batch after another, and each must find the samples the
@@ -168,7 +198,7 @@ public:
     static std::uint64_t bytes_needed(int tiles, int tile_side, int samples) {
         return std::uint64_t(tiles) * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
                    (sizeof(float) + 2 * sizeof(std::uint32_t)) +
-               std::uint64_t(tiles) * sizeof(std::uint64_t);
+               2 * std::uint64_t(tiles) * sizeof(std::uint64_t);
     }
     int samples() const { return samples_; }
     // Tile `index`, whose top-left pixel is image pixel (x, y), with
@@ -179,7 +209,7 @@ private:
     int samples_ = 1, tile_side_ = 0;
     std::vector<float, LineAligned<float>> depth_;
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
-    std::vector<std::uint64_t> live_;  // per tile
+    std::vector<std::uint64_t> live_, composed_;  // per tile
 };
 
 // Sets the pixels [x0, x1) x [y0, y1) of `fb` to color `rgba` and `depth`:

@@ -147,11 +147,12 @@ template <int N, Shading S>
 }
 
 // A surface draw's fragments (rasterize.hpp, DrawRecord::surface): the
-// linear colors, not clamped, and the lanes kept (live, less those the alpha
-// test discards).
+// linear colors and alpha, not clamped, and the lanes kept (live, less
+// those the alpha test discards).
 template <int N>
 struct SurfaceColors {
     V3<simd::vfloat<N>> color;
+    simd::vfloat<N> alpha;
     simd::vbool<N> kept;
 };
 
@@ -231,7 +232,7 @@ SurfaceColors<N> surface_colors(const SetupTriangle& t, const SurfaceSetup& surf
     }
     if (maps.alpha_map) alpha = alpha * sample_texture<N>(*maps.alpha_map, u, v, derivatives, live).r;
     const simd::vbool<N> kept = maps.mask ? andnot(alpha < F(maps.alpha_cutoff), live) : live;
-    if (!any(kept)) return {{}, kept};
+    if (!any(kept)) return {{}, {}, kept};
 
     V3<F> diffuse, specular;
     if constexpr (S == Shading::phong) {
@@ -250,7 +251,7 @@ SurfaceColors<N> surface_colors(const SetupTriangle& t, const SurfaceSetup& surf
     if (maps.specular_map) specular = specular * rgb<N>(sample_texture<N>(*maps.specular_map, u, v, derivatives, kept));
     V3<F> emission = splat<F>(d.shade.emission);
     if (maps.emission_map) emission = emission * rgb<N>(sample_texture<N>(*maps.emission_map, u, v, derivatives, kept));
-    return {emission + diffuse * m + specular, kept};
+    return {emission + diffuse * m + specular, alpha, kept};
 }
 
 // surface_colors packed for the single-sample target (a multisampled one,
@@ -263,4 +264,67 @@ SurfaceFragments<N> shade_surface(const SetupTriangle& t, const SurfaceSetup& su
     if (!any(f.kept)) return {simd::vint<N>(0), f.kept};
     const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
     return {pack_rgba8<N, Srgb>(f.color, table, f.kept), f.kept};
+}
+
+// A blend draw's fragments over the single-sample target's pixels `dst`
+// (packed RGBA8, straight alpha, sRGB-encoded if Srgb): both as
+// premultiplied linear RGBA (the target's bytes decoded exactly, by table
+// or / 255), dst = src_rgb a + dst (1 - a) and its alpha likewise, alpha
+// divided out and the result encoded and rounded as any fragment is. So
+// each blend rounds to 8 bits, as OpenGL blending into an RGBA8 (or, with
+// sRGB, an SRGB8_ALPHA8) framebuffer does (docs/textures.md, "Transparency").
+template <int N, bool Srgb>
+simd::vint<N> blend_rgba8(const SurfaceColors<N>& f, simd::vint<N> dst, const SrgbTable* table) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    const I low8(0xff);
+    const F a = saturate(f.alpha), unit(1.0f), to_unit(1.0f / 255.0f);
+    const auto decoded = [&](I byte) {
+        if constexpr (Srgb) return as_float(gather(srgb_decode8_table().bits, byte));
+        else return to_float(byte) * to_unit;
+    };
+    const F keep = to_float((dst >> 24) & low8) * to_unit * (unit - a);  // dst alpha (1 - a)
+    const F out_alpha = a + keep;
+    const F inverse = select(out_alpha > F(0.0f), unit / out_alpha, F(0.0f));
+    const auto over = [&](F src, I byte) { return (saturate(src) * a + decoded(byte) * keep) * inverse; };
+    const V3<F> out{over(f.color.x, dst & low8), over(f.color.y, (dst >> 8) & low8),
+                    over(f.color.z, (dst >> 16) & low8)};
+    return (pack_rgba8<N, Srgb>(out, table, f.kept) & I(0x00ffffff)) | (round_to_int(out_alpha * F(255.0f)) << 24);
+}
+
+// The same over a multisampled target's samples (render_target.hpp,
+// SampleTile): 16-bit premultiplied linear R, G, B and 1 - A, B and 1 - A
+// in `b`; a background_sample holds `background`. No rounding but to 16
+// bits per blend.
+template <int N>
+struct BlendSource {
+    simd::vfloat<N> r, g, b;  // premultiplied by a, in 16-bit unorm units
+    simd::vfloat<N> keep;     // 1 - a
+};
+
+template <int N>
+BlendSource<N> blend_source(const SurfaceColors<N>& f) {
+    using F = simd::vfloat<N>;
+    const F a = saturate(f.alpha), scale = a * F(65535.0f);
+    return {saturate(f.color.x) * scale, saturate(f.color.y) * scale, saturate(f.color.z) * scale, F(1.0f) - a};
+}
+
+template <int N>
+void blend_samples(const BlendSource<N>& src, const ResolveBackground& background, std::uint32_t* rg, std::uint32_t* b,
+                   simd::vbool<N> pass) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    const I low16(0xffff);
+    const I red_green = I::load(reinterpret_cast<const std::int32_t*>(rg));
+    const I blue = I::load(reinterpret_cast<const std::int32_t*>(b));
+    // background_sample is -1 as an int32: the only word >= -1 and < 0.
+    const simd::vbool<N> empty = andnot(blue >= I(0), blue >= I(-1));
+    const auto dst = [&](I word, float bg) { return select(empty, F(bg), to_float(word & low16)); };
+    const auto over = [&](F s, F d) { return round_to_int(min(s + d * src.keep, F(65535.0f))); };
+    const F transmitted = select(empty, F((1.0f - background.alpha) * 65535.0f), to_float((blue >> 16) & low16));
+    const I out_rg =
+        over(src.r, dst(red_green, background.r)) | (over(src.g, dst(red_green >> 16, background.g)) << 16);
+    const I out_b = over(src.b, dst(blue, background.b)) | (round_to_int(transmitted * src.keep) << 16);
+    store_masked(rg, pass, out_rg);
+    store_masked(b, pass, out_b);
 }

@@ -30,7 +30,9 @@ void clear_tile_depth_lanes(RenderTarget& tile) {
 
 // A pixel whose depth is still far_depth gets `background`: the tile's
 // depth was cleared to it and a fragment passes the test (LESS) only if it
-// is nearer, so no triangle drew there and its color was never cleared.
+// is nearer, so no triangle drew there and its color was never cleared;
+// except in the blocks a blend draw composed (render_target.hpp), whose
+// colors are copied as they are.
 //
 // Rows leave as whole-vector non-temporal stores (a full line per store at
 // width 16): the image is larger than the caches and is not read again
@@ -58,12 +60,13 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
             if ((tile.unloaded_blocks() >> partner & 1) == 0) tile.load_block(bit);
         }
     }
-    const std::uint64_t unloaded = tile.unloaded_blocks();
+    const std::uint64_t unloaded = tile.unloaded_blocks(), composed = tile.composed_blocks();
     const std::uint64_t row_mask =
         tile.blocks_x() >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << tile.blocks_x()) - 1;
     for (int y = 0; y < rows; ++y) {
         const int py = y0 + y;
         const std::uint64_t row_unloaded = unloaded >> (y / block_size * tile.blocks_x()) & row_mask;
+        const std::uint64_t row_composed = composed >> (y / block_size * tile.blocks_x()) & row_mask;
         const std::size_t row = std::size_t(py) * std::size_t(fb.width()) + std::size_t(x0);
         // uint32 and int32 may alias each other; depth stays float.
         auto* color = reinterpret_cast<std::int32_t*>(fb.color() + row);
@@ -86,7 +89,7 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
                 d = F::load(depth_in + at);
                 c = I::load(color_in + at);
             }
-            const I out = select(d < F(far_depth), c, fill);
+            const I out = row_composed >> (x / block_size) & 1 ? c : select(d < F(far_depth), c, fill);
             if (aligned) {
                 out.stream(color + x);
                 if (keep_depth) d.stream(depth + x);
@@ -98,7 +101,8 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
         for (; x < cols; ++x) {
             if (row_unloaded >> (x / block_size) & 1) continue;
             const std::size_t at = RenderTarget::row_pixel(x);
-            color[x] = depth_in[at] < far_depth ? color_in[at] : static_cast<std::int32_t>(background);
+            const bool kept = depth_in[at] < far_depth || (row_composed >> (x / block_size) & 1);
+            color[x] = kept ? color_in[at] : static_cast<std::int32_t>(background);
             if (keep_depth) depth[x] = depth_in[at];
         }
         // A block row read in full is cleared for the target's next tile
@@ -114,7 +118,8 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
 
 // Resolves a multisampled tile into the framebuffer's pixels (the docs/
 // scene-format.md rule): the mean of the samples' premultiplied linear
-// RGBA, a sample whose depth is still far_depth holding the background;
+// RGBA, a sample whose depth is still far_depth (in a block a blend draw
+// composed, whose `b` is background_sample) holding the background;
 // alpha divided out; sRGB-encoded if `background.srgb`; rounded to 8 bits.
 // Sums of 16-bit samples and the counts are whole numbers below 2^24, so
 // exact in float, and the rest is the same float operations at every
@@ -146,22 +151,29 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 depth[k] = far_depth;
             }
         } else {
+            const bool composed = *tile.composed >> bit & 1;
             for (int k = 0; k < block_pixels; k += N) {
-                F r(0.0f), g(0.0f), b(0.0f), covered(0.0f), nearest(far_depth);
+                // `opacity`: the drawn samples' alpha, in 16-bit unorm units
+                // (65535 each but for blended ones).
+                F r(0.0f), g(0.0f), b(0.0f), covered(0.0f), opacity(0.0f), nearest(far_depth);
                 for (int s = 0; s < tile.samples; ++s) {
                     const std::size_t at = block + std::size_t(s) * block_pixels + std::size_t(k);
                     const F d = F::load(tile.depth + at);
-                    const simd::vbool<N> drawn = d < F(far_depth);
                     const I rg = I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at));
                     const I blue = I::load(reinterpret_cast<const std::int32_t*>(tile.b + at));
+                    // background_sample is -1 as an int32: the only word >= -1 and < 0.
+                    const simd::vbool<N> drawn =
+                        composed ? andnot(blue >= I(-1), simd::vbool<N>(true)) | (blue >= I(0)) : d < F(far_depth);
                     r += select(drawn, to_float(rg & low16), F(0.0f));
                     g += select(drawn, to_float((rg >> 16) & low16), F(0.0f));
-                    b += select(drawn, to_float(blue), F(0.0f));
+                    b += select(drawn, to_float(blue & low16), F(0.0f));
                     covered += select(drawn, F(1.0f), F(0.0f));
+                    opacity += select(drawn, unorm - to_float((blue >> 16) & low16), F(0.0f));
                     nearest = min(nearest, d);
                 }
                 const F uncovered = count - covered;
-                const F alpha = covered + uncovered * bg_alpha;  // in samples
+                // In samples; exactly `covered` when no sample is blended.
+                const F alpha = opacity / unorm + uncovered * bg_alpha;
                 const simd::vbool<N> visible = alpha > F(0.0f);
                 const F inverse = select(visible, F(1.0f) / (alpha * unorm), F(0.0f));
                 const auto straight = [&](F sum, float bg) { return saturate((sum + uncovered * F(bg)) * inverse); };

@@ -1,10 +1,12 @@
 // Drawing a scene read by load_scene: one frame, every object in file order,
-// one draw per part with its own material.
+// one draw per part with its own material; the blended parts after all the
+// others, farthest first (docs/scene-format.md, "Transparency").
 #include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "raster/bounds.hpp"
 #include "raster/error.hpp"
 #include "raster/renderer.hpp"
 #include "raster/scene.hpp"
@@ -22,21 +24,42 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
             }
         }
     }
-    // Every part drawn casts shadows (the scene format: every object casts);
+    const auto blended = [](const ModelPart& part) { return part.material.alpha_mode == AlphaMode::blend; };
+    // Every part drawn but the blended ones casts shadows (the scene format);
     // listed only when a light asks, so an unshadowed frame allocates nothing.
     std::vector<ShadowCaster> casters;
     if (std::any_of(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
         for (const SceneObject& object : scene.objects)
             for (const ModelPart& part : object.parts)
-                casters.push_back({part.mesh.get(), object.model * part.transform});
+                if (!blended(part)) casters.push_back({part.mesh.get(), object.model * part.transform});
     }
     const FrameSetup setup{
         scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,
         casters};
     renderer.begin_frame(setup);
-    for (const SceneObject& object : scene.objects)
-        for (const ModelPart& part : object.parts)
-            renderer.draw_surface(*part.mesh, part.material, object.model * part.transform);
+    // A mesh file's parts are sorted each by its own box: a glTF primitive
+    // or an OBJ group is the "object" a viewer sorts.
+    struct Later {
+        float distance;  // of the box center along the view axis
+        const ModelPart* part;
+        glm::mat4 model;
+    };
+    std::vector<Later> later;
+    const glm::mat4 view = scene.camera.view();
+    for (const SceneObject& object : scene.objects) {
+        for (const ModelPart& part : object.parts) {
+            const glm::mat4 model = object.model * part.transform;
+            if (!blended(part)) {
+                renderer.draw_surface(*part.mesh, part.material, model);
+            } else if (!part.mesh->positions.empty()) {
+                const glm::vec4 center = view * glm::vec4(bounding_box(*part.mesh, model).center(), 1.0f);
+                later.push_back({-center.z, &part, model});
+            }
+        }
+    }
+    std::stable_sort(later.begin(), later.end(),
+                     [](const Later& a, const Later& b) { return a.distance > b.distance; });
+    for (const Later& l : later) renderer.draw_surface(*l.part->mesh, l.part->material, l.model);
     renderer.end_frame();
 }
 

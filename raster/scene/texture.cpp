@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "pipeline/color.hpp"
 #include "raster/error.hpp"
 #include "raster/mesh_io.hpp"
 #include "scene/mesh_reading.hpp"
@@ -37,15 +38,6 @@ namespace raster {
 namespace {
 
 static_assert(STBI_MAX_DIMENSIONS == max_texture_side);
-
-const std::array<float, 256>& srgb_table() {
-    static const std::array<float, 256> table = [] {
-        std::array<float, 256> t{};
-        for (std::size_t i = 0; i < t.size(); ++i) t[i] = scene::srgb_to_linear(double(i) / 255.0);
-        return t;
-    }();
-    return table;
-}
 
 // Level k + 1 from level k: the 2 x 2 box, the last column or row of an odd
 // size dropped (the format's rule).
@@ -124,7 +116,7 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
     texture.wrap_t = wrap_t;
     texture.srgb = srgb;
     TextureLevel base{width, height, std::vector<glm::vec4>(texels), {}};
-    const std::array<float, 256>& decode = srgb_table();
+    const pipeline::SrgbDecodeTable& decode = pipeline::srgb_decode8_table();
     for (int y = 0; y < height; ++y) {
         // Image row y (from the top) is OpenGL's row height - 1 - y.
         const std::uint8_t* row = rgba.data() + std::size_t(y) * std::size_t(width) * 4;

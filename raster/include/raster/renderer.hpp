@@ -143,8 +143,12 @@ public:
     // nothing, if there are texture coordinates or colors but not one per
     // position, or a map has no levels. The maps must stay alive until
     // end_frame() (the material's shared pointers may be dropped after
-    // draw(): the frame keeps its own). alpha_mode blend is drawn as opaque
-    // for now.
+    // draw(): the frame keeps its own). An alpha_mode blend draw is
+    // depth-tested, writes no depth and blends its premultiplied color over
+    // what the frame holds at each sample (docs/textures.md,
+    // "Transparency"), receiving no shadow; the renderer draws in call
+    // order, so blended draws come after the opaque ones, farthest first
+    // (draw_scene sorts a scene's so).
     RASTER_API void draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model);
     // Finishes every pending draw and closes the frame; framebuffer() holds
     // the frame afterwards. Throws raster::Error if no frame is open.
