@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -121,7 +122,8 @@ TEST_CASE("blend: blended parts come after opaque ones; they are depth-tested an
     // A blended square behind the wall is hidden by the depth test.
     const ModelPart hidden{square(-0.5f, 0.5f), glow(glass, 0.5f)};
     const auto behind = render(scene_of({hidden, wall_part}));
-    CHECK(behind->framebuffer().pixel(side / 2, side / 2) == render(scene_of({wall_part}))->framebuffer().pixel(32, 32));
+    CHECK(behind->framebuffer().pixel(side / 2, side / 2) ==
+          render(scene_of({wall_part}))->framebuffer().pixel(32, 32));
     // Drawn by hand before an opaque square behind it, the glass leaves no
     // depth: the square then covers it (call order is the renderer's).
     Renderer renderer(side, side);
@@ -273,6 +275,31 @@ TEST_CASE("blend: coverage and depth are bit-identical across ISAs and thread co
             CHECK(std::memcmp(again->framebuffer().color(), more->framebuffer().color(),
                               sizeof(std::uint32_t) * side * side) == 0);
         }
+    }
+}
+
+}  // namespace
+}  // namespace raster
+
+namespace raster {
+namespace {
+
+TEST_CASE("blend: demos/scenes/glass.json, textured and blended, draws alike on every ISA and thread count") {
+    Scene scene = load_scene(std::string(RASTER_SOURCE_DIR) + "/demos/scenes/glass.json");
+    CHECK(scene.materials.at("red_glass").alpha_mode == AlphaMode::blend);
+    CHECK(scene.materials.at("checker_floor").diffuse_map);
+    for (const int samples : {1, 4}) {
+        CAPTURE(samples);
+        scene.samples = samples;
+        const auto frame = [&](RendererConfig config) {
+            config.samples = samples;
+            auto r = std::make_unique<Renderer>(160, 90, config);
+            draw_scene(*r, scene);
+            return r;
+        };
+        const auto reference = frame({.isa = Isa::scalar, .threads = 1}), r = frame({.threads = 3});
+        CHECK(std::memcmp(reference->framebuffer().depth(), r->framebuffer().depth(), sizeof(float) * 160 * 90) == 0);
+        CHECK(largest_difference(reference->framebuffer(), r->framebuffer()) <= 1);
     }
 }
 

@@ -83,7 +83,7 @@ TEST_CASE("scene: every default") {
     CHECK(scene.render.srgb == false);
     CHECK(scene.lights.empty());
     REQUIRE(scene.materials.size() == 1);
-    const raster::Material& clay = scene.materials.at("clay");
+    const raster::Material& clay = scene.materials.at("clay").shading;
     CHECK(clay.ambient == glm::vec3(0.2f));
     CHECK(clay.diffuse == glm::vec3(0.8f));
     CHECK(clay.specular == glm::vec3(0.0f));
@@ -194,13 +194,13 @@ TEST_CASE("scene: every field") {
     CHECK(spot.ambient == glm::vec3(0.1f));
 
     REQUIRE(scene.materials.size() == 2);
-    const raster::Material& clay = scene.materials.at("clay");
+    const raster::Material& clay = scene.materials.at("clay").shading;
     CHECK(clay.ambient == glm::vec3(0.8f, 0.5f, 0.4f));
     CHECK(clay.diffuse == glm::vec3(0.7f, 0.4f, 0.3f));
     CHECK(clay.specular == glm::vec3(0.3f));
     CHECK(clay.shininess == 8.0f);
     CHECK(clay.emission == glm::vec3(0.1f, 0, 0));
-    CHECK(scene.materials.at("metal").shininess == 0.0f);
+    CHECK(scene.materials.at("metal").shading.shininess == 0.0f);
 
     REQUIRE(scene.objects.size() == 5);
     CHECK(scene.objects[0].material_name == "metal");
@@ -1098,4 +1098,102 @@ TEST_CASE("scene: shadow on directional and spot lights (format 2), its defaults
     expect(refused({{"pcf", 7}}, 2, "directional"), "lights[0].shadow.pcf", "expected an integer from 1 to 5");
     expect(refused({{"size", 7}}, 2, "directional"), "lights[0].shadow.size",
            "unknown key for a shadow; expected one of: resolution, bias, pcf");
+}
+
+TEST_CASE("scene: material maps, alpha and alpha_mode (format 2), their defaults and refusals") {
+    json document = minimal();
+    document["format"] = 2;
+    document["materials"] = {
+        {"plain", {{"diffuse_map", "blank_8x8.png"}, {"emission_map", "blank_8x8.png"}}},
+        {"glass",
+         {{"emission", {0.5, 0.25, 0}},
+          {"emission_map", "blank_8x8.png"},
+          {"specular_map", {{"file", "blank_8x8.png"}, {"filter", "nearest"}, {"wrap", "mirror"}, {"srgb", true}}},
+          {"alpha", 0.25},
+          {"alpha_mode", "blend"}}},
+        {"cutout", {{"alpha_mode", "mask"}, {"alpha_cutoff", 0.75}}}};
+    document["objects"][0]["material"] = "glass";
+    const Scene scene = parse(document);
+    const raster::SurfaceMaterial& plain = scene.materials.at("plain");
+    REQUIRE(plain.diffuse_map);
+    CHECK(plain.diffuse_map->source == data + "/blank_8x8.png");
+    CHECK(plain.diffuse_map->filter == raster::TextureFilter::trilinear);
+    CHECK(plain.diffuse_map->wrap_s == raster::TextureWrap::repeat);
+    CHECK(plain.diffuse_map->srgb);
+    CHECK(plain.diffuse_map->levels.size() == 4);      // 8 x 8 down to 1 x 1
+    CHECK(plain.shading.emission == glm::vec3(1.0f));  // the emission map's default
+    CHECK(plain.alpha == 1.0f);
+    CHECK(plain.alpha_mode == raster::AlphaMode::opaque);
+    CHECK(plain.alpha_cutoff == 0.5f);
+    const raster::SurfaceMaterial& glass = scene.materials.at("glass");
+    CHECK(glass.shading.emission == glm::vec3(0.5f, 0.25f, 0.0f));
+    REQUIRE(glass.specular_map);
+    CHECK(glass.specular_map->filter == raster::TextureFilter::nearest);
+    CHECK(glass.specular_map->wrap_t == raster::TextureWrap::mirror);
+    CHECK(glass.specular_map->srgb);
+    CHECK(glass.specular_map->levels.size() == 1);
+    CHECK(glass.alpha == 0.25f);
+    CHECK(glass.alpha_mode == raster::AlphaMode::blend);
+    CHECK(scene.materials.at("cutout").alpha_mode == raster::AlphaMode::mask);
+    CHECK(scene.materials.at("cutout").alpha_cutoff == 0.75f);
+    // The object's parts take the whole material, maps and all.
+    CHECK(scene.objects[0].parts[0].material.alpha_mode == raster::AlphaMode::blend);
+    CHECK(scene.objects[0].parts[0].material.specular_map == glass.specular_map);
+    // Primitives carry the format's texture coordinates.
+    CHECK(scene.objects[0].parts[0].mesh->uvs.size() == scene.objects[0].parts[0].mesh->positions.size());
+
+    const std::string v2_message = "expected \"format\": 2 for this field (the file has \"format\": 1)";
+    const auto v2 = [](json& j) { j["format"] = 2; };
+    const std::string unreadable = "expected a readable PNG or JPEG texture file, but " + data + "/";
+    check_refusals({
+        {[](json& j) { j["materials"]["clay"]["diffuse_map"] = "blank_8x8.png"; }, "materials.clay.diffuse_map",
+         v2_message},
+        {[](json& j) { j["materials"]["clay"]["alpha"] = 0.5; }, "materials.clay.alpha", v2_message},
+        {[](json& j) { j["materials"]["clay"]["alpha_mode"] = "blend"; }, "materials.clay.alpha_mode", v2_message},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["alpha"] = 1.5;
+         },
+         "materials.clay.alpha", "expected a number from 0 to 1, got 1.5"},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["alpha_mode"] = "glass";
+         },
+         "materials.clay.alpha_mode", "expected one of \"opaque\", \"mask\", \"blend\", got \"glass\""},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["diffuse_map"] = 3;
+         },
+         "materials.clay.diffuse_map", "expected a texture file path (or {file, filter, wrap, srgb}), got 3"},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["diffuse_map"] = {{"file", "blank_8x8.png"}, {"filter", "cubic"}};
+         },
+         "materials.clay.diffuse_map.filter",
+         "expected one of \"nearest\", \"bilinear\", \"trilinear\", got \"cubic\""},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["diffuse_map"] = {{"filter", "nearest"}};
+         },
+         "materials.clay.diffuse_map.file", "missing; expected a texture file path"},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["specular_map"] = {{"file", "blank_8x8.png"}, {"wraps", "clamp"}};
+         },
+         "materials.clay.specular_map.wraps", "unknown key; expected one of: file, filter, wrap, srgb"},
+        {[&](json& j) {
+             v2(j);
+             j["materials"]["clay"]["emission_map"] = "missing.png";
+         },
+         "materials.clay.emission_map", unreadable + "missing.png (open): cannot read file: No such file or directory"},
+    });
+    // Not an image: the decoder's refusal, after the scene's place.
+    json not_image = minimal();
+    not_image["format"] = 2;
+    not_image["materials"]["clay"]["diffuse_map"] = "quad.obj";
+    const auto e = scene_error(not_image.dump());
+    REQUIRE(e);
+    CHECK(e->file() == scene_file);
+    CHECK(e->place() == "materials.clay.diffuse_map");
+    CHECK(e->message().rfind(unreadable + "quad.obj (image): expected a PNG or JPEG image", 0) == 0);
 }

@@ -244,6 +244,7 @@ TEST_SUITE("threads") {
         const auto padded = [](raster::Mesh m) {
             m.positions.resize(m.positions.size() + 4096, glm::vec3(0.0f));
             m.normals.resize(m.positions.size(), glm::vec3(0.0f, 0.0f, 1.0f));
+            m.uvs.resize(m.positions.size());  // primitives carry texture coordinates
             return m;
         };
         raster::Material red, blue;

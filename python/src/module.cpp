@@ -242,7 +242,7 @@ PYBIND11_MODULE(_raster, m) {
                 const auto found = s.materials.find(material);
                 if (found == s.materials.end()) throw py::key_error("material: no material named '" + material + "'");
                 raster::ModelPart part{std::make_shared<const raster::Mesh>(mesh), {}, glm::mat4(1.0f)};
-                part.material.shading = found->second;
+                part.material = found->second;
                 s.objects.push_back(
                     {{std::move(part)}, material, model.is_none() ? glm::mat4(1.0f) : matrix_from_array(model)});
             },

@@ -9,6 +9,8 @@
 #include <numbers>
 #include <string>
 
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "raster/mesh_io.hpp"
@@ -55,6 +57,7 @@ void add_grid_triangles(Mesh& mesh, std::uint32_t first, int rows, int columns) 
 void reserve(Mesh& mesh, std::size_t vertices, std::size_t triangles) {
     mesh.positions.reserve(vertices);
     mesh.normals.reserve(vertices);
+    mesh.uvs.reserve(vertices);
     mesh.indices.reserve(3 * triangles);
 }
 
@@ -77,6 +80,7 @@ Mesh make_sphere(float radius, int stacks, int slices) {
             if (i == stacks) n = glm::dvec3(0.0, -1.0, 0.0);
             mesh.normals.emplace_back(n);
             mesh.positions.emplace_back(double(radius) * n);
+            mesh.uvs.emplace_back(double(j) / slices, 1.0 - double(i) / stacks);
         }
     }
     // The pole rows yield zero-area triangles; the format keeps them.
@@ -95,6 +99,7 @@ Mesh make_plane(float size, int divisions) {
         for (int j = 0; j <= divisions; ++j) {
             mesh.positions.emplace_back(-s / 2 + s * j / divisions, 0.0, -s / 2 + s * i / divisions);
             mesh.normals.emplace_back(0.0f, 1.0f, 0.0f);
+            mesh.uvs.emplace_back(double(j) / divisions, 1.0 - double(i) / divisions);
         }
     }
     add_grid_triangles(mesh, 0, divisions, divisions);
@@ -118,11 +123,20 @@ Mesh make_cube(float size) {
             normal[k] = sign;
             along_rows[sign > 0 ? (k + 1) % 3 : (k + 2) % 3] = 1.0f;
             along_columns[sign > 0 ? (k + 2) % 3 : (k + 1) % 3] = 1.0f;
+            // Texture coordinates: the face seen from outside with `up` up
+            // (+Y, but -Z on the +Y face and +Z on the -Y face), its lower
+            // left corner (0, 0).
+            glm::vec3 up(0.0f, 1.0f, 0.0f);
+            if (k == 1) up = glm::vec3(0.0f, 0.0f, -sign);
+            const glm::vec3 right = glm::cross(up, normal);
             const std::uint32_t first = std::uint32_t(mesh.positions.size());
             for (const float i : {-1.0f, 1.0f}) {
                 for (const float j : {-1.0f, 1.0f}) {
-                    mesh.positions.push_back(h * (normal + i * along_rows + j * along_columns));
+                    const glm::vec3 corner = normal + i * along_rows + j * along_columns;
+                    mesh.positions.push_back(h * corner);
                     mesh.normals.push_back(normal);
+                    mesh.uvs.emplace_back((glm::dot(corner, right) + 1.0f) / 2.0f,
+                                          (glm::dot(corner, up) + 1.0f) / 2.0f);
                 }
             }
             add_grid_triangles(mesh, first, 1, 1);
@@ -148,6 +162,7 @@ Mesh make_torus(float major, float minor, int rings, int sides) {
             const double ring = double(major) + double(minor) * std::cos(v);
             mesh.positions.emplace_back(ring * std::cos(u), double(minor) * std::sin(v), -ring * std::sin(u));
             mesh.normals.emplace_back(std::cos(v) * std::cos(u), std::sin(v), -std::cos(v) * std::sin(u));
+            mesh.uvs.emplace_back(double(i) / rings, double(j) / sides);
         }
     }
     add_grid_triangles(mesh, 0, rings, sides);

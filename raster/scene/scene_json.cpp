@@ -16,6 +16,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,7 @@
 #include "scene/mesh_reading.hpp"
 #include "raster/scene.hpp"
 #include "scene/text_file.hpp"
+#include "scene/texture.hpp"
 
 namespace raster {
 namespace {
@@ -663,21 +665,81 @@ private:
         if (const auto ambient = member(node, "ambient")) light.ambient = vec3(*ambient);
     }
 
-    Material read_material(const Node& node) const {
+    SurfaceMaterial read_material(const Node& node) {
         expect_object(node, "a material object");
-        check_keys(node, {"ambient", "diffuse", "specular", "shininess", "emission"});
-        Material material;
+        check_keys(node, {"ambient", "diffuse", "specular", "shininess", "emission", v2("diffuse_map"),
+                          v2("specular_map"), v2("emission_map"), v2("alpha"), v2("alpha_mode"), v2("alpha_cutoff")});
+        SurfaceMaterial surface;
+        Material& material = surface.shading;
         if (const auto ambient = member(node, "ambient")) material.ambient = vec3(*ambient);
         if (const auto diffuse = member(node, "diffuse")) material.diffuse = vec3(*diffuse);
         if (const auto specular = member(node, "specular")) material.specular = vec3(*specular);
         if (const auto shininess = member(node, "shininess")) {
             material.shininess = number(*shininess, "a number >= 0", [](float x) { return x >= 0.0f; });
         }
-        if (const auto emission = member(node, "emission")) material.emission = vec3(*emission);
-        return material;
+        const auto emission = member(node, "emission");
+        if (emission) material.emission = vec3(*emission);
+        if (const auto map = member(node, "diffuse_map")) surface.diffuse_map = read_map(*map, true);
+        if (const auto map = member(node, "specular_map")) surface.specular_map = read_map(*map, false);
+        if (const auto map = member(node, "emission_map")) {
+            surface.emission_map = read_map(*map, true);
+            // The map multiplies emission, which defaults to white for it.
+            if (!emission) material.emission = glm::vec3(1.0f);
+        }
+        if (const auto alpha = member(node, "alpha")) {
+            surface.alpha = number(*alpha, "a number from 0 to 1", [](float x) { return x >= 0.0f && x <= 1.0f; });
+        }
+        if (const auto mode = member(node, "alpha_mode")) {
+            surface.alpha_mode = choice<AlphaMode>(
+                *mode, {{"opaque", AlphaMode::opaque}, {"mask", AlphaMode::mask}, {"blend", AlphaMode::blend}});
+        }
+        if (const auto cutoff = member(node, "alpha_cutoff")) {
+            surface.alpha_cutoff = number(*cutoff, "a number >= 0", [](float x) { return x >= 0.0f; });
+        }
+        return surface;
     }
 
-    SceneObject read_object(const Node& node, const std::map<std::string, Material>& materials) {
+    // A material's map: a path (relative to the scene file) or
+    // {file, filter, wrap, srgb}; one file read and decoded once per
+    // sampling state however many materials name it.
+    std::shared_ptr<const Texture> read_map(const Node& node, bool srgb) {
+        TextureFilter filter = TextureFilter::trilinear;
+        TextureWrap wrap = TextureWrap::repeat;
+        Node file = node;
+        if (node->is_object()) {
+            check_keys(node, {"file", "filter", "wrap", "srgb"});
+            file = required(node, "file", "a texture file path");
+            if (const auto f = member(node, "filter")) {
+                filter = choice<TextureFilter>(*f, {{"nearest", TextureFilter::nearest},
+                                                    {"bilinear", TextureFilter::bilinear},
+                                                    {"trilinear", TextureFilter::trilinear}});
+            }
+            if (const auto w = member(node, "wrap")) {
+                wrap = choice<TextureWrap>(
+                    *w,
+                    {{"repeat", TextureWrap::repeat}, {"clamp", TextureWrap::clamp}, {"mirror", TextureWrap::mirror}});
+            }
+            if (const auto e = member(node, "srgb")) srgb = boolean(*e);
+        }
+        if (!file->is_string() || file->get_ref<const std::string&>().empty())
+            fail(file.path, "expected a texture file path (or {file, filter, wrap, srgb}), got " + describe(*file));
+        const std::filesystem::path path = (folder_ / file->get_ref<const std::string&>()).lexically_normal();
+        auto& cached = textures_[{path.string(), int(filter), int(wrap), srgb}];
+        if (!cached) {
+            try {
+                const std::string bytes = scene::read_text_file(
+                    path, options_.max_file_bytes != 0 ? options_.max_file_bytes : max_obj_file_bytes);
+                cached = std::make_shared<const Texture>(
+                    decode_texture(bytes, path.string(), "image", srgb, filter, wrap, wrap));
+            } catch (const InputError& e) {
+                fail(file.path, "expected a readable PNG or JPEG texture file, but " + e.file() + " (" + e.place() +
+                                    "): " + e.message());
+            }
+        }
+        return cached;
+    }
+
+    SceneObject read_object(const Node& node, const std::map<std::string, SurfaceMaterial>& materials) {
         expect_object(node, "an object with mesh and material");
         check_keys(node, {"mesh", "material", "transform"});
         SceneObject object;
@@ -704,9 +766,7 @@ private:
         object.parts = model->parts;
         // The scene's material overrides every material the file brings.
         if (!object.material_name.empty()) {
-            SurfaceMaterial scene_material;
-            scene_material.shading = materials.at(object.material_name);
-            for (ModelPart& part : object.parts) part.material = scene_material;
+            for (ModelPart& part : object.parts) part.material = materials.at(object.material_name);
         }
         count_triangles(mesh, model->triangle_count());
         return object;
@@ -848,6 +908,8 @@ private:
 
     std::string file_;
     std::filesystem::path folder_;
+    // read_map's textures by file and sampling state.
+    std::map<std::tuple<std::string, int, int, bool>, std::shared_ptr<const Texture>> textures_;
     LoadOptions options_;
     int format_ = latest_format;  // the file's "format", once read
     std::map<std::pair<std::filesystem::path, bool>, std::shared_ptr<const Model>> meshes_;

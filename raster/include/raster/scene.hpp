@@ -48,9 +48,9 @@ struct Scene {
     ImageSettings image;
     Camera camera;
     RenderOptions render;
-    std::vector<Light> lights;                  // in file order
-    std::map<std::string, Material> materials;  // by name
-    std::vector<SceneObject> objects;           // in file order
+    std::vector<Light> lights;                         // in file order
+    std::map<std::string, SurfaceMaterial> materials;  // by name, with their maps (version 2)
+    std::vector<SceneObject> objects;                  // in file order
     // render.samples: what a renderer for the scene takes as
     // RendererConfig::samples (it sizes the renderer, so it is not one of
     // the frame's RenderOptions).
