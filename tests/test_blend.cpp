@@ -209,7 +209,7 @@ TEST_CASE("blend: over a transparent background the alpha is the blend's, the co
     }
 }
 
-TEST_CASE("blend: blended parts cast no shadow") {
+TEST_CASE("blend: blended parts neither cast nor receive shadows") {
     // A floor at y = -1 lit by a shadowed directional light slanting along
     // +x, a square lid at y = 0 above it: an opaque lid's shadow lands a unit
     // along +x, beside the lid as the camera above sees it; a blended one's
@@ -243,6 +243,23 @@ TEST_CASE("blend: blended parts cast no shadow") {
     CHECK(std::abs(channel(b.pixel(side / 2 + 15, side / 2), 0) - channel(lit, 0)) <= 1);
     // Lid and floor under it lit alike: their blend is the lit floor's color.
     CHECK(std::abs(channel(b.pixel(side / 2, side / 2), 0) - channel(lit, 0)) <= 1);
+
+    // An opaque square at y = 1 whose shadow falls on the lid (x in [-0.5,
+    // 0.5] at y = 0) and on the floor beyond it (x in [0.5, 1.5]): the
+    // blended lid receives none, so over the lit floor under it it stays lit.
+    auto occluder = std::make_shared<Mesh>(*lid);
+    for (glm::vec3& p : occluder->positions) p += glm::vec3(-1.0f, 1.0f, 0.0f);
+    SurfaceMaterial glass;
+    glass.alpha = 0.5f;
+    glass.alpha_mode = AlphaMode::blend;
+    Scene scene = scene_of({{floor, {}}, {lid, glass}, {occluder, {}}});
+    scene.camera.eye = {0, 4, 0};
+    scene.camera.up = {0, 0, -1};
+    scene.lights.push_back(with_color({.type = LightType::directional, .direction = {1, -1, 0}}, glm::vec3(1.0f)));
+    scene.lights.back().shadow = {.enabled = true, .resolution = 512, .bias = 0.02f};
+    const auto shaded = render(scene);
+    const std::uint32_t floor_lit = shaded->framebuffer().pixel(4, 4);  // the floor at z = -1.8, in no shadow
+    CHECK(std::abs(channel(shaded->framebuffer().pixel(side / 2 + 4, side / 2), 0) - channel(floor_lit, 0)) <= 1);
 }
 
 TEST_CASE("blend: coverage and depth are bit-identical across ISAs and thread counts, colors within 1") {
