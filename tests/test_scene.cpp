@@ -921,7 +921,7 @@ TEST_CASE("scene: duplicate keys are refused where they occur") {
     CHECK(after_arrays->place() == "a[2].c");
 }
 
-TEST_CASE("scene: mesh files report their own file and line") {
+TEST_CASE("scene: mesh files report their own file and line, and the object that names them") {
     json document = minimal();
     document["objects"][0]["mesh"] = "bad_index.obj";
     const auto bad_index = input_error([&] { parse(document); });
@@ -929,6 +929,8 @@ TEST_CASE("scene: mesh files report their own file and line") {
     CHECK(bad_index->file() == data + "/bad_index.obj");
     CHECK(bad_index->place() == "line 4");
     CHECK(bad_index->message().starts_with("expected a position index from 1 to 3"));
+    CHECK(bad_index->origin() == data + "/scene.json: objects[0].mesh");
+    CHECK(std::string(bad_index->what()).ends_with(" (named at " + data + "/scene.json: objects[0].mesh)"));
 
     document["objects"][0]["mesh"] = "bad_number.obj";
     const auto bad_number = input_error([&] { parse(document); });

@@ -12,6 +12,7 @@ class InputError(Error, ValueError):
     file: str
     place: str
     reason: str
+    origin: str  # "scene.json: objects[0].mesh" for a scene's mesh file, else ""
 
 class Mesh:
     def __init__(self, positions: npt.NDArray[np.float32], indices: npt.NDArray[np.uint32],

@@ -172,7 +172,7 @@ PYBIND11_MODULE(_raster, m) {
 
     // raster.Error is a RuntimeError; raster.InputError (a file that cannot
     // be read) is both a raster.Error and a ValueError, and carries the file,
-    // the place in it and the reason as attributes.
+    // the place in it, the reason and where the file was named as attributes.
     static py::handle error = PyErr_NewException("raster.Error", PyExc_RuntimeError, nullptr);
     static py::handle input_error =
         PyErr_NewException("raster.InputError", py::make_tuple(error, py::handle(PyExc_ValueError)).ptr(), nullptr);
@@ -186,6 +186,7 @@ PYBIND11_MODULE(_raster, m) {
             instance.attr("file") = e.file();
             instance.attr("place") = e.place();
             instance.attr("reason") = e.message();
+            instance.attr("origin") = e.origin();
             PyErr_SetObject(input_error.ptr(), instance.ptr());
         } catch (const raster::Error& e) {
             PyErr_SetString(error.ptr(), e.what());

@@ -217,6 +217,15 @@ def test_errors_name_the_file_and_place(tmp_path):
         raster.load_scene(bad)
     assert caught.value.place.startswith("image.width") or "image" in caught.value.place
     assert str(bad) in str(caught.value)
+    (tmp_path / "broken.obj").write_text("v 0 0 0\nf 1 2 3\n")
+    named = tmp_path / "named.json"
+    named.write_text('{"format": 1, "image": {"width": 8, "height": 8}, '
+                     '"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, '
+                     '"materials": {"m": {}}, "objects": [{"mesh": "broken.obj", "material": "m"}]}')
+    with pytest.raises(raster.InputError) as caught:
+        raster.load_scene(named)
+    assert caught.value.file.endswith("broken.obj") and caught.value.place == "line 2"
+    assert caught.value.origin == f"{named}: objects[0].mesh"
     with pytest.raises(raster.Error, match="isa|ISA"):
         raster.Renderer(8, 8, isa="mmx")
     with pytest.raises(raster.Error):

@@ -775,8 +775,10 @@ private:
             read_primitive(Node{&primitive.value(), member_path(node.path, primitive.key())}, primitive.key())));
     }
 
-    // A mesh file that cannot be read at all is reported at the object that
-    // names it, with the path it resolved to; a malformed one at its own place.
+    // Every mesh file error is reported at the object that names it, as the
+    // contract asks (version 2, "Mesh files and their materials"): a file that
+    // cannot be read at all with the path it resolved to, a malformed one with
+    // its own file and place after the object's.
     // Format 1, and an object whose scene material overrides the file's,
     // read geometry only (an OBJ's mtllib and a glTF's images are not read).
     Model read_mesh_file(const Node& node, const std::filesystem::path& path, bool own_materials) const {
@@ -784,7 +786,7 @@ private:
             if (format_ < 2 || !own_materials) return scene::one_part(load_mesh_file(path, options_));
             return load_model(path, options_);
         } catch (const InputError& e) {
-            if (e.place() != "open" || e.file() != path.string()) throw;
+            if (e.place() != "open" || e.file() != path.string()) throw InputError(e, file_ + ": " + node.path);
             std::error_code error;
             const std::filesystem::path resolved = std::filesystem::absolute(path, error);
             fail(node.path, "mesh file " + (error ? path : resolved).string() + ": " + e.message());

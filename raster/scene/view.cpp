@@ -128,7 +128,14 @@ Scene view_scene(const std::filesystem::path& model, const ViewOptions& options,
         {"camera", {{"eye", {0, 0, 1}}, {"target", {0, 0, 0}}}},
         {"objects", {{{"mesh", model.filename().string()}}}},
     };
-    Scene scene = parse_scene(document.dump(), model, load);
+    Scene scene;
+    try {
+        scene = parse_scene(document.dump(), model, load);
+    } catch (const InputError& e) {
+        // The scene text is ours: the model's own file and place say it all.
+        if (e.origin().empty()) throw;
+        throw InputError(e.file(), e.place(), e.message());
+    }
     frame_view(scene, options);
     return scene;
 }
