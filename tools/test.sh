@@ -16,19 +16,30 @@
 #   larger SECONDS for a real fuzzing session).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Each step's start, in seconds since this script's, so that the CI log shows
+# where its time goes (the budget: README, after the two commands).
+stage() { echo "== tools/test.sh at $SECONDS s: $*"; }
+stage dependencies
 bash tools/install-deps.sh --llvmpipe
 bash tools/check-format.sh
 cmake --preset release -DRASTER_BUILD_LLVMPIPE=ON
 cmake --preset scalar
 cmake --preset python
 for preset in release scalar python; do
+  stage "build $preset"
   cmake --build --preset "$preset"
+  stage "test $preset"
   ctest --preset "$preset"
 done
+stage "consumer test"
 bash tools/consumer-test.sh build build-shared
 for preset in tsan asan; do
+  stage "build $preset"
   cmake --preset "$preset"
   cmake --build --preset "$preset"
+  stage "test $preset"
   ctest --preset "$preset"
 done
+stage fuzz
 bash tools/fuzz.sh "${RASTER_FUZZ_SECONDS:-60}"
+stage done
