@@ -59,6 +59,8 @@ enum class LaneOp {
     istream,
     load_halves,
     gather,
+    gather_pairs_first,
+    gather_pairs_second,
     srgb_encode8,
 };
 
@@ -69,7 +71,8 @@ enum class LaneOp {
 // `stream` and `istream` stream a or i into an aligned buffer, then copy it
 // out. `load_halves` (width 16 only; nothing elsewhere) writes
 // load_halves(a + k, b + k) to f_out and load_halves(i + k, j + k) to i_out.
-// `gather` looks i up in j, masked to [0, n) (n a power of two here);
+// `gather` looks i up in j, masked to [0, n) (n a power of two here), and
+// `gather_pairs_first` / `_second` the pair i of j masked to [0, n / 2);
 // `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
 struct LaneArgs {
     const float *a, *b, *c;

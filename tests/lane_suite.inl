@@ -93,6 +93,13 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 break;
             }
             case LaneOp::gather: put(gather(x.j, i & I(x.n - 1))); break;
+            case LaneOp::gather_pairs_first:
+            case LaneOp::gather_pairs_second: {
+                I first, second;
+                gather_pairs(x.j, i & I(x.n / 2 - 1), first, second);
+                put(op == LaneOp::gather_pairs_first ? first : second);
+                break;
+            }
             case LaneOp::srgb_encode8: put(pipeline::srgb_encode8<N>(a, pipeline::srgb_table(), M(true))); break;
             case LaneOp::load_halves:
                 if constexpr (N == 16) {

@@ -148,18 +148,31 @@ TEST_SUITE("lanes") {
         const struct {
             LaneOp op;
             const char* name;
-        } int_ops[] = {{LaneOp::lt, "lt"},           {LaneOp::le, "le"},
-                       {LaneOp::gt, "gt"},           {LaneOp::ge, "ge"},
-                       {LaneOp::eq, "eq"},           {LaneOp::mask_and, "mask_and"},
-                       {LaneOp::mask_or, "mask_or"}, {LaneOp::mask_andnot, "mask_andnot"},
-                       {LaneOp::iadd, "iadd"},       {LaneOp::isub, "isub"},
-                       {LaneOp::imul, "imul"},       {LaneOp::ior, "ior"},
-                       {LaneOp::iand, "iand"},       {LaneOp::shl, "shl"},
-                       {LaneOp::sra, "sra"},         {LaneOp::ige, "ige"},
-                       {LaneOp::ilt, "ilt"},         {LaneOp::istore_masked, "istore_masked"},
-                       {LaneOp::as_int, "as_int"},   {LaneOp::iselect, "iselect"},
-                       {LaneOp::istore, "istore"},   {LaneOp::istream, "istream"},
-                       {LaneOp::gather, "gather"}};
+        } int_ops[] = {{LaneOp::lt, "lt"},
+                       {LaneOp::le, "le"},
+                       {LaneOp::gt, "gt"},
+                       {LaneOp::ge, "ge"},
+                       {LaneOp::eq, "eq"},
+                       {LaneOp::mask_and, "mask_and"},
+                       {LaneOp::mask_or, "mask_or"},
+                       {LaneOp::mask_andnot, "mask_andnot"},
+                       {LaneOp::iadd, "iadd"},
+                       {LaneOp::isub, "isub"},
+                       {LaneOp::imul, "imul"},
+                       {LaneOp::ior, "ior"},
+                       {LaneOp::iand, "iand"},
+                       {LaneOp::shl, "shl"},
+                       {LaneOp::sra, "sra"},
+                       {LaneOp::ige, "ige"},
+                       {LaneOp::ilt, "ilt"},
+                       {LaneOp::istore_masked, "istore_masked"},
+                       {LaneOp::as_int, "as_int"},
+                       {LaneOp::iselect, "iselect"},
+                       {LaneOp::istore, "istore"},
+                       {LaneOp::istream, "istream"},
+                       {LaneOp::gather, "gather"},
+                       {LaneOp::gather_pairs_first, "gather_pairs_first"},
+                       {LaneOp::gather_pairs_second, "gather_pairs_second"}};
         for (const auto& op : int_ops)
             check_same_ints(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
 

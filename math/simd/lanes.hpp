@@ -22,7 +22,9 @@
 //   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is
 //   set (may read and rewrite the others: the caller owns all N);
 //   select(m, i, j) on vint too; i.store(p); gather(p, i): p[i] of each
-//   lane (a table lookup; the indices in bounds);
+//   lane (a table lookup; the indices in bounds); gather_pairs(p, i, a, b):
+//   a = p[2 i], b = p[2 i + 1] of each lane, one 64-bit load a lane (half
+//   the loads of two gathers, which is what a gather's cost counts);
 //   a.stream(p) and i.stream(p): a non-temporal store of all N lanes (past
 //   the caches) to p aligned to N * 4 bytes, a plain store at width 1;
 //   stream_fence() orders such stores before later ones (sfence);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "simd/lanes.hpp"
@@ -111,5 +112,9 @@ inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std:
 inline vint<1> as_int(vfloat<1> a) { return std::bit_cast<std::int32_t>(a.v); }
 inline vfloat<1> as_float(vint<1> a) { return std::bit_cast<float>(a.v); }
 inline vint<1> gather(const std::int32_t* p, vint<1> i) { return p[i.v]; }
+inline void gather_pairs(const std::int32_t* p, vint<1> i, vint<1>& first, vint<1>& second) {
+    first = p[2 * std::ptrdiff_t(i.v)];
+    second = p[2 * std::ptrdiff_t(i.v) + 1];
+}
 
 }  // namespace raster::simd

@@ -3,6 +3,7 @@
 // Section order, shared by every width: vbool, vfloat, vint, conversions.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <immintrin.h>
 
@@ -112,6 +113,18 @@ inline vfloat<4> as_float(vint<4> a) { return _mm_castsi128_ps(a.v); }
 inline vint<4> gather(const std::int32_t* p, vint<4> i) {
     return _mm_setr_epi32(p[_mm_cvtsi128_si32(i.v)], p[_mm_extract_epi32(i.v, 1)], p[_mm_extract_epi32(i.v, 2)],
                           p[_mm_extract_epi32(i.v, 3)]);
+}
+inline void gather_pairs(const std::int32_t* p, vint<4> i, vint<4>& first, vint<4>& second) {
+    const auto pair = [p](int k) {
+        return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + 2 * std::ptrdiff_t(k)));
+    };
+    // (a0 b0 a1 b1) and (a2 b2 a3 b3), each reordered to (a a b b).
+    const __m128i low = _mm_shuffle_epi32(
+        _mm_unpacklo_epi64(pair(_mm_cvtsi128_si32(i.v)), pair(_mm_extract_epi32(i.v, 1))), _MM_SHUFFLE(3, 1, 2, 0));
+    const __m128i high = _mm_shuffle_epi32(
+        _mm_unpacklo_epi64(pair(_mm_extract_epi32(i.v, 2)), pair(_mm_extract_epi32(i.v, 3))), _MM_SHUFFLE(3, 1, 2, 0));
+    first = _mm_unpacklo_epi64(low, high);
+    second = _mm_unpackhi_epi64(low, high);
 }
 
 }  // namespace raster::simd

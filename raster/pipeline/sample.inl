@@ -4,8 +4,8 @@
 // Wrapping and Texel Selection"): GL_NEAREST, GL_LINEAR and
 // GL_LINEAR_MIPMAP_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
 // GL_MIRRORED_REPEAT per axis. Texels are linear RGBA (an sRGB image was
-// decoded at load, texture.cpp), packed to 16 bits a channel, so a sample
-// is two gathers per texel.
+// decoded at load, texture.cpp), packed to 16 bits a channel, so a texel
+// is one 64-bit load a lane.
 // Included by rasterize.inl inside an ISA's namespace, before shade.inl.
 
 template <int N>
@@ -59,15 +59,15 @@ simd::vint<N> wrap_index(simd::vint<N> i, int size, TextureWrap wrap) {
     return select(i < I(0), I(0), select(i >= I(size), I(size - 1), i));
 }
 
-// The texels at (i, j) of `level` (its indices in range): two gathers of
-// its packed RGBA16 (TextureLevel).
+// The texels at (i, j) of `level` (its indices in range): one 64-bit
+// gather of its packed RGBA16 (TextureLevel).
 template <int N>
 Texel<N> fetch(const TextureLevel& level, simd::vint<N> i, simd::vint<N> j) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const auto* words = reinterpret_cast<const std::int32_t*>(level.packed.data());
-    const I at = (j * I(level.width) + i) << 1;
-    const I rg = gather(words, at), ba = gather(words + 1, at);
+    I rg, ba;
+    gather_pairs(words, j * I(level.width) + i, rg, ba);
     const I low(0xffff);
     const F scale(1.0f / 65535.0f);
     return {to_float(rg & low) * scale, to_float((rg >> 16) & low) * scale, to_float(ba & low) * scale,
