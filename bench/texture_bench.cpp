@@ -3,7 +3,8 @@
 // 1280x720 image, one point light and an ambient one, drawn plain, with a
 // 512x512 sRGB diffuse map (bilinear, trilinear; repeated 8 x 4 times over
 // the sphere, so its rim minifies), and with vertex colors alone, per ISA
-// on one thread (CPU time, as frame_bench).
+// on one thread (CPU time, as frame_bench); and the vertex-colored sphere
+// Gouraud-shaded, whose vertices are lit in two parts (docs/textures.md).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -40,7 +41,7 @@ std::shared_ptr<const Texture> noise_texture(TextureFilter filter) {
     return std::make_shared<Texture>(make_texture(size, size, rgba, true, filter));
 }
 
-enum class Variant { plain, bilinear, trilinear, vertex_colors };
+enum class Variant { plain, bilinear, trilinear, vertex_colors, gouraud_vertex_colors };
 
 void register_variant(Variant variant, const char* name) {
     for (const Isa isa : isas) {
@@ -55,7 +56,7 @@ void register_variant(Variant variant, const char* name) {
             material.shading.specular = glm::vec3(0.4f);
             if (variant == Variant::bilinear) material.diffuse_map = noise_texture(TextureFilter::bilinear);
             if (variant == Variant::trilinear) material.diffuse_map = noise_texture(TextureFilter::trilinear);
-            if (variant == Variant::vertex_colors)
+            if (variant == Variant::vertex_colors || variant == Variant::gouraud_vertex_colors)
                 mesh.colors.assign(mesh.positions.size(), glm::vec4(0.9f, 0.7f, 0.5f, 1.0f));
             const std::vector<Light> lights{
                 {.type = LightType::ambient, .ambient = glm::vec3(0.1f)},
@@ -64,6 +65,7 @@ void register_variant(Variant variant, const char* name) {
             FrameSetup setup;
             setup.camera.eye = {0, 0, 2.6f};
             setup.lights = lights;
+            if (variant == Variant::gouraud_vertex_colors) setup.options.shading = Shading::gouraud;
             Renderer renderer(1280, 720, {.isa = isa, .threads = 1});
             for (auto _ : state) {
                 renderer.begin_frame(setup);
@@ -84,6 +86,7 @@ void register_texture_benchmarks() {
     register_variant(Variant::bilinear, "bilinear");
     register_variant(Variant::trilinear, "trilinear");
     register_variant(Variant::vertex_colors, "vertex_colors");
+    register_variant(Variant::gouraud_vertex_colors, "gouraud_vertex_colors");
 }
 
 }  // namespace raster::bench

@@ -128,7 +128,8 @@ TEST_SUITE("backends") {
         }
     }
 
-    TEST_CASE("Gouraud vertex lighting: each vertex's color within 10^-4 of the scalar reference") {
+    TEST_CASE(
+        "Gouraud vertex lighting, whole and in two parts: each vertex's color within 10^-4 of the scalar reference") {
         const Isa isa = test::isa_under_test();
         CAPTURE(test::isa_name(isa));
         const Backend& candidate = backend_for(isa);
@@ -142,30 +143,38 @@ TEST_SUITE("backends") {
             v.normal = random_direction(rng);
         }
         float worst = 0.0f;
-        int lit = 0;
+        int lit = 0, shiny = 0;
         for (const float shininess : {1.0f, 20.0f, 37.5f, 128.0f})
             for (const Reflection reflection : {Reflection::phong, Reflection::blinn_phong})
-                for (const bool two_sided : {false, true}) {
-                    const Material material{
-                        .diffuse = {0.8f, 0.5f, 0.3f}, .specular = {0.6f, 0.6f, 0.6f}, .shininess = shininess};
-                    const RenderOptions options{
-                        .shading = Shading::gouraud, .reflection = reflection, .two_sided = two_sided};
-                    std::vector<ShadeLight> storage;
-                    const ShadeParams shade =
-                        make_shade_params(material, test_lights, glm::vec3(0, 0, 4), options, storage);
-                    std::vector<ClipVertex> want = vertices, got = vertices;
-                    for (ClipVertex& v : got) v.color = glm::vec3(-1.0f);  // every vertex must be written
-                    light_vertices(shade, shade.lights_in(storage), want);
-                    candidate.light_vertices(shade, shade.lights_in(storage), got);
-                    for (std::size_t i = 0; i < vertices.size(); ++i)
-                        for (int c = 0; c < 3; ++c) {
-                            worst = std::max(worst, std::fabs(got[i].color[c] - want[i].color[c]));
-                            lit += want[i].color[c] > 0.2f;
-                        }
-                }
+                for (const bool two_sided : {false, true})
+                    for (const bool parts : {false, true}) {
+                        const Material material{
+                            .diffuse = {0.8f, 0.5f, 0.3f}, .specular = {0.6f, 0.6f, 0.6f}, .shininess = shininess};
+                        const RenderOptions options{
+                            .shading = Shading::gouraud, .reflection = reflection, .two_sided = two_sided};
+                        std::vector<ShadeLight> storage;
+                        const ShadeParams shade =
+                            make_shade_params(material, test_lights, glm::vec3(0, 0, 4), options, storage);
+                        std::vector<ClipVertex> want = vertices, got = vertices;
+                        for (ClipVertex& v : got) v.color = glm::vec3(-1.0f);  // every vertex must be written
+                        // The split form (a surface draw's): specular apart.
+                        std::vector<glm::vec3> want_specular(parts ? vertices.size() : 0);
+                        std::vector<glm::vec3> got_specular(want_specular.size(), glm::vec3(-1.0f));
+                        light_vertices(shade, shade.lights_in(storage), want, want_specular);
+                        candidate.light_vertices(shade, shade.lights_in(storage), got, got_specular);
+                        for (std::size_t i = 0; i < vertices.size(); ++i)
+                            for (int c = 0; c < 3; ++c) {
+                                worst = std::max(worst, std::fabs(got[i].color[c] - want[i].color[c]));
+                                lit += want[i].color[c] > 0.2f;
+                                if (!parts) continue;
+                                worst = std::max(worst, std::fabs(got_specular[i][c] - want_specular[i][c]));
+                                shiny += want_specular[i][c] > 0.05f;
+                            }
+                    }
         MESSAGE(test::isa_name(isa) << ": vertex colors differ from scalar by at most " << worst);
         CHECK(worst <= 1e-4f);  // a fortieth of an 8-bit step
         CHECK(lit > 10000);     // most vertices face some light
+        CHECK(shiny > 1000);    // and some have a highlight
     }
 
     TEST_CASE("vertex transform and projection: every field bit for bit the scalar reference") {

@@ -104,14 +104,11 @@ public:
     // Lights and appends the queued triangles.
     void flush() {
         const bool surface = !d_.surface.empty();
-        if (points_ > 0 && !surface) d_.light(*d_.shade, d_.lights, std::span(point_, std::size_t(points_)));
-        for (int k = 0; k < points_ && surface; ++k) {
-            // A surface draw's face color in its two parts: the diffuse part
-            // in the point's color, the specular part beside it.
-            const LitParts lit = light_point_parts(*d_.shade, d_.lights, point_[k].world, point_[k].normal);
-            point_[k].color = lit.diffuse;
-            point_specular_[k] = lit.specular;
-        }
+        // A surface draw's face color in its two parts: the diffuse part in
+        // the point's color, the specular part beside it.
+        if (points_ > 0)
+            d_.light(*d_.shade, d_.lights, std::span(point_, std::size_t(points_)),
+                     surface ? std::span(point_specular_, std::size_t(points_)) : std::span<glm::vec3>());
         for (int k = 0; k < queued_; ++k) {
             SetupTriangle& t = queue_[k];
             const glm::vec3& color = point_[lit_by_[k]].color;

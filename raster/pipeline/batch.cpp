@@ -158,7 +158,10 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
     const std::size_t base = vertices_.size(), count = mesh.positions.size();
     vertices_.resize(base + count);
     projected_.resize(base + count);
-    if (surface) surface_vertices_.resize(base + count);
+    if (surface) {
+        surface_vertices_.resize(base + count);
+        vertex_specular_.resize(base + count);
+    }
     const std::span<ClipVertex> out = std::span(vertices_).subspan(base, count);
     const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, count);
     const bool lit = !mesh.normals.empty() && frame_.options.shading == Shading::gouraud;
@@ -167,23 +170,19 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
         backend_.transform_project(mesh, xf, viewport(), guard_, first, last, out, out_projected);
-        if (surface) {
-            // Lit, in two parts, one vertex at a time (light_point_parts).
-            for (std::size_t i = first; i < last; ++i) {
-                VertexSurface& s = surface_vertices_[base + i];
-                s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
-                s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
-                s.specular = glm::vec3(0.0f);
-                if (!lit) continue;
-                const LitParts parts = light_point_parts(shade, lights, out[i].world, out[i].normal);
-                out[i].color = parts.diffuse;
-                s.specular = parts.specular;
-            }
-            return;
-        }
         // Lit in a second pass over the range (4096 vertices, 208 KiB, still
-        // in cache), as transform_vertices does.
-        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first));
+        // in cache), as transform_vertices does; a surface draw's in two
+        // parts (light_point_parts), its specular part beside the vertex.
+        const std::span<glm::vec3> specular =
+            surface && lit ? std::span(vertex_specular_).subspan(base + first, last - first) : std::span<glm::vec3>();
+        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first), specular);
+        if (!surface) return;
+        for (std::size_t i = first; i < last; ++i) {
+            VertexSurface& s = surface_vertices_[base + i];
+            s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+            s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
+            s.specular = lit ? specular[i - first] : glm::vec3(0.0f);
+        }
     });
 }
 
@@ -275,6 +274,7 @@ void Batch::clear_pending() {
     vertices_.clear();
     projected_.clear();
     surface_vertices_.clear();
+    vertex_specular_.clear();
 }
 
 void Batch::draw_tiles(bool last_of_frame) {

@@ -203,6 +203,9 @@ private:
     // Surface draws' surface attributes, at their vertices' places in
     // vertices_ (the places of other draws' vertices are not set).
     UninitializedVector<VertexSurface> surface_vertices_;
+    // Gouraud surface draws' specular parts, lit there before they are
+    // copied into surface_vertices_ (Backend::light_vertices writes a span).
+    UninitializedVector<glm::vec3> vertex_specular_;
     // The maps of the frame's surface draws, kept alive until finish().
     std::vector<std::shared_ptr<const Texture>> textures_;
     std::vector<PendingDraw> pending_;

@@ -79,8 +79,18 @@ LitParts light_point_parts(const ShadeParams& shade, std::span<const ShadeLight>
     return {{saturate(c.x).v, saturate(c.y).v, saturate(c.z).v}, {saturate(s.x).v, saturate(s.y).v, saturate(s.z).v}};
 }
 
-void light_vertices(const ShadeParams& shade, std::span<const ShadeLight> lights, std::span<ClipVertex> vertices) {
-    for (ClipVertex& v : vertices) v.color = light_point(shade, lights, v.world, v.normal);
+void light_vertices(const ShadeParams& shade, std::span<const ShadeLight> lights, std::span<ClipVertex> vertices,
+                    std::span<glm::vec3> specular) {
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        ClipVertex& v = vertices[i];
+        if (specular.empty()) {
+            v.color = light_point(shade, lights, v.world, v.normal);
+            continue;
+        }
+        const LitParts parts = light_point_parts(shade, lights, v.world, v.normal);
+        v.color = parts.diffuse;
+        specular[i] = parts.specular;
+    }
 }
 
 }  // namespace raster::pipeline

@@ -301,11 +301,14 @@ struct LitParts {
 LitParts light_point_parts(const ShadeParams& shade, std::span<const ShadeLight> lights, const glm::vec3& position,
                            const glm::vec3& normal);
 
-// Sets each vertex's color from its world position and normal: light_point.
-// The scalar reference; each SIMD backend has a lane version of it
-// (Backend::light_vertices, light_vertices.inl).
-void light_vertices(const ShadeParams& shade, std::span<const ShadeLight> lights, std::span<ClipVertex> vertices);
+// Sets each vertex's color from its world position and normal: light_point;
+// or, given `specular` (one per vertex, a surface draw's), in the two parts
+// of light_point_parts: the diffuse part to the color, the specular part to
+// specular[i]. The scalar reference; each SIMD backend has a lane version of
+// it (Backend::light_vertices, light_vertices.inl).
+void light_vertices(const ShadeParams& shade, std::span<const ShadeLight> lights, std::span<ClipVertex> vertices,
+                    std::span<glm::vec3> specular);
 using LightVertices = void (*)(const ShadeParams& shade, std::span<const ShadeLight> lights,
-                               std::span<ClipVertex> vertices);
+                               std::span<ClipVertex> vertices, std::span<glm::vec3> specular);
 
 }  // namespace raster::pipeline

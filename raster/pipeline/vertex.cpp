@@ -20,7 +20,8 @@ void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading sha
     transform_positions(mesh, xf, first, last, out);
     // Lit in a second pass over the range (4096 vertices, 208 KiB, still in
     // cache), so a backend can light a lane-set of vertices at once.
-    if (!mesh.normals.empty() && shading == Shading::gouraud) light(shade, lights, out.subspan(first, last - first));
+    if (!mesh.normals.empty() && shading == Shading::gouraud)
+        light(shade, lights, out.subspan(first, last - first), {});
 }
 
 void transform_positions(const Mesh& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
