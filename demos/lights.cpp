@@ -1,6 +1,8 @@
 // One scene under each light type alone, then all of them: what each term of
 // the lighting equation (docs/scene-format.md) contributes. Per-pixel Phong
-// shading throughout, so the falloff of point and spot lights is exact.
+// shading throughout, so the falloff of point and spot lights is exact. The
+// directional and spot lights cast shadows (docs/shadows.md); point lights
+// have no shadow maps.
 #include <array>
 #include <vector>
 
@@ -20,13 +22,20 @@ constexpr glm::vec3 point_position{0.3f, 1.6f, 0.9f};
 constexpr glm::vec3 spot_position{-0.3f, 1.75f, 0.6f};
 constexpr glm::vec3 spot_target{-0.1f, 0.0f, -0.1f};
 
+// The directional and spot lights' maps. Each bias is about the least that
+// leaves the sphere and torus free of acne at this resolution and filter
+// (docs/shadows.md, "The lights demo's bias").
+constexpr raster::ShadowMapping directional_shadow{.enabled = true, .resolution = 1024, .bias = 0.006f, .pcf = 3};
+constexpr raster::ShadowMapping spot_shadow{.enabled = true, .resolution = 1024, .bias = 0.002f, .pcf = 3};
+
 Light ambient(float level) { return {.type = LightType::ambient, .ambient = glm::vec3(level)}; }
 
 Light directional(float level) {
     return {.type = LightType::directional,
             .direction = {-1.0f, -2.0f, -0.6f},
             .diffuse = glm::vec3(level),
-            .specular = glm::vec3(level)};
+            .specular = glm::vec3(level),
+            .shadow = directional_shadow};
 }
 
 Light point(glm::vec3 attenuation, float level = 1.0f) {
@@ -44,7 +53,8 @@ Light spot(float cutoff_deg, float exponent, float level = 1.0f) {
             .diffuse = glm::vec3(level),
             .specular = glm::vec3(level),
             .cutoff_deg = cutoff_deg,
-            .exponent = exponent};
+            .exponent = exponent,
+            .shadow = spot_shadow};
 }
 
 struct Shot {
@@ -82,7 +92,8 @@ void lights(const demo::Options& options) {
                       .caption =
                           "Floor, sphere and torus; per-pixel Phong shading. The white dot marks a point or "
                           "spot light. Attenuation (a,b,c) scales a light by 1/(a + b d + c d^2), d the "
-                          "distance; a spot's exponent softens its cone.",
+                          "distance; a spot's exponent softens its cone. Directional and spot lights cast "
+                          "shadows (1024^2 maps, PCF 3); point lights do not.",
                       .rows = {}};
     for (const auto& shots : rows) {
         auto& row = sheet.rows.emplace_back();
@@ -90,14 +101,19 @@ void lights(const demo::Options& options) {
             std::vector<demo::Draw> draws{{floor, floor_material},
                                           {sphere, red, glm::translate(glm::mat4(1.0f), {-0.55f, 0.5f, -0.1f})},
                                           {torus, blue, glm::translate(glm::mat4(1.0f), {0.7f, 0.16f, 0.35f})}};
+            // The scene casts shadows, the light markers do not (a spot inside
+            // its own marker would see nothing else).
+            std::vector<raster::ShadowCaster> casters;
+            for (const demo::Draw& draw : draws) casters.push_back({&draw.mesh, draw.model});
             for (const Light& light : shot.lights)
                 if (light.type == LightType::point || light.type == LightType::spot)
                     draws.push_back({marker, glow, glm::translate(glm::mat4(1.0f), light.position)});
-            const raster::FrameSetup setup{
+            raster::FrameSetup setup{
                 .camera = {.eye = {0.0f, 2.3f, 3.6f}, .target = {0.0f, 0.3f, 0.0f}, .fov_y_deg = 42.0f},
                 .lights = shot.lights,
                 .options = {},
                 .background = demo::panel_background};
+            setup.shadow_casters = casters;
             row.push_back(demo::render_panel(renderer, setup, draws, shot.label));
         }
     }
