@@ -128,9 +128,22 @@ std::vector<float> map_texels(const ShadowLookup& m) {
     std::vector<float> out(std::size_t(m.resolution) * std::size_t(m.resolution));
     for (int j = 0; j < m.resolution; ++j)
         for (int i = 0; i < m.resolution; ++i)
-            out[std::size_t(j) * std::size_t(m.resolution) + std::size_t(i)] =
-                m.texels[shadow_texel(std::uint32_t(i), std::uint32_t(j), std::uint32_t(m.blocks_x))];
+            out[std::size_t(j) * std::size_t(m.resolution) + std::size_t(i)] = m.texels[shadow_texel(i, j, m.stride)];
     return out;
+}
+
+// Border texels (shadow_lookup.hpp) that differ from the map's texel
+// nearest them, the one the contract's clamped indices read.
+int border_mismatches(const ShadowLookup& m) {
+    const int n = m.resolution;
+    int wrong = 0;
+    for (int j = -shadow_border; j < n + shadow_border; ++j)
+        for (int i = -shadow_border; i < n + shadow_border; ++i) {
+            if (i >= 0 && i < n && j >= 0 && j < n) continue;
+            const float want = m.texels[shadow_texel(std::clamp(i, 0, n - 1), std::clamp(j, 0, n - 1), m.stride)];
+            wrong += std::memcmp(&m.texels[shadow_texel(i, j, m.stride)], &want, sizeof want) != 0;
+        }
+    return wrong;
 }
 
 std::vector<float> render_map(const Light& light, std::span<const ShadowCaster> casters, Isa isa, int threads,
@@ -141,6 +154,7 @@ std::vector<float> render_map(const Light& light, std::span<const ShadowCaster> 
     maps.render(lights, casters, std::numeric_limits<std::uint64_t>::max());
     if (texels_written) *texels_written = maps.texels();
     REQUIRE(maps.lookups()[0] != nullptr);
+    CHECK(border_mismatches(*maps.lookups()[0]) == 0);
     return map_texels(*maps.lookups()[0]);
 }
 

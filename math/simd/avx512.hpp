@@ -119,6 +119,9 @@ inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
 inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
 inline vint<16> gather(const std::int32_t* p, vint<16> i) { return _mm512_i32gather_epi32(i.v, p, 4); }
 inline vfloat<16> permute(vfloat<16> t, vint<16> i) { return _mm512_permutexvar_ps(i.v, t.v); }
+inline vfloat<16> permute(vfloat<16> lo, vfloat<16> hi, vint<16> i) { return _mm512_permutex2var_ps(lo.v, i.v, hi.v); }
+inline std::int32_t reduce_min(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_min_epi32(m.v, a.v); }
+inline std::int32_t reduce_max(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_max_epi32(m.v, a.v); }
 
 }  // namespace raster::simd
 

@@ -28,8 +28,10 @@
 //   stream_fence() orders such stores before later ones (sfence);
 //   at width 16 only, load_halves(lo, hi) for vfloat and vint: lanes 0-7
 //   from lo, 8-15 from hi (two 8-pixel block rows as one image row);
-//   and permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
-//   table in a register).
+//   permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
+//   table in a register), permute(lo, hi, i) the same of the 32 lanes of
+//   lo then hi; and reduce_min(i, m), reduce_max(i, m): the
+//   least and greatest lane of vint i where m is set (m not empty).
 //
 // Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
 // tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each

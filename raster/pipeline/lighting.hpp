@@ -140,13 +140,70 @@ template <int N>
     }
 }
 
+// How many texels of the (2 Reach + 1)^2 window centred on texel (i, j)
+// of `m` hold at least `reference`, in the lanes of `wanted`
+// (shadow_visibility).
+//
+// The map's border (shadow_lookup.hpp) stands for the clamping, so every
+// texel of the window is at a fixed offset from (i, j). At 16 lanes, when
+// the windows of the wanted lanes fit shadow_span columns of at most 16
+// rows, as they do where a lane group covers about as many texels as
+// pixels, each of those rows is two loads, and each lane picks its texels
+// out of them (permute) instead of gathering them from memory: the same
+// texels and comparisons, so the same count, for a fraction of the cost of
+// 9 or 25 gathers.
+template <int N, int Reach>
+[[gnu::always_inline]] inline simd::vfloat<N> shadow_lit(const ShadowLookup& m, simd::vint<N> i, simd::vint<N> j,
+                                                         simd::vfloat<N> reference, simd::vbool<N> wanted) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    F lit(0.0f);
+    if constexpr (N == 16) {
+        const std::int32_t i0 = reduce_min(i, wanted), i1 = reduce_max(i, wanted);
+        const std::int32_t j0 = reduce_min(j, wanted), j1 = reduce_max(j, wanted);
+        if (i1 - i0 + 2 * Reach < shadow_span && j1 - j0 + 2 * Reach < 16) {
+            const I column = i - I(i0);  // of (i, j) in each row loaded, less Reach
+            for (std::int32_t row = j0 - Reach; row <= j1 + Reach; ++row) {
+                const float* from = m.texels + shadow_texel(i0 - Reach, row, m.stride);
+                const F lo = F::load(from), hi = F::load(from + 16);
+                const auto in_window = (j >= I(row - Reach)) & (j < I(row + Reach + 1));
+                for (int di = 0; di <= 2 * Reach; ++di)
+                    lit = lit + select(in_window & (permute(lo, hi, column + I(di)) >= reference), F(1.0f), F(0.0f));
+            }
+            return lit;
+        }
+    }
+    const I center = j * I(m.stride) + i;
+    // AVX2 and AVX-512 read the texels with the hardware gather (which may
+    // read any type) through the lanes' integer gather; narrower widths,
+    // whose gather is plain C++ loads, where an int read of a float would
+    // break aliasing, read them as floats one lane at a time.
+    const auto fetch = [&](const float* from) {
+        if constexpr (N >= 8) {
+            return as_float(gather(reinterpret_cast<const std::int32_t*>(from), center));
+        } else {
+            alignas(16) std::int32_t at[N];
+            alignas(16) float value[N];
+            center.store(at);
+            for (int lane = 0; lane < N; ++lane) value[lane] = from[at[lane]];
+            return F::load(value);
+        }
+    };
+    for (int dj = -Reach; dj <= Reach; ++dj)
+        for (int di = -Reach; di <= Reach; ++di)
+            lit = lit + select(fetch(m.texels + shadow_texel(di, dj, m.stride)) >= reference, F(1.0f), F(0.0f));
+    return lit;
+}
+
 // A shadowed light's visibility V at world points `p` (docs/scene-format.md,
 // "Shadows"): the fraction of the pcf x pcf texels centred on p's texel
 // (indices clamped to the map) whose depth is at least z_p - bias; 1 outside
 // the map or [near, far]. Light-space coordinates take separate multiplies
-// and adds (no madd), so ISAs differ here only where `p` does.
+// and adds (no madd), so ISAs differ here only where `p` does. Only the
+// lanes in `live` need be right.
 template <int N>
-simd::vfloat<N> shadow_visibility(const ShadowLookup& m, const V3<simd::vfloat<N>>& p) {
+simd::vfloat<N> shadow_visibility(const ShadowLookup& m, const V3<simd::vfloat<N>>& p,
+                                  simd::vbool<N> live = simd::vbool<N>(true)) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const V3<F> d = p - splat<F>(m.origin);
@@ -156,44 +213,19 @@ simd::vfloat<N> shadow_visibility(const ShadowLookup& m, const V3<simd::vfloat<N
     const F half(0.5f * float(m.resolution)), size(float(m.resolution));
     const F s = (F(1.0f) + x * k) * half, t = (F(1.0f) - y * k) * half;
     const auto inside = (z >= F(m.near)) & (z <= F(m.far)) & (s >= F(0.0f)) & (s < size) & (t >= F(0.0f)) & (t < size);
-    if (!any(inside)) return F(1.0f);
+    const auto wanted = inside & live;
+    if (!any(wanted)) return F(1.0f);
     const F reference = (z - F(m.near)) / F(m.far - m.near) - F(m.bias);
-    // floor() of the coordinates inside the map (others read texel 0).
+    // floor() of the coordinates of the wanted lanes (others read texel 0).
     const auto texel = [&](F c) {
-        c = select(inside, c, F(0.0f));
+        c = select(wanted, c, F(0.0f));
         const I r = round_to_int(c);
         return select(to_float(r) > c, r - I(1), r);
     };
     const I i = texel(s), j = texel(t);
-    const auto clamped = [&](I v) {
-        v = select(v < I(0), I(0), v);
-        return select(v >= I(m.resolution), I(m.resolution - 1), v);
-    };
-    const int reach = m.pcf / 2;
-    // AVX2 and AVX-512 read the texels with the hardware gather (which may
-    // read any type) through the lanes' integer gather; narrower widths,
-    // whose gather is plain C++ loads, where an int read of a float would
-    // break aliasing, read them as floats one lane at a time.
-    const auto fetch = [&](const I& index) {
-        if constexpr (N >= 8) {
-            return as_float(gather(reinterpret_cast<const std::int32_t*>(m.texels), index));
-        } else {
-            alignas(16) std::int32_t at[N];
-            alignas(16) float value[N];
-            index.store(at);
-            for (int lane = 0; lane < N; ++lane) value[lane] = m.texels[at[lane]];
-            return F::load(value);
-        }
-    };
-    F lit(0.0f);
-    for (int dj = -reach; dj <= reach; ++dj) {
-        const I jj = clamped(j + I(dj));
-        const I row = (jj >> 3) * I(m.blocks_x) * I(64) + (jj & I(7)) * I(8);
-        for (int di = -reach; di <= reach; ++di) {
-            const I ii = clamped(i + I(di));
-            lit = lit + select(fetch(row + (ii >> 3) * I(64) + (ii & I(7))) >= reference, F(1.0f), F(0.0f));
-        }
-    }
+    const F lit = m.pcf == 1   ? shadow_lit<N, 0>(m, i, j, reference, wanted)
+                  : m.pcf == 3 ? shadow_lit<N, 1>(m, i, j, reference, wanted)
+                               : shadow_lit<N, 2>(m, i, j, reference, wanted);
     return select(inside, lit * F(1.0f / float(m.pcf * m.pcf)), F(1.0f));
 }
 
@@ -262,8 +294,10 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const Sha
             const F falloff = power<N>(max(cos_angle, zero), light.spot);
             scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
         }
-        // A shadowed light's diffuse and specular terms are scaled by V.
-        const F visible = light.shadow ? shadow_visibility<N>(*light.shadow, p) : one;
+        // A shadowed light's diffuse and specular terms are scaled by V,
+        // which is in [0, 1] and so leaves them 0 where n.l <= 0: it is
+        // looked up only for the lit lanes.
+        const F visible = light.shadow && any(lit) ? shadow_visibility<N>(*light.shadow, p, lit) : one;
         const F diffuse = max(n_dot_l, zero) * visible;
         V3<F> term = madd(splat<F>(light.kd), diffuse, splat<F>(light.ka));
         if (light.has_specular && any(lit)) {

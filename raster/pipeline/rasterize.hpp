@@ -73,10 +73,12 @@ struct ResolveBackground {
 struct DepthTileWork {
     int x0, y0, x1, y1;                        // texel rectangle [x0, x1) x [y0, y1), 8-aligned origin, inside the map
     int size;                                  // the map's resolution N
-    int blocks_x;                              // 8x8 blocks per map row
+    int blocks_x;                              // 8x8 blocks per row of `texels`
     std::span<const std::uint32_t> triangles;  // indices into `setup`
     const SetupTriangle* setup;
-    float* texels;  // the whole map (shadow_lookup.hpp's layout)
+    // The rectangle's texels in 8x8 blocks (row-major within a block, blocks
+    // row-major), block (0, 0) at (x0, y0), as a tile target lays out pixels.
+    float* texels;
     // Spot: depth is (1 / (1/w) - near) / (far - near), 1/w interpolated
     // (w = Z); directional: the depth plane, which is linear already.
     bool perspective;

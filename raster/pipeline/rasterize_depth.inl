@@ -33,9 +33,9 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
             [[maybe_unused]] float at_block[plane + 1];
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             const bool clipped = px + block_size > work.size || py + block_size > work.size;
-            float* depth = work.texels +
-                           (std::size_t(py / block_size) * std::size_t(work.blocks_x) + std::size_t(px / block_size)) *
-                               block_pixels;
+            float* depth = work.texels + (std::size_t((py - work.y0) / block_size) * std::size_t(work.blocks_x) +
+                                          std::size_t((px - work.x0) / block_size)) *
+                                             block_pixels;
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 const auto edge_term = [&](int e) {

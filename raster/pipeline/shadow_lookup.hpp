@@ -2,6 +2,7 @@
 // (shadow_map.hpp draws it; lighting.hpp's shadow_visibility reads it).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include <glm/vec3.hpp>
@@ -20,15 +21,22 @@ struct ShadowLookup {
     float scale = 1.0f;
     float near = 0.0f, far = 1.0f;
     int resolution = 1;  // N
-    int blocks_x = 1;    // 8x8 blocks per map row (shadow_texel)
+    int stride = 1;      // floats from one map row to the next (shadow_texel)
     float bias = 0.0f;
     int pcf = 1;
-    const float* texels = nullptr;  // the map, shadow_texel() layout
+    const float* texels = nullptr;  // texel (0, 0) of the map, shadow_texel() layout
 };
 
-// Where texel (i, j) of a map with `blocks_x` blocks a row is stored.
-inline std::uint32_t shadow_texel(std::uint32_t i, std::uint32_t j, std::uint32_t blocks_x) {
-    return ((j >> 3) * blocks_x + (i >> 3)) * 64 + (j & 7) * 8 + (i & 7);
-}
+// The map is row-major with a border of this many texels on every side
+// that repeats the nearest edge texel, so the widest PCF window (5 x 5)
+// reads the contract's clamped texels without clamping its indices. Each
+// row also runs on past the right border far enough for a load of
+// shadow_span texels from any column of the map (shadow_visibility).
+inline constexpr int shadow_border = 2;
+inline constexpr int shadow_span = 32;
+
+// Where texel (i, j), -shadow_border <= i, j < N + shadow_border, is
+// stored relative to texel (0, 0) (ShadowLookup::texels).
+inline std::ptrdiff_t shadow_texel(int i, int j, int stride) { return std::ptrdiff_t(j) * stride + i; }
 
 }  // namespace raster::pipeline

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -21,9 +22,37 @@ constexpr std::size_t vertex_range = 4096;     // per vertex-transform work item
 
 std::size_t items(std::size_t count, std::size_t per_item) { return (count + per_item - 1) / per_item; }
 
+// The map's rows with their borders (shadow_lookup.hpp).
 std::uint64_t map_bytes(int resolution) {
-    const std::uint64_t side = std::uint64_t(shadow_padded(resolution));
-    return side * side * sizeof(float);
+    return std::uint64_t(shadow_stride(resolution)) * std::uint64_t(resolution + 2 * shadow_border) * sizeof(float);
+}
+
+// Copies a drawn tile (DepthTileWork::texels) into its rows of the map,
+// `origin` the map's texel (0, 0); a tile on the map's edge also writes
+// the border beyond it (and, on the right, the slack after that), so the
+// tiles together write every float of the map once.
+void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
+    const int n = work.size;
+    const int left = work.x0 == 0 ? -shadow_border : work.x0;
+    const int right = work.x1 == n ? stride - shadow_border : work.x1;
+    for (int y = work.y0; y < work.y1; ++y) {
+        float* row = origin + shadow_texel(0, y, stride);
+        const float* from = work.texels + std::size_t((y - work.y0) / block_size * work.blocks_x) * block_pixels +
+                            std::size_t(y % block_size) * block_size;
+        int x = work.x0;
+        for (; x + block_size <= work.x1; x += block_size, from += block_pixels)
+            std::memcpy(row + x, from, sizeof(float) * block_size);
+        std::memcpy(row + x, from, sizeof(float) * std::size_t(work.x1 - x));
+        std::fill(row + left, row + work.x0, row[0]);
+        std::fill(row + work.x1, row + right, row[n - 1]);
+    }
+    const auto repeat = [&](int from, int first, int last) {
+        for (int y = first; y < last; ++y)
+            std::memcpy(origin + shadow_texel(left, y, stride), origin + shadow_texel(left, from, stride),
+                        sizeof(float) * std::size_t(right - left));
+    };
+    if (work.y0 == 0) repeat(0, -shadow_border, 0);
+    if (work.y1 == n) repeat(n - 1, n, n + shadow_border);
 }
 
 std::string gibibytes(std::uint64_t bytes) {
@@ -86,7 +115,7 @@ ShadowLookup shadow_projection(const Light& light, const glm::vec3& c, float r) 
         p.far = 3.0f * r;
     }
     p.resolution = light.shadow.resolution;
-    p.blocks_x = shadow_padded(p.resolution) / block_size;
+    p.stride = shadow_stride(p.resolution);
     p.bias = light.shadow.bias;
     p.pcf = light.shadow.pcf;
     return p;
@@ -173,7 +202,7 @@ void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCas
             map.texels = std::make_unique_for_overwrite<float[]>(floats);
             map.capacity = floats;
         }
-        map.lookup.texels = map.texels.get();
+        map.lookup.texels = map.texels.get() + shadow_texel(shadow_border, shadow_border, map.lookup.stride);
         draw(map, casters);
     }
     // Pointed to once every map is placed: maps_ may have moved as it grew.
@@ -233,8 +262,11 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     });
     for (std::size_t k = 0; k < ranges.size(); ++k) triangles_ += chunks_[k].drawn;
 
-    // The back end: each tile cleared to 1 (nothing) and drawn by one worker.
+    // The back end: each tile cleared to 1 (nothing) in its worker's own
+    // texels, drawn, and copied into the map by one worker.
     counts_.assign(std::size_t(pool_.size()), WorkerCount{});
+    constexpr std::size_t tile_texels = std::size_t(tile_size) * tile_size;
+    if (!tiles_) tiles_ = std::make_unique_for_overwrite<float[]>(std::size_t(pool_.size()) * tile_texels);
     const int tiles_x = (n + tile_size - 1) / tile_size;
     const int tiles = tiles_x * tiles_x;
     pool_.parallel_for(std::size_t(tiles), [&](std::size_t tile, int worker) {
@@ -244,16 +276,12 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         work.x1 = std::min(n, work.x0 + tile_size);
         work.y1 = std::min(n, work.y0 + tile_size);
         work.size = n;
-        work.blocks_x = p.blocks_x;
-        work.texels = map.texels.get();
+        work.blocks_x = tile_size / block_size;
+        work.texels = tiles_.get() + std::size_t(worker) * tile_texels;
         work.perspective = p.perspective;
         work.near = p.near;
         work.range = p.far - p.near;
-        const int bx0 = work.x0 / block_size, bx1 = (work.x1 + block_size - 1) / block_size;
-        for (int by = work.y0 / block_size; by < (work.y1 + block_size - 1) / block_size; ++by) {
-            float* row = work.texels + (std::size_t(by) * std::size_t(p.blocks_x) + std::size_t(bx0)) * block_pixels;
-            std::fill(row, row + std::size_t(bx1 - bx0) * block_pixels, 1.0f);
-        }
+        std::fill(work.texels, work.texels + tile_texels, 1.0f);
         std::uint64_t written = 0;
         for (std::size_t k = 0; k < ranges.size(); ++k) {
             work.triangles = chunks_[k].bins.tile(int(tile));
@@ -261,6 +289,7 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
             work.setup = chunks_[k].triangles.data();
             written += backend_.rasterize_depth(work);
         }
+        store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_border, shadow_border, p.stride));
         counts_[std::size_t(worker)].texels += written;
     });
     for (const WorkerCount& count : counts_) texels_ += count.texels;

@@ -13,10 +13,12 @@
 // every thread count, and every ISA evaluates the depth with the same float
 // operations (setup.hpp).
 //
-// Map layout: texels in 8x8 blocks, row-major within a block and blocks
-// row-major over the map, which is padded to whole blocks (the tile targets'
-// layout, render_target.hpp), so the kernel reads and writes whole lane
-// groups; texel (i, j) (column i, row j from the top) is at shadow_texel().
+// Map layout: each tile is drawn into its worker's own 64x64 texels in 8x8
+// blocks (the tile targets' layout, render_target.hpp), so the kernel reads
+// and writes whole lane groups in a tile that stays in the L1 cache, then
+// copied into the map, row-major with a border (shadow_lookup.hpp), the
+// layout the lookup reads; texel (i, j) (column i, row j from the top) is
+// at shadow_texel().
 #pragma once
 
 #include <cstdint>
@@ -50,8 +52,10 @@ glm::mat4 shadow_clip_matrix(const ShadowLookup& p);
 // Bytes of the maps `lights` ask for (their padded texels as floats).
 std::uint64_t shadow_memory_needed(std::span<const Light> lights);
 
-// Texels of one map row or column, padded to whole blocks.
-inline int shadow_padded(int resolution) { return (resolution + block_size - 1) / block_size * block_size; }
+// Floats from one row of an N x N map to the next: N texels, the borders
+// and the slack after the right one (shadow_lookup.hpp), rounded up to a
+// whole number of 64-byte cache lines.
+inline int shadow_stride(int resolution) { return (resolution + shadow_border + shadow_span - 1 + 15) / 16 * 16; }
 
 // The frame's shadow maps, one per shadowed light, reused across frames.
 class ShadowMaps {
@@ -107,6 +111,7 @@ private:
     std::vector<Range> ranges_;
     std::vector<Chunk> chunks_;
     std::vector<WorkerCount> counts_;
+    std::unique_ptr<float[]> tiles_;  // a tile's texels per worker (DepthTileWork::texels)
     std::uint64_t triangles_ = 0, texels_ = 0;
     double milliseconds_ = 0.0;
 };
