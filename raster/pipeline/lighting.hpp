@@ -157,7 +157,16 @@ template <int N, int Reach>
                                                          simd::vfloat<N> reference, simd::vbool<N> wanted) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
-    F lit(0.0f);
+    // One count per window column, so that the adds form 2 Reach + 1
+    // short chains rather than one long one; their sum is exact.
+    constexpr int width = 2 * Reach + 1;
+    F lit[width];
+    for (F& l : lit) l = F(0.0f);
+    const auto total = [&] {
+        F sum = lit[0];
+        for (int di = 1; di < width; ++di) sum = sum + lit[di];
+        return sum;
+    };
     if constexpr (N == 16) {
         const std::int32_t i0 = reduce_min(i, wanted), i1 = reduce_max(i, wanted);
         const std::int32_t j0 = reduce_min(j, wanted), j1 = reduce_max(j, wanted);
@@ -167,10 +176,11 @@ template <int N, int Reach>
                 const float* from = m.texels + shadow_texel(i0 - Reach, row, m.stride);
                 const F lo = F::load(from), hi = F::load(from + 16);
                 const auto in_window = (j >= I(row - Reach)) & (j < I(row + Reach + 1));
-                for (int di = 0; di <= 2 * Reach; ++di)
-                    lit = lit + select(in_window & (permute(lo, hi, column + I(di)) >= reference), F(1.0f), F(0.0f));
+                for (int di = 0; di < width; ++di)
+                    lit[di] =
+                        select(in_window & (permute(lo, hi, column + I(di)) >= reference), lit[di] + F(1.0f), lit[di]);
             }
-            return lit;
+            return total();
         }
     }
     const I center = j * I(m.stride) + i;
@@ -191,8 +201,9 @@ template <int N, int Reach>
     };
     for (int dj = -Reach; dj <= Reach; ++dj)
         for (int di = -Reach; di <= Reach; ++di)
-            lit = lit + select(fetch(m.texels + shadow_texel(di, dj, m.stride)) >= reference, F(1.0f), F(0.0f));
-    return lit;
+            lit[di + Reach] = select(fetch(m.texels + shadow_texel(di, dj, m.stride)) >= reference,
+                                     lit[di + Reach] + F(1.0f), lit[di + Reach]);
+    return total();
 }
 
 // A shadowed light's visibility V at world points `p` (docs/scene-format.md,
