@@ -25,10 +25,12 @@ namespace {
 
 constexpr const char* usage = R"(Usage:
   raster render SCENE.json -o OUT.png [--size WxH] [--samples N] [--frames N] [--threads N] [--isa ISA]
-                [--png MODE] [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
+                [--png MODE] [--depth FILE [--depth-scale S]] [--normal FILE] [--object-id FILE]
+                [--triangle-id FILE] [--camera-json FILE] [--stats]
   raster view MODEL -o OUT.png [--size WxH] [--azimuth DEG] [--elevation DEG] [--background R,G,B[,A]]
                 [--samples N] [--frames N] [--threads N] [--isa ISA] [--png MODE]
-                [--depth FILE [--depth-scale S]] [--camera-json FILE] [--stats]
+                [--depth FILE [--depth-scale S]] [--normal FILE] [--object-id FILE]
+                [--triangle-id FILE] [--camera-json FILE] [--stats]
   raster batch JOBS.jsonl --out DIR [--rank R --world-size W] [--force] [--threads N] [--isa ISA]
   raster --help | --version
 
@@ -67,6 +69,18 @@ Options:
                       and out of range, by the name (docs/outputs.md)
   --depth-scale S     the .png depth map's units per world unit (default
                       1000: millimeters of meters)
+  --normal FILE       also write the normal map: the world-space unit shading
+                      normal per pixel (0,0,0 on the background), float32 x 3,
+                      as .npy or .exr (channels X, Y, Z)
+  --object-id FILE    also write the object ids: the scene object's index + 1
+                      per pixel, 0 on the background (view: 1 for the model),
+                      as .npy (uint32) or a 16-bit .png (refused if an id
+                      does not fit)
+  --triangle-id FILE  also write the triangle ids: the triangle's index in its
+                      mesh, as .npy (uint32, 4294967295 on the background) or
+                      a 16-bit .png of the index + 1 (0 on the background)
+                      Every buffer is the pixel center's, as one sample gives
+                      it, whatever --samples is (docs/outputs.md)
   --camera-json FILE  also write the camera as JSON: K, the pose, near, far,
                       the image size and the depth convention, enough to
                       back-project the depth map (docs/outputs.md)
@@ -105,10 +119,11 @@ struct Options {
     int samples = 0;  // --samples; 0: the scene's
     raster::Isa isa = raster::Isa::automatic;
     raster::PngOptions png{};
-    int width = 0, height = 0;       // --size; 0: the scene's (view: ViewOptions')
-    raster::ViewOptions view;        // raster view's --azimuth, --elevation, --background
-    std::string depth, camera_json;  // --depth, --camera-json; empty: not written
-    float depth_scale = 1000.0f;     // --depth-scale: a 16-bit PNG depth map's units per world unit
+    int width = 0, height = 0;                   // --size; 0: the scene's (view: ViewOptions')
+    raster::ViewOptions view;                    // raster view's --azimuth, --elevation, --background
+    std::string depth, camera_json;              // --depth, --camera-json; empty: not written
+    std::string normal, object_id, triangle_id;  // --normal, --object-id, --triangle-id; likewise
+    float depth_scale = 1000.0f;                 // --depth-scale: a 16-bit PNG depth map's units per world unit
 };
 
 // --size WxH, each side 1 to max_image_side.
@@ -177,6 +192,17 @@ bool parse_drawing_option(std::string_view arg, Value&& value, Options& o) {
         o.depth = value();
         if (!raster::depth_file_kind(o.depth))
             raster::cli::usage_error(program, "--depth " + o.depth + ": expected a name ending in .npy, .exr or .png");
+    } else if (arg == "--normal") {
+        o.normal = value();
+        const std::string ext = std::filesystem::path(o.normal).extension().string();
+        if (ext != ".npy" && ext != ".exr")
+            raster::cli::usage_error(program, "--normal " + o.normal + ": expected a name ending in .npy or .exr");
+    } else if (arg == "--object-id" || arg == "--triangle-id") {
+        std::string& file = arg == "--object-id" ? o.object_id : o.triangle_id;
+        file = value();
+        if (!raster::id_file_kind(file))
+            raster::cli::usage_error(program,
+                                     std::string(arg) + " " + file + ": expected a name ending in .npy or .png");
     } else if (arg == "--depth-scale") {
         o.depth_scale = parse_number(arg, value());
         if (!(o.depth_scale > 0.0f)) raster::cli::usage_error(program, "--depth-scale: expected a number > 0");
@@ -246,17 +272,27 @@ int draw(const Options& o, const raster::Scene& scene, const std::filesystem::pa
     const int height = o.height > 0 ? o.height : scene.image.height;
     const int samples = o.samples > 0 ? o.samples : scene.samples;
     raster::Renderer renderer(width, height, {.isa = o.isa, .threads = o.threads, .samples = samples});
+    const raster::OutputRequest outputs{.depth = !o.depth.empty(),
+                                        .normal = !o.normal.empty(),
+                                        .object_id = !o.object_id.empty(),
+                                        .triangle_id = !o.triangle_id.empty()};
     // Only a depth map needs the frame's depth written back.
-    const bool keep_depth = !o.depth.empty();
     const std::vector<double> ms =
-        raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, keep_depth); });
+        raster::cli::time_frames(o.args.frames, [&] { raster::draw_scene(renderer, scene, outputs.depth, outputs); });
     const raster::Framebuffer& framebuffer = renderer.framebuffer();
     // A transparent background makes the PNG RGBA even where geometry
     // covers every pixel (docs/scene-format.md, "Alpha").
     raster::PngOptions png = o.png;
     png.alpha = png.alpha || scene.image.background_alpha < 1.0f;
     raster::write_png(framebuffer, output, png);
-    if (keep_depth) raster::write_depth(o.depth, {raster::camera_depth(framebuffer, scene.camera), width, height, 1});
+    const raster::FrameOutputs& buffers = renderer.outputs();
+    if (outputs.depth)
+        raster::write_depth(o.depth,
+                            {raster::camera_depth({buffers.depth, width, height, 1}, scene.camera), width, height, 1},
+                            o.depth_scale);
+    if (outputs.normal) raster::write_normals(o.normal, {buffers.normal, width, height, 3});
+    if (outputs.object_id) raster::write_ids(o.object_id, {buffers.object_id, width, height, 1});
+    if (outputs.triangle_id) raster::write_ids(o.triangle_id, {buffers.triangle_id, width, height, 1}, 1);
     if (!o.camera_json.empty()) raster::write_camera_json(o.camera_json, scene.camera, width, height);
     if (o.args.stats) {
         FILE* const report = o.args.output == "-" ? stderr : stdout;  // not into the PNG

@@ -26,6 +26,7 @@ endfunction()
 set(raster_core_sources
   pipeline/transform.cpp
   pipeline/lighting.cpp
+  pipeline/output_planes.cpp
   pipeline/render_target.cpp
   pipeline/isa/scalar.cpp
   pipeline/dispatch.cpp

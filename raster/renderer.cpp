@@ -162,11 +162,11 @@ Renderer::Renderer(int width, int height, const RendererConfig& config) {
     }
 }
 
-std::uint64_t Renderer::memory_needed(int width, int height, int threads, int samples) {
+std::uint64_t Renderer::memory_needed(int width, int height, int threads, int samples, OutputRequest outputs) {
     checked_size("Renderer::memory_needed", width, height);
     checked_samples("Renderer::memory_needed", samples);
     return Framebuffer::memory_needed(width, height) +
-           Batch::memory_needed(width, height, thread_count(threads), samples);
+           Batch::memory_needed(width, height, thread_count(threads), samples, outputs);
 }
 
 Renderer::~Renderer() = default;
@@ -206,17 +206,19 @@ void Renderer::begin_frame(const FrameSetup& setup) {
                    .background = background,
                    .resolve = {premultiplied(setup.background.r), premultiplied(setup.background.g),
                                premultiplied(setup.background.b), alpha, background, setup.options.srgb},
-                   .keep_depth = setup.keep_depth});
+                   .keep_depth = setup.keep_depth,
+                   .outputs = setup.outputs});
     r.in_frame = true;
 }
 
-void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4& model) {
+void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4& model, std::uint32_t object_id) {
     SurfaceMaterial surface;
     surface.shading = material;
-    draw_surface(mesh, surface, model);
+    draw_surface(mesh, surface, model, object_id);
 }
 
-void Renderer::draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model) {
+void Renderer::draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model,
+                            std::uint32_t object_id) {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::draw: called outside begin_frame() / end_frame()");
     const std::size_t vertex_count = mesh.positions.size();
@@ -240,7 +242,7 @@ void Renderer::draw_surface(const Mesh& mesh, const SurfaceMaterial& material, c
     for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
         if (*map) check_texture(**map);
     r.check_indices(mesh);
-    r.batch.add(mesh, material, model);
+    r.batch.add(mesh, material, model, object_id);
 }
 
 void Renderer::end_frame() {
@@ -251,6 +253,7 @@ void Renderer::end_frame() {
 }
 
 const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
+const FrameOutputs& Renderer::outputs() const { return impl_->batch.outputs(); }
 const FrameStats& Renderer::stats() const {
     impl_->stats = impl_->batch.stats();
     impl_->stats.shadow_triangles = impl_->shadows.triangles();

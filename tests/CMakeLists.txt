@@ -14,6 +14,7 @@ add_executable(raster_tests
   test_transform.cpp
   test_camera.cpp
   test_buffer_io.cpp
+  test_outputs.cpp
   test_clip.cpp
   test_setup.cpp
   test_project.cpp

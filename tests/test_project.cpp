@@ -223,14 +223,15 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                     std::vector<SetupTriangle> expected;
                     SetupList actual(streaming);
                     std::vector<SurfaceSetup> surfaces;  // stays empty: no surface draw
+                    std::vector<OutputSetup> outputs;    // stays empty: no outputs
                     FrameStats expected_stats, actual_stats;
                     reference_assemble(draw, expected, expected_stats);
                     // In two ranges, as two draws would add to one chunk.
                     Bins bins, expected_bins;
                     bins.resize(width, height);
                     expected_bins.resize(width, height);
-                    assemble_triangles(draw, 0, 700, actual, bins, surfaces, actual_stats);
-                    assemble_triangles(draw, 700, mesh.triangle_count(), actual, bins, surfaces, actual_stats);
+                    assemble_triangles(draw, 0, 700, actual, bins, surfaces, outputs, actual_stats);
+                    assemble_triangles(draw, 700, mesh.triangle_count(), actual, bins, surfaces, outputs, actual_stats);
                     bins.build();
                     expected_bins.build(expected);
 
@@ -256,7 +257,8 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                         Bins lit_bins;
                         lit_bins.resize(width, height);
                         FrameStats lit_stats;
-                        assemble_triangles(lanes, 0, mesh.triangle_count(), lit, lit_bins, surfaces, lit_stats);
+                        assemble_triangles(lanes, 0, mesh.triangle_count(), lit, lit_bins, surfaces, outputs,
+                                           lit_stats);
                         REQUIRE(lit.size() == expected.size());
                         float worst = 0.0f;
                         for (std::size_t i = 0; i < lit.size(); ++i) {

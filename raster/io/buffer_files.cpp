@@ -16,6 +16,12 @@
 namespace raster {
 namespace {
 
+std::string lower_extension(const std::filesystem::path& file) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
 void write_bytes(const std::filesystem::path& file, const char* what, const std::string& bytes) {
     io::OutputFile out(file, what);
     out.write(bytes.data(), bytes.size());  // a failed write is reported by commit()
@@ -26,21 +32,29 @@ void write_bytes(const std::filesystem::path& file, const char* what, const std:
 
 std::vector<float> camera_depth(const Framebuffer& framebuffer, const Camera& camera) {
     if (framebuffer.width() < 1 || framebuffer.height() < 1) throw Error("camera_depth: the framebuffer is empty");
+    const std::size_t count = std::size_t(framebuffer.width()) * std::size_t(framebuffer.height());
+    return camera_depth({{framebuffer.depth(), count}, framebuffer.width(), framebuffer.height(), 1}, camera);
+}
+
+std::vector<float> camera_depth(BufferView<float> window_depth, const Camera& camera) {
+    const int width = window_depth.width, height = window_depth.height;
+    if (width < 1 || height < 1 || window_depth.channels != 1 ||
+        window_depth.values.size() != std::size_t(width) * std::size_t(height))
+        throw Error("camera_depth: expected a non-empty one-channel buffer of width x height depths, got " +
+                    std::to_string(window_depth.values.size()) + " values for " + std::to_string(width) + " x " +
+                    std::to_string(height) + " x " + std::to_string(window_depth.channels));
     // Window depth is z_ndc / 2 + 1/2, and z_ndc = (P22 z + P32) / -z for an
     // eye-space point at z = -Z (glm: P[column][row]).
-    const glm::dmat4 p(camera.projection(framebuffer.width(), framebuffer.height()));
-    const std::size_t count = std::size_t(framebuffer.width()) * std::size_t(framebuffer.height());
-    std::vector<float> depth(count);
-    const float* window = framebuffer.depth();
-    std::transform(window, window + count, depth.begin(), [&](float d) {
+    const glm::dmat4 p(camera.projection(width, height));
+    std::vector<float> depth(window_depth.values.size());
+    std::transform(window_depth.values.begin(), window_depth.values.end(), depth.begin(), [&](float d) {
         return d >= 1.0f ? std::numeric_limits<float>::infinity() : float(p[3][2] / (2.0 * double(d) - 1.0 + p[2][2]));
     });
     return depth;
 }
 
 std::optional<DepthFile> depth_file_kind(const std::filesystem::path& file) {
-    std::string ext = file.extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lower_extension(file);
     if (ext == ".npy") return DepthFile::npy;
     if (ext == ".exr") return DepthFile::exr;
     if (ext == ".png") return DepthFile::png;
@@ -79,6 +93,52 @@ void write_depth(const std::filesystem::path& file, BufferView<float> depth, flo
 
 void write_camera_json(const std::filesystem::path& file, const Camera& camera, int width, int height) {
     write_bytes(file, "camera JSON", camera_json(camera, width, height));
+}
+
+void write_normals(const std::filesystem::path& file, BufferView<float> normals) {
+    const std::string ext = lower_extension(file);
+    if (ext != ".npy" && ext != ".exr")
+        throw Error(file.string() + ": cannot write normals: expected a name ending in .npy or .exr");
+    if (normals.channels != 3)
+        throw Error(file.string() + ": cannot write normals: expected three channels, got " +
+                    std::to_string(normals.channels));
+    std::ostringstream bytes;
+    if (ext == ".npy") encode_npy(bytes, normals);
+    else encode_exr(bytes, normals, {"X", "Y", "Z"});
+    write_bytes(file, "normals", std::move(bytes).str());
+}
+
+std::optional<IdFile> id_file_kind(const std::filesystem::path& file) {
+    const std::string ext = lower_extension(file);
+    if (ext == ".npy") return IdFile::npy;
+    if (ext == ".png") return IdFile::png;
+    return std::nullopt;
+}
+
+void write_ids(const std::filesystem::path& file, BufferView<std::uint32_t> ids, std::uint32_t png_offset) {
+    const auto kind = id_file_kind(file);
+    if (!kind) throw Error(file.string() + ": cannot write ids: expected a name ending in .npy or .png");
+    if (ids.channels != 1)
+        throw Error(file.string() + ": cannot write ids: expected one channel, got " + std::to_string(ids.channels));
+    std::ostringstream bytes;
+    if (*kind == IdFile::npy) {
+        encode_npy(bytes, ids);
+    } else {
+        std::vector<std::uint16_t> png(ids.values.size());
+        for (std::size_t i = 0; i < png.size(); ++i) {
+            const std::uint32_t v = ids.values[i] + png_offset;
+            if (v > 0xffffu) {
+                const std::size_t width = std::size_t(std::max(ids.width, 1));
+                throw Error(file.string() + ": cannot write ids: pixel (" + std::to_string(i % width) + ", " +
+                            std::to_string(i / width) + ") holds " + std::to_string(ids.values[i]) +
+                            ", more than a 16-bit PNG holds (" + std::to_string(0xffffu - png_offset) +
+                            " at most here); write a .npy instead");
+            }
+            png[i] = std::uint16_t(v);
+        }
+        encode_png16(bytes, {png, ids.width, ids.height, 1});
+    }
+    write_bytes(file, "ids", std::move(bytes).str());
 }
 
 }  // namespace raster

@@ -74,13 +74,16 @@ ClipVertex flat_point(const TriangleSources& s) {
 // triangle's color is its point's, and the order is kept.
 class Output {
 public:
-    Output(const DrawContext& d, SetupList& out, Bins& bins, std::vector<SurfaceSetup>& surfaces)
-        : d_(d), out_(out), bins_(bins), surfaces_(surfaces) {}
+    Output(const DrawContext& d, SetupList& out, Bins& bins, std::vector<SurfaceSetup>& surfaces,
+           std::vector<OutputSetup>& outputs)
+        : d_(d), out_(out), bins_(bins), surfaces_(surfaces), outputs_(outputs) {}
 
     // Called before each input triangle: room for all it may become.
     void begin_input() {
         if (queued_ + int(max_triangles_per_input) > queue_size || points_ == queue_size) flush();
     }
+    // In a frame with outputs, before each input triangle: its index in the mesh.
+    void set_triangle(std::uint32_t triangle) { triangle_ = triangle; }
     // The triangle to set up next; kept by push() only.
     SetupTriangle& slot() { return d_.options.shading == Shading::flat ? queue_[queued_] : out_.staging(); }
     // Its surface attributes, for a surface draw; else null.
@@ -88,17 +91,27 @@ public:
         if (d_.surface.empty()) return nullptr;
         return d_.options.shading == Shading::flat ? &queue_surface_[queued_] : &surface_;
     }
+    // Its extra outputs' attributes, in a frame with outputs; else null.
+    OutputSetup* output_slot() {
+        if (!d_.outputs) return nullptr;
+        return d_.options.shading == Shading::flat ? &queue_output_[queued_] : &output_;
+    }
     // With flat shading, the point the input triangle's pushed triangles are lit at.
     void light_at(const TriangleSources& s) {
         if (d_.options.shading == Shading::flat) point_[points_++] = flat_point(s);
     }
     void push() {
         if (d_.options.shading != Shading::flat) {
-            if (!d_.surface.empty()) store_surface(surface_);
+            if (!d_.surface.empty()) store_at(surfaces_, surface_);
+            if (d_.outputs) {
+                output_.triangle = triangle_;
+                store_at(outputs_, output_);
+            }
             bins_.add(out_.staging());
             out_.commit();
             return;
         }
+        queue_output_[queued_].triangle = triangle_;
         lit_by_[queued_++] = std::uint8_t(points_ - 1);
     }
     // Lights and appends the queued triangles.
@@ -121,8 +134,9 @@ public:
             if (surface) {
                 const glm::vec3& specular = point_specular_[lit_by_[k]];
                 for (int c = 0; c < 3; ++c) queue_surface_[k].specular[c] = specular[c];
-                store_surface(queue_surface_[k]);
+                store_at(surfaces_, queue_surface_[k]);
             }
+            if (d_.outputs) store_at(outputs_, queue_output_[k]);
             out_.push_back(t);
             bins_.add(t);
         }
@@ -131,10 +145,11 @@ public:
 
 private:
     // At the index the triangle being pushed gets in out_.
-    void store_surface(const SurfaceSetup& s) {
+    template <class T>
+    void store_at(std::vector<T>& list, const T& value) {
         const std::size_t at = out_.size();
-        if (surfaces_.size() <= at) surfaces_.resize(std::max(at + 1, 2 * surfaces_.size()));
-        surfaces_[at] = s;
+        if (list.size() <= at) list.resize(std::max(at + 1, 2 * list.size()));
+        list[at] = value;
     }
 
     static constexpr int queue_size = 64;
@@ -142,6 +157,7 @@ private:
     SetupList& out_;
     Bins& bins_;
     std::vector<SurfaceSetup>& surfaces_;
+    std::vector<OutputSetup>& outputs_;
     SetupTriangle queue_[queue_size];
     ClipVertex point_[queue_size];
     std::uint8_t lit_by_[queue_size];
@@ -149,6 +165,10 @@ private:
     SurfaceSetup surface_;
     SurfaceSetup queue_surface_[queue_size];
     glm::vec3 point_specular_[queue_size];
+    // Frames with outputs only: the staged triangle's, and the flat queue's.
+    OutputSetup output_;
+    OutputSetup queue_output_[queue_size];
+    std::uint32_t triangle_ = 0;  // the input triangle's index in its mesh
     int queued_ = 0, points_ = 0;
 };
 
@@ -169,7 +189,7 @@ void emit_unclipped(const DrawContext& d, const std::uint32_t* index, Output& ou
     const TriangleSources sources = corners(d, index, scratch);
     out.light_at(sources);
     finish_setup(a.window, b.window, c.window, sources, area, d.options.shading, glm::vec3(0.0f), d.draw, t,
-                 out.surface_slot());
+                 out.surface_slot(), out.output_slot());
     out.push();
     ++stats.triangles_drawn;
 }
@@ -192,7 +212,7 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
         }
         if (!setup_triangle(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], d.viewport,
                             d.options.cull, d.options.shading, glm::vec3(0.0f), d.draw, out.slot(), fan,
-                            out.surface_slot())) {
+                            out.surface_slot(), out.output_slot())) {
             ++stats.triangles_culled;
             continue;
         }
@@ -204,15 +224,16 @@ void emit_clipped(const DrawContext& d, const std::uint32_t* index, ClipPolygon&
 }  // namespace
 
 void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t last, SetupList& out, Bins& bins,
-                        std::vector<SurfaceSetup>& surfaces, FrameStats& stats) {
+                        std::vector<SurfaceSetup>& surfaces, std::vector<OutputSetup>& outputs, FrameStats& stats) {
     const std::uint32_t* indices = d.indices.data();
     ClipPolygon polygon;
-    Output output(d, out, bins, surfaces);
+    Output output(d, out, bins, surfaces, outputs);
     const bool flat = d.options.shading == Shading::flat;
     stats.triangles_in += last - first;
     for (std::size_t i = first * 3; i < last * 3; i += 3) {
         const std::uint32_t* index = indices + i;
         if (flat) output.begin_input();
+        if (d.outputs) output.set_triangle(std::uint32_t(i / 3));
         const std::uint32_t ca = d.projected[index[0]].code, cb = d.projected[index[1]].code,
                             cc = d.projected[index[2]].code;
         if ((ca | cb | cc) & vertex_not_finite) {

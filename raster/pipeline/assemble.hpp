@@ -39,6 +39,8 @@ struct DrawContext {
     // A surface draw's (DrawRecord::surface) surface attributes, one per
     // vertex; empty for every other draw.
     std::span<const VertexSurface> surface = {};
+    // The frame has extra outputs: each triangle gets an OutputSetup.
+    bool outputs = false;
 };
 
 // Largest number of set-up triangles one input triangle can become: a
@@ -51,9 +53,10 @@ inline constexpr std::size_t max_triangles_per_input = max_clipped_vertices - 2;
 // `out`), and counting into `stats` (every field but pixels_shaded). A
 // surface draw's triangles have their SurfaceSetup at their index of `out`
 // in `surfaces` (grown to it; the entries of other draws' triangles are left
-// as they are). Indices must already be checked against the vertex count.
+// as they are), and with draw.outputs its OutputSetup in `outputs` the same
+// way. Indices must already be checked against the vertex count.
 // Publishes `out` (setup_list.hpp) before it returns.
 void assemble_triangles(const DrawContext& draw, std::size_t first, std::size_t last, SetupList& out, Bins& bins,
-                        std::vector<SurfaceSetup>& surfaces, FrameStats& stats);
+                        std::vector<SurfaceSetup>& surfaces, std::vector<OutputSetup>& outputs, FrameStats& stats);
 
 }  // namespace raster::pipeline

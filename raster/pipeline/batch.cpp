@@ -56,7 +56,7 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend,
     if (samples > 1) samples_.resize(tile_count(), tile_size, samples);
 }
 
-std::uint64_t Batch::memory_needed(int width, int height, int threads, int samples) {
+std::uint64_t Batch::memory_needed(int width, int height, int threads, int samples, const OutputRequest& outputs) {
     const std::uint64_t tiles = std::uint64_t(tiles_along(width)) * std::uint64_t(tiles_along(height));
     const std::uint64_t chunks = batch_chunks(threads);
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
@@ -67,11 +67,16 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
     const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), tile_size, samples) : 0;
-    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes + sample_bytes;
+    // Per chunk with outputs: its triangles' OutputSetup.
+    const std::uint64_t output_bytes = outputs.any() ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
+    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
+           sample_bytes + output_bytes + OutputBuffer::bytes_needed(width, height, samples, outputs);
 }
 
 void Batch::begin(const BatchFrame& frame) {
     frame_ = frame;
+    if (frame.outputs.depth) frame_.keep_depth = true;  // a one-sample frame's depth output is its z-buffer
+    outputs_.begin(width_, height_, samples_.samples(), frame.outputs, pool_);
     lights_.clear();
     draws_.clear();
     textures_.clear();
@@ -81,7 +86,7 @@ void Batch::begin(const BatchFrame& frame) {
     std::fill(tile_drawn_.begin(), tile_drawn_.end(), std::uint8_t{0});
 }
 
-void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model) {
+void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id) {
     RenderOptions options = frame_.options;
     if (material.double_sided) options.cull = Cull::none;
     const ShadeParams shade =
@@ -95,7 +100,8 @@ void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::ma
                            material.alpha_cutoff};
     const bool surface = maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map || maps.mask ||
                          !mesh.colors.empty();
-    draws_.push_back({shade, options.shading, options.srgb, surface, maps});
+    draws_.push_back({shade, options.shading, options.srgb, surface, maps,
+                      object_id != 0 ? object_id : std::uint32_t(draws_.size() + 1)});
     for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
         if (surface && *map) textures_.push_back(*map);
 
@@ -128,7 +134,8 @@ void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::ma
     assemble({mesh.indices, !mesh.normals.empty(), vertices_, projected_, &shade, shade.lights_in(lights_), options,
               viewport(), guard_, draw, backend_.light_vertices,
               surface ? std::span<const VertexSurface>(surface_vertices_).subspan(first_vertex, vertex_count)
-                      : std::span<const VertexSurface>()});
+                      : std::span<const VertexSurface>(),
+              frame_.outputs.any()});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -141,6 +148,7 @@ void Batch::finish() {
     assemble_pending();
     draw_tiles(true);
     fill_undrawn_tiles();
+    outputs_.finish(framebuffer_, pool_);
 }
 
 FrameStats Batch::stats() const {
@@ -202,6 +210,7 @@ void Batch::for_each_chunk(std::size_t start, std::size_t count, Fn&& fn) {
             chunks_[chunk].triangles.clear();
             chunks_[chunk].bins.clear();
             chunks_[chunk].surfaces.clear();
+            chunks_[chunk].outputs.clear();
         }
         fn(chunks_[chunk], std::max(begin, start), std::min(end, start + count), workers_[std::size_t(worker)].stats);
         // A chunk filled to its end takes no more triangles this batch: its
@@ -220,7 +229,7 @@ void Batch::assemble(const DrawContext& draw) {
         const std::size_t start = triangles_;
         for_each_chunk(start, take, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
             assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.reserved(), chunk.bins,
-                               chunk.surfaces, counts);
+                               chunk.surfaces, chunk.outputs, counts);
         });
         triangles_ += take;
         done += take;
@@ -257,10 +266,11 @@ void Batch::assemble_pending() {
                     backend_.light_vertices,
                     p->surface
                         ? std::span<const VertexSurface>(surface_vertices_).subspan(p->first_vertex, p->vertex_count)
-                        : std::span<const VertexSurface>()};
+                        : std::span<const VertexSurface>(),
+                    frame_.outputs.any()};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                    std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
-                                   chunk.bins, chunk.surfaces, counts);
+                                   chunk.bins, chunk.surfaces, chunk.outputs, counts);
             }
         });
     triangles_ += pending_triangles_;
@@ -340,6 +350,10 @@ void Batch::draw_tiles(bool last_of_frame) {
             if (work.triangles.empty()) continue;
             work.setup = chunks_[c].triangles.data();
             work.surface = chunks_[c].surfaces.data();
+            if (outputs_.request().any()) {
+                work.outputs = &outputs_.planes();
+                work.output_setup = chunks_[c].outputs.data();
+            }
             state.stats.pixels_shaded += rasterize(work);
         }
         if (multisampled) {

@@ -47,6 +47,7 @@
 #include "pipeline/bin.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/output_planes.hpp"
 #include "pipeline/project.hpp"
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
@@ -75,6 +76,7 @@ struct BatchFrame {
     std::uint32_t background = 0;  // packed (color.hpp), with its alpha
     ResolveBackground resolve{};   // the background as a multisampled frame's resolve takes it
     bool keep_depth = true;        // FrameSetup::keep_depth
+    OutputRequest outputs{};       // FrameSetup::outputs
 };
 
 // A tile's pixel rectangle [x0, x1) x [y0, y1), clipped to the image.
@@ -91,8 +93,9 @@ public:
 
     // Bytes a batch for this image, thread count (>= 1) and sample count
     // allocates up front or on first use, the framebuffer not included
-    // (Renderer::memory_needed).
-    static std::uint64_t memory_needed(int width, int height, int threads, int samples = 1);
+    // (Renderer::memory_needed), with the extra outputs `outputs` asks for.
+    static std::uint64_t memory_needed(int width, int height, int threads, int samples = 1,
+                                       const OutputRequest& outputs = {});
 
     // Starts a frame; an open frame's draws are discarded.
     void begin(const BatchFrame& frame);
@@ -100,12 +103,16 @@ public:
     // whole number of triangles, a normal per position if any, the limits of
     // raster/limits.hpp). The mesh may be released once add() returns.
     // Its maps must stay alive until finish() (the batch keeps a reference).
-    void add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model);
+    // `object_id` is its FrameOutputs::object_id (0: its place in the frame plus 1).
+    void add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id = 0);
     // Draws every triangle added so far into the framebuffer, depth kept.
     void flush();
     // The frame's last flush (depth kept only if the frame asked to), then
-    // the background into every tile the frame did not draw.
+    // the background into every tile the frame did not draw, then the
+    // extra outputs into outputs().
     void finish();
+    // The last finished frame's extra outputs.
+    const FrameOutputs& outputs() const { return outputs_.view(); }
 
     // The frame's counts so far, summed over the workers; valid between
     // calls, when no worker runs.
@@ -123,6 +130,7 @@ private:
         SetupList triangles;
         Bins bins;
         std::vector<SurfaceSetup> surfaces;  // surface draws' triangles' (assemble_triangles)
+        std::vector<OutputSetup> outputs;    // in a frame with extra outputs, every triangle's
 
         // Reserved on a chunk's first use, not up front: a small scene leaves
         // most chunks unused, and each reservation is a separate mapping (about
@@ -218,6 +226,7 @@ private:
     std::uint32_t filled_background_ = 0;
     std::vector<WorkerState> workers_;
     SampleBuffer samples_;  // empty, 1 sample, unless multisampled
+    OutputBuffer outputs_;  // the extra outputs, empty unless a frame asks for them
 };
 
 }  // namespace raster::pipeline

@@ -12,6 +12,7 @@
 
 #include "pipeline/color.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/output_planes.hpp"
 #include "pipeline/project.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
@@ -42,6 +43,10 @@ struct DrawRecord {
     bool srgb = false;
     bool surface = false;
     SurfaceDraw maps{};
+    std::uint32_t object_id = 0;  // FrameOutputs::object_id
+    // Whether the frame's extra outputs see the draw (false leaves it out of
+    // them all, center depth included: for blended draws).
+    bool outputs = true;
 };
 
 struct TileWork {
@@ -56,6 +61,10 @@ struct TileWork {
     // not used), else null.
     const SampleTile* samples = nullptr;
     const SurfaceSetup* surface = nullptr;  // setup's surface attributes, at the same index (surface draws only)
+    // A frame with extra outputs: where they go, and setup's OutputSetup at
+    // the same index; else both null.
+    const OutputPlanes* outputs = nullptr;
+    const OutputSetup* output_setup = nullptr;
 };
 
 // What a multisampled tile's resolve needs of the background: its linear

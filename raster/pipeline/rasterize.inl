@@ -44,6 +44,7 @@ inline int max_int(int a, int b) { return a < b ? b : a; }
 
 #include "pipeline/sample.inl"
 #include "pipeline/shade.inl"
+#include "pipeline/store_outputs.inl"
 
 struct EdgeAtBlock {
     std::int32_t value[3];  // E at the block's top-left pixel, for crossing edges
@@ -161,11 +162,14 @@ struct NoLaneTerms {
 // whether it is a surface draw (`surface` its triangle's attributes) are
 // template arguments, so the lane loop carries no branch on them; so is
 // whether edges and planes are evaluated from block terms (BlockTerms) or
-// at the pixel. A surface draw's depth is written after shading, which may
-// discard fragments (alpha test).
-template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface>
+// at the pixel, and whether the frame's extra outputs take the draw
+// (Outputs, `output` the triangle's OutputSetup): a frame without them runs
+// the same code as before they existed. A surface draw's depth is written
+// after shading, which may discard fragments (alpha test).
+template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface, bool Outputs>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                                 [[maybe_unused]] const SurfaceSetup* surface) {
+                                 [[maybe_unused]] const SurfaceSetup* surface,
+                                 [[maybe_unused]] const OutputSetup* output) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
@@ -207,6 +211,8 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             float* depth = work.target->depth_block_at(px, py);
             std::uint32_t* color = work.target->color_block_at(px, py);
+            [[maybe_unused]] std::size_t output_block = 0;
+            if constexpr (Outputs) output_block = work.outputs->block(px, py);
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 // Edge e's change from the block's first pixel to these lanes.
@@ -241,11 +247,16 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                         shade_surface<N, S, Srgb>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, pass);
                     store_masked(depth + k, f.kept, z);
                     store_masked(color + k, f.kept, f.rgba);
+                    if constexpr (Outputs)
+                        store_outputs<N, S>(*work.outputs, *output, draw.object_id, perspective, output_block, k,
+                                            f.kept);
                     shaded += popcount_mask(bits(f.kept));
                     continue;
                 }
                 store_masked(depth + k, pass, z);
                 store_masked(color + k, pass, shade_fragments<N, S, Srgb>(slots, draw, lights, perspective, pass));
+                if constexpr (Outputs)
+                    store_outputs<N, S>(*work.outputs, *output, draw.object_id, perspective, output_block, k, pass);
                 shaded += popcount_mask(bits(pass));
             }
         }
@@ -265,22 +276,28 @@ inline bool rasterize_large(const SetupTriangle& t) {
     return (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) >= 1024;
 }
 
-template <int N, Shading S, bool Surface>
+template <int N, Shading S, bool Surface, bool Outputs>
 std::uint64_t rasterize_shaded(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                               const SurfaceSetup* surface) {
+                               const SurfaceSetup* surface, const OutputSetup* output) {
     const bool large = rasterize_large(t);
     if (draw.srgb)
-        return large ? rasterize_triangle<N, S, true, true, Surface>(work, t, draw, surface)
-                     : rasterize_triangle<N, S, true, false, Surface>(work, t, draw, surface);
-    return large ? rasterize_triangle<N, S, false, true, Surface>(work, t, draw, surface)
-                 : rasterize_triangle<N, S, false, false, Surface>(work, t, draw, surface);
+        return large ? rasterize_triangle<N, S, true, true, Surface, Outputs>(work, t, draw, surface, output)
+                     : rasterize_triangle<N, S, true, false, Surface, Outputs>(work, t, draw, surface, output);
+    return large ? rasterize_triangle<N, S, false, true, Surface, Outputs>(work, t, draw, surface, output)
+                 : rasterize_triangle<N, S, false, false, Surface, Outputs>(work, t, draw, surface, output);
 }
 
 template <int N, Shading S>
 std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
     const SetupTriangle& t = work.setup[index];
-    if (draw.surface) return rasterize_shaded<N, S, true>(work, t, draw, work.surface + index);
-    return rasterize_shaded<N, S, false>(work, t, draw, nullptr);
+    const SurfaceSetup* surface = draw.surface ? work.surface + index : nullptr;
+    if (work.outputs != nullptr && draw.outputs) {
+        const OutputSetup* output = work.output_setup + index;
+        if (draw.surface) return rasterize_shaded<N, S, true, true>(work, t, draw, surface, output);
+        return rasterize_shaded<N, S, false, true>(work, t, draw, nullptr, output);
+    }
+    if (draw.surface) return rasterize_shaded<N, S, true, false>(work, t, draw, surface, nullptr);
+    return rasterize_shaded<N, S, false, false>(work, t, draw, nullptr, nullptr);
 }
 
 template <int N>

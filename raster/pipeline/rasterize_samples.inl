@@ -47,10 +47,18 @@ struct SampleTerms {
 
 // The per-sample form of rasterize_triangle (rasterize.inl), which says
 // what is shared: block classification, the lazy terms of large
-// triangles, the image-edge mask.
-template <int N, Shading S, bool BlockTerms, int Count, bool Surface>
+// triangles, the image-edge mask, Outputs.
+//
+// The extra outputs are the pixel center's, as at one sample: the center is
+// none of the sample positions, so it has its own coverage (the edges at
+// the center, with the same fill rule) and its own depth test against the
+// OutputPlanes' center depth, and a surface draw's alpha test at the center
+// is the one its shading runs anyway. A pixel whose center passes is shaded
+// for that test even when none of its samples pass.
+template <int N, Shading S, bool BlockTerms, int Count, bool Surface, bool Outputs>
 std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                                         [[maybe_unused]] const SurfaceSetup* surface) {
+                                         [[maybe_unused]] const SurfaceSetup* surface,
+                                         [[maybe_unused]] const OutputSetup* output) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
@@ -96,6 +104,12 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
             float* depth = tile.depth + block;
             std::uint32_t* rg = tile.rg + block;
             std::uint32_t* blue = tile.b + block;
+            [[maybe_unused]] std::size_t output_block = 0;
+            [[maybe_unused]] float* center_depth = nullptr;
+            if constexpr (Outputs) {
+                output_block = work.outputs->block(px, py);
+                center_depth = work.outputs->center_depth + output_block * block_pixels;
+            }
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M inside(true);
@@ -131,24 +145,42 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     if constexpr (!Surface) store_masked(sample_depth, pass[s], z);
                     shade = shade | pass[s];
                 }
-                if (!any(shade)) continue;
+                M live = shade;
+                [[maybe_unused]] M center(false);
+                [[maybe_unused]] F z_clamped;
+                if constexpr (Outputs) {
+                    center = inside;
+                    for (int e = 0; e < edges.count; ++e) center = center & (at_center[e] >= I(0));
+                    z_clamped = min(max(z_center, F(0.0f)), F(1.0f));
+                    center = center & (z_clamped < F::load(center_depth + k));
+                    live = live | center;
+                }
+                if (!any(live)) continue;
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
                 V3<F> color;
                 if constexpr (Surface) {
                     const SurfaceColors<N> f =
-                        surface_colors<N, S>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, shade);
+                        surface_colors<N, S>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, live);
                     for (int s = 0; s < count; ++s) {
                         pass[s] = pass[s] & f.kept;
                         const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                         store_masked(depth + std::size_t(s) * block_pixels + k, pass[s], z);
                     }
-                    shade = f.kept;
-                    if (!any(shade)) continue;
+                    shade = shade & f.kept;
+                    if constexpr (Outputs) center = center & f.kept;
                     color = {saturate(f.color.x), saturate(f.color.y), saturate(f.color.z)};
-                } else {
+                } else if (!Outputs || any(shade)) {
                     color = shade_linear<N, S>(slots, draw, lights, perspective, shade);
                 }
+                if constexpr (Outputs) {
+                    if (any(center)) {
+                        store_masked(center_depth + k, center, z_clamped);
+                        store_outputs<N, S>(*work.outputs, *output, draw.object_id, perspective, output_block, k,
+                                            center);
+                    }
+                }
+                if (!any(shade)) continue;
                 const F unorm(65535.0f);
                 const I red_green = round_to_int(color.x * unorm) | (round_to_int(color.y * unorm) << 16);
                 const I b16 = round_to_int(color.z * unorm);
@@ -164,31 +196,38 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     return shaded;
 }
 
-template <int N, Shading S, int Count, bool Surface>
+template <int N, Shading S, int Count, bool Surface, bool Outputs>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                                        const SurfaceSetup* surface) {
-    return rasterize_large(t) ? rasterize_triangle_samples<N, S, true, Count, Surface>(work, t, draw, surface)
-                              : rasterize_triangle_samples<N, S, false, Count, Surface>(work, t, draw, surface);
+                                        const SurfaceSetup* surface, const OutputSetup* output) {
+    return rasterize_large(t)
+               ? rasterize_triangle_samples<N, S, true, Count, Surface, Outputs>(work, t, draw, surface, output)
+               : rasterize_triangle_samples<N, S, false, Count, Surface, Outputs>(work, t, draw, surface, output);
 }
 
 // The sample count is a template argument, so the per-sample loops unroll
 // and their masks stay in registers.
-template <int N, Shading S, bool Surface>
+template <int N, Shading S, bool Surface, bool Outputs>
 std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                                       const SurfaceSetup* surface) {
+                                       const SurfaceSetup* surface, const OutputSetup* output) {
     switch (work.samples->samples) {
-        case 2: return rasterize_counted_samples<N, S, 2, Surface>(work, t, draw, surface);
-        case 4: return rasterize_counted_samples<N, S, 4, Surface>(work, t, draw, surface);
-        case 8: return rasterize_counted_samples<N, S, 8, Surface>(work, t, draw, surface);
-        default: return rasterize_counted_samples<N, S, 16, Surface>(work, t, draw, surface);
+        case 2: return rasterize_counted_samples<N, S, 2, Surface, Outputs>(work, t, draw, surface, output);
+        case 4: return rasterize_counted_samples<N, S, 4, Surface, Outputs>(work, t, draw, surface, output);
+        case 8: return rasterize_counted_samples<N, S, 8, Surface, Outputs>(work, t, draw, surface, output);
+        default: return rasterize_counted_samples<N, S, 16, Surface, Outputs>(work, t, draw, surface, output);
     }
 }
 
 template <int N, Shading S>
 std::uint64_t rasterize_shaded_samples(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
     const SetupTriangle& t = work.setup[index];
-    if (draw.surface) return rasterize_shaded_samples<N, S, true>(work, t, draw, work.surface + index);
-    return rasterize_shaded_samples<N, S, false>(work, t, draw, nullptr);
+    const SurfaceSetup* surface = draw.surface ? work.surface + index : nullptr;
+    if (work.outputs != nullptr && draw.outputs) {
+        const OutputSetup* output = work.output_setup + index;
+        if (draw.surface) return rasterize_shaded_samples<N, S, true, true>(work, t, draw, surface, output);
+        return rasterize_shaded_samples<N, S, false, true>(work, t, draw, nullptr, output);
+    }
+    if (draw.surface) return rasterize_shaded_samples<N, S, true, false>(work, t, draw, surface, nullptr);
+    return rasterize_shaded_samples<N, S, false, false>(work, t, draw, nullptr, nullptr);
 }
 
 // rasterize_tile_lanes for a multisampled tile.

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/geometric.hpp>
+
 #include "fixed_point.hpp"
 
 namespace raster::pipeline {
@@ -59,7 +61,7 @@ bool to_window(const glm::vec4& clip, const Viewport& vp, WindowVertex& out) {
 
 void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c, const TriangleSources& sources,
                   std::int64_t area, Shading shading, const glm::vec3& flat_color, std::uint32_t draw,
-                  SetupTriangle& out, SurfaceSetup* surface) {
+                  SetupTriangle& out, SurfaceSetup* surface, OutputSetup* output) {
     // Front-facing triangles are wound clockwise on screen: swapping v1 and
     // v2 makes every edge function positive inside.
     const bool front = area < 0;
@@ -98,6 +100,18 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
             store(out.attributes + 15, s2.normal - s0.normal);
             break;
     }
+    if (output != nullptr) {
+        if (shading == Shading::flat) {
+            // The face normal flat shading lights with (assemble.cpp), from the corners in their input order.
+            const ClipVertex& c0 = *sources.corner[0];
+            store(output->normal,
+                  glm::normalize(glm::cross(sources.corner[1]->world - c0.world, sources.corner[2]->world - c0.world)));
+        } else {
+            store(output->normal, s0.normal);
+            store(output->normal + 3, s1.normal - s0.normal);
+            store(output->normal + 6, s2.normal - s0.normal);
+        }
+    }
     if (surface != nullptr) {
         const VertexSurface& u0 = *sources.surface[0];
         const VertexSurface& u1 = *sources.surface[front ? 2 : 1];
@@ -122,14 +136,14 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
 
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const Viewport& viewport, Cull cull,
                     Shading shading, const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out,
-                    const TriangleSources& sources, SurfaceSetup* surface) {
+                    const TriangleSources& sources, SurfaceSetup* surface, OutputSetup* output) {
     WindowVertex v[3];
     if (!to_window(a.clip, viewport, v[0]) || !to_window(b.clip, viewport, v[1]) || !to_window(c.clip, viewport, v[2]))
         return false;
     std::int64_t area = 0;
     if (!place_triangle(v[0], v[1], v[2], viewport, cull, area, out)) return false;
     const TriangleSources corners{{&a, &b, &c}, {sources.surface[0], sources.surface[1], sources.surface[2]}};
-    finish_setup(v[0], v[1], v[2], corners, area, shading, flat_color, draw, out, surface);
+    finish_setup(v[0], v[1], v[2], corners, area, shading, flat_color, draw, out, surface, output);
     return true;
 }
 

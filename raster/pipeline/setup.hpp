@@ -63,6 +63,19 @@ struct SurfaceSetup {
     float specular[9];  // Gouraud: the specular part (x, y, z); flat: specular[0..2] the face's
 };
 
+// A triangle of a frame with extra outputs (output_planes.hpp) has this
+// beside its SetupTriangle (in a list of the chunk's own, at the same
+// index), as a surface draw has its SurfaceSetup: the SetupTriangle has one
+// spare byte, and Phong fills all its attribute slots, so the triangle id
+// and normals cannot live in it without a fourth cache line for every frame.
+struct OutputSetup {
+    std::uint32_t triangle;  // its index in the mesh
+    // Gouraud and Phong: n0, n1 - n0, n2 - n0 in the SetupTriangle's corner
+    // order (world space, as ClipVertex::normal); flat: the unit face normal
+    // in normal[0..2].
+    float normal[9];
+};
+
 struct Viewport {
     int width, height;
     // How far past a pixel's center its coverage samples may lie along x or
@@ -128,18 +141,20 @@ struct TriangleSources {
 // Setup's second half for a triangle place_triangle accepted with `area`:
 // edge functions, plane equations and attributes. `flat_color` is used with
 // flat shading only. With `surface` (a surface draw: sources.surface set)
-// the surface attributes go there.
+// the surface attributes go there; with `output` (a frame with extra
+// outputs) the normals go there (its triangle id is the caller's).
 void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c, const TriangleSources& sources,
                   std::int64_t area, Shading shading, const glm::vec3& flat_color, std::uint32_t draw,
-                  SetupTriangle& out, SurfaceSetup* surface = nullptr);
+                  SetupTriangle& out, SurfaceSetup* surface = nullptr, OutputSetup* output = nullptr);
 
 // Sets up triangle (a, b, c) into `out`; returns false if it is culled by
 // facing, has zero area, covers no pixel center's bounding box inside the
 // image, or has a vertex with w <= 0, non-finite w or non-finite window coordinates.
-// `flat_color` is used with flat shading only; `sources` and `surface` as
-// finish_setup's (sources.corner is ignored: a, b, c are the corners).
+// `flat_color` is used with flat shading only; `sources`, `surface` and
+// `output` as finish_setup's (sources.corner is ignored: a, b, c are the corners).
 bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const Viewport& viewport, Cull cull,
                     Shading shading, const glm::vec3& flat_color, std::uint32_t draw, SetupTriangle& out,
-                    const TriangleSources& sources = {}, SurfaceSetup* surface = nullptr);
+                    const TriangleSources& sources = {}, SurfaceSetup* surface = nullptr,
+                    OutputSetup* output = nullptr);
 
 }  // namespace raster::pipeline

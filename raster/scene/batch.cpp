@@ -176,7 +176,9 @@ BatchSummary run_batch(const BatchOptions& options, const BatchProgress& progres
         report.output = job.output;
         try {
             if (!job.error.empty()) throw Error(job.error);
-            if (!options.force && fs::exists(job.output) && (job.depth.empty() || fs::exists(job.depth))) {
+            const auto written = [](const fs::path& file) { return file.empty() || fs::exists(file); };
+            if (!options.force && fs::exists(job.output) && written(job.depth) && written(job.normal) &&
+                written(job.object_id) && written(job.triangle_id)) {
                 report.status = JobStatus::skipped;
             } else {
                 const bool view = !job.view.empty();
@@ -189,17 +191,34 @@ BatchSummary run_batch(const BatchOptions& options, const BatchProgress& progres
                     renderer.reset();  // free the old one's memory before the new one takes its own
                     renderer.emplace(scene.image.width, scene.image.height, config);
                 }
+                const OutputRequest outputs{.depth = !job.depth.empty(),
+                                            .normal = !job.normal.empty(),
+                                            .object_id = !job.object_id.empty(),
+                                            .triangle_id = !job.triangle_id.empty()};
                 // Only a depth map needs the frame's depth written back.
-                const bool keep_depth = !job.depth.empty();
-                draw_scene(*renderer, scene, keep_depth);
+                draw_scene(*renderer, scene, outputs.depth, outputs);
                 const Framebuffer& framebuffer = renderer->framebuffer();
+                const FrameOutputs& buffers = renderer->outputs();
+                const int width = framebuffer.width(), height = framebuffer.height();
                 fs::create_directories(job.output.parent_path());
                 // RGBA for a transparent background, as `raster render` writes it.
                 write_png(framebuffer, job.output, {.alpha = scene.image.background_alpha < 1.0f});
-                if (keep_depth) {
+                if (outputs.depth) {
                     fs::create_directories(job.depth.parent_path());
-                    write_depth(job.depth, {camera_depth(framebuffer, scene.camera), framebuffer.width(),
-                                            framebuffer.height(), 1});
+                    write_depth(job.depth,
+                                {camera_depth({buffers.depth, width, height, 1}, scene.camera), width, height, 1});
+                }
+                if (outputs.normal) {
+                    fs::create_directories(job.normal.parent_path());
+                    write_normals(job.normal, {buffers.normal, width, height, 3});
+                }
+                if (outputs.object_id) {
+                    fs::create_directories(job.object_id.parent_path());
+                    write_ids(job.object_id, {buffers.object_id, width, height, 1});
+                }
+                if (outputs.triangle_id) {
+                    fs::create_directories(job.triangle_id.parent_path());
+                    write_ids(job.triangle_id, {buffers.triangle_id, width, height, 1}, 1);
                 }
             }
         } catch (const std::exception& e) {

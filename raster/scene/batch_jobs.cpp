@@ -55,6 +55,36 @@ std::string describe(const json& value) {
 }
 
 // One line's job, or one with `error` set (the key and what was expected).
+// The job's path for an output key (output, depth, normal, object_id,
+// triangle_id), or null for another key.
+fs::path* output_of(Job& job, const std::string& key) {
+    if (key == "output") return &job.output;
+    if (key == "depth") return &job.depth;
+    if (key == "normal") return &job.normal;
+    if (key == "object_id") return &job.object_id;
+    if (key == "triangle_id") return &job.triangle_id;
+    return nullptr;
+}
+
+struct OutputFormat {
+    const char* expected;
+    bool (*known)(const fs::path&);
+};
+
+// What an output key's path must name.
+OutputFormat output_format(const std::string& key) {
+    if (key == "depth")
+        return {"a relative .npy, .exr or .png path", [](const fs::path& p) { return depth_file_kind(p).has_value(); }};
+    if (key == "normal")
+        return {"a relative .npy or .exr path", [](const fs::path& p) {
+                    const auto kind = depth_file_kind(p);
+                    return kind == DepthFile::npy || kind == DepthFile::exr;
+                }};
+    if (key == "object_id" || key == "triangle_id")
+        return {"a relative .npy or .png path", [](const fs::path& p) { return id_file_kind(p).has_value(); }};
+    return {"a relative .png path", [](const fs::path& p) { return p.extension() == ".png"; }};
+}
+
 Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, const fs::path& out) {
     Job job;
     job.line = line;
@@ -76,19 +106,17 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
                 return fail(key + ": expected " + (elevation ? "-90 to 90" : "-360 to 360") + " degrees, got " +
                             describe(member));
             (elevation ? job.elevation_deg : job.azimuth_deg) = float(member.get<double>());
-        } else if (key == "output" || key == "depth") {
-            // The color image is a PNG; a depth map any format write_depth knows by its name.
-            const bool depth = key == "depth";
-            const char* const expected = depth ? "a relative .npy, .exr or .png path" : "a relative .png path";
+        } else if (fs::path* const target = output_of(job, key)) {
+            // The color image is a PNG; each other buffer any format its writer knows by its name.
+            const auto [expected, known] = output_format(key);
             if (!member.is_string()) return fail(key + ": expected " + expected + ", got " + describe(member));
             const fs::path output = member.get<std::string>();
-            if (output.empty() || output.is_absolute() ||
-                !(depth ? depth_file_kind(output).has_value() : output.extension() == ".png"))
+            if (output.empty() || output.is_absolute() || !known(output))
                 return fail(key + ": expected " + expected + ", got " + describe(member));
             for (const fs::path& part : output)
                 if (part == "..")
                     return fail(key + ": expected a path inside the output folder, got " + describe(member));
-            (depth ? job.depth : job.output) = (out / output).lexically_normal();
+            *target = (out / output).lexically_normal();
         } else if (key == "size") {
             const bool ok = member.is_array() && member.size() == 2 && member[0].is_number_integer() &&
                             member[1].is_number_integer() && member[0] >= 1 && member[1] >= 1 &&
@@ -105,11 +133,10 @@ Job read_job(const json& value, std::size_t line, const fs::path& jobs_folder, c
                 !valid_sample_count(member.get<int>()))
                 return fail("samples: expected 1, 2, 4, 8 or 16, got " + describe(member));
             job.samples = member.get<int>();
-        } else if (key == "normal" || key == "object_id") {
-            return fail(key + ": not available in this build (docs/batch.md)");
         } else {
             return fail("unknown key \"" + key +
-                        "\" (expected scene or view, output, depth, size, samples, camera, azimuth, elevation)");
+                        "\" (expected scene or view, output, depth, normal, object_id, triangle_id, size, samples, "
+                        "camera, azimuth, elevation)");
         }
     }
     if (job.scene.empty() == job.view.empty())
@@ -144,7 +171,11 @@ std::vector<Job> parse_jobs(std::string_view text, const fs::path& folder, const
             job.error = e.message;
         }
         // Every file a job writes is written by it alone.
-        for (const auto& [key, path] : {std::pair{"output", &job.output}, {"depth", &job.depth}}) {
+        for (const auto& [key, path] : {std::pair{"output", &job.output},
+                                        {"depth", &job.depth},
+                                        {"normal", &job.normal},
+                                        {"object_id", &job.object_id},
+                                        {"triangle_id", &job.triangle_id}}) {
             if (!job.error.empty() || path->empty()) continue;
             const auto [it, first] = first_line_of_output.emplace(*path, line);
             if (!first)

@@ -22,14 +22,15 @@ inline constexpr std::uintmax_t max_jobs_file_bytes = std::uintmax_t(1) << 30;
 inline constexpr int max_job_json_depth = 8;
 
 struct Job {
-    std::size_t line = 0;                              // 1-based
-    std::string error;                                 // non-empty: the line is not a job that can run, and why
-    std::filesystem::path scene;                       // relative to the JOBS file's folder, resolved
-    std::filesystem::path view;                        // a model file instead of a scene (raster/view.hpp), resolved
-    std::optional<float> azimuth_deg, elevation_deg;   // a view's camera (ViewOptions)
-    std::filesystem::path output;                      // inside the output folder, resolved
-    std::filesystem::path depth;                       // the depth map's, likewise; empty: none
-    nlohmann::json camera = nlohmann::json::object();  // the job's camera keys
+    std::size_t line = 0;                             // 1-based
+    std::string error;                                // non-empty: the line is not a job that can run, and why
+    std::filesystem::path scene;                      // relative to the JOBS file's folder, resolved
+    std::filesystem::path view;                       // a model file instead of a scene (raster/view.hpp), resolved
+    std::optional<float> azimuth_deg, elevation_deg;  // a view's camera (ViewOptions)
+    std::filesystem::path output;                     // inside the output folder, resolved
+    std::filesystem::path depth;                      // the depth map's, likewise; empty: none
+    std::filesystem::path normal, object_id, triangle_id;  // the other outputs', likewise
+    nlohmann::json camera = nlohmann::json::object();      // the job's camera keys
     std::optional<std::pair<int, int>> size;
     std::optional<int> samples;  // replaces the scene's render.samples
 };

@@ -11,7 +11,7 @@
 
 namespace raster {
 
-void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
+void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputRequest outputs) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];
         for (std::size_t p = 0; p < object.parts.size(); ++p) {
@@ -32,11 +32,12 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
     }
     const FrameSetup setup{
         scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,
-        casters};
+        casters,      outputs};
     renderer.begin_frame(setup);
-    for (const SceneObject& object : scene.objects)
-        for (const ModelPart& part : object.parts)
-            renderer.draw_surface(*part.mesh, part.material, object.model * part.transform);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+        for (const ModelPart& part : scene.objects[i].parts)
+            renderer.draw_surface(*part.mesh, part.material, scene.objects[i].model * part.transform,
+                                  std::uint32_t(i + 1));
     renderer.end_frame();
 }
 

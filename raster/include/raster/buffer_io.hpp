@@ -76,6 +76,10 @@ RASTER_API std::string camera_json(const Camera& camera, int width, int height);
 // drawn; a surface exactly on the far plane reads as background too).
 // Throws raster::Error for an empty framebuffer.
 RASTER_API std::vector<float> camera_depth(const Framebuffer& framebuffer, const Camera& camera);
+// The same for a one-channel buffer of window depths (FrameOutputs::depth,
+// the pixel centers' at any sample count). Throws raster::Error for an empty
+// view or one whose sizes disagree.
+RASTER_API std::vector<float> camera_depth(BufferView<float> window_depth, const Camera& camera);
 
 // The formats write_depth writes, by a file name's extension
 // (case-insensitive): .npy (float32), .exr (one float channel "Z") or .png
@@ -97,5 +101,26 @@ RASTER_API std::vector<std::uint16_t> depth_to_png16(std::span<const float> dept
 // not know, a buffer that is not one channel, or a failed write.
 RASTER_API void write_depth(const std::filesystem::path& file, BufferView<float> depth, float png_scale = 1000.0f);
 RASTER_API void write_camera_json(const std::filesystem::path& file, const Camera& camera, int width, int height);
+
+// A normal map (FrameOutputs::normal, three channels) as .npy (float32,
+// shape (height, width, 3)) or .exr (channels X, Y, Z) by the extension,
+// written as write_depth writes; throws raster::Error "FILE: cannot write
+// normals: REASON" for another extension, a buffer not of three channels
+// or a failed write.
+RASTER_API void write_normals(const std::filesystem::path& file, BufferView<float> normals);
+
+// The formats write_ids writes, by a file name's extension (case-insensitive).
+enum class IdFile : std::uint8_t { npy, png };
+RASTER_API std::optional<IdFile> id_file_kind(const std::filesystem::path& file);
+
+// An id buffer (FrameOutputs::object_id or triangle_id, one channel) as
+// .npy (uint32) or a 16-bit grayscale .png of each value plus `png_offset`
+// (modulo 2^32: 1 for triangle ids, whose no_triangle then reads 0 and
+// triangle t reads t + 1), written as write_depth writes. Throws
+// raster::Error "FILE: cannot write ids: REASON" for another extension, a
+// buffer not of one channel, a value that a 16-bit PNG cannot hold (naming
+// the first such pixel), or a failed write; nothing is written then.
+RASTER_API void write_ids(const std::filesystem::path& file, BufferView<std::uint32_t> ids,
+                          std::uint32_t png_offset = 0);
 
 }  // namespace raster

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "raster/export.hpp"
 
@@ -64,6 +65,48 @@ private:
     void* block_ = nullptr;
     std::uint32_t* color_ = nullptr;
     float* depth_ = nullptr;
+};
+
+// The buffers a frame can give beside its color image (docs/outputs.md),
+// each asked for by FrameSetup::outputs. Each is what a one-sample render of
+// the frame gives at the pixel's center, whatever RendererConfig::samples:
+// never averaged, so ids stay exact under anti-aliasing (a multisampled
+// frame keeps a depth per pixel center for them). Draws a frame leaves out
+// of its outputs (DrawRecord::outputs, for blended objects) write none.
+struct OutputRequest {
+    bool depth = false;        // FrameOutputs::depth (implies FrameSetup::keep_depth)
+    bool normal = false;       // FrameOutputs::normal
+    bool object_id = false;    // FrameOutputs::object_id
+    bool triangle_id = false;  // FrameOutputs::triangle_id
+
+    bool any() const { return depth || normal || object_id || triangle_id; }
+};
+
+// FrameOutputs::triangle_id where no triangle covers the pixel center.
+inline constexpr std::uint32_t no_triangle = 0xffffffffu;
+
+// The outputs of the last finished frame (Renderer::outputs), row-major, row
+// 0 at the top, as Framebuffer::color: pixel (x, y) is element
+// y * width + x (times 3, plus the channel, for the normal). A span is empty
+// when the frame did not ask for its buffer.
+struct FrameOutputs {
+    int width = 0, height = 0;
+    // Window depth in [0, 1] at the pixel center, 1 where nothing was drawn
+    // (camera_depth, buffer_io.hpp, turns it into camera Z). At one sample
+    // it is Framebuffer::depth; multisampled it is the depth the pixel
+    // center's own test kept, not the nearest sample's.
+    std::span<const float> depth;
+    // width * height * 3: the world-space unit shading normal, x, y, z: the
+    // interpolated vertex normal renormalized (Gouraud and Phong; the face
+    // normal for meshes without normals), or the face normal (flat), as the
+    // mesh winds it (not turned toward the viewer). 0, 0, 0 where nothing.
+    std::span<const float> normal;
+    // The id the draw was given (Renderer::draw_surface; draw_scene: the
+    // object's index in the scene plus 1), 0 where nothing was drawn.
+    std::span<const std::uint32_t> object_id;
+    // The triangle's index in its mesh (Mesh::indices / 3), no_triangle
+    // where nothing was drawn.
+    std::span<const std::uint32_t> triangle_id;
 };
 
 }  // namespace raster

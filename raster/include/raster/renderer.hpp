@@ -77,6 +77,10 @@ struct FrameSetup {
     // scene bounds are these meshes' world-space box. A scene's casters are
     // every object it draws (draw_scene). Only read by begin_frame().
     std::span<const ShadowCaster> shadow_casters{};
+    // The buffers beside the color image this frame computes, in the color
+    // pass (framebuffer.hpp, FrameOutputs); none by default, and a frame
+    // that asks for none does no work for them.
+    OutputRequest outputs{};
 };
 
 // How a renderer runs; fixed when it is created. The defaults suit most uses.
@@ -137,7 +141,10 @@ public:
     // an index is out of range, there are normals but not one per position,
     // or the mesh is past max_draw_vertices or max_draw_triangles.
     // The mesh may be released as soon as draw() returns.
-    RASTER_API void draw(const Mesh& mesh, const Material& material, const glm::mat4& model);
+    // `object_id` is what FrameOutputs::object_id holds where the draw is
+    // seen; 0 gives the draw's place in the frame plus 1 (1 for the first).
+    RASTER_API void draw(const Mesh& mesh, const Material& material, const glm::mat4& model,
+                         std::uint32_t object_id = 0);
     // draw() with a surface material (types.hpp): texture maps, vertex
     // colors (Mesh::colors) and alpha (docs/textures.md). Also throws, drawing
     // nothing, if there are texture coordinates or colors but not one per
@@ -145,7 +152,8 @@ public:
     // end_frame() (the material's shared pointers may be dropped after
     // draw(): the frame keeps its own). alpha_mode blend is drawn as opaque
     // for now.
-    RASTER_API void draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model);
+    RASTER_API void draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model,
+                                 std::uint32_t object_id = 0);
     // Finishes every pending draw and closes the frame; framebuffer() holds
     // the frame afterwards. Throws raster::Error if no frame is open.
     RASTER_API void end_frame();
@@ -154,6 +162,9 @@ public:
     // end_frame()); its contents change only in end_frame(). The reference
     // stays valid while the renderer (or one it was moved into) lives.
     RASTER_API const Framebuffer& framebuffer() const;
+    // The last finished frame's outputs (FrameSetup::outputs; all empty before
+    // a frame asks for one), valid and unchanged until the next end_frame().
+    RASTER_API const FrameOutputs& outputs() const;
     // The counts of the current frame, or of the last one after end_frame().
     // Mid-frame, a small draw is counted once its deferred assembly has run
     // (with later draws, or at end_frame() at the latest).
@@ -172,8 +183,13 @@ public:
     // chunk. Tile lists grow with use on top of it. Throws raster::Error for
     // what the constructor refuses: a side outside 1 to 16384, threads
     // outside 0 to 256.
-    // `samples` as RendererConfig::samples.
-    RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0, int samples = 1);
+    // `samples` as RendererConfig::samples; `outputs`: what the buffers of
+    // FrameSetup::outputs add once a frame asks for them (the block-linear
+    // planes the pass writes and the row-major FrameOutputs: 8 bytes a pixel
+    // per id, 24 for normals, 4 for depth, 8 for the center depth a
+    // multisampled frame with any output keeps).
+    RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0, int samples = 1,
+                                                  OutputRequest outputs = {});
     // The samples per pixel the renderer was created with.
     RASTER_API int samples() const;
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "raster/export.hpp"
+#include "raster/framebuffer.hpp"
 #include "raster/limits.hpp"
 #include "raster/mesh_io.hpp"
 #include "raster/types.hpp"
@@ -85,12 +86,13 @@ RASTER_API Scene parse_scene(std::string_view json_text, const std::filesystem::
                              const LoadOptions& options = {});
 
 // One whole frame of `scene`: begin_frame() with the scene's camera, lights,
-// render options and background (color and alpha) (and `keep_depth`, FrameSetup), one draw()
-// per part of each object in order, end_frame().
+// render options and background (color and alpha) (and `keep_depth` and
+// `outputs`, FrameSetup), one draw() per part of each object in order, each
+// with object id its index in scene.objects plus 1, end_frame().
 // The renderer's size is the caller's choice (scene.image gives the size the
 // file asks for). `scene` must outlive the call only. Throws raster::Error if
 // a part has no mesh (only a Scene built by hand can lack one) or a draw()
 // throws; the frame is then left open with the objects before it drawn.
-RASTER_API void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth = true);
+RASTER_API void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth = true, OutputRequest outputs = {});
 
 }  // namespace raster
