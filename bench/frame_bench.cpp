@@ -22,11 +22,14 @@ namespace raster::bench {
 
 namespace {
 
-// `at_1080p`: drawn at 1920x1080 whatever the scene's own size.
-void register_scene(const fs::path& path, const char* family, bool at_1080p) {
+// `at_1080p`: drawn at 1920x1080 whatever the scene's own size. `outputs`:
+// the extra outputs each frame computes (FrameSetup::outputs), `suffix`
+// their name in the benchmark's.
+void register_scene(const fs::path& path, const char* family, bool at_1080p, OutputRequest outputs = {},
+                    const std::string& suffix = "") {
     for (const Isa isa : isas) {
-        const std::string name = std::string(family) + "/" + path.stem().string() + "/" + to_string(isa);
-        benchmark::RegisterBenchmark(name.c_str(), [path, isa, at_1080p](benchmark::State& state) {
+        const std::string name = std::string(family) + "/" + path.stem().string() + suffix + "/" + to_string(isa);
+        benchmark::RegisterBenchmark(name.c_str(), [path, isa, at_1080p, outputs](benchmark::State& state) {
             if (!isa_available(isa)) {
                 state.SkipWithError("ISA not available");
                 return;
@@ -38,7 +41,7 @@ void register_scene(const fs::path& path, const char* family, bool at_1080p) {
             }
             Renderer renderer(scene.image.width, scene.image.height, {.isa = isa, .threads = 1});
             for (auto _ : state) {
-                draw_scene(renderer, scene);
+                draw_scene(renderer, scene, true, outputs);
                 benchmark::DoNotOptimize(renderer.framebuffer().color());
             }
             state.counters["pixels_shaded"] = double(renderer.stats().pixels_shaded);
@@ -64,6 +67,11 @@ void register_frame_benchmarks() {
     for (const fs::path& path : test::scene_files(root / "tests/scenes")) register_scene(path, "frame_1080p", true);
     for (const fs::path& path : test::scene_files(root / "bench/scenes"))
         if (below_1080p(path)) register_scene(path, "frame_native", false);
+    // The cost of the extra outputs (docs/outputs.md, "Cost"): a frame with
+    // depth and object ids against the same frame without.
+    const fs::path sphere = root / "bench/scenes/sphere_262k.json";
+    register_scene(sphere, "frame_outputs", false, {}, "/color");
+    register_scene(sphere, "frame_outputs", false, {.depth = true, .object_id = true}, "/depth+object_id");
 }
 
 }  // namespace raster::bench

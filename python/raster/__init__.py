@@ -28,6 +28,9 @@ def scene_from_dict(scene, base_dir="."):
     return Scene.parse(json.dumps(scene), os.path.join(os.fspath(base_dir), "<dict>"))
 
 
-def render(scene, threads=0, isa="auto"):
-    """Draws `scene` at its own size and sample count on a new renderer and returns the Frame."""
-    return Renderer(*scene.size, samples=scene.samples, threads=threads, isa=isa).render(scene)
+def render(scene, threads=0, isa="auto", normal=False, object_id=False, triangle_id=False):
+    """Draws `scene` at its own size and sample count on a new renderer and returns the Frame.
+
+    `normal`, `object_id`, `triangle_id`: also compute those buffers (Frame.normal and so on)."""
+    renderer = Renderer(*scene.size, samples=scene.samples, threads=threads, isa=isa)
+    return renderer.render(scene, normal=normal, object_id=object_id, triangle_id=triangle_id)

@@ -141,6 +141,7 @@ struct PyRenderer {
 struct Frame {
     py::object renderer;  // the Python Renderer, which owns the memory the views show
     const raster::Framebuffer* framebuffer;
+    const raster::FrameOutputs* outputs;  // the renderer's, empty spans for buffers not asked for
     raster::Camera camera;
     raster::FrameStats stats;
 };
@@ -157,6 +158,17 @@ py::array depth_view(const Frame& frame) {
     const py::ssize_t h = fb.height(), w = fb.width();
     return py::array_t<float>({h, w}, {w * py::ssize_t(sizeof(float)), py::ssize_t(sizeof(float))}, fb.depth(),
                               frame.renderer);
+}
+
+// An (H, W) or (H, W, channels) view of an output buffer, or None where the
+// render did not ask for it.
+template <class T>
+py::object output_view(const Frame& frame, std::span<const T> values, py::ssize_t channels) {
+    if (values.empty()) return py::none();
+    const py::ssize_t h = frame.outputs->height, w = frame.outputs->width, size = sizeof(T);
+    if (channels == 1) return py::array_t<T>({h, w}, {w * size, size}, values.data(), frame.renderer);
+    return py::array_t<T>({h, w, channels}, {w * channels * size, channels * size, size}, values.data(),
+                          frame.renderer);
 }
 
 // Views are read-only: the renderer writes the memory, Python only reads it.
@@ -284,6 +296,21 @@ PYBIND11_MODULE(_raster, m) {
     py::class_<Frame>(m, "Frame", "One render: read-only views of the renderer's memory, valid until its next render.")
         .def_property_readonly("color", [](const Frame& f) { return read_only(color_view(f)); })
         .def_property_readonly("depth", [](const Frame& f) { return read_only(depth_view(f)); })
+        .def_property_readonly("normal",
+                               [](const Frame& f) -> py::object {
+                                   py::object a = output_view<float>(f, f.outputs->normal, 3);
+                                   return a.is_none() ? a : read_only(a);
+                               })
+        .def_property_readonly("object_id",
+                               [](const Frame& f) -> py::object {
+                                   py::object a = output_view<std::uint32_t>(f, f.outputs->object_id, 1);
+                                   return a.is_none() ? a : read_only(a);
+                               })
+        .def_property_readonly("triangle_id",
+                               [](const Frame& f) -> py::object {
+                                   py::object a = output_view<std::uint32_t>(f, f.outputs->triangle_id, 1);
+                                   return a.is_none() ? a : read_only(a);
+                               })
         .def(
             "camera_depth",
             [](const Frame& f) {
@@ -335,18 +362,21 @@ PYBIND11_MODULE(_raster, m) {
         .def_property_readonly("threads", [](const PyRenderer& r) { return r.renderer.threads(); })
         .def(
             "render",
-            [](py::object self, const raster::Scene& scene) {
+            [](py::object self, const raster::Scene& scene, bool normal, bool object_id, bool triangle_id) {
                 PyRenderer& r = self.cast<PyRenderer&>();
                 {
                     py::gil_scoped_release release;
                     const std::unique_lock lock(r.busy, std::try_to_lock);
                     if (!lock.owns_lock())
                         throw raster::Error("Renderer.render: the renderer is drawing in another thread");
-                    raster::draw_scene(r.renderer, scene);
+                    raster::draw_scene(r.renderer, scene, true,
+                                       {.normal = normal, .object_id = object_id, .triangle_id = triangle_id});
                 }
-                return Frame{self, &r.renderer.framebuffer(), scene.camera, r.renderer.stats()};
+                return Frame{self, &r.renderer.framebuffer(), &r.renderer.outputs(), scene.camera, r.renderer.stats()};
             },
-            "Draws `scene` at the renderer's size, the GIL released; returns the Frame.", py::arg("scene"))
+            "Draws `scene` at the renderer's size, the GIL released; returns the Frame. `normal`, `object_id`, "
+            "`triangle_id`: also compute those buffers (docs/outputs.md), else the Frame's are None.",
+            py::arg("scene"), py::arg("normal") = false, py::arg("object_id") = false, py::arg("triangle_id") = false)
         .def(
             "write_png",
             [](PyRenderer& r, const std::filesystem::path& path) {

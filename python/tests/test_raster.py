@@ -170,6 +170,29 @@ def test_camera_depth_is_the_window_depth_unprojected():
     assert camera["width"] == z.shape[1] and np.allclose(camera["K"], frame.K)
 
 
+def test_outputs_are_views_of_ids_and_normals_at_the_pixel_centers():
+    scene = small_scene()
+    scene.add_object(triangle_mesh(), "red")  # object 2, after the small ball
+    plain = raster.render(scene)
+    assert plain.normal is None and plain.object_id is None and plain.triangle_id is None
+    for samples in (1, 16):
+        scene.samples = samples
+        frame = raster.render(scene, normal=True, object_id=True, triangle_id=True)
+        ids, triangles, normal = frame.object_id, frame.triangle_id, frame.normal
+        assert ids.shape == (48, 64) and ids.dtype == np.uint32 and not ids.flags.writeable
+        assert normal.shape == (48, 64, 3) and normal.dtype == np.float32
+        assert ids[24, 32] == 2 and triangles[24, 32] == 0 and ids[0, 0] == 0
+        assert triangles[0, 0] == 2**32 - 1
+        # The triangle faces +Z: its normal; the background's is 0.
+        assert np.allclose(normal[ids == 2], [0, 0, 1], atol=1e-6)
+        assert not normal[ids == 0].any()
+        assert set(np.unique(ids)) == {0, 1, 2}
+        if samples == 1:
+            one = ids.copy()
+        else:
+            assert np.array_equal(ids, one)  # never averaged: exact under anti-aliasing
+
+
 def test_mesh_input_is_checked():
     good = np.zeros((3, 3), np.float32)
     tri = np.array([[0, 1, 2]], np.uint32)

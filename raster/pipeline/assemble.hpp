@@ -39,7 +39,7 @@ struct DrawContext {
     // A surface draw's (DrawRecord::surface) surface attributes, one per
     // vertex; empty for every other draw.
     std::span<const VertexSurface> surface = {};
-    // The frame has extra outputs: each triangle gets an OutputSetup.
+    // The frame has triangle ids or normals: each triangle gets an OutputSetup.
     bool outputs = false;
 };
 

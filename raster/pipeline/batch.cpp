@@ -67,8 +67,9 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
     const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), tile_size, samples) : 0;
-    // Per chunk with outputs: its triangles' OutputSetup.
-    const std::uint64_t output_bytes = outputs.any() ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
+    // Per chunk with triangle ids or normals: its triangles' OutputSetup.
+    const std::uint64_t output_bytes =
+        outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
     return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
            sample_bytes + output_bytes + OutputBuffer::bytes_needed(width, height, samples, outputs);
 }
@@ -76,7 +77,7 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
 void Batch::begin(const BatchFrame& frame) {
     frame_ = frame;
     if (frame.outputs.depth) frame_.keep_depth = true;  // a one-sample frame's depth output is its z-buffer
-    outputs_.begin(width_, height_, samples_.samples(), frame.outputs, pool_);
+    outputs_.begin(width_, height_, samples_.samples(), frame.outputs);
     lights_.clear();
     draws_.clear();
     textures_.clear();
@@ -135,7 +136,7 @@ void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::ma
               viewport(), guard_, draw, backend_.light_vertices,
               surface ? std::span<const VertexSurface>(surface_vertices_).subspan(first_vertex, vertex_count)
                       : std::span<const VertexSurface>(),
-              frame_.outputs.any()});
+              outputs_.planes().per_triangle()});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -148,6 +149,13 @@ void Batch::finish() {
     assemble_pending();
     draw_tiles(true);
     fill_undrawn_tiles();
+    if (outputs_.request().any()) {
+        pool_.parallel_for(tile_drawn_.size(), [&](std::size_t tile, int) {
+            if (tile_drawn_[tile]) return;
+            const PixelRect r = tile_rect(int(tile));
+            outputs_.clear(r.x0, r.y0, r.x1, r.y1);
+        });
+    }
     outputs_.finish(framebuffer_, pool_);
 }
 
@@ -267,7 +275,7 @@ void Batch::assemble_pending() {
                     p->surface
                         ? std::span<const VertexSurface>(surface_vertices_).subspan(p->first_vertex, p->vertex_count)
                         : std::span<const VertexSurface>(),
-                    frame_.outputs.any()};
+                    outputs_.planes().per_triangle()};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                    std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
                                    chunk.bins, chunk.surfaces, chunk.outputs, counts);
@@ -342,6 +350,9 @@ void Batch::draw_tiles(bool last_of_frame) {
             for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i)
                 chunks_[k].triangles.prefetch(list[i]);
         }
+        // The outputs' pixels are cleared when a batch first draws the tile in the frame.
+        const bool outputs = outputs_.request().any();
+        if (outputs && !tile_drawn_[tile]) outputs_.clear(r.x0, r.y0, r.x1, r.y1);
         TileWork work{r.x0, r.y0,    r.x1,          r.y1,    width_,      height_,
                       {},   nullptr, draws_.data(), lights_, &state.tile, multisampled ? &samples : nullptr};
         const auto rasterize = multisampled ? backend_.rasterize_tile_samples : backend_.rasterize_tile;
@@ -350,7 +361,7 @@ void Batch::draw_tiles(bool last_of_frame) {
             if (work.triangles.empty()) continue;
             work.setup = chunks_[c].triangles.data();
             work.surface = chunks_[c].surfaces.data();
-            if (outputs_.request().any()) {
+            if (outputs) {
                 work.outputs = &outputs_.planes();
                 work.output_setup = chunks_[c].outputs.data();
             }

@@ -130,7 +130,7 @@ private:
         SetupList triangles;
         Bins bins;
         std::vector<SurfaceSetup> surfaces;  // surface draws' triangles' (assemble_triangles)
-        std::vector<OutputSetup> outputs;    // in a frame with extra outputs, every triangle's
+        std::vector<OutputSetup> outputs;    // in a frame with triangle ids or normals, every triangle's
 
         // Reserved on a chunk's first use, not up front: a small scene leaves
         // most chunks unused, and each reservation is a separate mapping (about

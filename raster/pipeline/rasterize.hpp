@@ -61,8 +61,8 @@ struct TileWork {
     // not used), else null.
     const SampleTile* samples = nullptr;
     const SurfaceSetup* surface = nullptr;  // setup's surface attributes, at the same index (surface draws only)
-    // A frame with extra outputs: where they go, and setup's OutputSetup at
-    // the same index; else both null.
+    // A frame with extra outputs: where they go, and (with triangle ids or
+    // normals) setup's OutputSetup at the same index; else both null.
     const OutputPlanes* outputs = nullptr;
     const OutputSetup* output_setup = nullptr;
 };

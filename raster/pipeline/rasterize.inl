@@ -211,8 +211,6 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             float* depth = work.target->depth_block_at(px, py);
             std::uint32_t* color = work.target->color_block_at(px, py);
-            [[maybe_unused]] std::size_t output_block = 0;
-            if constexpr (Outputs) output_block = work.outputs->block(px, py);
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 // Edge e's change from the block's first pixel to these lanes.
@@ -248,7 +246,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                     store_masked(depth + k, f.kept, z);
                     store_masked(color + k, f.kept, f.rgba);
                     if constexpr (Outputs)
-                        store_outputs<N, S>(*work.outputs, *output, draw.object_id, perspective, output_block, k,
+                        store_outputs<N, S>(*work.outputs, output, draw.object_id, perspective, px, py, k, clipped,
                                             f.kept);
                     shaded += popcount_mask(bits(f.kept));
                     continue;
@@ -256,7 +254,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                 store_masked(depth + k, pass, z);
                 store_masked(color + k, pass, shade_fragments<N, S, Srgb>(slots, draw, lights, perspective, pass));
                 if constexpr (Outputs)
-                    store_outputs<N, S>(*work.outputs, *output, draw.object_id, perspective, output_block, k, pass);
+                    store_outputs<N, S>(*work.outputs, output, draw.object_id, perspective, px, py, k, clipped, pass);
                 shaded += popcount_mask(bits(pass));
             }
         }
@@ -292,7 +290,7 @@ std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const 
     const SetupTriangle& t = work.setup[index];
     const SurfaceSetup* surface = draw.surface ? work.surface + index : nullptr;
     if (work.outputs != nullptr && draw.outputs) {
-        const OutputSetup* output = work.output_setup + index;
+        const OutputSetup* output = work.outputs->per_triangle() ? work.output_setup + index : nullptr;
         if (draw.surface) return rasterize_shaded<N, S, true, true>(work, t, draw, surface, output);
         return rasterize_shaded<N, S, false, true>(work, t, draw, nullptr, output);
     }

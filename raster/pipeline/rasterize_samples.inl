@@ -104,12 +104,8 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
             float* depth = tile.depth + block;
             std::uint32_t* rg = tile.rg + block;
             std::uint32_t* blue = tile.b + block;
-            [[maybe_unused]] std::size_t output_block = 0;
             [[maybe_unused]] float* center_depth = nullptr;
-            if constexpr (Outputs) {
-                output_block = work.outputs->block(px, py);
-                center_depth = work.outputs->center_depth + output_block * block_pixels;
-            }
+            if constexpr (Outputs) center_depth = work.outputs->center_depth + work.outputs->center_block(px, py);
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M inside(true);
@@ -176,7 +172,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 if constexpr (Outputs) {
                     if (any(center)) {
                         store_masked(center_depth + k, center, z_clamped);
-                        store_outputs<N, S>(*work.outputs, *output, draw.object_id, perspective, output_block, k,
+                        store_outputs<N, S>(*work.outputs, output, draw.object_id, perspective, px, py, k, clipped,
                                             center);
                     }
                 }
@@ -222,7 +218,7 @@ std::uint64_t rasterize_shaded_samples(const TileWork& work, std::uint32_t index
     const SetupTriangle& t = work.setup[index];
     const SurfaceSetup* surface = draw.surface ? work.surface + index : nullptr;
     if (work.outputs != nullptr && draw.outputs) {
-        const OutputSetup* output = work.output_setup + index;
+        const OutputSetup* output = work.outputs->per_triangle() ? work.output_setup + index : nullptr;
         if (draw.surface) return rasterize_shaded_samples<N, S, true, true>(work, t, draw, surface, output);
         return rasterize_shaded_samples<N, S, false, true>(work, t, draw, nullptr, output);
     }

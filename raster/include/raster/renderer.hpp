@@ -163,7 +163,9 @@ public:
     // stays valid while the renderer (or one it was moved into) lives.
     RASTER_API const Framebuffer& framebuffer() const;
     // The last finished frame's outputs (FrameSetup::outputs; all empty before
-    // a frame asks for one), valid and unchanged until the next end_frame().
+    // a frame asks for one). The pass writes them in place: they hold the
+    // last frame until the next begin_frame(), and its spans stay valid until
+    // then (depth at one sample is the framebuffer's own).
     RASTER_API const FrameOutputs& outputs() const;
     // The counts of the current frame, or of the last one after end_frame().
     // Mid-frame, a small draw is counted once its deferred assembly has run
@@ -184,10 +186,10 @@ public:
     // what the constructor refuses: a side outside 1 to 16384, threads
     // outside 0 to 256.
     // `samples` as RendererConfig::samples; `outputs`: what the buffers of
-    // FrameSetup::outputs add once a frame asks for them (the block-linear
-    // planes the pass writes and the row-major FrameOutputs: 8 bytes a pixel
-    // per id, 24 for normals, 4 for depth, 8 for the center depth a
-    // multisampled frame with any output keeps).
+    // FrameSetup::outputs add once a frame asks for them (4 bytes a pixel
+    // per id, 12 for normals; multisampled, 4 for the center depth a frame
+    // with any output keeps and 4 more for depth; the set-up triangles'
+    // ids and normals with either).
     RASTER_API static std::uint64_t memory_needed(int width, int height, int threads = 0, int samples = 1,
                                                   OutputRequest outputs = {});
     // The samples per pixel the renderer was created with.
