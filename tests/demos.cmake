@@ -29,9 +29,10 @@ raster_demo_test(turntable ARGS --small --frames 3
 raster_demo_test(embed EXPECT embed.png)
 raster_demo_test(models ARGS --small EXPECT models.png)
 raster_demo_test(antialias ARGS --small EXPECT antialias.png bunny_transparent.png)
+raster_demo_test(outputs ARGS --small EXPECT outputs.png)
 
 # The shared command line, on every demo.
-foreach(name shading lights shadows reflection two-sided turntable embed models antialias)
+foreach(name shading lights shadows reflection two-sided turntable embed models antialias outputs)
   foreach(case help unknown out_is_file)
     add_test(NAME demo_cli_${name}_${case}
       COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:raster-demo-${name}>
