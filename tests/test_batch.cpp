@@ -3,6 +3,7 @@
 // the jobs; a rerun skips what exists; the environment gives the shard.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -236,6 +237,48 @@ TEST_SUITE("batch") {
         fs::remove(out / "d/a.npy");
         CHECK(run(options_for(jobs, out)).summary.done == 1);
         CHECK(fs::exists(out / "d/a.npy"));
+    }
+
+    TEST_CASE("normal, object_id and triangle_id jobs write the renderer's outputs; names checked and unique") {
+        TemporaryFolder folder;
+        const std::string flat = scene_path("flat_cube.json");
+        const fs::path jobs = write_jobs(
+            folder.path,
+            {
+                R"({"scene": ")" + flat +
+                    R"(", "output": "a.png", "normal": "n/a.npy", "object_id": "i/a.npy", "triangle_id": "t/a.png"})",
+                R"({"scene": ")" + flat + R"(", "output": "b.png", "normal": "b.png"})",
+                R"({"scene": ")" + flat + R"(", "output": "c.png", "object_id": "c.exr"})",
+                R"({"scene": ")" + flat + R"(", "output": "e.png", "triangle_id": "i/a.npy"})",
+            });
+        const fs::path out = folder.path / "out";
+        const Run result = run(options_for(jobs, out));
+        CHECK(result.summary.done == 1);
+        CHECK(result.summary.failed == 3);
+        CHECK(result.reports.at(1).error.find("normal: ") != std::string::npos);
+        CHECK(result.reports.at(2).error.find("object_id: expected a relative .npy or .png path") != std::string::npos);
+        CHECK(result.reports.at(3).error.find("is already an output of line 1") != std::string::npos);
+        // The files hold the outputs of the scene drawn alone.
+        const raster::Scene scene = raster::load_scene(flat);
+        raster::Renderer renderer(scene.image.width, scene.image.height, {.threads = 1});
+        raster::draw_scene(renderer, scene, true, {.normal = true, .object_id = true, .triangle_id = true});
+        const raster::FrameOutputs& o = renderer.outputs();
+        const auto read = [](const fs::path& file) {
+            std::ifstream in(file, std::ios::binary);
+            return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        };
+        const std::string normal = read(out / "n/a.npy"), ids = read(out / "i/a.npy");
+        REQUIRE(normal.size() == 128 + o.normal.size() * 4);
+        CHECK(std::memcmp(normal.data() + 128, o.normal.data(), o.normal.size() * 4) == 0);
+        REQUIRE(ids.size() == 128 + o.object_id.size() * 4);
+        CHECK(std::memcmp(ids.data() + 128, o.object_id.data(), o.object_id.size() * 4) == 0);
+        CHECK(std::count(o.object_id.begin(), o.object_id.end(), 1u) > 0);
+        CHECK(fs::exists(out / "t/a.png"));
+        // A rerun skips the job; without one of its files it draws again.
+        CHECK(run(options_for(jobs, out)).summary.skipped == 1);
+        fs::remove(out / "i/a.npy");
+        CHECK(run(options_for(jobs, out)).summary.done == 1);
+        CHECK(fs::exists(out / "i/a.npy"));
     }
 
     TEST_CASE("shards partition the jobs: job i belongs to rank i mod W") {
