@@ -255,9 +255,9 @@ TEST_SUITE("batch") {
         const Run result = run(options_for(jobs, out));
         CHECK(result.summary.done == 1);
         CHECK(result.summary.failed == 3);
-        CHECK(result.reports.at(1).error.find("normal: ") != std::string::npos);
-        CHECK(result.reports.at(2).error.find("object_id: expected a relative .npy or .png path") != std::string::npos);
-        CHECK(result.reports.at(3).error.find("is already an output of line 1") != std::string::npos);
+        CHECK(result.reports.at(2).error.find("normal: ") != std::string::npos);
+        CHECK(result.reports.at(3).error.find("object_id: expected a relative .npy or .png path") != std::string::npos);
+        CHECK(result.reports.at(4).error.find("is already an output of line 1") != std::string::npos);
         // The files hold the outputs of the scene drawn alone.
         const raster::Scene scene = raster::load_scene(flat);
         raster::Renderer renderer(scene.image.width, scene.image.height, {.threads = 1});
