@@ -22,14 +22,18 @@
 //   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is
 //   set (may read and rewrite the others: the caller owns all N);
 //   select(m, i, j) on vint too; i.store(p); gather(p, i): p[i] of each
-//   lane (a table lookup; the indices in bounds);
+//   lane (a table lookup; the indices in bounds); gather_pairs(p, i, a, b):
+//   a = p[2 i], b = p[2 i + 1] of each lane, one 64-bit load a lane (half
+//   the loads of two gathers, which is what a gather's cost counts);
 //   a.stream(p) and i.stream(p): a non-temporal store of all N lanes (past
 //   the caches) to p aligned to N * 4 bytes, a plain store at width 1;
 //   stream_fence() orders such stores before later ones (sfence);
 //   at width 16 only, load_halves(lo, hi) for vfloat and vint: lanes 0-7
 //   from lo, 8-15 from hi (two 8-pixel block rows as one image row);
-//   and permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
-//   table in a register).
+//   permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
+//   table in a register), permute(lo, hi, i) the same of the 32 lanes of
+//   lo then hi; and reduce_min(i, m), reduce_max(i, m): the
+//   least and greatest lane of vint i where m is set (m not empty).
 //
 // Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
 // tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each

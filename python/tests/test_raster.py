@@ -170,6 +170,29 @@ def test_camera_depth_is_the_window_depth_unprojected():
     assert camera["width"] == z.shape[1] and np.allclose(camera["K"], frame.K)
 
 
+def test_outputs_are_views_of_ids_and_normals_at_the_pixel_centers():
+    scene = small_scene()
+    scene.add_object(triangle_mesh(), "red")  # object 2, after the small ball
+    plain = raster.render(scene)
+    assert plain.normal is None and plain.object_id is None and plain.triangle_id is None
+    for samples in (1, 16):
+        scene.samples = samples
+        frame = raster.render(scene, normal=True, object_id=True, triangle_id=True)
+        ids, triangles, normal = frame.object_id, frame.triangle_id, frame.normal
+        assert ids.shape == (48, 64) and ids.dtype == np.uint32 and not ids.flags.writeable
+        assert normal.shape == (48, 64, 3) and normal.dtype == np.float32
+        assert ids[24, 32] == 2 and triangles[24, 32] == 0 and ids[0, 0] == 0
+        assert triangles[0, 0] == 2**32 - 1
+        # The triangle faces +Z: its normal; the background's is 0.
+        assert np.allclose(normal[ids == 2], [0, 0, 1], atol=1e-6)
+        assert not normal[ids == 0].any()
+        assert set(np.unique(ids)) == {0, 1, 2}
+        if samples == 1:
+            one = ids.copy()
+        else:
+            assert np.array_equal(ids, one)  # never averaged: exact under anti-aliasing
+
+
 def test_mesh_input_is_checked():
     good = np.zeros((3, 3), np.float32)
     tri = np.array([[0, 1, 2]], np.uint32)
@@ -217,6 +240,15 @@ def test_errors_name_the_file_and_place(tmp_path):
         raster.load_scene(bad)
     assert caught.value.place.startswith("image.width") or "image" in caught.value.place
     assert str(bad) in str(caught.value)
+    (tmp_path / "broken.obj").write_text("v 0 0 0\nf 1 2 3\n")
+    named = tmp_path / "named.json"
+    named.write_text('{"format": 1, "image": {"width": 8, "height": 8}, '
+                     '"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, '
+                     '"materials": {"m": {}}, "objects": [{"mesh": "broken.obj", "material": "m"}]}')
+    with pytest.raises(raster.InputError) as caught:
+        raster.load_scene(named)
+    assert caught.value.file.endswith("broken.obj") and caught.value.place == "line 2"
+    assert caught.value.origin == f"{named}: objects[0].mesh"
     with pytest.raises(raster.Error, match="isa|ISA"):
         raster.Renderer(8, 8, isa="mmx")
     with pytest.raises(raster.Error):

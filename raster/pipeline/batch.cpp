@@ -56,7 +56,7 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend,
     if (samples > 1) samples_.resize(tile_count(), tile_size, samples);
 }
 
-std::uint64_t Batch::memory_needed(int width, int height, int threads, int samples) {
+std::uint64_t Batch::memory_needed(int width, int height, int threads, int samples, const OutputRequest& outputs) {
     const std::uint64_t tiles = std::uint64_t(tiles_along(width)) * std::uint64_t(tiles_along(height));
     const std::uint64_t chunks = batch_chunks(threads);
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
@@ -67,11 +67,17 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
     const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), tile_size, samples) : 0;
-    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes + sample_bytes;
+    // Per chunk with triangle ids or normals: its triangles' OutputSetup.
+    const std::uint64_t output_bytes =
+        outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
+    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
+           sample_bytes + output_bytes + OutputBuffer::bytes_needed(width, height, samples, outputs);
 }
 
 void Batch::begin(const BatchFrame& frame) {
     frame_ = frame;
+    if (frame.outputs.depth) frame_.keep_depth = true;  // a one-sample frame's depth output is its z-buffer
+    outputs_.begin(width_, height_, samples_.samples(), frame.outputs);
     lights_.clear();
     draws_.clear();
     textures_.clear();
@@ -81,7 +87,7 @@ void Batch::begin(const BatchFrame& frame) {
     std::fill(tile_drawn_.begin(), tile_drawn_.end(), std::uint8_t{0});
 }
 
-void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model) {
+void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id) {
     RenderOptions options = frame_.options;
     if (material.double_sided) options.cull = Cull::none;
     // A blended draw receives no shadow (docs/scene-format.md, "Shadows").
@@ -97,7 +103,9 @@ void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::ma
                            material.alpha_cutoff};
     const bool surface = maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map || maps.mask ||
                          blend || !mesh.colors.empty();
-    draws_.push_back({shade, options.shading, options.srgb, surface, blend, maps});
+    // Blended draws are left out of the extra outputs (the contract's "Extra outputs").
+    draws_.push_back({shade, options.shading, options.srgb, surface, blend, maps,
+                      object_id != 0 ? object_id : std::uint32_t(draws_.size() + 1), !blend});
     for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
         if (surface && *map) textures_.push_back(*map);
 
@@ -130,7 +138,8 @@ void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::ma
     assemble({mesh.indices, !mesh.normals.empty(), vertices_, projected_, &shade, shade.lights_in(lights_), options,
               viewport(), guard_, draw, backend_.light_vertices,
               surface ? std::span<const VertexSurface>(surface_vertices_).subspan(first_vertex, vertex_count)
-                      : std::span<const VertexSurface>()});
+                      : std::span<const VertexSurface>(),
+              outputs_.planes().per_triangle()});
     clear_pending();  // only the vertices of this draw, none pending
 }
 
@@ -143,6 +152,14 @@ void Batch::finish() {
     assemble_pending();
     draw_tiles(true);
     fill_undrawn_tiles();
+    if (outputs_.request().any()) {
+        pool_.parallel_for(tile_drawn_.size(), [&](std::size_t tile, int) {
+            if (tile_drawn_[tile]) return;
+            const PixelRect r = tile_rect(int(tile));
+            outputs_.clear(r.x0, r.y0, r.x1, r.y1);
+        });
+    }
+    outputs_.finish(framebuffer_, pool_);
 }
 
 FrameStats Batch::stats() const {
@@ -160,7 +177,10 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
     const std::size_t base = vertices_.size(), count = mesh.positions.size();
     vertices_.resize(base + count);
     projected_.resize(base + count);
-    if (surface) surface_vertices_.resize(base + count);
+    if (surface) {
+        surface_vertices_.resize(base + count);
+        vertex_specular_.resize(base + count);
+    }
     const std::span<ClipVertex> out = std::span(vertices_).subspan(base, count);
     const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, count);
     const bool lit = !mesh.normals.empty() && frame_.options.shading == Shading::gouraud;
@@ -169,23 +189,19 @@ void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadePa
         const std::size_t first = item * vertex_range;
         const std::size_t last = std::min(count, first + vertex_range);
         backend_.transform_project(mesh, xf, viewport(), guard_, first, last, out, out_projected);
-        if (surface) {
-            // Lit, in two parts, one vertex at a time (light_point_parts).
-            for (std::size_t i = first; i < last; ++i) {
-                VertexSurface& s = surface_vertices_[base + i];
-                s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
-                s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
-                s.specular = glm::vec3(0.0f);
-                if (!lit) continue;
-                const LitParts parts = light_point_parts(shade, lights, out[i].world, out[i].normal);
-                out[i].color = parts.diffuse;
-                s.specular = parts.specular;
-            }
-            return;
-        }
         // Lit in a second pass over the range (4096 vertices, 208 KiB, still
-        // in cache), as transform_vertices does.
-        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first));
+        // in cache), as transform_vertices does; a surface draw's in two
+        // parts (light_point_parts), its specular part beside the vertex.
+        const std::span<glm::vec3> specular =
+            surface && lit ? std::span(vertex_specular_).subspan(base + first, last - first) : std::span<glm::vec3>();
+        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first), specular);
+        if (!surface) return;
+        for (std::size_t i = first; i < last; ++i) {
+            VertexSurface& s = surface_vertices_[base + i];
+            s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+            s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
+            s.specular = lit ? specular[i - first] : glm::vec3(0.0f);
+        }
     });
 }
 
@@ -204,6 +220,7 @@ void Batch::for_each_chunk(std::size_t start, std::size_t count, Fn&& fn) {
             chunks_[chunk].triangles.clear();
             chunks_[chunk].bins.clear();
             chunks_[chunk].surfaces.clear();
+            chunks_[chunk].outputs.clear();
         }
         fn(chunks_[chunk], std::max(begin, start), std::min(end, start + count), workers_[std::size_t(worker)].stats);
         // A chunk filled to its end takes no more triangles this batch: its
@@ -222,7 +239,7 @@ void Batch::assemble(const DrawContext& draw) {
         const std::size_t start = triangles_;
         for_each_chunk(start, take, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
             assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.reserved(), chunk.bins,
-                               chunk.surfaces, counts);
+                               chunk.surfaces, chunk.outputs, counts);
         });
         triangles_ += take;
         done += take;
@@ -259,10 +276,11 @@ void Batch::assemble_pending() {
                     backend_.light_vertices,
                     p->surface
                         ? std::span<const VertexSurface>(surface_vertices_).subspan(p->first_vertex, p->vertex_count)
-                        : std::span<const VertexSurface>()};
+                        : std::span<const VertexSurface>(),
+                    outputs_.planes().per_triangle()};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
                                    std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
-                                   chunk.bins, chunk.surfaces, counts);
+                                   chunk.bins, chunk.surfaces, chunk.outputs, counts);
             }
         });
     triangles_ += pending_triangles_;
@@ -277,6 +295,7 @@ void Batch::clear_pending() {
     vertices_.clear();
     projected_.clear();
     surface_vertices_.clear();
+    vertex_specular_.clear();
 }
 
 void Batch::draw_tiles(bool last_of_frame) {
@@ -334,6 +353,9 @@ void Batch::draw_tiles(bool last_of_frame) {
             for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i)
                 chunks_[k].triangles.prefetch(list[i]);
         }
+        // The outputs' pixels are cleared when a batch first draws the tile in the frame.
+        const bool outputs = outputs_.request().any();
+        if (outputs && !tile_drawn_[tile]) outputs_.clear(r.x0, r.y0, r.x1, r.y1);
         TileWork work{r.x0,    r.y0,           r.x1,          r.y1,    width_,      height_,
                       {},      nullptr,        draws_.data(), lights_, &state.tile, multisampled ? &samples : nullptr,
                       nullptr, &frame_.resolve};
@@ -343,6 +365,10 @@ void Batch::draw_tiles(bool last_of_frame) {
             if (work.triangles.empty()) continue;
             work.setup = chunks_[c].triangles.data();
             work.surface = chunks_[c].surfaces.data();
+            if (outputs) {
+                work.outputs = &outputs_.planes();
+                work.output_setup = chunks_[c].outputs.data();
+            }
             state.stats.pixels_shaded += rasterize(work);
         }
         if (multisampled) {

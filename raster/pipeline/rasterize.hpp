@@ -12,6 +12,7 @@
 
 #include "pipeline/color.hpp"
 #include "pipeline/lighting.hpp"
+#include "pipeline/output_planes.hpp"
 #include "pipeline/project.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
@@ -48,6 +49,10 @@ struct DrawRecord {
     // every stage that must leave such draws out (shadows, id buffers).
     bool blend = false;
     SurfaceDraw maps{};
+    std::uint32_t object_id = 0;  // FrameOutputs::object_id
+    // Whether the frame's extra outputs see the draw (false leaves it out of
+    // them all, center depth included: for blended draws).
+    bool outputs = true;
 };
 
 // What a multisampled tile's resolve needs of the background: its linear
@@ -75,6 +80,10 @@ struct TileWork {
     // The frame's background, which a blend draw blends over where no
     // opaque triangle drew (its pixels' colors are not cleared).
     const ResolveBackground* background = nullptr;
+    // A frame with extra outputs: where they go, and (with triangle ids or
+    // normals) setup's OutputSetup at the same index; else both null.
+    const OutputPlanes* outputs = nullptr;
+    const OutputSetup* output_setup = nullptr;
 };
 
 // One tile of a shadow map (shadow_map.hpp) for the depth-only kernel
@@ -82,10 +91,12 @@ struct TileWork {
 struct DepthTileWork {
     int x0, y0, x1, y1;                        // texel rectangle [x0, x1) x [y0, y1), 8-aligned origin, inside the map
     int size;                                  // the map's resolution N
-    int blocks_x;                              // 8x8 blocks per map row
+    int blocks_x;                              // 8x8 blocks per row of `texels`
     std::span<const std::uint32_t> triangles;  // indices into `setup`
     const SetupTriangle* setup;
-    float* texels;  // the whole map (shadow_lookup.hpp's layout)
+    // The rectangle's texels in 8x8 blocks (row-major within a block, blocks
+    // row-major), block (0, 0) at (x0, y0), as a tile target lays out pixels.
+    float* texels;
     // Spot: depth is (1 / (1/w) - near) / (far - near), 1/w interpolated
     // (w = Z); directional: the depth plane, which is linear already.
     bool perspective;

@@ -3,6 +3,7 @@
 // others, farthest first (docs/scene-format.md, "Transparency").
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,7 @@
 
 namespace raster {
 
-void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
+void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputRequest outputs) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];
         for (std::size_t p = 0; p < object.parts.size(); ++p) {
@@ -35,7 +36,7 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
     }
     const FrameSetup setup{
         scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,
-        casters};
+        casters,      outputs};
     renderer.begin_frame(setup);
     // A mesh file's parts are sorted each by its own box: a glTF primitive
     // or an OBJ group is the "object" a viewer sorts.
@@ -43,23 +44,25 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth) {
         float distance;  // of the box center along the view axis
         const ModelPart* part;
         glm::mat4 model;
+        std::uint32_t object_id;
     };
     std::vector<Later> later;
     const glm::mat4 view = scene.camera.view();
-    for (const SceneObject& object : scene.objects) {
-        for (const ModelPart& part : object.parts) {
-            const glm::mat4 model = object.model * part.transform;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        for (const ModelPart& part : scene.objects[i].parts) {
+            const glm::mat4 model = scene.objects[i].model * part.transform;
+            const auto id = std::uint32_t(i + 1);
             if (!blended(part)) {
-                renderer.draw_surface(*part.mesh, part.material, model);
+                renderer.draw_surface(*part.mesh, part.material, model, id);
             } else if (!part.mesh->positions.empty()) {
                 const glm::vec4 center = view * glm::vec4(bounding_box(*part.mesh, model).center(), 1.0f);
-                later.push_back({-center.z, &part, model});
+                later.push_back({-center.z, &part, model, id});
             }
         }
     }
     std::stable_sort(later.begin(), later.end(),
                      [](const Later& a, const Later& b) { return a.distance > b.distance; });
-    for (const Later& l : later) renderer.draw_surface(*l.part->mesh, l.part->material, l.model);
+    for (const Later& l : later) renderer.draw_surface(*l.part->mesh, l.part->material, l.model, l.object_id);
     renderer.end_frame();
 }
 
