@@ -169,6 +169,24 @@ TEST_CASE("blend: a tile drawn again by a later batch keeps what blended over it
     }
 }
 
+TEST_CASE("blend: blended parts are not in the extra outputs") {
+    const ModelPart wall{square(0.0f), glow({0.3f, 0.1f, 0.5f}, 1.0f, AlphaMode::opaque)};
+    const ModelPart glass{square(0.5f, 0.5f), glow({0.9f, 0.9f, 0.1f}, 0.5f)};
+    for (const int samples : {1, 4}) {
+        CAPTURE(samples);
+        const Scene scene = scene_of({wall, glass}, false, samples);
+        Renderer r(side, side, {.samples = samples});
+        draw_scene(r, scene, true, {.depth = true, .object_id = true, .triangle_id = true});
+        const std::size_t center = std::size_t(side / 2) * side + side / 2;
+        CHECK(r.outputs().object_id[center] == 1);  // the wall, objects[0]
+        Renderer only_wall(side, side, {.samples = samples});
+        draw_scene(only_wall, scene_of({wall}, false, samples), true, {.depth = true, .object_id = true});
+        CHECK(r.outputs().depth[center] == only_wall.outputs().depth[center]);
+        // The picture does show the glass.
+        CHECK(r.framebuffer().pixel(side / 2, side / 2) != only_wall.framebuffer().pixel(side / 2, side / 2));
+    }
+}
+
 TEST_CASE("blend: at 4 samples an edge pixel blends only its covered samples") {
     // A blended square and the same square opaque: at every pixel, linear
     // (srgb off), blended - background = a (opaque - background), since a
