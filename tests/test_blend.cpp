@@ -108,6 +108,29 @@ TEST_CASE("blend: two overlapping squares blend far then near over the backgroun
     }
 }
 
+TEST_CASE("blend: objects are sorted, not the parts of one object, which keep their order") {
+    const glm::vec3 background(0.1f, 0.6f, 0.2f);
+    const glm::vec3 far_color(0.2f, 0.3f, 0.9f), near_color(0.9f, 0.2f, 0.1f);
+    const ModelPart far_part{square(0.0f), glow(far_color, 0.5f)};
+    const ModelPart near_part{square(0.5f, 0.4f), glow(near_color, 0.25f)};
+    // One object whose parts come near first: drawn in that order, so the
+    // far part goes over the near one (the contract sorts objects only).
+    Scene scene = scene_of({});
+    scene.objects.push_back({{near_part, far_part}, "", glm::mat4(1.0f)});
+    const glm::vec3 over_near = near_color * 0.25f + background * 0.75f;
+    const glm::vec3 expected = far_color * 0.5f + over_near * 0.5f;
+    const std::uint32_t center = render(scene)->framebuffer().pixel(side / 2, side / 2);
+    for (int c = 0; c < 3; ++c) CHECK(std::abs(channel(center, c) - 255.0f * expected[c]) <= 2.0f);
+    // Two objects behind it: the farther one (its box center at z = -2)
+    // first, whatever the scene order.
+    const ModelPart farther{square(-2.0f, 2.0f), glow(glm::vec3(1.0f, 1.0f, 0.0f), 0.5f)};
+    scene.objects.push_back({{farther}, "", glm::mat4(1.0f)});
+    const glm::vec3 under = glm::vec3(1.0f, 1.0f, 0.0f) * 0.5f + background * 0.5f;
+    const glm::vec3 stacked = far_color * 0.5f + (near_color * 0.25f + under * 0.75f) * 0.5f;
+    const std::uint32_t both = render(scene)->framebuffer().pixel(side / 2, side / 2);
+    for (int c = 0; c < 3; ++c) CHECK(std::abs(channel(both, c) - 255.0f * stacked[c]) <= 3.0f);
+}
+
 TEST_CASE("blend: blended parts come after opaque ones; they are depth-tested and write no depth") {
     const glm::vec3 background(0.1f, 0.6f, 0.2f), glass(0.9f, 0.9f, 0.1f), wall(0.3f, 0.1f, 0.5f);
     // The glass, first in the scene and nearer, is drawn after the wall.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,31 +39,34 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputR
         scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,
         casters,      outputs};
     renderer.begin_frame(setup);
-    // A mesh file's parts are sorted each by its own box: a glTF primitive
-    // or an OBJ group is the "object" a viewer sorts.
+    // The contract sorts objects (scene objects, whose box holds every part),
+    // not a mesh file's parts; an object's blended parts follow in order.
     struct Later {
-        float distance;  // of the box center along the view axis
-        const ModelPart* part;
-        glm::mat4 model;
-        std::uint32_t object_id;
+        float distance;  // of the object's box center along the view axis
+        std::size_t object;
     };
     std::vector<Later> later;
     const glm::mat4 view = scene.camera.view();
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        for (const ModelPart& part : scene.objects[i].parts) {
-            const glm::mat4 model = scene.objects[i].model * part.transform;
-            const auto id = std::uint32_t(i + 1);
-            if (!blended(part)) {
-                renderer.draw_surface(*part.mesh, part.material, model, id);
-            } else if (!part.mesh->positions.empty()) {
-                const glm::vec4 center = view * glm::vec4(bounding_box(*part.mesh, model).center(), 1.0f);
-                later.push_back({-center.z, &part, model, id});
-            }
+        const SceneObject& object = scene.objects[i];
+        std::optional<Box> box;
+        for (const ModelPart& part : object.parts) {
+            const glm::mat4 model = object.model * part.transform;
+            if (!blended(part)) renderer.draw_surface(*part.mesh, part.material, model, std::uint32_t(i + 1));
+            if (part.mesh->positions.empty()) continue;
+            const Box b = bounding_box(*part.mesh, model);
+            box = box ? Box{glm::min(box->min, b.min), glm::max(box->max, b.max)} : b;
         }
+        if (box && std::any_of(object.parts.begin(), object.parts.end(), blended))
+            later.push_back({-(view * glm::vec4(box->center(), 1.0f)).z, i});
     }
     std::stable_sort(later.begin(), later.end(),
                      [](const Later& a, const Later& b) { return a.distance > b.distance; });
-    for (const Later& l : later) renderer.draw_surface(*l.part->mesh, l.part->material, l.model, l.object_id);
+    for (const Later& l : later)
+        for (const ModelPart& part : scene.objects[l.object].parts)
+            if (blended(part) && !part.mesh->positions.empty())
+                renderer.draw_surface(*part.mesh, part.material, scene.objects[l.object].model * part.transform,
+                                      std::uint32_t(l.object + 1));
     renderer.end_frame();
 }
 
