@@ -83,6 +83,9 @@ outputs)
   run 0 "$raster" render "$data/scene_basic.json" -o "$work/g.png" --depth "$work/d.png" --depth-scale 5000
   [ "$(png_size "$work/d.png")" = "64 48" ] || fail "d.png is $(png_size "$work/d.png"), expected 64 48"
   [ "$(od -An -tu1 -j24 -N2 "$work/d.png" | tr -s ' ')" = " 16 0" ] || fail "d.png is not 16-bit grayscale"
+  # The scale reaches the writer (it once did not: every PNG was in 1/1000s).
+  run 0 "$raster" render "$data/scene_basic.json" -o "$work/g.png" --depth "$work/d1000.png" --depth-scale 1000
+  ! cmp -s "$work/d.png" "$work/d1000.png" || fail "--depth-scale 5000 wrote the same depth PNG as 1000"
   run 2 "$raster" render "$data/scene_basic.json" -o "$work/e.png" --depth "$work/d.tiff"
   has stderr "raster: --depth $work/d.tiff: expected a name ending in .npy, .exr or .png"
   run 2 "$raster" render "$data/scene_basic.json" -o "$work/e.png" --depth "$work/d.png" --depth-scale 0
