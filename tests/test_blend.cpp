@@ -17,6 +17,7 @@
 
 #include "raster/renderer.hpp"
 #include "raster/scene.hpp"
+#include "frame_compare.hpp"
 
 namespace raster {
 namespace {
@@ -59,20 +60,15 @@ std::unique_ptr<Renderer> render(const Scene& scene, RendererConfig config = {})
     return r;
 }
 
-int channel(std::uint32_t rgba, int c) { return int(rgba >> (8 * c) & 0xff); }
+using test::channel;
 
 float encode(float c, bool srgb) {
     if (!srgb) return c;
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-int largest_difference(const Framebuffer& a, const Framebuffer& b) {
-    int worst = 0;
-    for (std::size_t i = 0; i < std::size_t(a.width()) * std::size_t(a.height()); ++i)
-        for (int c = 0; c < 4; ++c)
-            worst = std::max(worst, std::abs(channel(a.color()[i], c) - channel(b.color()[i], c)));
-    return worst;
-}
+// Alpha too: blends write it.
+int largest_difference(const Framebuffer& a, const Framebuffer& b) { return test::largest_difference(a, b, 4); }
 
 TEST_CASE("blend: two overlapping squares blend far then near over the background, in either scene order") {
     const glm::vec3 background(0.1f, 0.6f, 0.2f);

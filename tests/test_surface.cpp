@@ -20,6 +20,7 @@
 #include "raster/mesh_io.hpp"
 #include "raster/renderer.hpp"
 #include "raster/view.hpp"
+#include "frame_compare.hpp"
 
 namespace fs = std::filesystem;
 
@@ -78,16 +79,10 @@ std::shared_ptr<const Texture> texture(int width, int height, std::vector<std::u
     return std::make_shared<Texture>(make_texture(width, height, rgba, false, filter, wrap, wrap));
 }
 
-int channel(std::uint32_t rgba, int c) { return int(rgba >> (8 * c) & 0xff); }
+using test::channel;
 
-// The largest RGB difference between two frames, in 8-bit steps.
-int largest_difference(const Framebuffer& a, const Framebuffer& b) {
-    int worst = 0;
-    for (std::size_t i = 0; i < std::size_t(a.width()) * std::size_t(a.height()); ++i)
-        for (int c = 0; c < 3; ++c)
-            worst = std::max(worst, std::abs(channel(a.color()[i], c) - channel(b.color()[i], c)));
-    return worst;
-}
+// The largest RGB difference between two frames.
+int largest_difference(const Framebuffer& a, const Framebuffer& b) { return test::largest_difference(a, b, 3); }
 
 constexpr Shading shadings[] = {Shading::flat, Shading::gouraud, Shading::phong};
 
