@@ -14,6 +14,8 @@
 # - the whole suite under ASan + UBSan (the asan preset);
 # - each libFuzzer target for a short bound (tools/fuzz.sh; run it with a
 #   larger SECONDS for a real fuzzing session).
+# ctest runs as many tests at once as there are cores: each test works in
+# its own temporary folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Each step's start, in seconds since this script's, so that the CI log shows
@@ -29,7 +31,7 @@ for preset in release scalar python; do
   stage "build $preset"
   cmake --build --preset "$preset"
   stage "test $preset"
-  ctest --preset "$preset"
+  ctest --preset "$preset" -j "$(nproc)"
 done
 stage "consumer test"
 bash tools/consumer-test.sh build build-shared
@@ -38,7 +40,7 @@ for preset in tsan asan; do
   cmake --preset "$preset"
   cmake --build --preset "$preset"
   stage "test $preset"
-  ctest --preset "$preset"
+  ctest --preset "$preset" -j "$(nproc)"
 done
 stage fuzz
 bash tools/fuzz.sh "${RASTER_FUZZ_SECONDS:-60}"
