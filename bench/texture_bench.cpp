@@ -24,6 +24,8 @@ constexpr int stacks = 128, slices = 256;
 // The sphere with the format's texture coordinates (j / slices, 1 - i / stacks), scaled by (8, 4).
 Mesh textured_sphere() {
     Mesh mesh = make_sphere(1.0f, stacks, slices);
+    // The primitive's own coordinates wrap once; these repeat the texture.
+    mesh.uvs.clear();
     for (int i = 0; i <= stacks; ++i)
         for (int j = 0; j <= slices; ++j)
             mesh.uvs.push_back({8.0f * float(j) / slices, 4.0f * (1.0f - float(i) / stacks)});
