@@ -62,6 +62,8 @@ enum class LaneOp {
     gather_pairs_first,
     gather_pairs_second,
     srgb_encode8,
+    compress,
+    scatter,
 };
 
 // n lanes of inputs (n a multiple of 16) and outputs; a mask result is
@@ -74,6 +76,9 @@ enum class LaneOp {
 // `gather` looks i up in j, masked to [0, n) (n a power of two here), and
 // `gather_pairs_first` / `_second` the pair i of j masked to [0, n / 2);
 // `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
+// `compress` writes compress(i, a < b) to i_out and compress(a, a < b) to
+// f_out; `scatter` fills i_out with -1, then scatters i where a < b to the
+// lane group's lanes j masked to [0, N).
 struct LaneArgs {
     const float *a, *b, *c;
     const std::int32_t *i, *j;

@@ -100,6 +100,14 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 put(op == LaneOp::gather_pairs_first ? first : second);
                 break;
             }
+            case LaneOp::compress:
+                put(compress(i, a < b));
+                compress(a, a < b).store(fo);
+                break;
+            case LaneOp::scatter:
+                put(I(-1));
+                scatter(io, j & I(N - 1), i, a < b);
+                break;
             case LaneOp::srgb_encode8: put(pipeline::srgb_encode8<N>(a, pipeline::srgb_table(), M(true))); break;
             case LaneOp::load_halves:
                 if constexpr (N == 16) {

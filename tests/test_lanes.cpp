@@ -215,6 +215,33 @@ TEST_SUITE("lanes") {
         CHECK(bad == 0);
     }
 
+    TEST_CASE("compress packs the set lanes in order and scatter writes them in lane order") {
+        const Isa isa = isa_under_test();
+        CAPTURE(isa_name(isa));
+        const LaneApply simd = apply_for(isa);
+        const int width = width_of(isa);
+        Inputs in = any_inputs(7);
+        // Few distinct targets, so that scatter's lanes collide often.
+        for (std::int32_t& j : in.j) j &= 3;
+        const Outputs packed = run(simd, LaneOp::compress, in);
+        const Outputs scattered = run(simd, LaneOp::scatter, in);
+        int wrong = 0, collisions = 0;
+        for (int g = 0; g < lanes; g += width) {
+            int to = 0;
+            std::vector<std::int32_t> want(width, -1);
+            for (int l = 0; l < width; ++l) {
+                if (!(in.a[g + l] < in.b[g + l])) continue;
+                wrong += packed.i[g + to] != in.i[g + l] || !same(packed.f[g + to], in.a[g + l]);
+                ++to;
+                collisions += want[in.j[g + l] & (width - 1)] != -1;
+                want[in.j[g + l] & (width - 1)] = in.i[g + l];
+            }
+            for (int l = 0; l < width; ++l) wrong += scattered.i[g + l] != want[l];
+        }
+        CHECK(wrong == 0);
+        if (width > 1) CHECK(collisions > 0);
+    }
+
     TEST_CASE("madd and the hardware estimates stay within their documented error") {
         const Isa isa = isa_under_test();
         CAPTURE(isa_name(isa));

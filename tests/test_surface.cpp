@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -221,6 +222,80 @@ std::unique_ptr<Renderer> render_view(const Scene& scene, RendererConfig config)
     auto r = std::make_unique<Renderer>(scene.image.width, scene.image.height, config);
     draw_scene(*r, scene);
     return r;
+}
+
+// Small triangles' fragments wait in a queue to be shaded in full lane
+// groups (pipeline/shade_queue.inl); whatever waits, the color a pixel ends
+// with must be that of the triangle that won its depth test. Each triangle
+// here has its own vertex color, drawn as is (ambient light 1 on a material
+// whose ambient is 1 and whose other terms are 0), and the triangle id
+// output, written as the depth test passes, names the winner.
+TEST_CASE("surface: queued shading keeps each pixel's winning triangle's color, in every draw order") {
+    constexpr int triangles = 600;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    Mesh soup;
+    const auto color_of = [](int t) {
+        return glm::vec4(float(t % 9) * 31, float(t / 9 % 9) * 31, float(t / 81) * 31, 255) / 255.0f;
+    };
+    for (int t = 0; t < triangles; ++t) {
+        // Every 100th is large (its bounds hold more than 1024 pixels), so
+        // draws that shade in place come between queued ones.
+        const float size = t % 100 == 50 ? 1.2f : 0.12f;
+        const glm::vec3 center(0.8f * unit(rng), 0.8f * unit(rng), 0.5f * unit(rng));
+        for (int v = 0; v < 3; ++v) {
+            soup.positions.push_back(center + size * glm::vec3(unit(rng), unit(rng), 0.3f * unit(rng)));
+            soup.normals.push_back({0, 0, 1});
+            soup.uvs.push_back({0.5f, 0.5f});
+            soup.colors.push_back(color_of(t));
+            soup.indices.push_back(std::uint32_t(3 * t + v));
+        }
+    }
+    SurfaceMaterial plain;
+    plain.shading.ambient = glm::vec3(1.0f);
+    plain.shading.diffuse = glm::vec3(0.0f);
+    plain.shading.specular = glm::vec3(0.0f);
+    SurfaceMaterial mapped = plain;  // a white trilinear map: sampled, and changing nothing
+    mapped.diffuse_map = texture(2, 2, std::vector<std::uint8_t>(16, 255), TextureFilter::trilinear);
+    for (const Shading shading : {Shading::phong, Shading::gouraud}) {
+        for (const SurfaceMaterial* material : {&plain, &mapped}) {
+            for (const bool reversed : {false, true}) {
+                CAPTURE(int(shading));
+                CAPTURE(material == &mapped);
+                CAPTURE(reversed);
+                Mesh mesh = soup;
+                if (reversed) std::reverse(mesh.indices.begin(), mesh.indices.end());
+                Renderer renderer(side, side, {.threads = 1});
+                FrameSetup setup;
+                setup.camera.eye = {0, 0, 3};
+                const Light ambient{.type = LightType::ambient, .ambient = glm::vec3(1.0f)};
+                setup.lights = std::span(&ambient, 1);
+                setup.options.shading = shading;
+                setup.options.cull = Cull::none;
+                setup.outputs.triangle_id = true;
+                renderer.begin_frame(setup);
+                renderer.draw_surface(mesh, *material, glm::mat4(1.0f));
+                renderer.end_frame();
+                const FrameOutputs& out = renderer.outputs();
+                const auto* rgba = reinterpret_cast<const std::uint8_t*>(renderer.framebuffer().color());
+                int drawn = 0, wrong = 0;
+                std::vector<bool> seen(triangles);
+                for (int p = 0; p < side * side; ++p) {
+                    const std::uint32_t id = out.triangle_id[p];
+                    if (id == no_triangle) continue;
+                    // The reversed mesh's triangle i is the soup's triangles - 1 - i.
+                    const int t = reversed ? triangles - 1 - int(id) : int(id);
+                    seen[t] = true;
+                    ++drawn;
+                    const glm::vec4 want = color_of(t) * 255.0f;
+                    for (int c = 0; c < 3; ++c) wrong += std::abs(int(rgba[4 * p + c]) - int(std::lround(want[c]))) > 0;
+                }
+                CHECK(wrong == 0);
+                CHECK(drawn > side * side / 2);
+                CHECK(std::count(seen.begin(), seen.end(), true) > triangles / 3);
+            }
+        }
+    }
 }
 
 TEST_CASE("surface: coverage and depth are bit-identical across ISAs and thread counts, textures and masks too") {

@@ -116,6 +116,27 @@ inline void gather_pairs(const std::int32_t* p, vint<8> i, vint<8>& first, vint<
     second = _mm256_permute2x128_si256(low, high, 0x31);
 }
 
+// compress: the set lanes' indices, 3 bits each, for every 8-bit mask.
+inline constexpr auto compress_indices8 = [] {
+    struct Table {
+        std::uint32_t packed[256];
+    } t{};
+    for (unsigned m = 0; m < 256; ++m) {
+        unsigned to = 0;
+        for (unsigned l = 0; l < 8; ++l)
+            if (m >> l & 1) t.packed[m] |= l << (3 * to++);
+    }
+    return t;
+}();
+inline __m256i compress_permutation(vbool<8> m) {
+    const __m256i packed = _mm256_set1_epi32(std::int32_t(compress_indices8.packed[bits(m)]));
+    return _mm256_and_si256(_mm256_srlv_epi32(packed, _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
+                            _mm256_set1_epi32(7));
+}
+inline vfloat<8> compress(vfloat<8> a, vbool<8> m) { return _mm256_permutevar8x32_ps(a.v, compress_permutation(m)); }
+inline vint<8> compress(vint<8> a, vbool<8> m) { return _mm256_permutevar8x32_epi32(a.v, compress_permutation(m)); }
+inline void scatter(std::uint32_t* p, vint<8> i, vint<8> a, vbool<8> m) { scatter_lanes<8>(p, i, a, m); }
+
 }  // namespace raster::simd
 
 #include "fast_math.hpp"

@@ -126,6 +126,12 @@ inline void gather_pairs(const std::int32_t* p, vint<16> i, vint<16>& first, vin
     first = _mm512_permutex2var_epi32(low, even, high);
     second = _mm512_permutex2var_epi32(low, _mm512_add_epi32(even, _mm512_set1_epi32(1)), high);
 }
+inline vfloat<16> compress(vfloat<16> a, vbool<16> m) { return _mm512_maskz_compress_ps(m.v, a.v); }
+inline vint<16> compress(vint<16> a, vbool<16> m) { return _mm512_maskz_compress_epi32(m.v, a.v); }
+// Overlapping lanes are written in lane order (Intel SDM, VPSCATTERDD).
+inline void scatter(std::uint32_t* p, vint<16> i, vint<16> a, vbool<16> m) {
+    _mm512_mask_i32scatter_epi32(p, m.v, i.v, a.v, 4);
+}
 inline vfloat<16> permute(vfloat<16> t, vint<16> i) { return _mm512_permutexvar_ps(i.v, t.v); }
 inline vfloat<16> permute(vfloat<16> lo, vfloat<16> hi, vint<16> i) { return _mm512_permutex2var_ps(lo.v, i.v, hi.v); }
 inline std::int32_t reduce_min(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_min_epi32(m.v, a.v); }

@@ -25,6 +25,10 @@
 //   lane (a table lookup; the indices in bounds); gather_pairs(p, i, a, b):
 //   a = p[2 i], b = p[2 i + 1] of each lane, one 64-bit load a lane (half
 //   the loads of two gathers, which is what a gather's cost counts);
+//   compress(a, m) and compress(i, m): the lanes where m is set, in lane
+//   order, moved to the lowest lanes (the others unspecified);
+//   scatter(p, i, j, m): p[i] = j of each lane where m is set, in lane
+//   order (a later lane's write wins where two lanes' i are equal);
 //   a.stream(p) and i.stream(p): a non-temporal store of all N lanes (past
 //   the caches) to p aligned to N * 4 bytes, a plain store at width 1;
 //   stream_fence() orders such stores before later ones (sfence);
@@ -40,6 +44,8 @@
 // included only by translation units compiled for that ISA.
 #pragma once
 
+#include <cstdint>
+
 namespace raster::simd {
 
 template <int N>
@@ -48,5 +54,18 @@ template <int N>
 struct vint;
 template <int N>
 struct vbool;
+
+// scatter where the ISA has no instruction for it (SSE4, AVX2): a store per
+// set lane, in lane order.
+template <int N>
+void scatter_lanes(std::uint32_t* p, vint<N> i, vint<N> a, vbool<N> m) {
+    alignas(64) std::int32_t index[N], value[N];
+    i.store(index);
+    a.store(value);
+    for (std::uint32_t set = bits(m); set != 0; set &= set - 1) {
+        const int l = __builtin_ctz(set);
+        p[index[l]] = std::uint32_t(value[l]);
+    }
+}
 
 }  // namespace raster::simd

@@ -116,5 +116,10 @@ inline void gather_pairs(const std::int32_t* p, vint<1> i, vint<1>& first, vint<
     first = p[2 * std::ptrdiff_t(i.v)];
     second = p[2 * std::ptrdiff_t(i.v) + 1];
 }
+inline vfloat<1> compress(vfloat<1> a, vbool<1>) { return a; }
+inline vint<1> compress(vint<1> a, vbool<1>) { return a; }
+inline void scatter(std::uint32_t* p, vint<1> i, vint<1> a, vbool<1> m) {
+    if (m.v) p[i.v] = std::uint32_t(a.v);
+}
 
 }  // namespace raster::simd

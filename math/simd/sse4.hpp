@@ -127,6 +127,27 @@ inline void gather_pairs(const std::int32_t* p, vint<4> i, vint<4>& first, vint<
     second = _mm_unpackhi_epi64(low, high);
 }
 
+// compress: the byte shuffle that moves the set lanes down, for every 4-bit mask.
+inline constexpr auto compress_shuffles4 = [] {
+    struct Table {
+        alignas(16) std::uint8_t bytes[16][16];
+    } t{};
+    for (unsigned m = 0; m < 16; ++m) {
+        unsigned to = 0;
+        for (unsigned l = 0; l < 4; ++l)
+            if (m >> l & 1) {
+                for (unsigned b = 0; b < 4; ++b) t.bytes[m][4 * to + b] = std::uint8_t(4 * l + b);
+                ++to;
+            }
+    }
+    return t;
+}();
+inline vint<4> compress(vint<4> a, vbool<4> m) {
+    return _mm_shuffle_epi8(a.v, _mm_load_si128(reinterpret_cast<const __m128i*>(compress_shuffles4.bytes[bits(m)])));
+}
+inline vfloat<4> compress(vfloat<4> a, vbool<4> m) { return as_float(compress(as_int(a), m)); }
+inline void scatter(std::uint32_t* p, vint<4> i, vint<4> a, vbool<4> m) { scatter_lanes<4>(p, i, a, m); }
+
 }  // namespace raster::simd
 
 #include "fast_math.hpp"

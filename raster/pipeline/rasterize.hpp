@@ -4,9 +4,11 @@
 // per ISA in pipeline/isa/; a Backend is one such compilation.
 #pragma once
 
+#include <array>
+#include <bit>
 #include <cstdint>
-#include <span>
 #include <limits>
+#include <span>
 #include <type_traits>
 #include <utility>
 
@@ -161,16 +163,18 @@ const Backend& avx512_backend();
 // build have. Throws raster::Error if the ISA is missing from either.
 const Backend& backend_for(Isa requested);
 
-// Position of lane k of a block, row-major within the 8x8 block.
+// Position of lane k of a block, row-major within the 8x8 block, and k.
 struct BlockLanes {
     alignas(64) std::int32_t x[block_pixels];
     alignas(64) std::int32_t y[block_pixels];
+    alignas(64) std::int32_t index[block_pixels];
 };
 inline constexpr BlockLanes block_lanes = [] {
     BlockLanes l{};
     for (int k = 0; k < block_pixels; ++k) {
         l.x[k] = k % block_size;
         l.y[k] = k / block_size;
+        l.index[k] = k;
     }
     return l;
 }();

@@ -97,6 +97,8 @@ struct BlockEdges {
 
 inline int popcount_mask(std::uint32_t m) { return __builtin_popcount(m); }
 
+#include "pipeline/shade_queue.inl"
+
 // The planes a shading mode reads, in this order: depth, then (not flat
 // unless a surface draw) 1/w and the barycentrics over w that shade.inl
 // divides by it.
@@ -168,10 +170,10 @@ struct NoLaneTerms {
 // after shading, which may discard fragments (alpha test); a blend draw's
 // (Blend, a surface draw, never in the outputs) never, and its color goes
 // over the target's (blend_rgba8).
-template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface, bool Outputs, bool Blend = false>
+template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface, bool Outputs, bool Blend, bool Queue>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                  [[maybe_unused]] const SurfaceSetup* surface,
-                                 [[maybe_unused]] const OutputSetup* output) {
+                                 [[maybe_unused]] const OutputSetup* output, ShadeQueue<N>& queue) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
@@ -182,6 +184,8 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
     BlockEdges block_edges(t);
     const FragmentSlots<S, Srgb> slots(t);
     const std::span<const ShadeLight> lights = draw.shade.lights_in(work.lights);
+    prepare_queue<N, S, Srgb, Surface>(queue, work, draw, Queue);
+    [[maybe_unused]] std::uint32_t* const colors = work.target->colors();
     std::uint64_t shaded = 0;
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
@@ -243,6 +247,16 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                 if (!any(pass)) continue;
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
+                if constexpr (Queue) {
+                    store_masked(depth + k, pass, z);
+                    enqueue<N, S, Surface>(queue, work, t, surface, draw, perspective, I(px) + lx, I(py) + ly,
+                                           I(std::int32_t(color - colors)) + I::load(block_lanes.index + k), pass);
+                    if constexpr (Outputs)
+                        store_outputs<N, S>(*work.outputs, output, draw.object_id, perspective, px, py, k, clipped,
+                                            pass);
+                    shaded += popcount_mask(bits(pass));
+                    continue;
+                }
                 if constexpr (Blend) {
                     const SurfaceColors<N> f =
                         surface_colors<N, S>(t, *surface, draw, lights, perspective, I(px) + lx, I(py) + ly, pass);
@@ -284,29 +298,41 @@ inline bool rasterize_large(const SetupTriangle& t) {
     return (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) >= 1024;
 }
 
+// A triangle's kernel by its size (rasterize_large) and, for a small one,
+// whether its fragments queue (shade_queue.inl).
+template <int N, Shading S, bool Srgb, bool Surface, bool Outputs, bool Blend>
+std::uint64_t rasterize_sized(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
+                              const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
+    if (rasterize_large(t))
+        return rasterize_triangle<N, S, Srgb, true, Surface, Outputs, Blend, false>(work, t, draw, surface, output,
+                                                                                    queue);
+    if constexpr (queued_shading<S, Srgb, Surface, Blend>)
+        if (queued_draw<Surface>(draw))
+            return rasterize_triangle<N, S, Srgb, false, Surface, Outputs, Blend, true>(work, t, draw, surface, output,
+                                                                                        queue);
+    return rasterize_triangle<N, S, Srgb, false, Surface, Outputs, Blend, false>(work, t, draw, surface, output, queue);
+}
+
 template <int N, Shading S, bool Surface, bool Outputs, bool Blend = false>
 std::uint64_t rasterize_shaded(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                               const SurfaceSetup* surface, const OutputSetup* output) {
-    const bool large = rasterize_large(t);
-    if (draw.srgb)
-        return large ? rasterize_triangle<N, S, true, true, Surface, Outputs, Blend>(work, t, draw, surface, output)
-                     : rasterize_triangle<N, S, true, false, Surface, Outputs, Blend>(work, t, draw, surface, output);
-    return large ? rasterize_triangle<N, S, false, true, Surface, Outputs, Blend>(work, t, draw, surface, output)
-                 : rasterize_triangle<N, S, false, false, Surface, Outputs, Blend>(work, t, draw, surface, output);
+                               const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
+    if (draw.srgb) return rasterize_sized<N, S, true, Surface, Outputs, Blend>(work, t, draw, surface, output, queue);
+    return rasterize_sized<N, S, false, Surface, Outputs, Blend>(work, t, draw, surface, output, queue);
 }
 
 template <int N, Shading S>
-std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
+std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const DrawRecord& draw,
+                               ShadeQueue<N>& queue) {
     const SetupTriangle& t = work.setup[index];
     const SurfaceSetup* surface = draw.surface ? work.surface + index : nullptr;
-    if (draw.blend) return rasterize_shaded<N, S, true, false, true>(work, t, draw, surface, nullptr);
+    if (draw.blend) return rasterize_shaded<N, S, true, false, true>(work, t, draw, surface, nullptr, queue);
     if (work.outputs != nullptr && draw.outputs) {
         const OutputSetup* output = work.outputs->per_triangle() ? work.output_setup + index : nullptr;
-        if (draw.surface) return rasterize_shaded<N, S, true, true>(work, t, draw, surface, output);
-        return rasterize_shaded<N, S, false, true>(work, t, draw, nullptr, output);
+        if (draw.surface) return rasterize_shaded<N, S, true, true>(work, t, draw, surface, output, queue);
+        return rasterize_shaded<N, S, false, true>(work, t, draw, nullptr, output, queue);
     }
-    if (draw.surface) return rasterize_shaded<N, S, true, false>(work, t, draw, surface, nullptr);
-    return rasterize_shaded<N, S, false, false>(work, t, draw, nullptr, nullptr);
+    if (draw.surface) return rasterize_shaded<N, S, true, false>(work, t, draw, surface, nullptr, queue);
+    return rasterize_shaded<N, S, false, false>(work, t, draw, nullptr, nullptr, queue);
 }
 
 template <int N>
@@ -319,6 +345,7 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
     // rewrites the chunk.
     constexpr std::size_t ahead = 2;
     std::uint64_t shaded = 0;
+    ShadeQueue<N> queue;
     const std::size_t count = work.triangles.size();
     for (std::size_t i = 0; i < count; ++i) {
         if (i + ahead < count) {
@@ -328,10 +355,11 @@ std::uint64_t rasterize_tile_lanes(const TileWork& work) {
         const std::uint32_t index = work.triangles[i];
         const DrawRecord& draw = work.draws[work.setup[index].draw];
         switch (draw.shading) {
-            case Shading::flat: shaded += rasterize_shaded<N, Shading::flat>(work, index, draw); break;
-            case Shading::gouraud: shaded += rasterize_shaded<N, Shading::gouraud>(work, index, draw); break;
-            case Shading::phong: shaded += rasterize_shaded<N, Shading::phong>(work, index, draw); break;
+            case Shading::flat: shaded += rasterize_shaded<N, Shading::flat>(work, index, draw, queue); break;
+            case Shading::gouraud: shaded += rasterize_shaded<N, Shading::gouraud>(work, index, draw, queue); break;
+            case Shading::phong: shaded += rasterize_shaded<N, Shading::phong>(work, index, draw, queue); break;
         }
     }
+    shade_waiting(queue, work, true);
     return shaded;
 }

@@ -66,6 +66,9 @@ public:
     // The block holding image pixel (px, py), which must lie in the target.
     std::uint32_t* color_block_at(int px, int py) { return color_.data() + offset(px, py); }
     float* depth_block_at(int px, int py) { return depth_.data() + offset(px, py); }
+    // Every block's colors, the block at the origin first (color_block_at
+    // is an offset from it).
+    std::uint32_t* colors() { return color_.data(); }
     // The target's part of image row py, which must cross the target: its
     // pixel x (from the target's left edge) is at row_pixel(x) from this.
     const std::uint32_t* color_row(int py) const { return color_.data() + offset(origin_x_, py) + in_block(py); }

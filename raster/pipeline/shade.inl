@@ -202,6 +202,69 @@ QuadDerivatives<N> quad_derivatives(const SetupTriangle& t, const float* uv, sim
     return {u10 - u00, v10 - v00, u01 - u00, v01 - v00};
 }
 
+// What a surface fragment's shading reads of its triangle, interpolated at
+// its lane (surface_inputs), so that it can be shaded apart from the
+// triangle (shade_queue.inl keeps these for several triangles' fragments).
+// Every member is lanes of floats, so it travels as an array of them.
+template <int N>
+struct SurfaceInputs {
+    // Phong: the world position and normal (not renormalized); Gouraud and
+    // flat: the lighting's ambient + diffuse and specular parts.
+    V3<simd::vfloat<N>> first, second;
+    V3<simd::vfloat<N>> color;  // the vertex color
+    simd::vfloat<N> alpha;      // the vertex alpha times the material's
+    // Then what only maps read (surface_inputs_read counts what a draw reads).
+    simd::vfloat<N> u, v;
+    QuadDerivatives<N> derivatives;  // zero unless a map is trilinear
+};
+template <int N>
+inline constexpr int surface_input_count = sizeof(SurfaceInputs<N>) / sizeof(simd::vfloat<N>);
+
+inline bool has_trilinear_map(const SurfaceDraw& maps) {
+    const auto trilinear = [](const Texture* map) { return map && map->filter == TextureFilter::trilinear; };
+    return trilinear(maps.diffuse_map) || trilinear(maps.specular_map) || trilinear(maps.emission_map) ||
+           trilinear(maps.alpha_map);
+}
+inline bool has_map(const SurfaceDraw& maps) {
+    return maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map;
+}
+// How many of SurfaceInputs' leading floats a draw's shading reads: the
+// texture coordinates only with a map, their derivatives only trilinear.
+template <int N>
+int surface_inputs_read(const SurfaceDraw& maps) {
+    constexpr int lanes = sizeof(simd::vfloat<N>);
+    if (has_trilinear_map(maps)) return surface_input_count<N>;
+    return int(has_map(maps) ? offsetof(SurfaceInputs<N>, derivatives) : offsetof(SurfaceInputs<N>, u)) / lanes;
+}
+
+template <int N, Shading S>
+[[gnu::always_inline]] inline SurfaceInputs<N> surface_inputs(const SetupTriangle& t, const SurfaceSetup& surface,
+                                                              const DrawRecord& d, const PerspectivePlanes<N>& planes,
+                                                              simd::vint<N> x, simd::vint<N> y) {
+    using F = simd::vfloat<N>;
+    const SurfaceDraw& maps = d.maps;
+    const Barycentrics<N> b = perspective_barycentrics<N>(planes);
+    SurfaceInputs<N> in;
+    in.u = interpolate1<N>(surface.uv, b);
+    in.v = interpolate1<N>(surface.uv + 3, b);
+    in.derivatives = {};
+    if (has_trilinear_map(maps)) in.derivatives = quad_derivatives<N>(t, surface.uv, x, y);
+    in.color = {interpolate1<N>(surface.color, b), interpolate1<N>(surface.color + 3, b),
+                interpolate1<N>(surface.color + 6, b)};
+    in.alpha = interpolate1<N>(surface.color + 9, b) * F(maps.alpha);
+    if constexpr (S == Shading::phong) {
+        in.first = interpolate<N>(t.attributes, b);
+        in.second = interpolate<N>(t.attributes + 9, b);
+    } else if constexpr (S == Shading::gouraud) {
+        in.first = interpolate<N>(t.attributes, b);
+        in.second = interpolate<N>(surface.specular, b);
+    } else {
+        in.first = splat<F>(glm::vec3(t.attributes[0], t.attributes[1], t.attributes[2]));
+        in.second = splat<F>(glm::vec3(surface.specular[0], surface.specular[1], surface.specular[2]));
+    }
+    return in;
+}
+
 // The surface path: I = emission * emission_map + A_D * m + S * specular_map,
 // m the vertex color times the diffuse map, A_D and S the lighting's
 // ambient + diffuse and specular parts (docs/textures.md): per pixel (Phong),
@@ -209,49 +272,42 @@ QuadDerivatives<N> quad_derivatives(const SetupTriangle& t, const float* uv, sim
 // the material's times the vertex color's, the diffuse map's and the alpha
 // map's red; with mask, lanes below the cutoff are discarded.
 template <int N, Shading S>
-SurfaceColors<N> surface_colors(const SetupTriangle& t, const SurfaceSetup& surface, const DrawRecord& d,
-                                std::span<const ShadeLight> lights, const PerspectivePlanes<N>& planes, simd::vint<N> x,
-                                simd::vint<N> y, simd::vbool<N> live) {
+[[gnu::always_inline]] inline SurfaceColors<N> surface_colors(const SurfaceInputs<N>& in, const DrawRecord& d,
+                                                              std::span<const ShadeLight> lights, simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const SurfaceDraw& maps = d.maps;
-    const Barycentrics<N> b = perspective_barycentrics<N>(planes);
-    const F u = interpolate1<N>(surface.uv, b), v = interpolate1<N>(surface.uv + 3, b);
-    QuadDerivatives<N> derivatives{};
-    const auto trilinear = [](const Texture* map) { return map && map->filter == TextureFilter::trilinear; };
-    if (trilinear(maps.diffuse_map) || trilinear(maps.specular_map) || trilinear(maps.emission_map) ||
-        trilinear(maps.alpha_map))
-        derivatives = quad_derivatives<N>(t, surface.uv, x, y);
-
-    V3<F> m{interpolate1<N>(surface.color, b), interpolate1<N>(surface.color + 3, b),
-            interpolate1<N>(surface.color + 6, b)};
-    F alpha = interpolate1<N>(surface.color + 9, b) * F(maps.alpha);
+    V3<F> m = in.color;
+    F alpha = in.alpha;
     if (maps.diffuse_map) {
-        const Texel<N> texel = sample_texture<N>(*maps.diffuse_map, u, v, derivatives, live);
+        const Texel<N> texel = sample_texture<N>(*maps.diffuse_map, in.u, in.v, in.derivatives, live);
         m = m * rgb<N>(texel);
         alpha = alpha * texel.a;
     }
-    if (maps.alpha_map) alpha = alpha * sample_texture<N>(*maps.alpha_map, u, v, derivatives, live).r;
+    if (maps.alpha_map) alpha = alpha * sample_texture<N>(*maps.alpha_map, in.u, in.v, in.derivatives, live).r;
     const simd::vbool<N> kept = maps.mask ? andnot(alpha < F(maps.alpha_cutoff), live) : live;
     if (!any(kept)) return {{}, {}, kept};
 
-    V3<F> diffuse, specular;
+    V3<F> diffuse = in.first, specular = in.second;
     if constexpr (S == Shading::phong) {
-        const float* a = t.attributes;
-        const V3<F> p = interpolate<N>(a, b);
-        const V3<F> n = normalize(interpolate<N>(a + 9, b));
-        const V3<F> view = normalize(splat<F>(d.shade.eye) - p);
-        diffuse = evaluate_lighting<N, true>(d.shade, lights, p, n, view, kept, &specular);
-    } else if constexpr (S == Shading::gouraud) {
-        diffuse = interpolate<N>(t.attributes, b);
-        specular = interpolate<N>(surface.specular, b);
-    } else {
-        diffuse = splat<F>(glm::vec3(t.attributes[0], t.attributes[1], t.attributes[2]));
-        specular = splat<F>(glm::vec3(surface.specular[0], surface.specular[1], surface.specular[2]));
+        const V3<F> n = normalize(in.second);
+        const V3<F> view = normalize(splat<F>(d.shade.eye) - in.first);
+        diffuse = evaluate_lighting<N, true>(d.shade, lights, in.first, n, view, kept, &specular);
     }
-    if (maps.specular_map) specular = specular * rgb<N>(sample_texture<N>(*maps.specular_map, u, v, derivatives, kept));
+    if (maps.specular_map)
+        specular = specular * rgb<N>(sample_texture<N>(*maps.specular_map, in.u, in.v, in.derivatives, kept));
     V3<F> emission = splat<F>(d.shade.emission);
-    if (maps.emission_map) emission = emission * rgb<N>(sample_texture<N>(*maps.emission_map, u, v, derivatives, kept));
+    if (maps.emission_map)
+        emission = emission * rgb<N>(sample_texture<N>(*maps.emission_map, in.u, in.v, in.derivatives, kept));
     return {emission + diffuse * m + specular, alpha, kept};
+}
+
+// The same from the triangle, at the lanes' pixels (x, y).
+template <int N, Shading S>
+[[gnu::always_inline]] inline SurfaceColors<N> surface_colors(const SetupTriangle& t, const SurfaceSetup& surface,
+                                                              const DrawRecord& d, std::span<const ShadeLight> lights,
+                                                              const PerspectivePlanes<N>& planes, simd::vint<N> x,
+                                                              simd::vint<N> y, simd::vbool<N> live) {
+    return surface_colors<N, S>(surface_inputs<N, S>(t, surface, d, planes, x, y), d, lights, live);
 }
 
 // surface_colors packed for the single-sample target (a multisampled one,

@@ -1,0 +1,164 @@
+// Stage 5 for small triangles: their fragments packed into full lane groups
+// before they are lit. A triangle of a dozen pixels reaches three or four
+// lane groups of its 8x8 blocks with a few live lanes in each, so lighting
+// them where they lie pays for the idle lanes too (docs/llvmpipe.md, "Lane
+// packing"). The rasterizer (rasterize.inl) instead writes the depth of the
+// passing lanes at once, interpolates what their lighting needs, and
+// compresses them into this queue; the queue lights N at a time and
+// scatters their colors. Included by rasterize.inl inside an ISA's
+// namespace, after shade.inl.
+//
+// What stays exact: coverage and depth are written as before; each color is
+// the same per-lane arithmetic as shading in place (the lighting's lane
+// masks only skip work no live lane needs); and colors land in submission
+// order (the queue keeps it, and scatter writes lanes in order), so the last
+// fragment to pass a pixel's depth test still writes its color last. Nothing
+// else reads the tile's colors while fragments wait: every draw that does
+// not queue (and the tile's end) shades what is waiting first.
+
+// Whether a small triangle's fragments (rasterize_large) go through the
+// queue: in a draw whose color costs more than the queue does (per-pixel
+// Phong, sRGB-encoded Gouraud, a surface draw with maps: a surface draw
+// without them pays more for its 10 queued inputs than it saves, 27% more
+// at AVX2), but not for blending (which reads the colors under it) or the
+// alpha test (a mask draw's depth waits for its shading).
+template <Shading S, bool Srgb, bool Surface, bool Blend>
+inline constexpr bool queued_shading = !Blend && (Surface || S == Shading::phong || (S == Shading::gouraud && Srgb));
+
+template <bool Surface>
+bool queued_draw(const DrawRecord& draw) {
+    return !Surface || (!draw.maps.mask && has_map(draw.maps));
+}
+
+template <int N>
+struct ShadeQueue {
+    // Lit when this many wait: a few groups at once, so that moving the
+    // remainder down is paid once per several groups.
+    static constexpr int capacity = 4 * N;
+    // Per fragment, a surface draw's SurfaceInputs; Phong's interpolated
+    // world position and normal (not renormalized), or Gouraud's
+    // interpolated color, in the first six or three.
+    static constexpr int inputs = surface_input_count<N>;
+    alignas(64) float input[inputs][capacity + N];
+    alignas(64) std::int32_t pixel[capacity + N];  // index into the target's colors()
+    int count = 0;
+    int used = 0;  // the inputs the draw's fragments fill
+    const DrawRecord* draw = nullptr;
+    // Lights and packs the fragments [from, from + N) where `live`, into
+    // `colors`; chosen by begin for the draw's shading mode and sRGB flag.
+    void (*shade)(const ShadeQueue&, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
+                  std::uint32_t* colors) = nullptr;
+
+    // The queued fragments of `n` inputs in `live`, pixels `at`.
+    [[gnu::always_inline]] void push(int n, const simd::vfloat<N>* values, simd::vint<N> at, simd::vbool<N> live) {
+        // A local count: the stores below might (as far as the compiler
+        // knows) write the member.
+        const int at_count = count;
+        used = n;
+        for (int i = 0; i < n; ++i) compress(values[i], live).store(input[i] + at_count);
+        compress(at, live).store(pixel + at_count);
+        count = at_count + popcount_mask(bits(live));
+    }
+    bool full() const { return count >= capacity; }
+};
+
+// Phong: the lanes' position and normal lit as phong_color lights them.
+template <int N, bool Srgb>
+void shade_queued_phong(const ShadeQueue<N>& q, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
+                        std::uint32_t* colors) {
+    using F = simd::vfloat<N>;
+    const auto at = [&](int i) { return F::load(q.input[i] + from); };
+    const V3<F> p{at(0), at(1), at(2)};
+    const V3<F> n = normalize(V3<F>{at(3), at(4), at(5)});
+    const V3<F> v = normalize(splat<F>(q.draw->shade.eye) - p);
+    const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
+    const simd::vint<N> rgba =
+        pack_rgba8<N, Srgb>(evaluate_lighting<N>(q.draw->shade, lights, p, n, v, live), table, live);
+    scatter(colors, simd::vint<N>::load(q.pixel + from), rgba, live);
+}
+
+// Gouraud with sRGB: the lanes' interpolated colors encoded.
+template <int N>
+void shade_queued_gouraud(const ShadeQueue<N>& q, std::span<const ShadeLight>, int from, simd::vbool<N> live,
+                          std::uint32_t* colors) {
+    using F = simd::vfloat<N>;
+    const V3<F> c{F::load(q.input[0] + from), F::load(q.input[1] + from), F::load(q.input[2] + from)};
+    scatter(colors, simd::vint<N>::load(q.pixel + from), pack_rgba8<N, true>(c, &srgb_table(), live), live);
+}
+
+// A surface draw's: surface_colors of the lanes' SurfaceInputs.
+template <int N, Shading S, bool Srgb>
+void shade_queued_surface(const ShadeQueue<N>& q, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
+                          std::uint32_t* colors) {
+    using F = simd::vfloat<N>;
+    std::array<F, ShadeQueue<N>::inputs> values{};
+    for (int i = 0; i < q.used; ++i) values[i] = F::load(q.input[i] + from);
+    const SurfaceColors<N> f = surface_colors<N, S>(std::bit_cast<SurfaceInputs<N>>(values), *q.draw, lights, live);
+    const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
+    scatter(colors, simd::vint<N>::load(q.pixel + from), pack_rgba8<N, Srgb>(f.color, table, f.kept), f.kept);
+}
+
+// Lights every whole group waiting, and with `all` the rest too; a rest
+// left waiting moves to the front.
+template <int N>
+void shade_waiting(ShadeQueue<N>& q, const TileWork& work, bool all) {
+    if (q.count == 0) return;
+    const std::span<const ShadeLight> lights = q.draw->shade.lights_in(work.lights);
+    std::uint32_t* colors = work.target->colors();
+    int from = 0;
+    for (; from + N <= q.count; from += N) q.shade(q, lights, from, simd::vbool<N>(true), colors);
+    const int rest = q.count - from;
+    if (rest == 0) {
+        q.count = 0;
+    } else if (all) {
+        const simd::vbool<N> live = simd::vint<N>::load(block_lanes.index) < simd::vint<N>(rest);
+        q.shade(q, lights, from, live, colors);
+        q.count = 0;
+    } else {
+        for (int i = 0; i < q.used; ++i) simd::vfloat<N>::load(q.input[i] + from).store(q.input[i]);
+        simd::vint<N>::load(q.pixel + from).store(q.pixel);
+        q.count = rest;
+    }
+}
+
+// Queues the lanes `pass` (pixels `at`) of triangle t with what their
+// shading reads, interpolated, and lights the whole groups waiting once the
+// queue is full.
+template <int N, Shading S, bool Surface>
+[[gnu::always_inline]] inline void enqueue(ShadeQueue<N>& q, const TileWork& work, const SetupTriangle& t, [[maybe_unused]] const SurfaceSetup* surface,
+             [[maybe_unused]] const DrawRecord& draw, const PerspectivePlanes<N>& planes, [[maybe_unused]] simd::vint<N> x,
+             [[maybe_unused]] simd::vint<N> y, simd::vint<N> at, simd::vbool<N> pass) {
+    using F = simd::vfloat<N>;
+    if constexpr (Surface) {
+        const auto values = std::bit_cast<std::array<F, surface_input_count<N>>>(
+            surface_inputs<N, S>(t, *surface, draw, planes, x, y));
+        q.push(surface_inputs_read<N>(draw.maps), values.data(), at, pass);
+    } else {
+        const Barycentrics<N> b = perspective_barycentrics<N>(planes);
+        // Phong's world position, Gouraud's color.
+        const V3<F> c = interpolate<N>(t.attributes, b);
+        if constexpr (S == Shading::phong) {
+            const V3<F> n = interpolate<N>(t.attributes + 9, b);
+            const F values[] = {c.x, c.y, c.z, n.x, n.y, n.z};
+            q.push(6, values, at, pass);
+        } else {
+            const F values[] = {c.x, c.y, c.z};
+            q.push(3, values, at, pass);
+        }
+    }
+    if (q.full()) shade_waiting(q, work, false);
+}
+
+// Before a triangle: one that queues joins the fragments of its own draw
+// (another draw's are lit first); one that does not has every waiting
+// fragment lit before it draws.
+template <int N, Shading S, bool Srgb, bool Surface>
+void prepare_queue(ShadeQueue<N>& q, const TileWork& work, const DrawRecord& draw, bool queued) {
+    if (queued && q.draw == &draw) return;
+    if (q.count != 0) shade_waiting(q, work, true);
+    q.draw = queued ? &draw : nullptr;
+    if (!queued) return;
+    if constexpr (Surface) q.shade = &shade_queued_surface<N, S, Srgb>;
+    else if constexpr (S == Shading::phong) q.shade = &shade_queued_phong<N, Srgb>;
+    else if constexpr (S == Shading::gouraud && Srgb) q.shade = &shade_queued_gouraud<N>;
+}
