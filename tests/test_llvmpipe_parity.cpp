@@ -6,6 +6,11 @@
 // rule ties, llvmpipe's own snapping and interpolation), so the bound is on
 // how many pixels may differ, not on a perfect match.
 //
+// Textured, vertex-colored and blended scenes (tests/texture_scenes/,
+// docs/textures.md) have bounds of their own: trilinear filtering may pick a
+// slightly different level of detail on the two sides, so those scenes need
+// 35 dB, the others 40 dB.
+//
 // The pictures and an amplified difference image are written to
 // RASTER_PARITY_OUT (build/parity/tests/, build/parity/bench/) for a person to look at.
 #include <algorithm>
@@ -14,7 +19,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -35,6 +42,15 @@ const fs::path out_dir = RASTER_PARITY_OUT;
 constexpr double min_psnr_db = 40.0;
 constexpr int max_close_difference = 2;     // of 255, per channel
 constexpr double max_far_fraction = 0.005;  // of all pixels
+
+// What a group of scenes must reach.
+struct Bounds {
+    double min_psnr_db = ::min_psnr_db;
+    double max_far_fraction = ::max_far_fraction;
+};
+// Trilinear: the 35 dB; texel edges minified toward a horizon fall
+// on either side of a pixel where the two levels of detail differ a little.
+constexpr Bounds trilinear_bounds{35.0, 0.02};
 
 struct Agreement {
     double psnr_db = std::numeric_limits<double>::infinity();
@@ -102,39 +118,76 @@ raster::Framebuffer render_llvmpipe(const raster::Scene& scene,
     return renderer.read_color();
 }
 
-// Renders every scene in `dir` both ways, writes the three pictures and checks the bounds.
-void check_parity(const fs::path& dir, std::size_t min_scenes, int samples = 1) {
-    const std::vector<fs::path> scenes = raster::test::scene_files(dir);
-    CHECK(scenes.size() >= min_scenes);
-    for (const fs::path& file : scenes) {
-        const std::string name = file.stem().string();
-        CAPTURE(name);
-        raster::Scene scene = raster::load_scene(file);
-        scene.samples = samples;
-        const raster::Framebuffer ours = render_raster(scene);
-        const raster::Framebuffer theirs = render_llvmpipe(scene);
-        raster::Framebuffer diff(ours.width(), ours.height());
-        const Agreement a = compare(ours, theirs, diff);
-        std::string folder = dir.parent_path().filename().string();
-        if (samples > 1) {
-            folder += '_';
-            folder += std::to_string(samples);
-            folder += 'x';
-        }
-        const fs::path out = out_dir / folder;
-        fs::create_directories(out);
-        raster::write_png(ours, out / (name + ".raster.png"));
-        raster::write_png(theirs, out / (name + ".llvmpipe.png"));
-        raster::write_png(diff, out / (name + ".diff.png"));
-        MESSAGE(name << ": PSNR " << a.psnr_db << " dB; of " << a.pixels << " pixels " << a.differing << " differ, "
-                     << a.far_pixels << " by more than " << max_close_difference << "; max difference "
-                     << a.max_difference);
-        for (const long p : a.first_far)
-            MESSAGE("  pixel (" << p % a.width << ", " << p / a.width << "): ours " << rgb(ours.color()[p])
-                                << ", llvmpipe " << rgb(theirs.color()[p]));
-        CHECK(a.psnr_db >= min_psnr_db);
-        CHECK(double(a.far_pixels) <= max_far_fraction * double(a.pixels));
+// Renders one scene file both ways, writes the three pictures to
+// out_dir/folder (with _Nx for N samples) and checks the bounds.
+void check_scene(const fs::path& file, const std::string& folder, int samples, const Bounds& bounds) {
+    const std::string name = file.stem().string();
+    CAPTURE(name);
+    raster::Scene scene = raster::load_scene(file);
+    scene.samples = samples;
+    const raster::Framebuffer ours = render_raster(scene);
+    const raster::Framebuffer theirs = render_llvmpipe(scene);
+    raster::Framebuffer diff(ours.width(), ours.height());
+    const Agreement a = compare(ours, theirs, diff);
+    const fs::path out = out_dir / (samples > 1 ? folder + '_' + std::to_string(samples) + 'x' : folder);
+    fs::create_directories(out);
+    raster::write_png(ours, out / (name + ".raster.png"));
+    raster::write_png(theirs, out / (name + ".llvmpipe.png"));
+    raster::write_png(diff, out / (name + ".diff.png"));
+    MESSAGE(name << ": PSNR " << a.psnr_db << " dB; of " << a.pixels << " pixels " << a.differing << " differ, "
+                 << a.far_pixels << " by more than " << max_close_difference << "; max difference "
+                 << a.max_difference);
+    for (const long p : a.first_far)
+        MESSAGE("  pixel (" << p % a.width << ", " << p / a.width << "): ours " << rgb(ours.color()[p]) << ", llvmpipe "
+                            << rgb(theirs.color()[p]));
+    CHECK(a.psnr_db >= bounds.min_psnr_db);
+    CHECK(double(a.far_pixels) <= bounds.max_far_fraction * double(a.pixels));
+}
+
+// check_scene for every scene in `dir` whose name starts with `prefix`.
+void check_parity(const fs::path& dir, std::size_t min_scenes, int samples = 1, const Bounds& bounds = {},
+                  std::string_view prefix = "") {
+    std::size_t checked = 0;
+    for (const fs::path& file : raster::test::scene_files(dir)) {
+        if (!file.stem().string().starts_with(prefix)) continue;
+        check_scene(file, dir.parent_path().filename().string(), samples, bounds);
+        ++checked;
     }
+    CHECK(checked >= min_scenes);
+}
+
+// A trilinear texture whose every texel on level k is (k / (levels - 1),
+// k mod 2, 1, 1): drawn as a bare emission map, a pixel's red is its level
+// of detail lambda (clamped to the chain) to within a few hundredths of a
+// level, its green lambda's fraction (or 1 minus it, on odd levels) to
+// 1/255, and blue marks the surface.
+std::shared_ptr<const raster::Texture> level_ramp(int size) {
+    raster::Texture t;
+    t.source = "level ramp";
+    t.srgb = false;
+    t.filter = raster::TextureFilter::trilinear;
+    int levels = 1;
+    while ((size >> levels) > 0) ++levels;
+    for (int k = 0; k < levels; ++k) {
+        const int side = size >> k;
+        const float value = float(k) / float(levels - 1);
+        const glm::vec4 texel(value, float(k % 2), 1.0f, 1.0f);
+        t.levels.push_back({side, side, std::vector<glm::vec4>(std::size_t(side) * side, texel), {}});
+    }
+    raster::pack_texture_levels(t);
+    return std::make_shared<const raster::Texture>(std::move(t));
+}
+
+// lambda from a level_ramp pixel: the level k next to red's coarse lambda
+// whose fraction from green lands closest to it.
+double lambda_of(std::uint32_t pixel, int levels) {
+    const double coarse = channel(pixel, 0) * double(levels - 1) / 255.0, green = channel(pixel, 1) / 255.0;
+    double best = -1.0;
+    for (int k = std::max(0, int(coarse) - 1); k <= std::min(levels - 1, int(coarse) + 1); ++k) {
+        const double lambda = k + (k % 2 == 0 ? green : 1.0 - green);
+        if (best < 0.0 || std::abs(lambda - coarse) < std::abs(best - coarse)) best = lambda;
+    }
+    return best;
 }
 
 }  // namespace
@@ -154,6 +207,67 @@ TEST_SUITE("llvmpipe") {
     // depth) and looks them up with texelFetch.
     TEST_CASE("every shadowed scene matches llvmpipe's picture") {
         check_parity(source_dir / "tests/shadow_scenes", 2);
+    }
+
+    const fs::path textured = source_dir / "tests/texture_scenes";
+    TEST_CASE("textured scenes, nearest and bilinear, match llvmpipe's picture") {
+        check_parity(textured, 4, 1, {}, "bilinear_");
+    }
+    TEST_CASE("textured scenes, trilinear, match llvmpipe's picture") {
+        check_parity(textured, 2, 1, trilinear_bounds, "trilinear_");
+    }
+    TEST_CASE("vertex-colored PLY and OBJ scenes match llvmpipe's picture") {
+        check_parity(textured, 2, 1, {}, "vertex_colors_");
+    }
+    // Blended parts sorted as draw_scene sorts them, premultiplied over; the
+    // reference blends in an sRGB target when the scene is sRGB-encoded.
+    TEST_CASE("blended scenes match llvmpipe's picture") {
+        check_parity(textured, 2, 1, {}, "blend_");
+        check_scene(source_dir / "demos/scenes/glass.json", "demos", 1, {});
+    }
+    // Multisampled, a surface draw's mask is tested once per pixel on both
+    // sides and blends run per sample; the reference resolves sRGB scenes
+    // in linear space as Raster does.
+    TEST_CASE("textured and blended scenes at 4 samples match llvmpipe's 4x picture") {
+        check_parity(textured, 6, 4, {}, "b");  // bilinear_ and blend_
+        check_parity(textured, 2, 4, {}, "vertex_colors_");
+        check_parity(textured, 2, 4, trilinear_bounds, "trilinear_");
+    }
+
+    // How far apart the two levels of detail are: the trilinear floor with a
+    // map whose levels are solid colors that spell out each pixel's lambda
+    // (level_ramp), to 1/255 of a level.
+    TEST_CASE("trilinear level of detail against llvmpipe's") {
+        raster::Scene scene = raster::load_scene(textured / "trilinear_floor.json");
+        scene.objects.resize(1);
+        scene.render.srgb = false;
+        scene.image.background = glm::vec3(0.0f);
+        raster::SurfaceMaterial bare;
+        bare.shading = {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(1.0f), 1.0f};
+        bare.emission_map = level_ramp(256);
+        const int levels = int(bare.emission_map->levels.size());
+        for (raster::ModelPart& part : scene.objects[0].parts) part.material = bare;
+        const raster::Framebuffer ours = render_raster(scene);
+        const raster::Framebuffer theirs = render_llvmpipe(scene);
+        double sum = 0.0, signed_sum = 0.0, worst = 0.0;
+        long pixels = 0, apart = 0;
+        for (long p = 0; p < long(ours.width()) * ours.height(); ++p) {
+            if (channel(ours.color()[p], 2) != 255 || channel(theirs.color()[p], 2) != 255) continue;
+            const double signed_d = lambda_of(theirs.color()[p], levels) - lambda_of(ours.color()[p], levels);
+            const double d = std::abs(signed_d);
+            signed_sum += signed_d;
+            sum += d;
+            worst = std::max(worst, d);
+            if (d > 0.1) ++apart;
+            ++pixels;
+        }
+        REQUIRE(pixels > 10000);
+        const double mean = sum / double(pixels);
+        MESSAGE("lambda, llvmpipe's less Raster's, over " << pixels << " pixels: mean " << signed_sum / double(pixels)
+                                                          << ", mean |difference| " << mean << " of a level, max "
+                                                          << worst << ", " << apart << " pixels more than 0.1 apart");
+        CHECK(mean < 0.05);
+        CHECK(worst < 0.1);
     }
 
     // The benchmark scenes too (the procedural ones and the scanned and CAD

@@ -7,13 +7,21 @@ namespace raster::llvmpipe {
 namespace {
 
 // Constants first (GLSL wants #version on the first line), then the code.
-std::string prelude(const RenderOptions& o, std::size_t light_count) {
+std::string prelude(const RenderOptions& o, std::size_t light_count, const SurfaceFeatures& f) {
     std::string s = "#version 330 core\n";
     s += "#define LIGHT_SLOTS " + std::to_string(std::max<std::size_t>(1, light_count)) + "\n";
     s += "#define SHADING " + std::to_string(int(o.shading)) + "\n";
     s += "#define REFLECTION " + std::to_string(int(o.reflection)) + "\n";
     s += "#define TWO_SIDED " + std::string(o.two_sided ? "1" : "0") + "\n";
     s += "#define SRGB " + std::string(o.srgb ? "1" : "0") + "\n";
+    const auto flag = [&](const char* name, bool on) { s += "#define " + std::string(name) + (on ? " 1\n" : " 0\n"); };
+    flag("SURFACE", f.surface);
+    flag("DIFFUSE_MAP", f.diffuse_map);
+    flag("SPECULAR_MAP", f.specular_map);
+    flag("EMISSION_MAP", f.emission_map);
+    flag("ALPHA_MAP", f.alpha_map);
+    flag("MASK", f.mask);
+    flag("BLEND", f.blend);
     // The enumerators of raster::Shading and raster::Reflection.
     s += "#define FLAT 0\n#define GOURAUD 1\n#define PHONG 2\n";
     s += "#define REFLECT_PHONG 0\n#define REFLECT_BLINN 1\n#define REFLECT_LAMBERT 2\n";
@@ -43,6 +51,11 @@ uniform vec3 u_kd;
 uniform vec3 u_ks;
 uniform vec3 u_ke;
 uniform float u_shininess;
+#if SURFACE
+// A surface draw's specular sum, kept apart from the rest of the lighting
+// (docs/textures.md, "The lighting split"); light_surface sets it.
+vec3 g_specular;
+#endif
 
 // GLSL leaves pow(0, 0) undefined; the scene format, like C, means 1.
 float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
@@ -85,7 +98,11 @@ vec3 light_term(Light light, int type, vec3 p, vec3 n, vec3 v, float visible) {
 #else
         float base = max(dot(nn, normalize(l + v)), 0.0);
 #endif
+#if SURFACE
+        g_specular += scale * (u_ks * light.specular * (power(base, u_shininess) * visible));
+#else
         term += u_ks * light.specular * (power(base, u_shininess) * visible);
+#endif
     }
 #endif
     return scale * term;
@@ -131,16 +148,18 @@ float visibility(sampler2D map, ShadowMap m, vec3 p) {
 )";
 
 // Unclamped color of surface point p with unit normal n: emission plus every
-// light's term, in the scene's order.
-std::string light_sum_glsl(std::span<const Light> lights) {
+// light's term, in the scene's order. A surface draw's leaves the emission
+// out and its specular terms in g_specular; a blended one is not shadowed.
+std::string light_sum_glsl(std::span<const Light> lights, const SurfaceFeatures& f) {
+    const auto shadowed = [&](const Light& light) { return light.shadow.enabled && !f.blend; };
     std::string s = shadow_glsl;
     for (std::size_t i = 0; i < lights.size(); ++i)
-        if (lights[i].shadow.enabled) s += visibility_glsl(i);
+        if (shadowed(lights[i])) s += visibility_glsl(i);
     s += "vec3 light_surface(vec3 p, vec3 n) {\n"
-         "    vec3 v = normalize(u_eye - p);\n"
-         "    vec3 color = u_ke;\n";
+         "    vec3 v = normalize(u_eye - p);\n";
+    s += f.surface ? "    vec3 color = vec3(0.0);\n    g_specular = vec3(0.0);\n" : "    vec3 color = u_ke;\n";
     for (std::size_t i = 0; i < lights.size(); ++i) {
-        const std::string visible = lights[i].shadow.enabled ? "visibility" + std::to_string(i) + "(p)" : "1.0";
+        const std::string visible = shadowed(lights[i]) ? "visibility" + std::to_string(i) + "(p)" : "1.0";
         s += "    color += light_term(u_lights[" + std::to_string(i) + "], " + std::to_string(int(lights[i].type)) +
              ", p, n, v, " + visible + ");\n";
     }
@@ -154,6 +173,8 @@ constexpr const char* vertex_glsl = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_centroid;
+layout(location = 3) in vec2 a_uv;     // (0, 0) where the mesh has none
+layout(location = 4) in vec4 a_color;  // linear RGBA, white where the mesh has none
 uniform mat4 u_mvp;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
@@ -165,16 +186,35 @@ out vec3 v_color;
 out vec3 v_world;
 out vec3 v_normal;
 #endif
+#if SURFACE
+out vec2 v_uv;
+out vec4 v_vertex_color;
+#if SHADING == FLAT
+flat out vec3 v_specular;
+#elif SHADING == GOURAUD
+out vec3 v_specular;
+#endif
+#endif
 
 void main() {
     gl_Position = u_mvp * vec4(a_position, 1.0);
+#if SURFACE
+    v_uv = a_uv;
+    v_vertex_color = a_color;
+#endif
 #if SHADING == FLAT
     v_color = clamp(light_surface(a_centroid, a_normal), 0.0, 1.0);
+#if SURFACE
+    v_specular = clamp(g_specular, 0.0, 1.0);
+#endif
 #else
     vec3 world = (u_model * vec4(a_position, 1.0)).xyz;
     vec3 normal = normalize(u_normal_matrix * a_normal);
 #if SHADING == GOURAUD
     v_color = clamp(light_surface(world, normal), 0.0, 1.0);
+#if SURFACE
+    v_specular = clamp(g_specular, 0.0, 1.0);
+#endif
 #else
     v_world = world;
     v_normal = normal;
@@ -192,10 +232,72 @@ flat in vec3 v_color;
 #else
 in vec3 v_color;
 #endif
+#if SURFACE
+in vec2 v_uv;
+in vec4 v_vertex_color;
+#if SHADING == FLAT
+flat in vec3 v_specular;
+#elif SHADING == GOURAUD
+in vec3 v_specular;
+#endif
+uniform float u_alpha;
+uniform float u_alpha_cutoff;
+uniform sampler2D u_diffuse_map;
+uniform sampler2D u_specular_map;
+uniform sampler2D u_emission_map;
+uniform sampler2D u_alpha_map;
+#endif
 out vec4 frag_color;
 
-void main() {
+#if SURFACE
+// docs/textures.md: I = emission * emission_map + A_D * (vertex color *
+// diffuse_map) + S * specular_map, alpha the material's times the vertex
+// color's, the diffuse map's and the alpha map's red. Every map is sampled
+// before the alpha test, while the whole quad is alive for its derivatives.
+vec4 surface_color() {
+    vec4 white = vec4(1.0);
+#if DIFFUSE_MAP
+    vec4 diffuse_texel = texture(u_diffuse_map, v_uv);
+#else
+    vec4 diffuse_texel = white;
+#endif
+#if SPECULAR_MAP
+    vec3 specular_texel = texture(u_specular_map, v_uv).rgb;
+#else
+    vec3 specular_texel = white.rgb;
+#endif
+#if EMISSION_MAP
+    vec3 emission_texel = texture(u_emission_map, v_uv).rgb;
+#else
+    vec3 emission_texel = white.rgb;
+#endif
+#if ALPHA_MAP
+    float alpha_texel = texture(u_alpha_map, v_uv).r;
+#else
+    float alpha_texel = 1.0;
+#endif
+    vec3 m = v_vertex_color.rgb * diffuse_texel.rgb;
+    float alpha = v_vertex_color.a * u_alpha * diffuse_texel.a * alpha_texel;
+#if MASK
+    if (alpha < u_alpha_cutoff) discard;
+#endif
 #if SHADING == PHONG
+    vec3 diffuse = light_surface(v_world, normalize(v_normal));
+    vec3 specular = g_specular;
+#else
+    vec3 diffuse = v_color;
+    vec3 specular = v_specular;
+#endif
+    vec3 color = u_ke * emission_texel + diffuse * m + specular * specular_texel;
+    return vec4(clamp(color, 0.0, 1.0), clamp(alpha, 0.0, 1.0));
+}
+#endif
+
+void main() {
+#if SURFACE
+    vec4 surface = surface_color();
+    vec3 color = surface.rgb;
+#elif SHADING == PHONG
     vec3 color = clamp(light_surface(v_world, normalize(v_normal)), 0.0, 1.0);
 #else
     vec3 color = v_color;
@@ -204,7 +306,13 @@ void main() {
     // IEC 61966-2-1, exactly: the framebuffer itself stays linear RGBA8.
     color = mix(1.055 * pow(color, vec3(1.0 / 2.4)) - 0.055, color * 12.92, lessThanEqual(color, vec3(0.0031308)));
 #endif
+#if BLEND
+    // Straight alpha out: glBlendFuncSeparate(SRC_ALPHA, ONE_MINUS_SRC_ALPHA,
+    // ONE, ONE_MINUS_SRC_ALPHA) premultiplies it, the contract's over.
+    frag_color = vec4(color, surface.a);
+#else
     frag_color = vec4(color, 1.0);
+#endif
 }
 )";
 
@@ -235,12 +343,14 @@ void main() { frag_depth = vec4(clamp((v_z - u_near) / (u_far - u_near), 0.0, 1.
 std::string depth_vertex_shader_source() { return depth_vertex_glsl; }
 std::string depth_fragment_shader_source() { return depth_fragment_glsl; }
 
-std::string vertex_shader_source(const RenderOptions& options, std::span<const Light> lights) {
-    return prelude(options, lights.size()) + lighting_glsl + light_sum_glsl(lights) + vertex_glsl;
+std::string vertex_shader_source(const RenderOptions& options, std::span<const Light> lights,
+                                 const SurfaceFeatures& surface) {
+    return prelude(options, lights.size(), surface) + lighting_glsl + light_sum_glsl(lights, surface) + vertex_glsl;
 }
 
-std::string fragment_shader_source(const RenderOptions& options, std::span<const Light> lights) {
-    return prelude(options, lights.size()) + lighting_glsl + light_sum_glsl(lights) + fragment_glsl;
+std::string fragment_shader_source(const RenderOptions& options, std::span<const Light> lights,
+                                   const SurfaceFeatures& surface) {
+    return prelude(options, lights.size(), surface) + lighting_glsl + light_sum_glsl(lights, surface) + fragment_glsl;
 }
 
 }  // namespace raster::llvmpipe
