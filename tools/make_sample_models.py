@@ -209,11 +209,16 @@ def glb(out):
         "buffers": [{"byteLength": len(buf.data)}],
         "bufferViews": buf.views, "accessors": buf.accessors,
     }
+    write_glb(os.path.join(out, "rings.glb"), doc, buf)
+
+
+def write_glb(path, doc, buf):
+    """A GLB of the JSON `doc` and `buf`'s data as its binary chunk."""
     text = json.dumps(doc, separators=(",", ":")).encode()
     text += b" " * (-len(text) % 4)
     body = bytes(buf.data) + b"\0" * (-len(buf.data) % 4)
     total = 12 + 8 + len(text) + 8 + len(body)
-    with open(os.path.join(out, "rings.glb"), "wb") as f:
+    with open(path, "wb") as f:
         f.write(b"glTF" + struct.pack("<II", 2, total) + struct.pack("<I", len(text)) + b"JSON" + text +
                 struct.pack("<I", len(body)) + b"BIN\0" + body)
 
