@@ -32,8 +32,10 @@ enum class WindowOrigin {
 
 class GlRenderer {
 public:
-    // Creates the context, compiles the scene's program and uploads every
-    // mesh once. A scene of render.samples > 1 draws into a multisampled
+    // Creates the context, compiles the scene's programs (the untextured one
+    // and one per kind of surface draw, shaders.hpp) and uploads every mesh
+    // and map once; draw_frame draws in draw_scene's order (blended parts
+    // last, sorted). A scene of render.samples > 1 draws into a multisampled
     // framebuffer of that many samples, resolved at the end of each frame
     // (llvmpipe's 4x pattern is the standard one in image space with
     // WindowOrigin::top; it has no other count above 1). Throws raster::Error
