@@ -104,7 +104,7 @@ void lights(const demo::Options& options) {
             // The scene casts shadows, the light markers do not (a spot inside
             // its own marker would see nothing else).
             std::vector<raster::ShadowCaster> casters;
-            for (const demo::Draw& draw : draws) casters.push_back({&draw.mesh, draw.model});
+            for (const demo::Draw& draw : draws) casters.push_back({draw.mesh, draw.model});
             for (const Light& light : shot.lights)
                 if (light.type == LightType::point || light.type == LightType::spot)
                     draws.push_back({marker, glow, glm::translate(glm::mat4(1.0f), light.position)});

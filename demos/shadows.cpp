@@ -56,7 +56,7 @@ void shadows(const demo::Options& options) {
                                         {cube, blue, glm::translate(lift, {0.55f, 0.25f, -0.45f})},
                                         {torus, blue, glm::translate(lift, {0.35f, 0.6f, 0.55f})}};
     std::vector<raster::ShadowCaster> casters;
-    for (const demo::Draw& draw : draws) casters.push_back({&draw.mesh, draw.model});
+    for (const demo::Draw& draw : draws) casters.push_back({draw.mesh, draw.model});
 
     raster::Renderer renderer(options.size, options.size);
     demo::Sheet sheet{.title = "Shadows: the bias, then percentage-closer filtering",

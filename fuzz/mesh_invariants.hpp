@@ -14,7 +14,7 @@
 #include "raster/mesh_io.hpp"
 #include "raster/types.hpp"
 
-inline void check_mesh(const raster::Mesh& mesh) {
+inline void check_mesh(const raster::MeshView& mesh) {
     const std::size_t n = mesh.positions.size();
     if (mesh.indices.size() % 3 != 0 || mesh.normals.size() != n) std::abort();
     if (!mesh.uvs.empty() && mesh.uvs.size() != n) std::abort();

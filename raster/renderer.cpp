@@ -85,7 +85,7 @@ struct Renderer::Impl {
           samples(sample_count) {}
 
     // Throws unless every index of `mesh` is below its vertex count.
-    void check_indices(const Mesh& mesh);
+    void check_indices(const MeshView& mesh);
 
     Framebuffer framebuffer;
     const Backend* backend;
@@ -98,7 +98,7 @@ struct Renderer::Impl {
     bool in_frame = false;
 };
 
-void Renderer::Impl::check_indices(const Mesh& mesh) {
+void Renderer::Impl::check_indices(const MeshView& mesh) {
     const std::size_t vertex_count = mesh.positions.size();
     const std::size_t none = mesh.indices.size();
     for (IndexCheck& c : index_checks) c.first_bad = none;
@@ -181,11 +181,11 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     if (std::any_of(setup.lights.begin(), setup.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
         check_lights(setup.lights);
         for (std::size_t i = 0; i < setup.shadow_casters.size(); ++i) {
-            const Mesh* mesh = setup.shadow_casters[i].mesh;
-            if (mesh == nullptr || mesh->indices.size() % 3 != 0)
-                throw Error("Renderer::begin_frame: shadow_casters[" + std::to_string(i) +
-                            "] has no mesh or an index count not a multiple of 3");
-            r.check_indices(*mesh);
+            const MeshView& mesh = setup.shadow_casters[i].mesh;
+            if (mesh.indices.size() % 3 != 0)
+                throw Error("Renderer::begin_frame: shadow_casters[" + std::to_string(i) + "] has index count " +
+                            std::to_string(mesh.indices.size()) + ", not a multiple of 3");
+            r.check_indices(mesh);
         }
         const std::uint64_t used = memory_needed(width, height, r.pool.size(), r.samples), total = memory_available();
         available = total > used ? total - used : 0;
@@ -211,13 +211,13 @@ void Renderer::begin_frame(const FrameSetup& setup) {
     r.in_frame = true;
 }
 
-void Renderer::draw(const Mesh& mesh, const Material& material, const glm::mat4& model, std::uint32_t object_id) {
+void Renderer::draw(const MeshView& mesh, const Material& material, const glm::mat4& model, std::uint32_t object_id) {
     SurfaceMaterial surface;
     surface.shading = material;
     draw_surface(mesh, surface, model, object_id);
 }
 
-void Renderer::draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model,
+void Renderer::draw_surface(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
                             std::uint32_t object_id) {
     Impl& r = *impl_;
     if (!r.in_frame) throw Error("Renderer::draw: called outside begin_frame() / end_frame()");

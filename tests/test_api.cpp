@@ -3,10 +3,13 @@
 // the version constants, and the thread-safety rules (loaders reentrant,
 // distinct renderers independent).
 #include <doctest/doctest.h>
+#include <glm/ext/matrix_transform.hpp>
 
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
+#include <memory>
 #include <new>
 #include <string>
 #include <thread>
@@ -18,6 +21,7 @@
 #include "raster/image_io.hpp"
 #include "raster/mesh_io.hpp"
 #include "raster/renderer.hpp"
+#include "raster/scene.hpp"
 #include "raster/version.hpp"
 
 namespace fs = std::filesystem;
@@ -231,6 +235,75 @@ TEST_SUITE("api") {
         CHECK(error_of([] { raster::write_png(raster::Framebuffer(), "empty.png"); }) ==
               "empty.png: cannot write PNG: the framebuffer is empty");
         CHECK(!fs::exists("empty.png"));
+    }
+
+    TEST_CASE("a MeshView of a caller's own arrays draws what its Mesh draws: draws, shadows, draw_scene") {
+        raster::Mesh sphere = raster::make_sphere(0.8f, 48, 96);  // a large draw
+        for (const glm::vec3& n : sphere.normals) sphere.colors.emplace_back(0.5f + 0.5f * n, 1.0f);
+        const raster::Mesh plane = raster::make_plane(4.0f, 2);  // a small, deferred one
+        // The sphere's arrays as a caller keeps them (numpy's layout: rows of floats), read in place.
+        struct Arrays {
+            std::vector<float> positions, normals, colors;
+            std::vector<std::uint32_t> indices;
+            raster::MeshView view;
+        };
+        const auto floats = [](const auto& v) {
+            const float* first = &v[0][0];
+            return std::vector<float>(first, first + v.size() * v[0].length());
+        };
+        auto arrays = std::make_shared<Arrays>(
+            Arrays{floats(sphere.positions), floats(sphere.normals), floats(sphere.colors), sphere.indices, {}});
+        arrays->view = {
+            .positions = {reinterpret_cast<const glm::vec3*>(arrays->positions.data()), sphere.positions.size()},
+            .normals = {reinterpret_cast<const glm::vec3*>(arrays->normals.data()), sphere.normals.size()},
+            .indices = arrays->indices,
+            .colors = {reinterpret_cast<const glm::vec4*>(arrays->colors.data()), sphere.colors.size()}};
+        REQUIRE(static_cast<const void*>(arrays->view.positions.data()) != sphere.positions.data());
+
+        raster::Light lights[] = {
+            {.type = raster::LightType::ambient, .ambient = glm::vec3(0.2f)},
+            raster::with_color({.type = raster::LightType::directional, .direction = {-0.3f, -1.0f, -0.2f}},
+                               glm::vec3(0.8f))};
+        lights[1].shadow = {.enabled = true, .resolution = 256, .bias = 0.01f, .pcf = 3};
+        const glm::mat4 lifted = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+        raster::FrameSetup setup;
+        setup.camera = {.eye = {0.0f, 2.5f, 4.0f}, .target = {0.0f, 0.5f, 0.0f}};
+        setup.lights = lights;
+        setup.options.shading = raster::Shading::gouraud;
+        const auto render = [&](const raster::MeshView& ball, const raster::MeshView& floor) {
+            const raster::ShadowCaster casters[] = {{ball, lifted}, {floor, glm::mat4(1.0f)}};
+            setup.shadow_casters = casters;
+            raster::Renderer renderer(96, 64, {.threads = 2});
+            renderer.begin_frame(setup);
+            renderer.draw_surface(ball, {}, lifted);
+            renderer.draw(floor, {}, glm::mat4(1.0f));
+            renderer.end_frame();
+            CHECK(renderer.stats().shadow_triangles > 0);
+            return renderer.framebuffer();
+        };
+        const raster::Framebuffer owned = render(sphere, plane);
+        CHECK(same_pixels(render(arrays->view, plane), owned));
+
+        // A ModelPart owning the caller's arrays (shared_ptr's aliasing
+        // constructor) draws as share_mesh's copy does.
+        raster::Scene scene;
+        scene.camera = setup.camera;
+        scene.lights.assign(std::begin(lights), std::end(lights));
+        scene.render.shading = raster::Shading::gouraud;
+        scene.objects.push_back({{{raster::share_mesh(sphere), {}, lifted}}, "", glm::mat4(1.0f)});
+        scene.objects.push_back({{{raster::share_mesh(plane), {}, glm::mat4(1.0f)}}, "", glm::mat4(1.0f)});
+        raster::Renderer scene_renderer(96, 64);
+        raster::draw_scene(scene_renderer, scene);
+        const raster::Framebuffer shared = scene_renderer.framebuffer();
+        scene.objects[0].parts[0].mesh = std::shared_ptr<const raster::MeshView>(arrays, &arrays->view);
+        raster::draw_scene(scene_renderer, scene);
+        CHECK(same_pixels(scene_renderer.framebuffer(), shared));
+
+        // The view reads the arrays where they are: moving the caller's
+        // positions moves the ball in the next frame.
+        for (std::size_t i = 1; i < arrays->positions.size(); i += 3) arrays->positions[i] += 0.3f;
+        raster::draw_scene(scene_renderer, scene);
+        CHECK_FALSE(same_pixels(scene_renderer.framebuffer(), shared));
     }
 
     TEST_CASE("the version constants agree with version_string") {

@@ -25,12 +25,16 @@ namespace {
 constexpr int side = 64;
 
 // A square of half-size `half` in the plane z, facing +z, centred at (cx, 0).
-std::shared_ptr<Mesh> square(float z, float half = 1.0f, float cx = 0.0f) {
-    auto m = std::make_shared<Mesh>();
-    m->positions = {{cx - half, -half, z}, {cx + half, -half, z}, {cx + half, half, z}, {cx - half, half, z}};
-    m->normals.assign(4, glm::vec3(0, 0, 1));
-    m->indices = {0, 1, 2, 0, 2, 3};
+Mesh square_mesh(float z, float half = 1.0f, float cx = 0.0f) {
+    Mesh m;
+    m.positions = {{cx - half, -half, z}, {cx + half, -half, z}, {cx + half, half, z}, {cx - half, half, z}};
+    m.normals.assign(4, glm::vec3(0, 0, 1));
+    m.indices = {0, 1, 2, 0, 2, 3};
     return m;
+}
+
+std::shared_ptr<const MeshView> square(float z, float half = 1.0f, float cx = 0.0f) {
+    return share_mesh(square_mesh(z, half, cx));
 }
 
 // Unlit: its color is its emission, exactly.
@@ -162,10 +166,10 @@ TEST_CASE("blend: a tile drawn again by a later batch keeps what blended over it
     // Square b's own triangles come after 40,000 zero-area ones, past the
     // first batch at one thread (32 chunks of 1024): its tiles, where square
     // a blended over the background in the first batch, are reloaded.
-    const std::shared_ptr<Mesh> a = square(0.0f, 0.5f, -0.3f), b = square(0.2f, 0.5f, 0.3f);
-    Mesh padded = *b;
+    const Mesh a = square_mesh(0.0f, 0.5f, -0.3f), b = square_mesh(0.2f, 0.5f, 0.3f);
+    Mesh padded = b;
     padded.indices.assign(3 * 40000, 0);
-    padded.indices.insert(padded.indices.end(), b->indices.begin(), b->indices.end());
+    padded.indices.insert(padded.indices.end(), b.indices.begin(), b.indices.end());
     const SurfaceMaterial ma = glow({0.9f, 0.2f, 0.1f}, 0.5f), mb = glow({0.1f, 0.3f, 0.9f}, 0.6f);
     for (const int samples : {1, 4}) {
         CAPTURE(samples);
@@ -175,12 +179,12 @@ TEST_CASE("blend: a tile drawn again by a later batch keeps what blended over it
             setup.camera.eye = {0, 0, 3};
             setup.background = {0.1f, 0.6f, 0.2f};
             r->begin_frame(setup);
-            r->draw_surface(*a, ma, glm::mat4(1.0f));
+            r->draw_surface(a, ma, glm::mat4(1.0f));
             r->draw_surface(second, mb, glm::mat4(1.0f));
             r->end_frame();
             return r;
         };
-        const auto one_batch = frame(*b), two_batches = frame(padded);
+        const auto one_batch = frame(b), two_batches = frame(padded);
         CHECK(std::memcmp(one_batch->framebuffer().color(), two_batches->framebuffer().color(),
                           sizeof(std::uint32_t) * side * side) == 0);
         // Square a alone, blended over the background, left of b.
@@ -213,7 +217,7 @@ TEST_CASE("blend: at 4 samples an edge pixel blends only its covered samples") {
     // the change either way. Blending per pixel would break it on the edges.
     const glm::vec3 color(0.9f, 0.1f, 0.6f);
     const float a = 0.5f;
-    const std::shared_ptr<Mesh> tilted = square(0.0f, 0.7f);
+    const auto tilted = square(0.0f, 0.7f);
     const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), 0.3f, glm::vec3(0, 0, 1));
     Scene blended = scene_of({{tilted, glow(color, a)}}, false, 4);
     Scene opaque = scene_of({{tilted, glow(color, 1.0f, AlphaMode::opaque)}}, false, 4);
@@ -251,14 +255,14 @@ TEST_CASE("blend: blended parts neither cast nor receive shadows") {
     // +x, a square lid at y = 0 above it: an opaque lid's shadow lands a unit
     // along +x, beside the lid as the camera above sees it; a blended one's
     // does not.
-    auto floor = std::make_shared<Mesh>();
-    floor->positions = {{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}};
-    floor->normals.assign(4, glm::vec3(0, 1, 0));
-    floor->indices = {0, 1, 2, 0, 2, 3};
-    auto lid = std::make_shared<Mesh>();
-    lid->positions = {{-0.5f, 0, -0.5f}, {-0.5f, 0, 0.5f}, {0.5f, 0, 0.5f}, {0.5f, 0, -0.5f}};
-    lid->normals.assign(4, glm::vec3(0, 1, 0));
-    lid->indices = {0, 1, 2, 0, 2, 3};
+    Mesh floor_mesh, lid_mesh;
+    floor_mesh.positions = {{-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}};
+    floor_mesh.normals.assign(4, glm::vec3(0, 1, 0));
+    floor_mesh.indices = {0, 1, 2, 0, 2, 3};
+    lid_mesh.positions = {{-0.5f, 0, -0.5f}, {-0.5f, 0, 0.5f}, {0.5f, 0, 0.5f}, {0.5f, 0, -0.5f}};
+    lid_mesh.normals.assign(4, glm::vec3(0, 1, 0));
+    lid_mesh.indices = {0, 1, 2, 0, 2, 3};
+    const auto floor = share_mesh(floor_mesh), lid = share_mesh(lid_mesh);
     const auto draw = [&](AlphaMode mode) {
         SurfaceMaterial lid_material;
         lid_material.alpha = mode == AlphaMode::blend ? 0.5f : 1.0f;
@@ -284,8 +288,9 @@ TEST_CASE("blend: blended parts neither cast nor receive shadows") {
     // An opaque square at y = 1 whose shadow falls on the lid (x in [-0.5,
     // 0.5] at y = 0) and on the floor beyond it (x in [0.5, 1.5]): the
     // blended lid receives none, so over the lit floor under it it stays lit.
-    auto occluder = std::make_shared<Mesh>(*lid);
-    for (glm::vec3& p : occluder->positions) p += glm::vec3(-1.0f, 1.0f, 0.0f);
+    Mesh occluder_mesh = lid_mesh;
+    for (glm::vec3& p : occluder_mesh.positions) p += glm::vec3(-1.0f, 1.0f, 0.0f);
+    const auto occluder = share_mesh(occluder_mesh);
     SurfaceMaterial glass;
     glass.alpha = 0.5f;
     glass.alpha_mode = AlphaMode::blend;
@@ -305,9 +310,10 @@ TEST_CASE("blend: coverage and depth are bit-identical across ISAs and thread co
     std::vector<ModelPart> parts;
     parts.push_back({square(-0.3f, 1.0f), glow({0.4f, 0.5f, 0.6f}, 1.0f, AlphaMode::opaque)});
     for (int i = 0; i < 5; ++i) {
-        const std::shared_ptr<Mesh> mesh = square(0.1f * float(i), 0.45f, -0.6f + 0.3f * float(i));
-        mesh->colors.assign(4, glm::vec4(1.0f, 0.9f, 0.8f, 0.9f));
-        ModelPart p{mesh, glow({0.2f * float(i), 0.9f - 0.15f * float(i), 0.5f}, 0.2f + 0.15f * float(i))};
+        Mesh mesh = square_mesh(0.1f * float(i), 0.45f, -0.6f + 0.3f * float(i));
+        mesh.colors.assign(4, glm::vec4(1.0f, 0.9f, 0.8f, 0.9f));
+        ModelPart p{share_mesh(std::move(mesh)),
+                    glow({0.2f * float(i), 0.9f - 0.15f * float(i), 0.5f}, 0.2f + 0.15f * float(i))};
         p.transform = glm::rotate(glm::mat4(1.0f), 0.2f * float(i), glm::vec3(0.3f, 1.0f, 0.4f));
         parts.push_back(p);
     }

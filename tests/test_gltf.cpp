@@ -3,6 +3,7 @@
 // takes and every refusal at its JSON pointer with what was expected.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -155,11 +156,11 @@ Gltf square() {
 void check_square(const raster::Model& model) {
     REQUIRE(model.parts.size() == 1);
     CHECK(model.has_materials);
-    const raster::Mesh& mesh = *model.parts[0].mesh;
+    const raster::MeshView& mesh = *model.parts[0].mesh;
     REQUIRE(mesh.positions.size() == 4);
     CHECK(mesh.positions[2] == glm::vec3(1, 1, 0));
     CHECK(mesh.normals[3] == glm::vec3(0, 0, 1));
-    CHECK(mesh.indices == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+    CHECK(std::ranges::equal(mesh.indices, std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
     // v flipped to OpenGL's origin.
     CHECK(mesh.uvs[0] == glm::vec2(0, 0));
     CHECK(mesh.uvs[2] == glm::vec2(1, 1));
@@ -235,16 +236,16 @@ TEST_SUITE("gltf") {
         const raster::Model model = raster::parse_gltf(g.embedded(), "m.gltf");
         REQUIRE(model.parts.size() == 3);
         CHECK(!model.has_materials);
-        const raster::Mesh& fan = *model.parts[0].mesh;
-        CHECK(fan.indices == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+        const raster::MeshView& fan = *model.parts[0].mesh;
+        CHECK(std::ranges::equal(fan.indices, std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
         CHECK(fan.uvs[1] == glm::vec2(1, 0));
         CHECK(fan.colors[1] == glm::vec4(0, 1, 0, 1));
         CHECK(fan.normals[0] == glm::vec3(0, 0, 1));  // computed, area-weighted
-        const raster::Mesh& strip = *model.parts[1].mesh;
-        CHECK(strip.indices == std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3});
+        const raster::MeshView& strip = *model.parts[1].mesh;
+        CHECK(std::ranges::equal(strip.indices, std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3}));
         CHECK(strip.uvs[2] == glm::vec2(1, 1));
         CHECK(strip.colors[3] == glm::vec4(1, 1, 1, 0.5f));
-        CHECK(model.parts[2].mesh->indices == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+        CHECK(std::ranges::equal(model.parts[2].mesh->indices, std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
         CHECK(model.parts[2].material.shading.diffuse == raster::Material{}.diffuse);
 
         // Signed normalized components map to max(c / max, -1).

@@ -249,7 +249,7 @@ TEST_SUITE("mesh files") {
         raster::Scene scene;
         scene.image = {16, 8, glm::vec3(0.0f)};
         scene.camera = {.eye = {0, 0, 4}, .target = {0, 0, 0}, .fov_y_deg = 40};
-        const auto square = std::make_shared<const Mesh>(raster::make_plane(1.5f, 1));
+        const auto square = raster::share_mesh(raster::make_plane(1.5f, 1));
         const glm::mat4 face_camera = glm::mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1);  // +Y to +Z
         raster::SurfaceMaterial red, green;
         red.shading = {.ambient = {}, .diffuse = {}, .emission = {1, 0, 0}};
@@ -272,7 +272,7 @@ TEST_SUITE("mesh files") {
 
     TEST_CASE("merge_parts applies each part's transform to positions and normals") {
         raster::Model model;
-        const auto square = std::make_shared<const Mesh>(raster::make_plane(2.0f, 1));
+        const auto square = raster::share_mesh(raster::make_plane(2.0f, 1));
         glm::mat4 moved(1.0f);
         moved[3] = {10, 0, 0, 1};
         const glm::mat4 upside_down = glm::mat4(1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);

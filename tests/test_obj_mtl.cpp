@@ -79,11 +79,11 @@ TEST_SUITE("obj with mtl") {
         const raster::Model model = files.load(quads);
         REQUIRE(model.parts.size() == 3);  // default, red, glass paint
         CHECK(model.has_materials);
-        const raster::Mesh& first = *model.parts[0].mesh;
+        const raster::MeshView& first = *model.parts[0].mesh;
         CHECK(first.triangle_count() == 1);
         CHECK(model.parts[0].material.shading.diffuse == raster::Material{}.diffuse);
         // The red part: the quad and the later triangle, its own vertices.
-        const raster::Mesh& red = *model.parts[1].mesh;
+        const raster::MeshView& red = *model.parts[1].mesh;
         CHECK(red.triangle_count() == 3);
         REQUIRE(red.uvs.size() == red.positions.size());
         CHECK(red.uvs[3] == glm::vec2(0.5f, 0.25f));

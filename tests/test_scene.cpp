@@ -216,11 +216,11 @@ TEST_CASE("scene: every field") {
     CHECK(glm::determinant(scene.objects[3].model) == -1.0f);
 
     const raster::Mesh sphere = raster::make_sphere(1, 4, 6);
-    CHECK(scene.objects[0].parts[0].mesh->positions == sphere.positions);
-    CHECK(scene.objects[0].parts[0].mesh->indices == sphere.indices);
-    CHECK(scene.objects[1].parts[0].mesh->positions == raster::make_plane(10, 3).positions);
-    CHECK(scene.objects[2].parts[0].mesh->positions == raster::make_cube(2).positions);
-    CHECK(scene.objects[3].parts[0].mesh->normals == raster::make_torus(2, 0.5f, 5, 4).normals);
+    CHECK(std::ranges::equal(scene.objects[0].parts[0].mesh->positions, sphere.positions));
+    CHECK(std::ranges::equal(scene.objects[0].parts[0].mesh->indices, sphere.indices));
+    CHECK(std::ranges::equal(scene.objects[1].parts[0].mesh->positions, raster::make_plane(10, 3).positions));
+    CHECK(std::ranges::equal(scene.objects[2].parts[0].mesh->positions, raster::make_cube(2).positions));
+    CHECK(std::ranges::equal(scene.objects[3].parts[0].mesh->normals, raster::make_torus(2, 0.5f, 5, 4).normals));
     CHECK(scene.objects[4].parts[0].mesh->positions.size() == 4);
     CHECK(scene.objects[4].parts[0].mesh->triangle_count() == 2);
 }

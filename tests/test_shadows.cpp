@@ -38,7 +38,7 @@ struct ShadowScene {
     Mesh plane = make_plane(plane_size, 1);
     Mesh sphere = make_sphere(sphere_radius, 64, 128);
     glm::mat4 sphere_model = glm::translate(glm::mat4(1.0f), sphere_center);
-    std::vector<ShadowCaster> casters() const { return {{&plane, glm::mat4(1.0f)}, {&sphere, sphere_model}}; }
+    std::vector<ShadowCaster> casters() const { return {{plane, glm::mat4(1.0f)}, {sphere, sphere_model}}; }
 };
 
 Light directional_light(int resolution, int pcf = 1) {
@@ -171,7 +171,7 @@ std::vector<double> reference_map(const ShadowLookup& m, std::span<const ShadowC
     edge.assign(depth.size(), false);
     const glm::dvec3 o(m.origin), ax(m.x), ay(m.y), az(m.z);
     for (const ShadowCaster& caster : casters) {
-        const Mesh& mesh = *caster.mesh;
+        const MeshView& mesh = caster.mesh;
         for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
             double s[3], u[3], z[3];
             bool usable = true;
@@ -420,8 +420,10 @@ TEST_SUITE("shadows") {
         CHECK_THROWS_WITH_AS(draw(renderer, scene, lights, {}), doctest::Contains("shadow.pcf 4, expected 1, 3 or 5"),
                              Error);
         const Light good[] = {directional_light(64)};
-        const ShadowCaster nothing[] = {{nullptr, glm::mat4(1.0f)}};
-        CHECK_THROWS_WITH_AS(draw(renderer, scene, good, nothing), doctest::Contains("shadow_casters[0] has no mesh"),
-                             Error);
+        const std::uint32_t two[] = {0, 1};
+        const ShadowCaster partial[] = {
+            {MeshView{.positions = scene.plane.positions, .indices = two}, glm::mat4(1.0f)}};
+        CHECK_THROWS_WITH_AS(draw(renderer, scene, good, partial),
+                             doctest::Contains("shadow_casters[0] has index count 2, not a multiple of 3"), Error);
     }
 }

@@ -43,7 +43,7 @@ TEST_SUITE("view") {
         const raster::Scene base = raster::view_scene(bunny, {.width = 320, .height = 200});
         REQUIRE(base.objects.size() == 1);
         REQUIRE(base.objects[0].parts.size() == 1);
-        const raster::Mesh& mesh = *base.objects[0].parts[0].mesh;
+        const raster::MeshView& mesh = *base.objects[0].parts[0].mesh;
         for (const auto& [azimuth, elevation] :
              {std::pair{0.0f, 0.0f}, {90.0f, 0.0f}, {30.0f, 20.0f}, {-135.0f, -60.0f}}) {
             CAPTURE(azimuth);

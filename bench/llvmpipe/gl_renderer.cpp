@@ -90,12 +90,12 @@ GLuint compile(GLenum stage, const std::string& source) {
     return shader;
 }
 
-template <class T>
-GLuint upload(GLenum target, const std::vector<T>& data) {
+template <class Array>  // a vector or a span
+GLuint upload(GLenum target, const Array& data) {
     GLuint buffer = 0;
     glGenBuffers(1, &buffer);
     glBindBuffer(target, buffer);
-    glBufferData(target, GLsizeiptr(data.size() * sizeof(T)), data.data(), GL_STATIC_DRAW);
+    glBufferData(target, GLsizeiptr(data.size() * sizeof(data[0])), data.data(), GL_STATIC_DRAW);
     return buffer;
 }
 
@@ -138,8 +138,8 @@ struct GlRenderer::Impl {
     void create_shadows(const Scene& scene);
     void draw_shadow_maps();
     void set_cull() const;
-    const GpuMesh* indexed_mesh(const Mesh& mesh);
-    const GpuMesh* deindexed_mesh(const Mesh& mesh, const glm::mat4& model, bool flat);
+    const GpuMesh* indexed_mesh(const MeshView& mesh);
+    const GpuMesh* deindexed_mesh(const MeshView& mesh, const glm::mat4& model, bool flat);
 };
 
 GlRenderer::Impl::~Impl() {
@@ -384,7 +384,7 @@ void GlRenderer::Impl::draw_shadow_maps() {
     glUseProgram(program);
 }
 
-const GpuMesh* GlRenderer::Impl::indexed_mesh(const Mesh& mesh) {
+const GpuMesh* GlRenderer::Impl::indexed_mesh(const MeshView& mesh) {
     auto m = std::make_unique<GpuMesh>();
     glGenVertexArrays(1, &m->vao);
     glBindVertexArray(m->vao);
@@ -403,7 +403,7 @@ const GpuMesh* GlRenderer::Impl::indexed_mesh(const Mesh& mesh) {
 // Flat shading (docs/scene-format.md): the geometric face normal from the
 // world positions, lit at the centroid. A mesh without normals is lit with
 // its face normals in every mode. Both are per triangle, hence per corner.
-const GpuMesh* GlRenderer::Impl::deindexed_mesh(const Mesh& mesh, const glm::mat4& model, bool flat) {
+const GpuMesh* GlRenderer::Impl::deindexed_mesh(const MeshView& mesh, const glm::mat4& model, bool flat) {
     std::vector<glm::vec3> positions, normals, centroids;
     positions.reserve(mesh.indices.size());
     normals.reserve(mesh.indices.size());
@@ -461,10 +461,10 @@ GlRenderer::GlRenderer(const Scene& scene, WindowOrigin origin) : impl_(std::mak
     r.create_program(scene);
 
     const bool flat = scene.render.shading == Shading::flat;
-    std::map<const Mesh*, const GpuMesh*> shared;  // indexed uploads, one per distinct mesh
+    std::map<const MeshView*, const GpuMesh*> shared;  // indexed uploads, one per distinct mesh
     for (const SceneObject& object : scene.objects) {
         for (const ModelPart& part : object.parts) {
-            const Mesh& mesh = *part.mesh;
+            const MeshView& mesh = *part.mesh;
             const glm::mat4 model = object.model * part.transform;
             const GpuMesh* gpu = nullptr;
             if (flat || mesh.normals.empty()) {

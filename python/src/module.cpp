@@ -254,7 +254,7 @@ PYBIND11_MODULE(_raster, m) {
             [](raster::Scene& s, const raster::Mesh& mesh, const std::string& material, const py::handle& model) {
                 const auto found = s.materials.find(material);
                 if (found == s.materials.end()) throw py::key_error("material: no material named '" + material + "'");
-                raster::ModelPart part{std::make_shared<const raster::Mesh>(mesh), {}, glm::mat4(1.0f)};
+                raster::ModelPart part{raster::share_mesh(mesh), {}, glm::mat4(1.0f)};
                 part.material = found->second;
                 s.objects.push_back(
                     {{std::move(part)}, material, model.is_none() ? glm::mat4(1.0f) : matrix_from_array(model)});

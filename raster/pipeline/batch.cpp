@@ -87,7 +87,8 @@ void Batch::begin(const BatchFrame& frame) {
     std::fill(tile_drawn_.begin(), tile_drawn_.end(), std::uint8_t{0});
 }
 
-void Batch::add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id) {
+void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
+                std::uint32_t object_id) {
     RenderOptions options = frame_.options;
     if (material.double_sided) options.cull = Cull::none;
     // A blended draw receives no shadow (docs/scene-format.md, "Shadows").
@@ -173,7 +174,7 @@ PixelRect Batch::tile_rect(int index) const {
     return {x, y, std::min(width_, x + tile_size), std::min(height_, y + tile_size)};
 }
 
-void Batch::transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface) {
+void Batch::transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface) {
     const std::size_t base = vertices_.size(), count = mesh.positions.size();
     vertices_.resize(base + count);
     projected_.resize(base + count);

@@ -104,7 +104,8 @@ public:
     // raster/limits.hpp). The mesh may be released once add() returns.
     // Its maps must stay alive until finish() (the batch keeps a reference).
     // `object_id` is its FrameOutputs::object_id (0: its place in the frame plus 1).
-    void add(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id = 0);
+    void add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
+             std::uint32_t object_id = 0);
     // Draws every triangle added so far into the framebuffer, depth kept.
     void flush();
     // The frame's last flush (depth kept only if the frame asked to), then
@@ -175,7 +176,7 @@ private:
     // Transforms and projects the mesh's vertices, appended to vertices_ and
     // projected_ (after the pending draws').
     // A surface draw's VertexSurface go to surface_vertices_ at the same places.
-    void transform(const Mesh& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface);
+    void transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface);
     void assemble(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
     void assemble_pending();

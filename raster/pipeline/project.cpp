@@ -20,7 +20,7 @@ void project_vertices(std::span<const ClipVertex> vertices, const Viewport& view
     }
 }
 
-void transform_project_vertices(const Mesh& mesh, const VertexTransform& xf, const Viewport& viewport,
+void transform_project_vertices(const MeshView& mesh, const VertexTransform& xf, const Viewport& viewport,
                                 const GuardBand& guard, std::size_t first, std::size_t last, std::span<ClipVertex> out,
                                 std::span<ProjectedVertex> projected) {
     transform_positions(mesh, xf, first, last, out);

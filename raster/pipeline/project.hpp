@@ -36,7 +36,7 @@ void project_vertices(std::span<const ClipVertex> vertices, const Viewport& view
 // projected[first, last). This is the reference, one vertex at a time; each
 // SIMD backend's Backend::transform_project does the same over its lanes
 // (transform_lanes.inl), bit for bit.
-void transform_project_vertices(const Mesh& mesh, const VertexTransform& xf, const Viewport& viewport,
+void transform_project_vertices(const MeshView& mesh, const VertexTransform& xf, const Viewport& viewport,
                                 const GuardBand& guard, std::size_t first, std::size_t last, std::span<ClipVertex> out,
                                 std::span<ProjectedVertex> projected);
 using TransformProject = decltype(&transform_project_vertices);

@@ -177,7 +177,7 @@ void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCas
     // Scene bounds: the box of every caster's world-space vertices.
     glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
     for (const ShadowCaster& caster : casters) {
-        for (const glm::vec3& position : caster.mesh->positions) {
+        for (const glm::vec3& position : caster.mesh.positions) {
             const glm::vec3 w = glm::vec3(caster.model * glm::vec4(position, 1.0f));
             lo = glm::min(lo, w);
             hi = glm::max(hi, w);
@@ -221,14 +221,14 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     // The front end: every caster's vertices into the light's clip space,
     // then chunks of their triangles set up and binned, one worker each.
     std::size_t vertex_total = 0;
-    for (const ShadowCaster& caster : casters) vertex_total += caster.mesh->positions.size();
+    for (const ShadowCaster& caster : casters) vertex_total += caster.mesh.positions.size();
     vertices_.resize(vertex_total);
     projected_.resize(vertex_total);
     std::vector<Range>& ranges = ranges_;
     ranges.clear();
     std::size_t first_vertex = 0;
     for (std::size_t k = 0; k < casters.size(); ++k) {
-        const Mesh& mesh = *casters[k].mesh;
+        const MeshView& mesh = casters[k].mesh;
         const std::size_t count = mesh.positions.size();
         const VertexTransform xf(casters[k].model, light_clip);
         const std::span<ClipVertex> out = std::span(vertices_).subspan(first_vertex, count);
@@ -245,7 +245,7 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     pool_.parallel_for(ranges.size(), [&](std::size_t item, int) {
         const Range& range = ranges[item];
         Chunk& chunk = chunks_[item];
-        const Mesh& mesh = *casters[range.caster].mesh;
+        const MeshView& mesh = casters[range.caster].mesh;
         const std::size_t count = mesh.positions.size();
         const std::span<const ClipVertex> v = std::span(vertices_).subspan(range.first_vertex, count);
         const std::span<const ProjectedVertex> projected = std::span(projected_).subspan(range.first_vertex, count);

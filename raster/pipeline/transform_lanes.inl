@@ -14,7 +14,7 @@
 // g w out of float's range) takes the reference outcode instead.
 
 template <int N>
-void transform_project_lanes(const Mesh& mesh, const VertexTransform& xf, const Viewport& viewport,
+void transform_project_lanes(const MeshView& mesh, const VertexTransform& xf, const Viewport& viewport,
                              const GuardBand& guard, std::size_t first, std::size_t last, std::span<ClipVertex> out,
                              std::span<ProjectedVertex> projected) {
     using F = simd::vfloat<N>;

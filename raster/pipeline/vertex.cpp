@@ -8,13 +8,13 @@ namespace raster::pipeline {
 VertexTransform::VertexTransform(const glm::mat4& m, const glm::mat4& vp)
     : model(m), view_projection(vp * m), normal_matrix(glm::transpose(glm::inverse(glm::mat3(m)))) {}
 
-void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
+void transform_vertices(const MeshView& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
                         std::span<const ShadeLight> lights, std::vector<ClipVertex>& out, LightVertices light) {
     out.resize(mesh.positions.size());
     transform_vertices(mesh, xf, shading, shade, lights, 0, out.size(), out, light);
 }
 
-void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
+void transform_vertices(const MeshView& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
                         std::span<const ShadeLight> lights, std::size_t first, std::size_t last,
                         std::span<ClipVertex> out, LightVertices light) {
     transform_positions(mesh, xf, first, last, out);
@@ -24,7 +24,7 @@ void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading sha
         light(shade, lights, out.subspan(first, last - first), {});
 }
 
-void transform_positions(const Mesh& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
+void transform_positions(const MeshView& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
                          std::span<ClipVertex> out) {
     const bool has_normals = !mesh.normals.empty();
     for (std::size_t i = first; i < last; ++i) {

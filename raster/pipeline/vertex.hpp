@@ -48,20 +48,20 @@ struct VertexTransform {
 // With Gouraud shading and normals present, each vertex is lit here by
 // `light` with `lights` (shade's own, lighting.hpp) and its color clamped,
 // as fixed-function OpenGL does.
-void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
+void transform_vertices(const MeshView& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
                         std::span<const ShadeLight> lights, std::vector<ClipVertex>& out,
                         LightVertices light = light_vertices);
 
 // The same for vertices [first, last) only, into out[first, last) (`out`
 // already holds every vertex): ranges are independent, so they can run on
 // several threads at once.
-void transform_vertices(const Mesh& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
+void transform_vertices(const MeshView& mesh, const VertexTransform& xf, Shading shading, const ShadeParams& shade,
                         std::span<const ShadeLight> lights, std::size_t first, std::size_t last,
                         std::span<ClipVertex> out, LightVertices light = light_vertices);
 
 // The transform alone, for vertices [first, last): every field but the
 // Gouraud color, which it sets to 0.
-void transform_positions(const Mesh& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
+void transform_positions(const MeshView& mesh, const VertexTransform& xf, std::size_t first, std::size_t last,
                          std::span<ClipVertex> out);
 
 }  // namespace raster::pipeline

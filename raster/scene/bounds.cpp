@@ -20,7 +20,7 @@ bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y
 
 }  // namespace
 
-Box bounding_box(const Mesh& mesh, const glm::mat4& model) {
+Box bounding_box(const MeshView& mesh, const glm::mat4& model) {
     if (mesh.positions.empty()) throw Error("bounding_box: the mesh has no positions");
     Box box{transformed(model, mesh.positions.front()), transformed(model, mesh.positions.front())};
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
@@ -32,7 +32,7 @@ Box bounding_box(const Mesh& mesh, const glm::mat4& model) {
     return box;
 }
 
-Sphere bounding_sphere(const Mesh& mesh, const glm::mat4& model) {
+Sphere bounding_sphere(const MeshView& mesh, const glm::mat4& model) {
     const glm::vec3 center = bounding_box(mesh, model).center();
     float radius_squared = 0.0f;
     for (const glm::vec3& p : mesh.positions) {

@@ -33,7 +33,7 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputR
     if (std::any_of(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
         for (const SceneObject& object : scene.objects)
             for (const ModelPart& part : object.parts)
-                if (!blended(part)) casters.push_back({part.mesh.get(), object.model * part.transform});
+                if (!blended(part)) casters.push_back({*part.mesh, object.model * part.transform});
     }
     const FrameSetup setup{
         scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,

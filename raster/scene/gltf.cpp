@@ -580,7 +580,7 @@ private:
                          "expected at most " + std::to_string(options_.max_triangles) + " triangles in all, got more");
                 }
                 triangles_ += built.triangle_count();
-                cached = std::make_shared<const Mesh>(std::move(built));
+                cached = share_mesh(std::move(built));
             }
             parts_.push_back({cached, material(primitive.material, place + "/material"), world});
         }
@@ -875,7 +875,7 @@ private:
     std::size_t triangles_ = 0;
     std::vector<ModelPart> parts_;
     std::vector<std::string> image_uris_;  // images[i].uri as the file has it, or ""
-    std::map<std::pair<int, std::size_t>, std::shared_ptr<const Mesh>> meshes_;
+    std::map<std::pair<int, std::size_t>, std::shared_ptr<const MeshView>> meshes_;
     std::map<int, SurfaceMaterial> materials_;
     std::map<std::tuple<int, bool, int, int>, std::shared_ptr<const Texture>> textures_;
 };

@@ -54,7 +54,7 @@ void for_each_line(std::string_view text, Line&& line) {
 // primitive, an OBJ file read for its geometry only).
 inline Model one_part(Mesh mesh) {
     Model model;
-    model.parts.push_back({std::make_shared<const Mesh>(std::move(mesh)), {}, glm::mat4(1.0f)});
+    model.parts.push_back({share_mesh(std::move(mesh)), {}, glm::mat4(1.0f)});
     return model;
 }
 

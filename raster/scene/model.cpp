@@ -1,7 +1,10 @@
-// Models, the parts a mesh file yields (mesh_io.hpp), and their merge into one mesh.
+// Models, the parts a mesh file yields (mesh_io.hpp): their shared meshes and
+// their merge into one mesh.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -19,6 +22,16 @@ std::size_t Model::triangle_count() const {
     return triangles;
 }
 
+std::shared_ptr<const MeshView> share_mesh(Mesh mesh) {
+    struct Owned {
+        Mesh mesh;
+        MeshView view;
+    };
+    auto owned = std::make_shared<Owned>(Owned{std::move(mesh), {}});
+    owned->view = owned->mesh;
+    return {owned, &owned->view};
+}
+
 Mesh merge_parts(const Model& model) {
     Mesh merged;
     bool uvs = true, colors = true;
@@ -28,7 +41,7 @@ Mesh merge_parts(const Model& model) {
         colors = colors && part.mesh->colors.size() == part.mesh->positions.size();
     }
     for (const ModelPart& part : model.parts) {
-        const Mesh& mesh = *part.mesh;
+        const MeshView& mesh = *part.mesh;
         if (mesh.positions.size() > std::numeric_limits<std::uint32_t>::max() - merged.positions.size())
             throw Error("merge_parts: more than 2^32 vertices in all");
         const auto base = std::uint32_t(merged.positions.size());

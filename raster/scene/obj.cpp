@@ -405,8 +405,7 @@ private:
             }
             SurfaceMaterial material;
             if (group != none) material = materials_.at(group_names_[group]);
-            model.parts.push_back(
-                {std::make_shared<const Mesh>(std::move(mesh)), std::move(material), glm::mat4(1.0f)});
+            model.parts.push_back({share_mesh(std::move(mesh)), std::move(material), glm::mat4(1.0f)});
         }
         return model;
     }
@@ -460,10 +459,10 @@ Model load_obj_model(const std::filesystem::path& file, const LoadOptions& optio
     return scene::parse_obj_model(read(file), file, options, read);
 }
 
-void compute_vertex_normals(Mesh& mesh) {
-    if (mesh.indices.size() % 3 != 0) throw Error("compute_vertex_normals: index count is not a multiple of 3");
+std::vector<glm::vec3> vertex_normals(const MeshView& mesh) {
+    if (mesh.indices.size() % 3 != 0) throw Error("vertex_normals: index count is not a multiple of 3");
     for (const std::uint32_t index : mesh.indices) {
-        if (index >= mesh.positions.size()) throw Error("compute_vertex_normals: index out of range");
+        if (index >= mesh.positions.size()) throw Error("vertex_normals: index out of range");
     }
     // Summed in double: the cross product of float positions neither
     // overflows nor loses small triangles next to large ones.
@@ -477,8 +476,11 @@ void compute_vertex_normals(Mesh& mesh) {
         sums[i1] += face;
         sums[i2] += face;
     }
-    mesh.normals.resize(mesh.positions.size());
-    for (std::size_t v = 0; v < sums.size(); ++v) mesh.normals[v] = unit_or_up(sums[v]);
+    std::vector<glm::vec3> normals(mesh.positions.size());
+    for (std::size_t v = 0; v < sums.size(); ++v) normals[v] = unit_or_up(sums[v]);
+    return normals;
 }
+
+void compute_vertex_normals(Mesh& mesh) { mesh.normals = vertex_normals(mesh); }
 
 }  // namespace raster

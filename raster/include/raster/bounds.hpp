@@ -30,13 +30,13 @@ struct Sphere {
 // `model` (its indices are not looked at: an unused position counts too).
 // Throws raster::Error for a mesh without positions or with a non-finite
 // position.
-RASTER_API Box bounding_box(const Mesh& mesh, const glm::mat4& model = glm::mat4(1.0f));
+RASTER_API Box bounding_box(const MeshView& mesh, const glm::mat4& model = glm::mat4(1.0f));
 
 // A sphere holding every position of `mesh` after `model`: centered on the
 // bounding box's center, as large as the farthest position from it (at most
 // sqrt(3) times the smallest sphere's radius, and exact for a box or a
 // sphere centered on its bounds). Throws as bounding_box does.
-RASTER_API Sphere bounding_sphere(const Mesh& mesh, const glm::mat4& model = glm::mat4(1.0f));
+RASTER_API Sphere bounding_sphere(const MeshView& mesh, const glm::mat4& model = glm::mat4(1.0f));
 
 // The model matrix (a uniform scale after a translation) that maps `box` to
 // one centered on the origin whose longest side is `longest_side`. Throws

@@ -121,11 +121,19 @@ RASTER_API Texture load_texture(const std::filesystem::path& file, bool srgb,
 
 // One part of a model: a mesh drawn with one material, placed by `transform`
 // (the file's own node transforms, object space of the file to the model's).
+// The mesh is a view whose shared pointer owns what it shows: share_mesh()
+// for a Mesh, or shared_ptr's aliasing constructor for arrays kept by
+// another owner (std::shared_ptr<const MeshView>(owner, &owner->view)), as
+// the Python package does for numpy arrays.
 struct ModelPart {
-    std::shared_ptr<const Mesh> mesh;  // never null; parts of one glTF mesh used by several nodes share it
+    std::shared_ptr<const MeshView> mesh;  // never null; parts of one glTF mesh used by several nodes share it
     SurfaceMaterial material;
     glm::mat4 transform{1.0f};
 };
+
+// A ModelPart's mesh: `mesh` moved into the pointer's own allocation, with
+// its view.
+RASTER_API std::shared_ptr<const MeshView> share_mesh(Mesh mesh);
 
 // What a mesh file yields: its parts in file order (a glTF primitive of a
 // node of the default scene, an OBJ `usemtl` group, the whole of a PLY or
@@ -179,11 +187,15 @@ RASTER_API Model load_obj_model(const std::filesystem::path& file, const LoadOpt
 // coordinates and colors are kept when every part has them.
 RASTER_API Mesh merge_parts(const Model& model);
 
-// Sets smooth, area-weighted vertex normals (positions and indices must be
-// set; existing normals are replaced): each vertex gets the normalized sum of
-// the un-normalized cross products of its triangles, or (0, 1, 0) if that sum
-// is zero. Throws raster::Error, leaving `mesh` unchanged, if the index count
-// is not a multiple of 3 or an index is out of range.
+// Smooth, area-weighted vertex normals of `mesh`'s positions and indices,
+// one per position: each vertex gets the normalized sum of the un-normalized
+// cross products of its triangles, or (0, 1, 0) if that sum is zero. Throws
+// raster::Error if the index count is not a multiple of 3 or an index is out
+// of range.
+RASTER_API std::vector<glm::vec3> vertex_normals(const MeshView& mesh);
+
+// Sets mesh.normals to vertex_normals(mesh) (existing normals are replaced);
+// throws as it does, leaving `mesh` unchanged.
 RASTER_API void compute_vertex_normals(Mesh& mesh);
 
 // Thrown by the make_* functions for an argument out of range. what() reads

@@ -132,22 +132,24 @@ public:
     // possibly empty image. Calling it while a frame is open discards
     // that frame's draws. With shadowed lights it first draws their maps
     // (FrameSetup::shadow_casters); it throws raster::Error, drawing
-    // nothing, for a light check_lights() refuses, a caster without a mesh
-    // or with bad indices, or maps needing more memory than is available.
+    // nothing, for a light check_lights() refuses, a caster with bad indices
+    // (out of range, or a count not a multiple of 3), or maps needing more
+    // memory than is available.
     RASTER_API void begin_frame(const FrameSetup& setup);
-    // Draws a mesh with a material and model matrix (object to world space),
+    // Draws a mesh (a Mesh, or a MeshView of arrays kept elsewhere, read in
+    // place) with a material and model matrix (object to world space),
     // between begin_frame() and end_frame(). Throws raster::Error, drawing
     // nothing, if no frame is open, the index count is not a multiple of 3,
     // an index is out of range, there are normals but not one per position,
     // or the mesh is past max_draw_vertices or max_draw_triangles.
-    // The mesh may be released as soon as draw() returns.
+    // The mesh may be released or changed as soon as draw() returns.
     // `object_id` is what FrameOutputs::object_id holds where the draw is
     // seen; 0 gives the draw's place in the frame plus 1 (1 for the first).
-    RASTER_API void draw(const Mesh& mesh, const Material& material, const glm::mat4& model,
+    RASTER_API void draw(const MeshView& mesh, const Material& material, const glm::mat4& model,
                          std::uint32_t object_id = 0);
     // draw() with a surface material (types.hpp): texture maps, vertex
-    // colors (Mesh::colors) and alpha (docs/textures.md). Also throws, drawing
-    // nothing, if there are texture coordinates or colors but not one per
+    // colors (MeshView::colors) and alpha (docs/textures.md). Also throws,
+    // drawing nothing, if there are texture coordinates or colors but not one per
     // position, or a map has no levels. The maps must stay alive until
     // end_frame() (the material's shared pointers may be dropped after
     // draw(): the frame keeps its own). An alpha_mode blend draw is
@@ -156,7 +158,7 @@ public:
     // "Transparency"), receiving no shadow; the renderer draws in call
     // order, so blended draws come after the opaque ones, farthest first
     // (draw_scene sorts a scene's so).
-    RASTER_API void draw_surface(const Mesh& mesh, const SurfaceMaterial& material, const glm::mat4& model,
+    RASTER_API void draw_surface(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
                                  std::uint32_t object_id = 0);
     // Finishes every pending draw and closes the frame; framebuffer() holds
     // the frame afterwards. Throws raster::Error if no frame is open.

@@ -1,10 +1,11 @@
 // Value types the renderer consumes: meshes, materials, lights, camera and
 // render options (and FrameStats, the counts a frame reports). They mirror
 // the scene format (docs/scene-format.md) one to one, so a scene file maps
-// onto them without interpretation. All are plain
-// values (copyable, no hidden sharing); angles are in degrees, positions and
-// distances in world units, colors linear RGB with components usually in
-// [0, 1] (larger values are allowed; the shaded result is clamped).
+// onto them without interpretation. All are plain values (copyable, no
+// hidden sharing) but MeshView, a view of arrays kept elsewhere; angles are
+// in degrees, positions and distances in world units, colors linear RGB
+// with components usually in [0, 1] (larger values are allowed; the shaded
+// result is clamped).
 #pragma once
 
 #include <cstddef>
@@ -39,11 +40,14 @@ static_assert(sizeof(glm::vec3) == 12 && alignof(glm::vec3) == 4 && sizeof(glm::
 
 namespace raster {
 
+struct MeshView;
+
 // An indexed triangle list in object space. `normals` is either empty (the
 // renderer then uses face normals for every shading mode) or has one unit
 // normal per position. Triangles wind counter-clockwise seen from their front.
 // Every index must be < positions.size() and indices.size() a multiple of 3;
-// Renderer::draw checks both.
+// Renderer::draw checks both. The renderer reads a mesh through its view
+// (MeshView): a Mesh converts to one wherever a MeshView is taken.
 struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
@@ -56,7 +60,28 @@ struct Mesh {
     std::vector<glm::vec4> colors;
 
     std::size_t triangle_count() const { return indices.size() / 3; }
+    // A view of the vectors, valid until one of them is resized or the mesh destroyed.
+    operator MeshView() const;
 };
+
+// A mesh that is not owned: the same arrays as Mesh, as spans of memory
+// someone else keeps (a Mesh, numpy arrays, a mapped file), read in place
+// with no copy. The rules are Mesh's (empty normals, uvs or colors: none).
+// What it views must stay alive and unchanged while the renderer reads it:
+// for Renderer::draw until draw() returns, for a shadow caster until
+// begin_frame() returns, for a ModelPart as long as the part (whose shared
+// pointer owns it, share_mesh in mesh_io.hpp).
+struct MeshView {
+    std::span<const glm::vec3> positions;
+    std::span<const glm::vec3> normals;
+    std::span<const std::uint32_t> indices;  // three per triangle
+    std::span<const glm::vec2> uvs;
+    std::span<const glm::vec4> colors;
+
+    std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+inline Mesh::operator MeshView() const { return {positions, normals, indices, uvs, colors}; }
 
 // Phong material, linear RGB reflectances. Defaults are the scene format's.
 struct Material {
@@ -82,10 +107,11 @@ struct ShadowMapping {
     int pcf = 3;            // 1, 3 or 5
 };
 
-// An object that casts shadows (FrameSetup::shadow_casters, renderer.hpp): a mesh and its
-// model matrix. The mesh must stay alive until begin_frame() returns.
+// An object that casts shadows (FrameSetup::shadow_casters, renderer.hpp): a
+// mesh (a Mesh converts: {mesh, model}) and its model matrix. What the view
+// shows must stay alive until begin_frame() returns; an empty one casts nothing.
 struct ShadowCaster {
-    const Mesh* mesh = nullptr;
+    MeshView mesh{};
     glm::mat4 model{1.0f};
 };
 
