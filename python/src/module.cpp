@@ -1,14 +1,18 @@
 // The Python binding (python/README.md): raster._raster, re-exported by the
 // pure-Python package raster/. It binds the public C++ API only; arrays go out
-// as numpy views of the renderer's memory, and numpy meshes come in copied
-// into raster::Mesh (whose vectors own their storage).
+// as numpy views of the renderer's memory, and numpy meshes come in as
+// raster::MeshView of the arrays' own memory (ArrayMesh).
+#include <cfloat>
 #include <cmath>
+#include <cstddef>
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
+#include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -55,55 +59,119 @@ py::array_t<T> rows_of(const py::handle& object, const char* what, std::initiali
     return py::reinterpret_borrow<py::array_t<T>>(array);
 }
 
-// The rows of `array` as vectors V, its columns the first components; the
-// rest are `fill` (a color's alpha). Every value must be finite.
+// The first non-finite value of `values` (count of them), or `count`. Blocks
+// are tested without branching, so the loop vectorizes; only a block that
+// holds a bad value is searched for it.
+std::size_t first_non_finite(const float* values, std::size_t count) {
+    constexpr std::size_t block = 1024;
+    for (std::size_t begin = 0; begin < count; begin += block) {
+        const std::size_t last = std::min(count, begin + block);
+        bool bad = false;
+        for (std::size_t i = begin; i < last; ++i) bad |= !(std::fabs(values[i]) <= FLT_MAX);
+        if (!bad) continue;
+        for (std::size_t i = begin; i < last; ++i)
+            if (!std::isfinite(values[i])) return i;
+    }
+    return count;
+}
+
+// A mesh viewing numpy arrays in place (python/README.md, "Meshes"): it holds
+// references to them, so they live as long as it does (and the scenes'
+// parts sharing it), and copies only what the arrays' layout cannot give:
+// normals computed from the faces and (N, 3) colors widened to RGBA.
+struct ArrayMesh {
+    py::object positions, indices, normals, uvs, colors;  // the arrays viewed, None where not given
+    std::vector<glm::vec3> computed_normals;              // without `normals`: from the faces
+    std::vector<glm::vec4> rgba;                          // (N, 3) colors with alpha 1
+    raster::MeshView view;
+
+    // The last reference may go from C++ (a Scene's part) on any thread.
+    ~ArrayMesh() {
+        const py::gil_scoped_acquire gil;
+        positions = indices = normals = uvs = colors = py::object();
+    }
+};
+
+// `object`'s rows as V, in place: checked as rows_of does, aligned, finite
+// and (unless `vertices` is SIZE_MAX) one per position. Rows narrower than V
+// (colors (N, 3)) give an empty span: the caller widens them.
 template <class V>
-std::vector<V> copy_vectors(const py::array_t<float>& array, const char* what, V fill = V(0.0f)) {
-    const auto view = array.unchecked<2>();
-    std::vector<V> out(std::size_t(view.shape(0)), fill);
-    for (py::ssize_t i = 0; i < view.shape(0); ++i) {
-        for (py::ssize_t c = 0; c < view.shape(1); ++c) {
-            const float v = view(i, c);
-            if (!std::isfinite(v))
-                throw py::value_error(std::string(what) + "[" + std::to_string(i) + "]: expected finite values");
-            out[std::size_t(i)][int(c)] = v;
+std::span<const V> vertex_rows(const py::handle& object, const char* what, std::size_t vertices,
+                               std::initializer_list<py::ssize_t> widths) {
+    const py::array_t<float> array = rows_of<float>(object, what, widths);
+    const std::size_t rows = std::size_t(array.shape(0)), columns = std::size_t(array.shape(1));
+    if (vertices != SIZE_MAX && rows != vertices)
+        throw py::value_error(std::string(what) + ": expected one per position (" + std::to_string(vertices) +
+                              "), got " + std::to_string(rows));
+    const float* data = array.data();
+    if (reinterpret_cast<std::uintptr_t>(data) % alignof(float) != 0)
+        throw py::value_error(std::string(what) + ": expected memory aligned to 4 bytes (numpy.array(a) copies it)");
+    const std::size_t bad = first_non_finite(data, rows * columns);
+    if (bad != rows * columns)
+        throw py::value_error(std::string(what) + "[" + std::to_string(bad / columns) + "]: expected finite values");
+    return {reinterpret_cast<const V*>(data), columns == std::size_t(V::length()) ? rows : 0};
+}
+
+std::shared_ptr<ArrayMesh> mesh_from_arrays(const py::handle& positions, const py::handle& indices,
+                                            const py::handle& normals, const py::handle& uvs,
+                                            const py::handle& colors) {
+    auto mesh = std::make_shared<ArrayMesh>();
+    raster::MeshView& view = mesh->view;
+    view.positions = vertex_rows<glm::vec3>(positions, "positions", SIZE_MAX, {3});
+    mesh->positions = py::reinterpret_borrow<py::object>(positions);
+    const std::size_t vertices = view.positions.size();
+
+    const py::array_t<std::uint32_t> index_array = rows_of<std::uint32_t>(indices, "indices");
+    const std::uint32_t* index_data = index_array.data();
+    if (reinterpret_cast<std::uintptr_t>(index_data) % alignof(std::uint32_t) != 0)
+        throw py::value_error("indices: expected memory aligned to 4 bytes (numpy.array(a) copies it)");
+    view.indices = {index_data, std::size_t(index_array.shape(0)) * 3};
+    // Checked once here, with the row in the message (the renderer checks
+    // again at each draw, so arrays changed since cannot read out of bounds).
+    std::uint32_t largest = 0;
+    for (const std::uint32_t index : view.indices) largest = std::max(largest, index);
+    if (largest >= vertices && !view.indices.empty()) {
+        const auto bad = std::find_if(view.indices.begin(), view.indices.end(),
+                                      [&](std::uint32_t index) { return index >= vertices; });
+        throw py::value_error("indices[" + std::to_string((bad - view.indices.begin()) / 3) + "]: vertex " +
+                              std::to_string(*bad) + " does not exist (" + std::to_string(vertices) + " positions)");
+    }
+    mesh->indices = py::reinterpret_borrow<py::object>(indices);
+
+    if (normals.is_none()) {
+        mesh->computed_normals = raster::vertex_normals(view);
+        view.normals = mesh->computed_normals;
+    } else {
+        view.normals = vertex_rows<glm::vec3>(normals, "normals", vertices, {3});
+    }
+    if (!uvs.is_none()) view.uvs = vertex_rows<glm::vec2>(uvs, "uvs", vertices, {2});
+    if (!colors.is_none()) {
+        view.colors = vertex_rows<glm::vec4>(colors, "colors", vertices, {3, 4});
+        if (view.colors.empty() && vertices != 0) {  // (N, 3): widened, the one copy of an input array
+            const float* rgb = rows_of<float>(colors, "colors", {3}).data();
+            mesh->rgba.resize(vertices);
+            for (std::size_t i = 0; i < vertices; ++i)
+                mesh->rgba[i] = glm::vec4(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2], 1.0f);
+            view.colors = mesh->rgba;
         }
     }
-    return out;
-}
-
-// An optional per-vertex attribute: none, or one row per position.
-template <class V>
-std::vector<V> vertex_attribute(const py::handle& object, const char* what, std::size_t vertices,
-                                std::initializer_list<py::ssize_t> widths, V fill = V(0.0f)) {
-    if (object.is_none()) return {};
-    std::vector<V> out = copy_vectors<V>(rows_of<float>(object, what, widths), what, fill);
-    if (out.size() != vertices)
-        throw py::value_error(std::string(what) + ": expected one per position (" + std::to_string(vertices) +
-                              "), got " + std::to_string(out.size()));
-    return out;
-}
-
-raster::Mesh mesh_from_arrays(const py::handle& positions, const py::handle& indices, const py::handle& normals,
-                              const py::handle& uvs, const py::handle& colors) {
-    raster::Mesh mesh;
-    mesh.positions = copy_vectors<glm::vec3>(rows_of<float>(positions, "positions"), "positions");
-    const auto index_view = rows_of<std::uint32_t>(indices, "indices").unchecked<2>();
-    mesh.indices.reserve(std::size_t(index_view.shape(0)) * 3);
-    for (py::ssize_t t = 0; t < index_view.shape(0); ++t)
-        for (py::ssize_t c = 0; c < 3; ++c) {
-            const std::uint32_t index = index_view(t, c);
-            if (index >= mesh.positions.size())
-                throw py::value_error("indices[" + std::to_string(t) + "]: vertex " + std::to_string(index) +
-                                      " does not exist (" + std::to_string(mesh.positions.size()) + " positions)");
-            mesh.indices.push_back(index);
-        }
-    const std::size_t vertices = mesh.positions.size();
-    mesh.normals = vertex_attribute<glm::vec3>(normals, "normals", vertices, {3});
-    if (mesh.normals.empty()) raster::compute_vertex_normals(mesh);
-    mesh.uvs = vertex_attribute<glm::vec2>(uvs, "uvs", vertices, {2});
-    mesh.colors = vertex_attribute<glm::vec4>(colors, "colors", vertices, {3, 4}, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    mesh->normals = py::reinterpret_borrow<py::object>(normals);
+    mesh->uvs = py::reinterpret_borrow<py::object>(uvs);
+    mesh->colors = py::reinterpret_borrow<py::object>(colors);
     return mesh;
+}
+
+// What a Mesh renders from, as a read-only array: the array given, or (for
+// computed normals and widened colors) a view of the mesh's own copy, kept
+// alive by the mesh; None where the mesh has none.
+template <class V>
+py::object rendered_array(const py::object& self, const py::object& given, const std::vector<V>& own,
+                          py::ssize_t columns) {
+    if (own.empty()) return given;
+    py::array out =
+        py::array_t<float>({py::ssize_t(own.size()), columns}, reinterpret_cast<const float*>(own.data()), self);
+    out.attr("setflags")(py::arg("write") = false);
+    return out;
 }
 
 template <int R, int C, class M>
@@ -205,17 +273,31 @@ PYBIND11_MODULE(_raster, m) {
         }
     });
 
-    py::class_<raster::Mesh>(m, "Mesh", "A triangle mesh, copied from numpy arrays.")
+    py::class_<ArrayMesh, std::shared_ptr<ArrayMesh>>(
+        m, "Mesh", "A triangle mesh viewing numpy arrays in place (no copy); python/README.md, \"Meshes\".")
         .def(py::init(&mesh_from_arrays),
              "positions (N, 3) float32, indices (M, 3) uint32, normals (N, 3) float32 or None (from the faces), "
              "uvs (N, 2) float32 or None, colors (N, 3) or (N, 4) float32 linear RGB[A] or None; "
-             "C-contiguous and finite",
+             "C-contiguous and finite. The mesh keeps the arrays and draws from their memory: changes to "
+             "them show in later renders (not while one runs); pass copies to keep it apart.",
              py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(), py::arg("uvs") = py::none(),
              py::arg("colors") = py::none())
-        .def_property_readonly("vertex_count", [](const raster::Mesh& mesh) { return mesh.positions.size(); })
-        .def_property_readonly("triangle_count", &raster::Mesh::triangle_count)
-        .def_property_readonly("has_uvs", [](const raster::Mesh& mesh) { return !mesh.uvs.empty(); })
-        .def_property_readonly("has_colors", [](const raster::Mesh& mesh) { return !mesh.colors.empty(); });
+        .def_property_readonly("vertex_count", [](const ArrayMesh& mesh) { return mesh.view.positions.size(); })
+        .def_property_readonly("triangle_count", [](const ArrayMesh& mesh) { return mesh.view.triangle_count(); })
+        .def_property_readonly("has_uvs", [](const ArrayMesh& mesh) { return !mesh.view.uvs.empty(); })
+        .def_property_readonly("has_colors", [](const ArrayMesh& mesh) { return !mesh.view.colors.empty(); })
+        .def_property_readonly("positions", [](const ArrayMesh& mesh) { return mesh.positions; })
+        .def_property_readonly("indices", [](const ArrayMesh& mesh) { return mesh.indices; })
+        .def_property_readonly("normals",
+                               [](const py::object& self) {
+                                   const ArrayMesh& mesh = self.cast<const ArrayMesh&>();
+                                   return rendered_array(self, mesh.normals, mesh.computed_normals, 3);
+                               })
+        .def_property_readonly("uvs", [](const ArrayMesh& mesh) { return mesh.uvs; })
+        .def_property_readonly("colors", [](const py::object& self) {
+            const ArrayMesh& mesh = self.cast<const ArrayMesh&>();
+            return rendered_array(self, mesh.colors, mesh.rgba, 4);
+        });
 
     py::class_<raster::Scene>(m, "Scene", "A loaded scene (docs/scene-format.md).")
         .def_static(
@@ -251,15 +333,18 @@ PYBIND11_MODULE(_raster, m) {
         .def_property_readonly("object_count", [](const raster::Scene& s) { return s.objects.size(); })
         .def(
             "add_object",
-            [](raster::Scene& s, const raster::Mesh& mesh, const std::string& material, const py::handle& model) {
+            [](raster::Scene& s, const std::shared_ptr<ArrayMesh>& mesh, const std::string& material,
+               const py::handle& model) {
                 const auto found = s.materials.find(material);
                 if (found == s.materials.end()) throw py::key_error("material: no material named '" + material + "'");
-                raster::ModelPart part{raster::share_mesh(mesh), {}, glm::mat4(1.0f)};
+                // The part shares the mesh (and so its arrays), no copy.
+                raster::ModelPart part{std::shared_ptr<const raster::MeshView>(mesh, &mesh->view), {}, glm::mat4(1.0f)};
                 part.material = found->second;
                 s.objects.push_back(
                     {{std::move(part)}, material, model.is_none() ? glm::mat4(1.0f) : matrix_from_array(model)});
             },
-            "Adds `mesh` with the scene's material of that name, placed by a 4x4 model matrix (row-major).",
+            "Adds `mesh` (shared, not copied) with the scene's material of that name, placed by a 4x4 model "
+            "matrix (row-major).",
             py::arg("mesh"), py::arg("material"), py::arg("model") = py::none());
     m.def(
         "load_scene", [](const std::filesystem::path& path) { return raster::load_scene(path); },

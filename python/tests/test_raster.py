@@ -5,6 +5,7 @@ import json
 import os
 import pathlib
 import struct
+import sys
 import threading
 import zlib
 
@@ -227,6 +228,117 @@ def test_mesh_input_is_checked():
     assert (mesh.vertex_count, mesh.triangle_count) == (3, 1)
     with pytest.raises(KeyError, match="no material named 'blue'"):
         small_scene().add_object(mesh, "blue")
+
+
+def grid_mesh_arrays(rows=24, columns=32):
+    """A wavy sheet facing the camera: positions, indices, normals, uvs, RGBA colors as numpy makes them."""
+    y, x = np.mgrid[0:rows + 1, 0:columns + 1].astype(np.float32)
+    u, v = x / columns, y / rows
+    positions = np.stack([u * 2 - 1, v * 1.6 - 0.8, 0.2 * np.sin(6 * u) * np.cos(4 * v)], -1).reshape(-1, 3)
+    a = (np.arange(rows)[:, None] * (columns + 1) + np.arange(columns)[None, :]).reshape(-1)
+    quads = np.stack([a, a + 1, a + columns + 2, a, a + columns + 2, a + columns + 1], -1)
+    indices = quads.reshape(-1, 3).astype(np.uint32)
+    normals = np.tile(np.array([0, 0, 1], np.float32), (len(positions), 1))
+    uvs = np.stack([u, v], -1).reshape(-1, 2)
+    colors = np.concatenate([np.stack([u, v, 1 - u], -1).reshape(-1, 3), np.ones((len(positions), 1), np.float32)], 1)
+    return [np.ascontiguousarray(a, np.float32) if a.dtype != np.uint32 else a
+            for a in (positions, indices, normals, uvs, colors)]
+
+
+def render_mesh(mesh, renderer=None):
+    scene = small_scene()
+    scene.add_object(mesh, "red")
+    renderer = renderer or raster.Renderer(64, 48, threads=1)
+    return renderer.render(scene).color.copy()
+
+
+def test_a_mesh_views_its_numpy_arrays_without_copying():
+    positions, indices, normals, uvs, colors = grid_mesh_arrays()
+    counts = [sys.getrefcount(a) for a in (positions, indices, normals, uvs, colors)]
+    mesh = raster.Mesh(positions, indices, normals=normals, uvs=uvs, colors=colors)
+    assert mesh.positions is positions and mesh.indices is indices and mesh.normals is normals
+    assert mesh.uvs is uvs and mesh.colors is colors
+    # The mesh holds a reference to each array (and lets it go with itself).
+    assert [sys.getrefcount(a) for a in (positions, indices, normals, uvs, colors)] == [c + 1 for c in counts]
+    picture = render_mesh(mesh)
+    del mesh
+    gc.collect()
+    assert [sys.getrefcount(a) for a in (positions, indices, normals, uvs, colors)] == counts
+    # The arrays outlive the names they were given: a scene's part keeps them.
+    scene = small_scene()
+    p, i, _, u, c = grid_mesh_arrays()
+    scene.add_object(raster.Mesh(p, i, uvs=u, colors=c), "red")
+    del p, i, u, c
+    gc.collect()
+    assert raster.Renderer(64, 48, threads=1).render(scene).color[24, 32, 3] == 255
+    # Read-only arrays (np.frombuffer of bytes) are viewed as well.
+    frozen = np.frombuffer(positions.tobytes(), np.float32).reshape(-1, 3)
+    assert np.array_equal(render_mesh(raster.Mesh(frozen, indices, normals, uvs, colors)), picture)
+
+
+def test_the_copies_a_mesh_makes_are_its_own_and_read_only():
+    positions, indices, normals, uvs, colors = grid_mesh_arrays()
+    # Normals from the faces and (N, 3) colors widened to alpha 1 are the mesh's own arrays.
+    mesh = raster.Mesh(positions, indices, colors=colors[:, :3].copy())
+    assert mesh.normals.shape == (len(positions), 3) and not mesh.normals.flags.writeable
+    assert np.allclose(np.linalg.norm(mesh.normals, axis=1), 1, atol=1e-6) and (mesh.normals[:, 2] > 0.5).all()
+    assert mesh.colors.shape == (len(positions), 4) and not mesh.colors.flags.writeable
+    assert np.array_equal(mesh.colors, colors) and not np.shares_memory(mesh.colors, colors)
+    # RGB and RGBA with alpha 1 draw alike.
+    rgb = raster.Mesh(positions, indices, normals, uvs, np.ascontiguousarray(colors[:, :3]))
+    assert np.array_equal(render_mesh(rgb), render_mesh(raster.Mesh(positions, indices, normals, uvs, colors)))
+
+
+def test_a_numpy_mesh_draws_as_the_same_mesh_read_from_a_file(tmp_path):
+    positions, indices, normals, _, _ = grid_mesh_arrays()
+    # An OBJ of the same vertices, read by the C++ loader into a Mesh it owns.
+    lines = ["v %.9g %.9g %.9g" % tuple(p) for p in positions] + ["vn %.9g %.9g %.9g" % tuple(n) for n in normals]
+    lines += ["f %d//%d %d//%d %d//%d" % (a, a, b, b, c, c) for a, b, c in indices + 1]
+    (tmp_path / "sheet.obj").write_text("\n".join(lines) + "\n")
+    scene = small_scene()
+    file_scene = raster.scene_from_dict({
+        "format": 1, "image": {"width": 64, "height": 48, "background": [0.1, 0.2, 0.3]},
+        "camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 45},
+        "lights": [{"type": "ambient", "color": [0.2, 0.2, 0.2]},
+                   {"type": "directional", "direction": [0, 0, -1], "color": [1, 1, 1]}],
+        "materials": {"red": {"diffuse": [0.9, 0.1, 0.1]}},
+        "objects": [{"mesh": {"sphere": {"radius": 0.1, "stacks": 6, "slices": 8}}, "material": "red",
+                     "transform": {"translate": [1.2, 0.8, 0]}},
+                    {"mesh": "sheet.obj", "material": "red"}]}, base_dir=tmp_path)
+    scene.add_object(raster.Mesh(positions, indices, normals), "red")
+    renderer = raster.Renderer(64, 48, threads=1)
+    from_file = renderer.render(file_scene).color.copy()
+    assert np.count_nonzero(from_file != renderer.render(small_scene()).color) > 1000
+    assert np.array_equal(renderer.render(scene).color, from_file)
+
+
+def test_changes_to_the_arrays_show_in_the_next_render():
+    positions, indices, normals, uvs, colors = grid_mesh_arrays()
+    mesh = raster.Mesh(positions, indices, normals, uvs, colors)
+    renderer = raster.Renderer(64, 48, threads=1)
+    before = render_mesh(mesh, renderer)
+    positions[:, 0] *= 0.5  # narrower: the mesh draws from this memory
+    narrower = render_mesh(mesh, renderer)
+    assert not np.array_equal(narrower, before)
+    assert np.array_equal(narrower, render_mesh(raster.Mesh(positions.copy(), indices.copy(), normals, uvs, colors)))
+    positions[:, 0] *= 2
+    assert np.array_equal(render_mesh(mesh, renderer), before)
+    # Indices are checked again at every draw: one changed out of range is an error, not a stray read.
+    indices[3, 1] = len(positions)
+    with pytest.raises(raster.Error, match="index 10 is %d, expected < %d" % (len(positions), len(positions))):
+        render_mesh(mesh, renderer)
+
+
+def test_mesh_arrays_must_be_aligned_native_float32_and_uint32():
+    positions, indices, _, _, _ = grid_mesh_arrays()
+    with pytest.raises(TypeError, match="positions: expected dtype float32, got >f4"):
+        raster.Mesh(positions.astype(">f4"), indices)
+    with pytest.raises(TypeError, match="normals: expected a numpy array"):
+        raster.Mesh(positions, indices, normals=positions.tolist())
+    misaligned = np.frombuffer(b"\0" + positions.tobytes(), np.float32, positions.size, 1).reshape(-1, 3)
+    assert misaligned.flags.c_contiguous and not misaligned.flags.aligned
+    with pytest.raises(ValueError, match="positions: expected memory aligned to 4 bytes"):
+        raster.Mesh(misaligned, indices)
 
 
 def test_errors_name_the_file_and_place(tmp_path):
