@@ -306,9 +306,11 @@ V3<simd::vfloat<N>> evaluate_lighting(const ShadeParams& sp, std::span<const Sha
             scale = scale * select(cos_angle >= F(light.cos_cutoff), falloff, zero);
         }
         // A shadowed light's diffuse and specular terms are scaled by V,
-        // which is in [0, 1] and so leaves them 0 where n.l <= 0: it is
-        // looked up only for the lit lanes.
-        const F visible = light.shadow && any(lit) ? shadow_visibility<N>(*light.shadow, p, lit) : one;
+        // which is in [0, 1] and so leaves them 0 where n.l <= 0, and a
+        // spot's term is scaled by 0 outside its cone: V is looked up only
+        // for the lit lanes inside it (the others' V is a finite don't-care).
+        const auto shadowed = light.type == LightType::spot ? andnot(cos_angle < F(light.cos_cutoff), lit) : lit;
+        const F visible = light.shadow && any(shadowed) ? shadow_visibility<N>(*light.shadow, p, shadowed) : one;
         const F diffuse = max(n_dot_l, zero) * visible;
         V3<F> term = madd(splat<F>(light.kd), diffuse, splat<F>(light.ka));
         if (light.has_specular && any(lit)) {

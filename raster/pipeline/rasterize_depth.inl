@@ -7,6 +7,9 @@
 // Large triangles (rasterize_large) take their edges and planes from block
 // terms (LaneTerms) as the color pass does; the choice depends on the
 // triangle alone, so every ISA and thread count computes the same bits.
+// Blocks inside every edge store min(z, stored) with no coverage test or
+// branch; the lane groups of the others blend and store whole, with no
+// branch on coverage.
 
 template <int N, bool Perspective, bool BlockTerms>
 std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTriangle& t) {
@@ -36,6 +39,31 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
             float* depth = work.texels + (std::size_t((py - work.y0) / block_size) * std::size_t(work.blocks_x) +
                                           std::size_t((px - work.x0) / block_size)) *
                                              block_pixels;
+            const auto depth_at = [&](int k) {
+                F value;
+                if constexpr (BlockTerms) {
+                    value = F(at_block[plane]) + F::load(terms.plane[plane] + k);
+                } else {
+                    const F fx = to_float(I(px) + I::load(block_lanes.x + k)) + F(t.offset_x);
+                    const F fy = to_float(I(py) + I::load(block_lanes.y + k)) + F(t.offset_y);
+                    value = evaluate<N>(t.*plane_equations[plane], fx, fy);
+                }
+                F z = value;
+                if constexpr (Perspective) z = (F(1.0f) / value - F(work.near)) / F(work.range);
+                // Clamped to [0, 1] as the color pass clamps (rasterize.inl).
+                return min(max(z, F(0.0f)), F(1.0f));
+            };
+            if (edges.count == 0 && !clipped) {
+                // Inside every edge: no coverage test, no branch, and an
+                // unmasked store of min(z, stored), which is z where z is
+                // less and the stored bits elsewhere, as the masked store.
+                for (int k = first; k < last; k += N) {
+                    const F z = depth_at(k), stored = F::load(depth + k);
+                    written += popcount_mask(bits(z < stored));
+                    min(z, stored).store(depth + k);
+                }
+                continue;
+            }
             for (int k = first; k < last; k += N) {
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 const auto edge_term = [&](int e) {
@@ -46,23 +74,16 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
                 for (int e = 0; e < edges.count; ++e)
                     covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
                 if (clipped) covered = covered & (I(px) + lx < I(work.size)) & (I(py) + ly < I(work.size));
-                if (!any(covered)) continue;
-                F value;
-                if constexpr (BlockTerms) {
-                    value = F(at_block[plane]) + F::load(terms.plane[plane] + k);
-                } else {
-                    const F fx = to_float(I(px) + lx) + F(t.offset_x);
-                    const F fy = to_float(I(py) + ly) + F(t.offset_y);
-                    value = evaluate<N>(t.*plane_equations[plane], fx, fy);
-                }
-                F z = value;
-                if constexpr (Perspective) z = (F(1.0f) / value - F(work.near)) / F(work.range);
-                // Clamped to [0, 1] as the color pass clamps (rasterize.inl).
-                z = min(max(z, F(0.0f)), F(1.0f));
-                const M pass = covered & (z < F::load(depth + k));
-                if (!any(pass)) continue;
-                store_masked(depth + k, pass, z);
+                // No branch on coverage for lane groups: in a block an edge
+                // crosses, whether one is covered is hard to predict. A
+                // single lane is cheaper skipped.
+                if (N == 1 && !any(covered)) continue;
+                // A blend and a whole store rather than a masked one (slow
+                // on AVX2 and SSE4): the tile's texels are this worker's.
+                const F z = depth_at(k), stored = F::load(depth + k);
+                const M pass = covered & (z < stored);
                 written += popcount_mask(bits(pass));
+                select(pass, z, stored).store(depth + k);
             }
         }
     }

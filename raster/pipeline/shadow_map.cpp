@@ -4,14 +4,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <string>
+
+#include <sys/mman.h>
 
 #include <glm/geometric.hpp>
 
 #include "pipeline/clip.hpp"
 #include "raster/error.hpp"
+#include "simd/baseline.hpp"
 
 namespace raster::pipeline {
 
@@ -30,21 +35,25 @@ std::uint64_t map_bytes(int resolution) {
 // Copies a drawn tile (DepthTileWork::texels) into its rows of the map,
 // `origin` the map's texel (0, 0); a tile on the map's edge also writes
 // the border beyond it (and, on the right, the slack after that), so the
-// tiles together write every float of the map once.
+// tiles together write every float of the map the lookup reads once. The
+// whole blocks' rows go with non-temporal stores: the map is larger than
+// the caches, and a plain store would read every line before writing it.
 void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
     const int n = work.size;
     const int left = work.x0 == 0 ? -shadow_border : work.x0;
-    const int right = work.x1 == n ? stride - shadow_border : work.x1;
+    const int right = work.x1 == n ? stride - shadow_row_start : work.x1;
     for (int y = work.y0; y < work.y1; ++y) {
         float* row = origin + shadow_texel(0, y, stride);
         const float* from = work.texels + std::size_t((y - work.y0) / block_size * work.blocks_x) * block_pixels +
                             std::size_t(y % block_size) * block_size;
         int x = work.x0;
         for (; x + block_size <= work.x1; x += block_size, from += block_pixels)
-            std::memcpy(row + x, from, sizeof(float) * block_size);
+            simd::baseline::stream_copy(row + x, from, sizeof(float) * block_size);
         std::memcpy(row + x, from, sizeof(float) * std::size_t(work.x1 - x));
-        std::fill(row + left, row + work.x0, row[0]);
-        std::fill(row + work.x1, row + right, row[n - 1]);
+        // Only on the map's edges: row[0] and row[n - 1] are other tiles'
+        // texels, a cache miss each for a tile inside the map.
+        if (left < work.x0) std::fill(row + left, row + work.x0, row[0]);
+        if (work.x1 < right) std::fill(row + work.x1, row + right, row[n - 1]);
     }
     const auto repeat = [&](int from, int first, int last) {
         for (int y = first; y < last; ++y)
@@ -53,6 +62,20 @@ void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
     };
     if (work.y0 == 0) repeat(0, -shadow_border, 0);
     if (work.y1 == n) repeat(n - 1, n, n + shadow_border);
+    simd::baseline::stream_fence();
+}
+
+// The map on 2 MiB boundaries, offered to the kernel as transparent huge
+// pages (as Framebuffer's pixels are): the lookup reads a few texels from
+// each of many rows, a row (N floats) apart, so with 4 KiB pages almost
+// every row it reads is a TLB miss of its own (docs/shadows.md).
+ShadowMaps::MapTexels allocate_map(std::size_t floats) {
+    constexpr std::size_t huge_page = std::size_t(2) << 20;
+    const std::size_t bytes = (floats * sizeof(float) + huge_page - 1) / huge_page * huge_page;
+    void* block = std::aligned_alloc(huge_page, bytes);
+    if (block == nullptr) throw std::bad_alloc();
+    ::madvise(block, bytes, MADV_HUGEPAGE);
+    return ShadowMaps::MapTexels(static_cast<float*>(block));
 }
 
 std::string gibibytes(std::uint64_t bytes) {
@@ -199,10 +222,10 @@ void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCas
         const std::size_t floats = map_bytes(map.lookup.resolution) / sizeof(float);
         if (map.capacity < floats) {
             map.texels.reset();
-            map.texels = std::make_unique_for_overwrite<float[]>(floats);
+            map.texels = allocate_map(floats);
             map.capacity = floats;
         }
-        map.lookup.texels = map.texels.get() + shadow_texel(shadow_border, shadow_border, map.lookup.stride);
+        map.lookup.texels = map.texels.get() + shadow_texel(shadow_row_start, shadow_border, map.lookup.stride);
         draw(map, casters);
     }
     // Pointed to once every map is placed: maps_ may have moved as it grew.
@@ -289,7 +312,7 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
             work.setup = chunks_[k].triangles.data();
             written += backend_.rasterize_depth(work);
         }
-        store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_border, shadow_border, p.stride));
+        store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_row_start, shadow_border, p.stride));
         counts_[std::size_t(worker)].texels += written;
     });
     for (const WorkerCount& count : counts_) texels_ += count.texels;

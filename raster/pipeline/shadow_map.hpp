@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <span>
 #include <vector>
@@ -52,10 +53,16 @@ glm::mat4 shadow_clip_matrix(const ShadowLookup& p);
 // Bytes of the maps `lights` ask for (their padded texels as floats).
 std::uint64_t shadow_memory_needed(std::span<const Light> lights);
 
-// Floats from one row of an N x N map to the next: N texels, the borders
-// and the slack after the right one (shadow_lookup.hpp), rounded up to a
-// whole number of 64-byte cache lines.
-inline int shadow_stride(int resolution) { return (resolution + shadow_border + shadow_span - 1 + 15) / 16 * 16; }
+// Floats of a map row before its texel 0: the left border and padding up to
+// a cache line, so that texel 0 of every row starts a 64-byte line and the
+// pass writes its tiles' rows in whole lines (store_depth_tile).
+inline constexpr int shadow_row_start = 16;
+static_assert(shadow_row_start >= shadow_border);
+
+// Floats from one row of an N x N map to the next: the row's start, N
+// texels, the right border and the slack after it (shadow_lookup.hpp),
+// rounded up to a whole number of 64-byte cache lines.
+inline int shadow_stride(int resolution) { return (shadow_row_start + resolution + shadow_span - 1 + 15) / 16 * 16; }
 
 // The frame's shadow maps, one per shadowed light, reused across frames.
 class ShadowMaps {
@@ -78,10 +85,16 @@ public:
     std::uint64_t texels() const { return texels_; }
     double milliseconds() const { return milliseconds_; }
 
+    // A map's texels, from std::aligned_alloc (allocate_map, shadow_map.cpp).
+    struct FreeTexels {
+        void operator()(float* texels) const { std::free(texels); }
+    };
+    using MapTexels = std::unique_ptr<float[], FreeTexels>;
+
 private:
     struct Map {
         ShadowLookup lookup;
-        std::unique_ptr<float[]> texels;
+        MapTexels texels;
         std::size_t capacity = 0;  // floats allocated
     };
     // Input triangles per front-end work item; each chunk is set up and
