@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -409,6 +410,52 @@ TEST_SUITE("shadows") {
         ::setrlimit(RLIMIT_AS, &saved);
         CHECK(message.find("lights[0] 16384x16384") != std::string::npos);
         CHECK(message.find("1.00 GiB") != std::string::npos);
+    }
+
+    TEST_CASE("a masked caster's shadow has the holes its alpha test cuts") {
+        // A 2 x 2 quad at height 1 over the floor whose diffuse map is
+        // transparent in its middle 2 x 2 of 4 x 4 texels (nearest), so
+        // quad points within 0.5 of its center are discarded.
+        const Mesh floor = make_plane(plane_size, 1), quad = make_plane(2.0f, 4);
+        const glm::mat4 lifted = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+        std::vector<std::uint8_t> rgba(4 * 4 * 4, 255);
+        for (const int j : {1, 2})
+            for (const int i : {1, 2}) rgba[std::size_t(4 * (4 * j + i) + 3)] = 0;
+        SurfaceMaterial masked, opaque;
+        masked.alpha_mode = AlphaMode::mask;
+        masked.diffuse_map = std::make_shared<const Texture>(make_texture(4, 4, rgba, false, TextureFilter::nearest));
+        opaque.diffuse_map = masked.diffuse_map;
+        for (const Light& light : {directional_light(256), spot_light(256)}) {
+            CAPTURE(int(light.type));
+            const ShadowCaster with_mask[] = {{&floor, glm::mat4(1.0f)}, {&quad, lifted, &masked}};
+            const ShadowCaster without_mask[] = {{&floor, glm::mat4(1.0f)}, {&quad, lifted, &opaque}};
+            const ShadowCaster floor_only[] = {{&floor, glm::mat4(1.0f)},
+                                               {&quad, lifted * glm::scale(glm::mat4(1.0f), glm::vec3(1e-3f))}};
+            ThreadPool pool(1);
+            ShadowMaps maps(pool, backend_for(test::isa_under_test()));
+            const Light lights[] = {light};
+            const auto depth_at = [&](std::span<const ShadowCaster> casters, const glm::vec3& p) {
+                maps.render(lights, casters, std::numeric_limits<std::uint64_t>::max());
+                const ShadowLookup& m = *maps.lookups()[0];
+                const glm::vec3 d = p - m.origin;
+                const float z = -glm::dot(d, m.z), k = m.perspective ? m.scale / z : m.scale;
+                const float half = 0.5f * float(m.resolution);
+                const int i = int(std::floor((1.0f + glm::dot(d, m.x) * k) * half));
+                const int j = int(std::floor((1.0f - glm::dot(d, m.y) * k) * half));
+                return m.texels[shadow_texel(i, j, m.stride)];
+            };
+            const glm::vec3 hole(0.1f, 1.0f, -0.1f), solid(0.75f, 1.0f, 0.7f);
+            // The floor alone over the hole (the scene bounds kept by a tiny quad).
+            const float floor_depth = depth_at(floor_only, hole);
+            CHECK(depth_at(with_mask, hole) == floor_depth);
+            CHECK(depth_at(without_mask, hole) < floor_depth - 0.01f);
+            CHECK(depth_at(with_mask, solid) == depth_at(without_mask, solid));
+            CHECK(depth_at(with_mask, solid) < depth_at(floor_only, solid) - 0.01f);
+            // Alpha is 0 or 1 here, far from the cutoff: the same map on every ISA.
+            const std::vector<float> reference = render_map(light, with_mask, Isa::scalar, 1);
+            const std::vector<float> got = render_map(light, with_mask, test::isa_under_test(), 3);
+            CHECK(std::memcmp(got.data(), reference.data(), got.size() * sizeof(float)) == 0);
+        }
     }
 
     TEST_CASE("bad shadow settings and casters are refused by begin_frame") {

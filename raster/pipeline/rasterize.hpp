@@ -101,6 +101,11 @@ struct DepthTileWork {
     // (w = Z); directional: the depth plane, which is linear already.
     bool perspective;
     float near, range;  // range = far - near
+    // A masked caster's triangles (ShadowCaster::material with alpha_mode
+    // mask): its alpha test, and `setup`'s SurfaceSetup at the same index;
+    // both null for a plain caster's.
+    const SurfaceDraw* mask = nullptr;
+    const SurfaceSetup* surface = nullptr;
 };
 
 // Where to sample a texture, as the fragment stage has it: the texture

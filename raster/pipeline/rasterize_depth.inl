@@ -10,9 +10,39 @@
 // Blocks inside every edge store min(z, stored) with no coverage test or
 // branch; the lane groups of the others blend and store whole, with no
 // branch on coverage.
+// A masked caster's triangles (DepthTileWork::mask) also take the color
+// pass's alpha test, with the same planes, quad derivatives and sampling,
+// at the texels whose depth passes; a plain caster's never reach that code.
 
-template <int N, bool Perspective, bool BlockTerms>
-std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTriangle& t) {
+// The alpha test of a masked caster's texels at (x, y) of the map: the lanes
+// of `pass` whose alpha, the material's times the vertex color's, the
+// diffuse map's and the alpha map's red (shade.inl, surface_colors), is at
+// least the cutoff. The barycentrics and texture coordinates take an IEEE
+// division and separate multiplies and adds, not rcp and madd as the color
+// pass does, so every ISA samples at the same (u, v): with nearest
+// filtering the map stays bit-identical across ISAs.
+template <int N>
+simd::vbool<N> alpha_kept(const SetupTriangle& t, const SurfaceSetup& surface, const SurfaceDraw& maps, simd::vint<N> x,
+                          simd::vint<N> y, simd::vbool<N> pass) {
+    using F = simd::vfloat<N>;
+    const F fx = to_float(x) + F(t.offset_x), fy = to_float(y) + F(t.offset_y);
+    const F w = F(1.0f) / evaluate<N>(t.inv_w, fx, fy);
+    const Barycentrics<N> b{evaluate<N>(t.bary1_w, fx, fy) * w, evaluate<N>(t.bary2_w, fx, fy) * w};
+    const auto at = [&](const float* slot) { return (F(slot[0]) + b.b1 * F(slot[1])) + b.b2 * F(slot[2]); };
+    const F u = at(surface.uv), v = at(surface.uv + 3);
+    QuadDerivatives<N> derivatives{};
+    const auto trilinear = [](const Texture* map) { return map && map->filter == TextureFilter::trilinear; };
+    if (trilinear(maps.diffuse_map) || trilinear(maps.alpha_map))
+        derivatives = quad_derivatives<N>(t, surface.uv, x, y);
+    F alpha = at(surface.color + 9) * F(maps.alpha);
+    if (maps.diffuse_map) alpha = alpha * sample_texture<N>(*maps.diffuse_map, u, v, derivatives, pass).a;
+    if (maps.alpha_map) alpha = alpha * sample_texture<N>(*maps.alpha_map, u, v, derivatives, pass).r;
+    return andnot(alpha < F(maps.alpha_cutoff), pass);
+}
+
+template <int N, bool Perspective, bool BlockTerms, bool Masked>
+std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTriangle& t,
+                                       [[maybe_unused]] const SurfaceSetup* surface) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
@@ -53,7 +83,7 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
                 // Clamped to [0, 1] as the color pass clamps (rasterize.inl).
                 return min(max(z, F(0.0f)), F(1.0f));
             };
-            if (edges.count == 0 && !clipped) {
+            if (!Masked && edges.count == 0 && !clipped) {
                 // Inside every edge: no coverage test, no branch, and an
                 // unmasked store of min(z, stored), which is z where z is
                 // less and the stored bits elsewhere, as the masked store.
@@ -74,14 +104,18 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
                 for (int e = 0; e < edges.count; ++e)
                     covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
                 if (clipped) covered = covered & (I(px) + lx < I(work.size)) & (I(py) + ly < I(work.size));
-                // No branch on coverage for lane groups: in a block an edge
-                // crosses, whether one is covered is hard to predict. A
-                // single lane is cheaper skipped.
-                if (N == 1 && !any(covered)) continue;
+                // No branch on coverage for a plain caster's lane groups: in a
+                // block an edge crosses, whether one is covered is hard to
+                // predict. A single lane is cheaper skipped.
+                if ((Masked || N == 1) && !any(covered)) continue;
                 // A blend and a whole store rather than a masked one (slow
                 // on AVX2 and SSE4): the tile's texels are this worker's.
                 const F z = depth_at(k), stored = F::load(depth + k);
-                const M pass = covered & (z < stored);
+                M pass = covered & (z < stored);
+                if constexpr (Masked) {
+                    if (!any(pass)) continue;
+                    pass = alpha_kept<N>(t, *surface, *work.mask, I(px) + lx, I(py) + ly, pass);
+                }
                 written += popcount_mask(bits(pass));
                 select(pass, z, stored).store(depth + k);
             }
@@ -90,17 +124,23 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
     return written;
 }
 
-template <int N>
-std::uint64_t rasterize_depth_tile_lanes(const DepthTileWork& work) {
+template <int N, bool Masked>
+std::uint64_t rasterize_depth_triangles(const DepthTileWork& work) {
     std::uint64_t written = 0;
     for (const std::uint32_t index : work.triangles) {
         const SetupTriangle& t = work.setup[index];
+        const SurfaceSetup* surface = Masked ? work.surface + index : nullptr;
         if (rasterize_large(t))
-            written += work.perspective ? rasterize_depth_triangle<N, true, true>(work, t)
-                                        : rasterize_depth_triangle<N, false, true>(work, t);
+            written += work.perspective ? rasterize_depth_triangle<N, true, true, Masked>(work, t, surface)
+                                        : rasterize_depth_triangle<N, false, true, Masked>(work, t, surface);
         else
-            written += work.perspective ? rasterize_depth_triangle<N, true, false>(work, t)
-                                        : rasterize_depth_triangle<N, false, false>(work, t);
+            written += work.perspective ? rasterize_depth_triangle<N, true, false, Masked>(work, t, surface)
+                                        : rasterize_depth_triangle<N, false, false, Masked>(work, t, surface);
     }
     return written;
+}
+
+template <int N>
+std::uint64_t rasterize_depth_tile_lanes(const DepthTileWork& work) {
+    return work.mask ? rasterize_depth_triangles<N, true>(work) : rasterize_depth_triangles<N, false>(work);
 }

@@ -84,12 +84,21 @@ std::string gibibytes(std::uint64_t bytes) {
     return text;
 }
 
-// Sets up one input triangle (a, b, c of `v`) without culling into `out`.
+// Sets up one input triangle (a, b, c of `v`) without culling into `out`;
+// a masked caster's (`surface` its vertices' VertexSurface, else null) with
+// its SurfaceSetup into `out_surface` at the same index.
 void setup_depth_triangle(const std::uint32_t* index, std::span<const ClipVertex> v,
-                          std::span<const ProjectedVertex> projected, const Viewport& viewport, const GuardBand& guard,
-                          std::vector<SetupTriangle>& out, ClipPolygon& polygon) {
+                          std::span<const ProjectedVertex> projected, const VertexSurface* surface,
+                          const Viewport& viewport, const GuardBand& guard, std::vector<SetupTriangle>& out,
+                          std::vector<SurfaceSetup>& out_surface, ClipPolygon& polygon) {
     const ProjectedVertex &a = projected[index[0]], &b = projected[index[1]], &c = projected[index[2]];
     if ((a.code | b.code | c.code) & vertex_not_finite) return;
+    SurfaceSetup attributes;
+    SurfaceSetup* const slot = surface ? &attributes : nullptr;
+    const auto push = [&](const SetupTriangle& t) {
+        out.push_back(t);
+        if (surface) out_surface.push_back(attributes);
+    };
     switch (classify(a.code, b.code, c.code)) {
         case ClipResult::outside: return;
         case ClipResult::inside: {
@@ -97,18 +106,30 @@ void setup_depth_triangle(const std::uint32_t* index, std::span<const ClipVertex
             SetupTriangle t;
             std::int64_t area = 0;
             if (!place_triangle(a.window, b.window, c.window, viewport, Cull::none, area, t)) return;
-            finish_setup(a.window, b.window, c.window, {{&v[index[0]], &v[index[1]], &v[index[2]]}}, area,
-                         Shading::flat, glm::vec3(0.0f), 0, t);
-            out.push_back(t);
+            TriangleSources sources{{&v[index[0]], &v[index[1]], &v[index[2]]}};
+            if (surface)
+                for (int k = 0; k < 3; ++k) sources.surface[k] = surface + index[k];
+            finish_setup(a.window, b.window, c.window, sources, area, Shading::flat, glm::vec3(0.0f), 0, t, slot);
+            push(t);
             return;
         }
         case ClipResult::clipped: {
-            clip_polygon(v[index[0]], v[index[1]], v[index[2]], a.code, b.code, c.code, guard, polygon);
+            const VertexSurface* corners[3] = {};
+            if (surface)
+                for (int k = 0; k < 3; ++k) corners[k] = surface + index[k];
+            clip_polygon(v[index[0]], v[index[1]], v[index[2]], a.code, b.code, c.code, guard, polygon,
+                         surface ? corners : nullptr);
             for (int k = 1; k + 1 < polygon.count; ++k) {
+                TriangleSources fan{};
+                if (surface) {
+                    fan.surface[0] = &polygon.surface[0];
+                    fan.surface[1] = &polygon.surface[std::size_t(k)];
+                    fan.surface[2] = &polygon.surface[std::size_t(k) + 1];
+                }
                 SetupTriangle t;
                 if (setup_triangle(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], viewport,
-                                   Cull::none, Shading::flat, glm::vec3(0.0f), 0, t))
-                    out.push_back(t);
+                                   Cull::none, Shading::flat, glm::vec3(0.0f), 0, t, fan, slot))
+                    push(t);
             }
             return;
         }
@@ -247,6 +268,21 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     for (const ShadowCaster& caster : casters) vertex_total += caster.mesh->positions.size();
     vertices_.resize(vertex_total);
     projected_.resize(vertex_total);
+    // A masked caster's alpha test and its vertices' texture coordinates
+    // and colors (as Batch::transform gives a surface draw's).
+    masks_.clear();
+    bool any_masked = false;
+    for (const ShadowCaster& caster : casters) {
+        const SurfaceMaterial* m = caster.material;
+        if (m && m->alpha_mode == AlphaMode::mask) {
+            masks_.push_back(
+                {m->diffuse_map.get(), nullptr, nullptr, m->alpha_map.get(), m->alpha, true, m->alpha_cutoff});
+            any_masked = true;
+        } else {
+            masks_.push_back({});
+        }
+    }
+    if (any_masked) surface_vertices_.resize(vertex_total);
     std::vector<Range>& ranges = ranges_;
     ranges.clear();
     std::size_t first_vertex = 0;
@@ -256,9 +292,17 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         const VertexTransform xf(casters[k].model, light_clip);
         const std::span<ClipVertex> out = std::span(vertices_).subspan(first_vertex, count);
         const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(first_vertex, count);
+        const bool masked = masks_[k].mask;
         pool_.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
             const std::size_t first = item * vertex_range, last = std::min(count, first + vertex_range);
             backend_.transform_project(mesh, xf, viewport, guard, first, last, out, out_projected);
+            if (!masked) return;
+            for (std::size_t i = first; i < last; ++i) {
+                VertexSurface& s = surface_vertices_[first_vertex + i];
+                s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+                s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
+                s.specular = glm::vec3(0.0f);
+            }
         });
         for (std::size_t t = 0; t < mesh.triangle_count(); t += chunk_triangles)
             ranges.push_back({k, first_vertex, t, std::min(mesh.triangle_count(), t + chunk_triangles)});
@@ -272,10 +316,14 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         const std::size_t count = mesh.positions.size();
         const std::span<const ClipVertex> v = std::span(vertices_).subspan(range.first_vertex, count);
         const std::span<const ProjectedVertex> projected = std::span(projected_).subspan(range.first_vertex, count);
+        const VertexSurface* surface =
+            masks_[range.caster].mask ? surface_vertices_.data() + range.first_vertex : nullptr;
         chunk.triangles.clear();
+        chunk.surfaces.clear();
         ClipPolygon polygon;
         for (std::size_t t = range.first; t < range.last; ++t)
-            setup_depth_triangle(mesh.indices.data() + 3 * t, v, projected, viewport, guard, chunk.triangles, polygon);
+            setup_depth_triangle(mesh.indices.data() + 3 * t, v, projected, surface, viewport, guard, chunk.triangles,
+                                 chunk.surfaces, polygon);
         if (chunk.bins_size != n) {
             chunk.bins.resize(n, n);
             chunk.bins_size = n;
@@ -310,6 +358,9 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
             work.triangles = chunks_[k].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
             work.setup = chunks_[k].triangles.data();
+            const SurfaceDraw& mask = masks_[ranges[k].caster];
+            work.mask = mask.mask ? &mask : nullptr;
+            work.surface = mask.mask ? chunks_[k].surfaces.data() : nullptr;
             written += backend_.rasterize_depth(work);
         }
         store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_row_start, shadow_border, p.stride));

@@ -101,6 +101,7 @@ private:
     // binned by one worker into its own list.
     struct alignas(64) Chunk {
         std::vector<SetupTriangle> triangles;
+        std::vector<SurfaceSetup> surfaces;  // a masked caster's, at the same index as triangles
         Bins bins;
         int bins_size = 0;  // the map resolution `bins` is sized for
         std::uint64_t drawn = 0;
@@ -121,6 +122,8 @@ private:
     std::vector<const ShadowLookup*> lookups_;
     std::vector<ClipVertex> vertices_;
     std::vector<ProjectedVertex> projected_;
+    std::vector<SurfaceDraw> masks_;               // per caster: its alpha test if `mask`
+    std::vector<VertexSurface> surface_vertices_;  // a masked caster's, beside vertices_
     std::vector<Range> ranges_;
     std::vector<Chunk> chunks_;
     std::vector<WorkerCount> counts_;

@@ -27,13 +27,14 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputR
         }
     }
     const auto blended = [](const ModelPart& part) { return part.material.alpha_mode == AlphaMode::blend; };
-    // Every part drawn but the blended ones casts shadows (the scene format);
+    // Every part drawn but the blended ones casts shadows (the scene format),
+    // a masked one where its alpha test keeps it;
     // listed only when a light asks, so an unshadowed frame allocates nothing.
     std::vector<ShadowCaster> casters;
     if (std::any_of(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.shadow.enabled; })) {
         for (const SceneObject& object : scene.objects)
             for (const ModelPart& part : object.parts)
-                if (!blended(part)) casters.push_back({part.mesh.get(), object.model * part.transform});
+                if (!blended(part)) casters.push_back({part.mesh.get(), object.model * part.transform, &part.material});
     }
     const FrameSetup setup{
         scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,

@@ -82,11 +82,17 @@ struct ShadowMapping {
     int pcf = 3;            // 1, 3 or 5
 };
 
+struct SurfaceMaterial;
+
 // An object that casts shadows (FrameSetup::shadow_casters, renderer.hpp): a mesh and its
-// model matrix. The mesh must stay alive until begin_frame() returns.
+// model matrix, and optionally its material: with alpha_mode mask, its alpha
+// test shapes its shadow (the fragments the color pass discards cast none);
+// any other material, or none, casts the whole mesh. The mesh and material
+// must stay alive until begin_frame() returns.
 struct ShadowCaster {
     const Mesh* mesh = nullptr;
     glm::mat4 model{1.0f};
+    const SurfaceMaterial* material = nullptr;
 };
 
 // One light of the lighting equation (docs/scene-format.md, "The lighting
