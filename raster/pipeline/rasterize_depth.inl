@@ -8,8 +8,8 @@
 // terms (LaneTerms) as the color pass does; the choice depends on the
 // triangle alone, so every ISA and thread count computes the same bits.
 // Blocks inside every edge store min(z, stored) with no coverage test or
-// branch; the lane groups of the others blend and store whole, with no
-// branch on coverage.
+// branch; the lane groups of the others blend and store whole, a small
+// triangle's with no branch on coverage.
 // A masked caster's triangles (DepthTileWork::mask) also take the color
 // pass's alpha test, with the same planes, quad derivatives and sampling,
 // at the texels whose depth passes; a plain caster's never reach that code.
@@ -104,10 +104,11 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
                 for (int e = 0; e < edges.count; ++e)
                     covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
                 if (clipped) covered = covered & (I(px) + lx < I(work.size)) & (I(py) + ly < I(work.size));
-                // No branch on coverage for a plain caster's lane groups: in a
-                // block an edge crosses, whether one is covered is hard to
-                // predict. A single lane is cheaper skipped.
-                if ((Masked || N == 1) && !any(covered)) continue;
+                // No branch on coverage for a small plain triangle's lane
+                // groups: whether one is covered is hard to predict there. A
+                // large triangle's edge blocks have long runs of uncovered
+                // groups, and a single lane is cheaper skipped.
+                if ((Masked || BlockTerms || N == 1) && !any(covered)) continue;
                 // A blend and a whole store rather than a masked one (slow
                 // on AVX2 and SSE4): the tile's texels are this worker's.
                 const F z = depth_at(k), stored = F::load(depth + k);
