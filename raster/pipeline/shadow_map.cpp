@@ -4,14 +4,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <string>
+
+#include <sys/mman.h>
 
 #include <glm/geometric.hpp>
 
 #include "pipeline/clip.hpp"
 #include "raster/error.hpp"
+#include "simd/baseline.hpp"
 
 namespace raster::pipeline {
 
@@ -30,21 +35,25 @@ std::uint64_t map_bytes(int resolution) {
 // Copies a drawn tile (DepthTileWork::texels) into its rows of the map,
 // `origin` the map's texel (0, 0); a tile on the map's edge also writes
 // the border beyond it (and, on the right, the slack after that), so the
-// tiles together write every float of the map once.
+// tiles together write every float of the map the lookup reads once. The
+// whole blocks' rows go with non-temporal stores: the map is larger than
+// the caches, and a plain store would read every line before writing it.
 void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
     const int n = work.size;
     const int left = work.x0 == 0 ? -shadow_border : work.x0;
-    const int right = work.x1 == n ? stride - shadow_border : work.x1;
+    const int right = work.x1 == n ? stride - shadow_row_start : work.x1;
     for (int y = work.y0; y < work.y1; ++y) {
         float* row = origin + shadow_texel(0, y, stride);
         const float* from = work.texels + std::size_t((y - work.y0) / block_size * work.blocks_x) * block_pixels +
                             std::size_t(y % block_size) * block_size;
         int x = work.x0;
         for (; x + block_size <= work.x1; x += block_size, from += block_pixels)
-            std::memcpy(row + x, from, sizeof(float) * block_size);
+            simd::baseline::stream_copy(row + x, from, sizeof(float) * block_size);
         std::memcpy(row + x, from, sizeof(float) * std::size_t(work.x1 - x));
-        std::fill(row + left, row + work.x0, row[0]);
-        std::fill(row + work.x1, row + right, row[n - 1]);
+        // Only on the map's edges: row[0] and row[n - 1] are other tiles'
+        // texels, a cache miss each for a tile inside the map.
+        if (left < work.x0) std::fill(row + left, row + work.x0, row[0]);
+        if (work.x1 < right) std::fill(row + work.x1, row + right, row[n - 1]);
     }
     const auto repeat = [&](int from, int first, int last) {
         for (int y = first; y < last; ++y)
@@ -53,6 +62,20 @@ void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
     };
     if (work.y0 == 0) repeat(0, -shadow_border, 0);
     if (work.y1 == n) repeat(n - 1, n, n + shadow_border);
+    simd::baseline::stream_fence();
+}
+
+// The map on 2 MiB boundaries, offered to the kernel as transparent huge
+// pages (as Framebuffer's pixels are): the lookup reads a few texels from
+// each of many rows, a row (N floats) apart, so with 4 KiB pages almost
+// every row it reads is a TLB miss of its own (docs/shadows.md).
+ShadowMaps::MapTexels allocate_map(std::size_t floats) {
+    constexpr std::size_t huge_page = std::size_t(2) << 20;
+    const std::size_t bytes = (floats * sizeof(float) + huge_page - 1) / huge_page * huge_page;
+    void* block = std::aligned_alloc(huge_page, bytes);
+    if (block == nullptr) throw std::bad_alloc();
+    ::madvise(block, bytes, MADV_HUGEPAGE);
+    return ShadowMaps::MapTexels(static_cast<float*>(block));
 }
 
 std::string gibibytes(std::uint64_t bytes) {
@@ -61,12 +84,21 @@ std::string gibibytes(std::uint64_t bytes) {
     return text;
 }
 
-// Sets up one input triangle (a, b, c of `v`) without culling into `out`.
+// Sets up one input triangle (a, b, c of `v`) without culling into `out`;
+// a masked caster's (`surface` its vertices' VertexSurface, else null) with
+// its SurfaceSetup into `out_surface` at the same index.
 void setup_depth_triangle(const std::uint32_t* index, std::span<const ClipVertex> v,
-                          std::span<const ProjectedVertex> projected, const Viewport& viewport, const GuardBand& guard,
-                          std::vector<SetupTriangle>& out, ClipPolygon& polygon) {
+                          std::span<const ProjectedVertex> projected, const VertexSurface* surface,
+                          const Viewport& viewport, const GuardBand& guard, std::vector<SetupTriangle>& out,
+                          std::vector<SurfaceSetup>& out_surface, ClipPolygon& polygon) {
     const ProjectedVertex &a = projected[index[0]], &b = projected[index[1]], &c = projected[index[2]];
     if ((a.code | b.code | c.code) & vertex_not_finite) return;
+    SurfaceSetup attributes;
+    SurfaceSetup* const slot = surface ? &attributes : nullptr;
+    const auto push = [&](const SetupTriangle& t) {
+        out.push_back(t);
+        if (surface) out_surface.push_back(attributes);
+    };
     switch (classify(a.code, b.code, c.code)) {
         case ClipResult::outside: return;
         case ClipResult::inside: {
@@ -74,18 +106,30 @@ void setup_depth_triangle(const std::uint32_t* index, std::span<const ClipVertex
             SetupTriangle t;
             std::int64_t area = 0;
             if (!place_triangle(a.window, b.window, c.window, viewport, Cull::none, area, t)) return;
-            finish_setup(a.window, b.window, c.window, {{&v[index[0]], &v[index[1]], &v[index[2]]}}, area,
-                         Shading::flat, glm::vec3(0.0f), 0, t);
-            out.push_back(t);
+            TriangleSources sources{{&v[index[0]], &v[index[1]], &v[index[2]]}};
+            if (surface)
+                for (int k = 0; k < 3; ++k) sources.surface[k] = surface + index[k];
+            finish_setup(a.window, b.window, c.window, sources, area, Shading::flat, glm::vec3(0.0f), 0, t, slot);
+            push(t);
             return;
         }
         case ClipResult::clipped: {
-            clip_polygon(v[index[0]], v[index[1]], v[index[2]], a.code, b.code, c.code, guard, polygon);
+            const VertexSurface* corners[3] = {};
+            if (surface)
+                for (int k = 0; k < 3; ++k) corners[k] = surface + index[k];
+            clip_polygon(v[index[0]], v[index[1]], v[index[2]], a.code, b.code, c.code, guard, polygon,
+                         surface ? corners : nullptr);
             for (int k = 1; k + 1 < polygon.count; ++k) {
+                TriangleSources fan{};
+                if (surface) {
+                    fan.surface[0] = &polygon.surface[0];
+                    fan.surface[1] = &polygon.surface[std::size_t(k)];
+                    fan.surface[2] = &polygon.surface[std::size_t(k) + 1];
+                }
                 SetupTriangle t;
                 if (setup_triangle(polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1], viewport,
-                                   Cull::none, Shading::flat, glm::vec3(0.0f), 0, t))
-                    out.push_back(t);
+                                   Cull::none, Shading::flat, glm::vec3(0.0f), 0, t, fan, slot))
+                    push(t);
             }
             return;
         }
@@ -199,10 +243,10 @@ void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCas
         const std::size_t floats = map_bytes(map.lookup.resolution) / sizeof(float);
         if (map.capacity < floats) {
             map.texels.reset();
-            map.texels = std::make_unique_for_overwrite<float[]>(floats);
+            map.texels = allocate_map(floats);
             map.capacity = floats;
         }
-        map.lookup.texels = map.texels.get() + shadow_texel(shadow_border, shadow_border, map.lookup.stride);
+        map.lookup.texels = map.texels.get() + shadow_texel(shadow_row_start, shadow_border, map.lookup.stride);
         draw(map, casters);
     }
     // Pointed to once every map is placed: maps_ may have moved as it grew.
@@ -224,6 +268,21 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     for (const ShadowCaster& caster : casters) vertex_total += caster.mesh.positions.size();
     vertices_.resize(vertex_total);
     projected_.resize(vertex_total);
+    // A masked caster's alpha test and its vertices' texture coordinates
+    // and colors (as Batch::transform gives a surface draw's).
+    masks_.clear();
+    bool any_masked = false;
+    for (const ShadowCaster& caster : casters) {
+        const SurfaceMaterial* m = caster.material;
+        if (m && m->alpha_mode == AlphaMode::mask) {
+            masks_.push_back(
+                {m->diffuse_map.get(), nullptr, nullptr, m->alpha_map.get(), m->alpha, true, m->alpha_cutoff});
+            any_masked = true;
+        } else {
+            masks_.push_back({});
+        }
+    }
+    if (any_masked) surface_vertices_.resize(vertex_total);
     std::vector<Range>& ranges = ranges_;
     ranges.clear();
     std::size_t first_vertex = 0;
@@ -233,9 +292,17 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         const VertexTransform xf(casters[k].model, light_clip);
         const std::span<ClipVertex> out = std::span(vertices_).subspan(first_vertex, count);
         const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(first_vertex, count);
+        const bool masked = masks_[k].mask;
         pool_.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
             const std::size_t first = item * vertex_range, last = std::min(count, first + vertex_range);
             backend_.transform_project(mesh, xf, viewport, guard, first, last, out, out_projected);
+            if (!masked) return;
+            for (std::size_t i = first; i < last; ++i) {
+                VertexSurface& s = surface_vertices_[first_vertex + i];
+                s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+                s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
+                s.specular = glm::vec3(0.0f);
+            }
         });
         for (std::size_t t = 0; t < mesh.triangle_count(); t += chunk_triangles)
             ranges.push_back({k, first_vertex, t, std::min(mesh.triangle_count(), t + chunk_triangles)});
@@ -249,10 +316,14 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         const std::size_t count = mesh.positions.size();
         const std::span<const ClipVertex> v = std::span(vertices_).subspan(range.first_vertex, count);
         const std::span<const ProjectedVertex> projected = std::span(projected_).subspan(range.first_vertex, count);
+        const VertexSurface* surface =
+            masks_[range.caster].mask ? surface_vertices_.data() + range.first_vertex : nullptr;
         chunk.triangles.clear();
+        chunk.surfaces.clear();
         ClipPolygon polygon;
         for (std::size_t t = range.first; t < range.last; ++t)
-            setup_depth_triangle(mesh.indices.data() + 3 * t, v, projected, viewport, guard, chunk.triangles, polygon);
+            setup_depth_triangle(mesh.indices.data() + 3 * t, v, projected, surface, viewport, guard, chunk.triangles,
+                                 chunk.surfaces, polygon);
         if (chunk.bins_size != n) {
             chunk.bins.resize(n, n);
             chunk.bins_size = n;
@@ -287,9 +358,12 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
             work.triangles = chunks_[k].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
             work.setup = chunks_[k].triangles.data();
+            const SurfaceDraw& mask = masks_[ranges[k].caster];
+            work.mask = mask.mask ? &mask : nullptr;
+            work.surface = mask.mask ? chunks_[k].surfaces.data() : nullptr;
             written += backend_.rasterize_depth(work);
         }
-        store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_border, shadow_border, p.stride));
+        store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_row_start, shadow_border, p.stride));
         counts_[std::size_t(worker)].texels += written;
     });
     for (const WorkerCount& count : counts_) texels_ += count.texels;

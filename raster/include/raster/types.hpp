@@ -107,12 +107,18 @@ struct ShadowMapping {
     int pcf = 3;            // 1, 3 or 5
 };
 
+struct SurfaceMaterial;
+
 // An object that casts shadows (FrameSetup::shadow_casters, renderer.hpp): a
-// mesh (a Mesh converts: {mesh, model}) and its model matrix. What the view
-// shows must stay alive until begin_frame() returns; an empty one casts nothing.
+// mesh (a Mesh converts: {mesh, model}), its model matrix, and optionally its
+// material: with alpha_mode mask, its alpha test shapes its shadow (the
+// fragments the color pass discards cast none); any other material, or none,
+// casts the whole mesh. What the view shows and the material must stay alive
+// until begin_frame() returns; an empty view casts nothing.
 struct ShadowCaster {
     MeshView mesh{};
     glm::mat4 model{1.0f};
+    const SurfaceMaterial* material = nullptr;
 };
 
 // One light of the lighting equation (docs/scene-format.md, "The lighting
