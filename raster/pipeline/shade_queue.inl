@@ -125,13 +125,15 @@ void shade_waiting(ShadeQueue<N>& q, const TileWork& work, bool all) {
 // shading reads, interpolated, and lights the whole groups waiting once the
 // queue is full.
 template <int N, Shading S, bool Surface>
-[[gnu::always_inline]] inline void enqueue(ShadeQueue<N>& q, const TileWork& work, const SetupTriangle& t, [[maybe_unused]] const SurfaceSetup* surface,
-             [[maybe_unused]] const DrawRecord& draw, const PerspectivePlanes<N>& planes, [[maybe_unused]] simd::vint<N> x,
-             [[maybe_unused]] simd::vint<N> y, simd::vint<N> at, simd::vbool<N> pass) {
+[[gnu::always_inline]] inline void enqueue(ShadeQueue<N>& q, const TileWork& work, const SetupTriangle& t,
+                                           [[maybe_unused]] const SurfaceSetup* surface,
+                                           [[maybe_unused]] const DrawRecord& draw, const PerspectivePlanes<N>& planes,
+                                           [[maybe_unused]] simd::vint<N> x, [[maybe_unused]] simd::vint<N> y,
+                                           simd::vint<N> at, simd::vbool<N> pass) {
     using F = simd::vfloat<N>;
     if constexpr (Surface) {
-        const auto values = std::bit_cast<std::array<F, surface_input_count<N>>>(
-            surface_inputs<N, S>(t, *surface, draw, planes, x, y));
+        const auto values =
+            std::bit_cast<std::array<F, surface_input_count<N>>>(surface_inputs<N, S>(t, *surface, draw, planes, x, y));
         q.push(surface_inputs_read<N>(draw.maps), values.data(), at, pass);
     } else {
         const Barycentrics<N> b = perspective_barycentrics<N>(planes);
