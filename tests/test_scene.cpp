@@ -1102,6 +1102,34 @@ TEST_CASE("scene: shadow on directional and spot lights (format 2), its defaults
            "unknown key for a shadow; expected one of: resolution, bias, pcf");
 }
 
+// A scene material's maps read the file's texture coordinates: overriding
+// the file's materials must not drop its vt (nor its vertex colors), and
+// the file's MTL, replaced, is not read (so it need not exist).
+TEST_CASE("scene: an OBJ whose materials a scene material replaces keeps its texture coordinates and colors") {
+    const TemporaryFolder folder;
+    std::ofstream(folder.path / "quad.obj") << "mtllib missing.mtl\nusemtl red\n"
+                                               "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nv 0 1 0 1 1 1\n"
+                                               "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
+    json document = minimal();
+    document["format"] = 2;
+    document["materials"] = {{"mapped", {{"diffuse_map", data + "/blank_8x8.png"}}}};
+    document["objects"] = {{{"mesh", "quad.obj"}, {"material", "mapped"}}};
+    const std::filesystem::path file = folder.path / "scene.json";
+    std::ofstream(file) << document.dump();
+    const Scene scene = raster::load_scene(file);
+    REQUIRE(scene.objects[0].parts.size() == 1);
+    const raster::ModelPart& part = scene.objects[0].parts[0];
+    CHECK(part.material.diffuse_map);
+    REQUIRE(part.mesh->uvs.size() == part.mesh->positions.size());
+    REQUIRE(part.mesh->colors.size() == part.mesh->positions.size());
+    for (std::size_t i = 0; i < part.mesh->positions.size(); ++i) {
+        CAPTURE(i);
+        // Each corner's vt equals its position's x and y here.
+        CHECK(part.mesh->uvs[i] == glm::vec2(part.mesh->positions[i]));
+    }
+    CHECK(part.mesh->colors[0] == glm::vec4(1, 0, 0, 1));
+}
+
 TEST_CASE("scene: material maps, alpha and alpha_mode (format 2), their defaults and refusals") {
     json document = minimal();
     document["format"] = 2;

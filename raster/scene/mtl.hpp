@@ -30,8 +30,12 @@ using TextureCache = std::map<std::tuple<std::filesystem::path, bool, bool>, std
 std::map<std::string, SurfaceMaterial> parse_mtl(std::string_view text, const std::filesystem::path& file,
                                                  const FileReader& read, TextureCache& textures);
 
-// An OBJ file as load_obj_model reads it, its mtllib files through `read`.
+// An OBJ file as load_obj_model reads it, its mtllib files through `read`;
+// without `materials`, its texture coordinates and vertex colors in one part
+// of the default material, mtllib and usemtl skipped (a scene material
+// replaces the file's).
 Model parse_obj_model(std::string_view text, const std::filesystem::path& file, const LoadOptions& options,
-                      const FileReader& read);
+                      const FileReader& read, bool materials = true);
+Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options, bool materials);
 
 }  // namespace raster::scene

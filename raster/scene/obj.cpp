@@ -79,6 +79,9 @@ struct VertexKeyHash {
 struct ModelInput {
     std::filesystem::path file;
     const scene::FileReader* read;
+    // false: `mtllib` and `usemtl` are skipped (one part, the default
+    // material), for a scene whose own material replaces the file's.
+    bool materials = true;
 };
 
 class ObjParser {
@@ -172,9 +175,9 @@ private:
                 if (u.empty()) fail("expected texture coordinates (u [v [w]]), got none");
                 texcoords_.push_back({read_number(u), v.empty() ? 0.0f : read_number(v)});
             }
-        } else if (model_ && keyword == "mtllib") {
+        } else if (model_ && model_->materials && keyword == "mtllib") {
             read_mtllib(line);
-        } else if (model_ && keyword == "usemtl") {
+        } else if (model_ && model_->materials && keyword == "usemtl") {
             use_material(line);
         }
     }
@@ -444,19 +447,21 @@ Mesh load_obj(const std::filesystem::path& file, const LoadOptions& options) {
 namespace scene {
 
 Model parse_obj_model(std::string_view text, const std::filesystem::path& file, const LoadOptions& options,
-                      const FileReader& read) {
-    const ModelInput input{file, &read};
+                      const FileReader& read, bool materials) {
+    const ModelInput input{file, &read, materials};
     return ObjParser(text, file.string(), options, &input).parse_model();
+}
+
+Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options, bool materials) {
+    const std::uintmax_t max_bytes = options.max_file_bytes != 0 ? options.max_file_bytes : max_obj_file_bytes;
+    const FileReader read = [max_bytes](const std::filesystem::path& path) { return read_text_file(path, max_bytes); };
+    return parse_obj_model(read(file), file, options, read, materials);
 }
 
 }  // namespace scene
 
 Model load_obj_model(const std::filesystem::path& file, const LoadOptions& options) {
-    const std::uintmax_t max_bytes = options.max_file_bytes != 0 ? options.max_file_bytes : max_obj_file_bytes;
-    const scene::FileReader read = [max_bytes](const std::filesystem::path& path) {
-        return scene::read_text_file(path, max_bytes);
-    };
-    return scene::parse_obj_model(read(file), file, options, read);
+    return scene::load_obj_model(file, options, true);
 }
 
 std::vector<glm::vec3> vertex_normals(const MeshView& mesh) {

@@ -29,6 +29,7 @@
 #include "raster/limits.hpp"
 #include "raster/mesh_io.hpp"
 #include "scene/mesh_reading.hpp"
+#include "scene/mtl.hpp"
 #include "raster/scene.hpp"
 #include "scene/text_file.hpp"
 #include "scene/texture.hpp"
@@ -839,12 +840,16 @@ private:
     // contract asks (version 2, "Mesh files and their materials"): a file that
     // cannot be read at all with the path it resolved to, a malformed one with
     // its own file and place after the object's.
-    // Format 1, and an object whose scene material overrides the file's,
-    // read geometry only (an OBJ's mtllib and a glTF's images are not read).
+    // Format 1 reads geometry only. In format 2 an object whose scene
+    // material overrides the file's keeps the file's texture coordinates and
+    // vertex colors, which that material's maps read (an OBJ's mtllib is
+    // then not read; a glTF's parts are merged).
     Model read_mesh_file(const Node& node, const std::filesystem::path& path, bool own_materials) const {
         try {
-            if (format_ < 2 || !own_materials) return scene::one_part(load_mesh_file(path, options_));
-            return load_model(path, options_);
+            if (format_ < 2) return scene::one_part(load_mesh_file(path, options_));
+            if (own_materials) return load_model(path, options_);
+            if (mesh_file_kind(path) == MeshFileKind::obj) return scene::load_obj_model(path, options_, false);
+            return scene::one_part(load_mesh_file(path, options_));
         } catch (const InputError& e) {
             if (e.place() != "open" || e.file() != path.string()) throw InputError(e, file_ + ": " + node.path);
             std::error_code error;
