@@ -15,6 +15,9 @@
 // fragment to pass a pixel's depth test still writes its color last. Nothing
 // else reads the tile's colors while fragments wait: every draw that does
 // not queue (and the tile's end) shades what is waiting first.
+//
+// Memory: one queue per tile being drawn, on its thread's stack, 17 arrays
+// of 5 N floats: 5.4 KB at 16 lanes; nothing is allocated.
 
 // Whether a small triangle's fragments (rasterize_large) go through the
 // queue: in a draw whose color costs more than the queue does (per-pixel
@@ -45,7 +48,7 @@ struct ShadeQueue {
     int used = 0;  // the inputs the draw's fragments fill
     const DrawRecord* draw = nullptr;
     // Lights and packs the fragments [from, from + N) where `live`, into
-    // `colors`; chosen by begin for the draw's shading mode and sRGB flag.
+    // `colors`; chosen by prepare_queue for the draw's kind.
     void (*shade)(const ShadeQueue&, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
                   std::uint32_t* colors) = nullptr;
 
