@@ -3,6 +3,8 @@
 // on 10^5 random triangles, each rasterized alone into a cleared target by
 // both backends (so a coverage difference cannot hide under another
 // triangle).
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -19,6 +21,7 @@
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/setup_lanes.hpp"
 #include "pipeline_test_util.hpp"
 #include "raster/renderer.hpp"
 #include "raster/scene.hpp"
@@ -341,5 +344,155 @@ TEST_SUITE("backends") {
         CHECK(coverage_bad == 0);
         CHECK(depth_bad == 0);
         CHECK(worst_color <= 1);
+    }
+
+    TEST_CASE("setup over lanes: each triangle culled or set up as the reference, bit for bit") {
+        const Isa isa = test::isa_under_test();
+        CAPTURE(test::isa_name(isa));
+        const SetupGroupLanes lanes = backend_for(isa).setup_group;
+        if (lanes == nullptr) {
+            MESSAGE("the scalar backend sets up one triangle at a time: it is the reference");
+            return;
+        }
+        constexpr int w = 1000, h = 700;
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+        std::uniform_int_distribution<std::int32_t> x_at(-50 * 256, 1050 * 256), y_at(-50 * 256, 750 * 256),
+            near(-3, 3);
+        // Vertices in triangles of three: random corners, then a second and
+        // third corner at an extent drawn around the lanes' limits (2^15
+        // sub-pixels, a doubled area of 2^24), on the sub-pixel grid's
+        // pixel lines (edges on sample rows: the fill rule's ties) or
+        // repeated (zero area), some with an outcode or no window.
+        std::vector<ProjectedVertex> projected;
+        std::vector<ClipVertex> vertices;
+        const std::int32_t extents[] = {100, 400, 700, 1024, 2500, 4000, 12000, 32767, 32768, 70000};
+        for (int t = 0; t < 20000; ++t) {
+            const std::int32_t reach = extents[t % 10] + (t % 7 == 0 ? near(rng) : 0);
+            std::uniform_int_distribution<std::int32_t> offset(-reach, reach);
+            const std::int32_t x = x_at(rng), y = y_at(rng);
+            std::int32_t corner[3][2] = {
+                {x, y}, {x + offset(rng), y + offset(rng)}, {x + offset(rng), y + offset(rng)}};
+            if (t % 11 == 0)
+                for (auto& c : corner) c[1] &= ~255;  // on a pixel row
+            if (t % 13 == 0) corner[2][0] = corner[1][0];
+            if (t % 17 == 0) std::memcpy(corner[2], corner[1], sizeof corner[1]);
+            for (int k = 0; k < 3; ++k) {
+                ProjectedVertex p{{corner[k][0], corner[k][1], unit(rng), 0.1f + unit(rng)}, 0};
+                if (t % 19 == k) p.code = 1u << (t % 6);  // a plane it is outside
+                if (t % 23 == k) p.code = vertex_no_window;
+                if (t % 29 == k) p.code = vertex_not_finite;
+                if (t % 31 == 0) p.code |= 1u << 7;  // outside one side, all three
+                projected.push_back(p);
+                ClipVertex v{};
+                for (int c = 0; c < 3; ++c) {
+                    v.world[c] = 4.0f * unit(rng) - 2.0f;
+                    v.normal[c] = unit(rng);
+                    v.color[c] = unit(rng);
+                }
+                vertices.push_back(v);
+            }
+        }
+        // The triangles in shuffled order, so that the corners of a
+        // triangle are not consecutive vertices.
+        const std::uint32_t triangle_count = std::uint32_t(vertices.size() / 3);
+        std::vector<std::uint32_t> order(triangle_count);
+        for (std::uint32_t t = 0; t < triangle_count; ++t) order[t] = t;
+        std::shuffle(order.begin(), order.end(), rng);
+        std::vector<std::uint32_t> indices;
+        for (const std::uint32_t t : order)
+            for (std::uint32_t k = 0; k < 3; ++k) indices.push_back(3 * t + (t % 5 == 0 ? 2 - k : k));
+
+        long set_up = 0, rejected = 0, referred = 0, mismatched = 0;
+        for (const Shading shading : {Shading::flat, Shading::gouraud, Shading::phong}) {
+            for (const Cull cull : {Cull::none, Cull::back, Cull::front}) {
+                for (const std::int32_t reach : {0, 96}) {
+                    CAPTURE(int(shading));
+                    CAPTURE(int(cull));
+                    CAPTURE(reach);
+                    const Viewport viewport{w, h, reach};
+                    const LaneDraw draw{vertices, projected, viewport, cull, shading, 7};
+                    SetupGroup group;
+                    // Groups of 16, 15 and 14 triangles, so that some are partial.
+                    for (std::uint32_t first = 0, step = 0; first < triangle_count; ++step) {
+                        const int count =
+                            int(std::min<std::uint32_t>(SetupGroup::size - step % 3, triangle_count - first));
+                        lanes(draw, indices.data() + 3 * std::size_t(first), count, group);
+                        CHECK((group.set_up & group.rejected) == 0);
+                        for (int k = 0; k < count; ++k) {
+                            const std::uint32_t* index = indices.data() + 3 * (std::size_t(first) + std::size_t(k));
+                            const ProjectedVertex& a = projected[index[0]];
+                            const ProjectedVertex& b = projected[index[1]];
+                            const ProjectedVertex& c = projected[index[2]];
+                            const std::uint32_t any = a.code | b.code | c.code;
+                            // assemble_triangles' reference order.
+                            const bool early = (any & vertex_not_finite) || (a.code & b.code & c.code);
+                            const bool clipped = !early && (any & outcode_clip_bits);
+                            const bool windowed = !early && !clipped && !(any & vertex_no_window);
+                            SetupTriangle want;
+                            std::int64_t area = 0;
+                            const bool placed =
+                                windowed && place_triangle(a.window, b.window, c.window, viewport, cull, area, want);
+                            const bool got_set_up = (group.set_up >> k & 1) != 0;
+                            const bool got_rejected = (group.rejected >> k & 1) != 0;
+                            set_up += got_set_up;
+                            rejected += got_rejected;
+                            if (got_rejected) {
+                                mismatched += placed || clipped;
+                                continue;
+                            }
+                            if (!got_set_up) {
+                                // Left to the reference: clipped, or past the lanes' range.
+                                ++referred;
+                                const auto extent = [](std::int32_t p, std::int32_t q, std::int32_t r) {
+                                    return std::max({p, q, r}) - std::min({p, q, r});
+                                };
+                                const std::int64_t doubled =
+                                    std::int64_t(b.window.x - a.window.x) * (c.window.y - a.window.y) -
+                                    std::int64_t(c.window.x - a.window.x) * (b.window.y - a.window.y);
+                                const bool large = extent(a.window.x, b.window.x, c.window.x) >= 32768 ||
+                                                   extent(a.window.y, b.window.y, c.window.y) >= 32768 ||
+                                                   std::abs(doubled) >= (1 << 24);
+                                mismatched += !(clipped || (windowed && large));
+                                continue;
+                            }
+                            if (!placed) {
+                                ++mismatched;
+                                continue;
+                            }
+                            const TriangleSources sources{
+                                {&vertices[index[0]], &vertices[index[1]], &vertices[index[2]]}};
+                            finish_setup(a.window, b.window, c.window, sources, area, shading, glm::vec3(0.0f), 7,
+                                         want);
+                            const SetupTriangle& got = group.triangles[k];
+                            const int used = shading == Shading::flat      ? 0
+                                             : shading == Shading::gouraud ? 9
+                                                                           : attribute_floats;
+                            bool same = std::memcmp(&got, &want, offsetof(SetupTriangle, attributes)) == 0 &&
+                                        std::memcmp(got.attributes, want.attributes, sizeof(float) * used) == 0 &&
+                                        std::memcmp(got.edge_fraction, want.edge_fraction, 3) == 0;
+                            if (shading == Shading::flat) {
+                                // assemble.cpp's flat_point.
+                                const glm::vec3 &p0 = vertices[index[0]].world, &p1 = vertices[index[1]].world,
+                                                &p2 = vertices[index[2]].world;
+                                const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
+                                const glm::vec3 normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+                                same = same && std::memcmp(&group.world[k], &centroid, sizeof centroid) == 0 &&
+                                       std::memcmp(&group.normal[k], &normal, sizeof normal) == 0;
+                            }
+                            mismatched += !same;
+                        }
+                        first += std::uint32_t(count);
+                    }
+                }
+            }
+        }
+        MESSAGE(test::isa_name(isa) << ": " << set_up << " set up on lanes, " << rejected << " rejected, " << referred
+                                    << " left to the reference, " << mismatched << " mismatched");
+        CHECK(mismatched == 0);
+        // Each outcome is exercised.
+        CHECK(set_up > 50000);
+        CHECK(rejected > 50000);
+        CHECK(referred > 20000);
     }
 }

@@ -6,6 +6,7 @@
 // each corner or each fan triangle), which the test restates as reference,
 // and bins listing them as binning the finished triangles does.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -175,6 +176,17 @@ Mesh test_mesh(bool normals) {
         mesh.indices.push_back(small ? (a + 5 + near(rng)) % 600 : any(rng));
     }
     for (std::uint32_t v : {7u, 8u}) mesh.indices.insert(mesh.indices.end(), {v, 1u, 2u});
+    // And triangles of a few pixels in front of the camera, as a mesh has,
+    // each with corners of its own.
+    for (std::uint32_t i = 0; i < 600; ++i) {
+        const glm::vec3 at{4 * u(rng), 3 * u(rng), -6 + 2 * u(rng)};
+        const std::uint32_t first = std::uint32_t(mesh.positions.size());
+        for (int k = 0; k < 3; ++k) {
+            mesh.positions.push_back(at + 0.06f * glm::vec3(u(rng), u(rng), u(rng)));
+            if (normals) mesh.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), 1.0f)));
+        }
+        mesh.indices.insert(mesh.indices.end(), {first, first + 1, first + 2});
+    }
     return mesh;
 }
 
@@ -248,25 +260,48 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                     for (std::size_t i = 0; i < actual.size(); ++i)
                         differing += !same_setup(actual[i], expected[i], shading);
                     CHECK(differing == 0);
-                    if (shading == Shading::flat) {
-                        // The ISA under test (RASTER_ISA) lights the triangles' points
-                        // on its lanes: the same triangles, colors within 10^-4.
-                        DrawContext lanes = draw;
-                        lanes.light = backend_for(Isa::automatic).light_vertices;
-                        SetupList lit(streaming);
-                        Bins lit_bins;
-                        lit_bins.resize(width, height);
-                        FrameStats lit_stats;
-                        assemble_triangles(lanes, 0, mesh.triangle_count(), lit, lit_bins, surfaces, outputs,
-                                           lit_stats);
-                        REQUIRE(lit.size() == expected.size());
-                        float worst = 0.0f;
-                        for (std::size_t i = 0; i < lit.size(); ++i) {
-                            CHECK(std::memcmp(&lit[i], &expected[i], offsetof(SetupTriangle, attributes)) == 0);
-                            for (int c = 0; c < 3; ++c)
-                                worst = std::max(worst, std::fabs(lit[i].attributes[c] - expected[i].attributes[c]));
+                    // The ISA under test (RASTER_ISA) sets triangles up on its
+                    // lanes where it can (setup_lanes.hpp: meshes with normals
+                    // or flat shading) and lights flat points on them: the same
+                    // triangles and counts bit for bit, flat colors within 10^-4.
+                    const Backend& backend = backend_for(Isa::automatic);
+                    DrawContext lanes = draw;
+                    lanes.light = backend.light_vertices;
+                    lanes.setup_group = backend.setup_group;
+                    SetupList lit(streaming);
+                    Bins lit_bins;
+                    lit_bins.resize(width, height);
+                    FrameStats lit_stats;
+                    assemble_triangles(lanes, 0, 700, lit, lit_bins, surfaces, outputs, lit_stats);
+                    assemble_triangles(lanes, 700, mesh.triangle_count(), lit, lit_bins, surfaces, outputs, lit_stats);
+                    CHECK(lit_stats.triangles_clipped == expected_stats.triangles_clipped);
+                    CHECK(lit_stats.triangles_culled == expected_stats.triangles_culled);
+                    CHECK(lit_stats.triangles_drawn == expected_stats.triangles_drawn);
+                    REQUIRE(lit.size() == expected.size());
+                    float worst = 0.0f;
+                    int lanes_differing = 0;
+                    for (std::size_t i = 0; i < lit.size(); ++i) {
+                        if (shading != Shading::flat) {
+                            lanes_differing += !same_setup(lit[i], expected[i], shading);
+                            continue;
                         }
-                        CHECK(worst <= 1e-4f);
+                        lanes_differing += std::memcmp(&lit[i], &expected[i], offsetof(SetupTriangle, attributes)) != 0;
+                        for (int c = 0; c < 3; ++c)
+                            worst = std::max(worst, std::fabs(lit[i].attributes[c] - expected[i].attributes[c]));
+                    }
+                    CHECK(lanes_differing == 0);
+                    CHECK(worst <= 1e-4f);
+                    if (lanes.setup_group != nullptr && (normals || shading == Shading::flat)) {
+                        // Some of them took the lanes.
+                        const LaneDraw lane_draw{vertices, projected, viewport, cull, shading, 3};
+                        SetupGroup group;
+                        int on_lanes = 0;
+                        for (std::size_t i = 0; i < mesh.triangle_count(); i += SetupGroup::size) {
+                            const int count = int(std::min<std::size_t>(SetupGroup::size, mesh.triangle_count() - i));
+                            lanes.setup_group(lane_draw, mesh.indices.data() + 3 * i, count, group);
+                            on_lanes += std::popcount(group.set_up);
+                        }
+                        CHECK(on_lanes > 100);
                     }
                     // The bins assembly fills as it goes list what binning the
                     // finished triangles lists.

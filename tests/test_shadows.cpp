@@ -469,7 +469,8 @@ TEST_SUITE("shadows") {
         const Light good[] = {directional_light(64)};
         const std::uint32_t two[] = {0, 1};
         const ShadowCaster partial[] = {
-            {MeshView{.positions = scene.plane.positions, .indices = two}, glm::mat4(1.0f)}};
+            {MeshView{.positions = scene.plane.positions, .normals = {}, .indices = two, .uvs = {}, .colors = {}},
+             glm::mat4(1.0f)}};
         CHECK_THROWS_WITH_AS(draw(renderer, scene, good, partial),
                              doctest::Contains("shadow_casters[0] has index count 2, not a multiple of 3"), Error);
     }

@@ -100,6 +100,13 @@ public:
     void light_at(const TriangleSources& s) {
         if (d_.options.shading == Shading::flat) point_[points_++] = flat_point(s);
     }
+    // The same from the lanes' (SetupGroup): its centroid and face normal.
+    void light_at(const glm::vec3& world, const glm::vec3& normal) {
+        ClipVertex& point = point_[points_++];
+        point = {};
+        point.world = world;
+        point.normal = normal;
+    }
     void push() {
         if (d_.options.shading != Shading::flat) {
             if (!d_.surface.empty()) store_at(surfaces_, surface_);
@@ -227,20 +234,47 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
     Output output(d, out, bins, surfaces, outputs);
     const bool flat = d.options.shading == Shading::flat;
     stats.triangles_in += last - first;
-    for (std::size_t i = first * 3; i < last * 3; i += 3) {
-        const std::uint32_t* index = indices + i;
+    // The reference: input triangle i one at a time.
+    const auto assemble_one = [&](std::size_t i) {
+        const std::uint32_t* index = indices + 3 * i;
         if (flat) output.begin_input();
-        if (d.outputs) output.set_triangle(std::uint32_t(i / 3));
+        if (d.outputs) output.set_triangle(std::uint32_t(i));
         const std::uint32_t ca = d.projected[index[0]].code, cb = d.projected[index[1]].code,
                             cc = d.projected[index[2]].code;
         if ((ca | cb | cc) & vertex_not_finite) {
             ++stats.triangles_culled;
-            continue;
+            return;
         }
         switch (classify(ca, cb, cc)) {
             case ClipResult::outside: ++stats.triangles_culled; break;
             case ClipResult::inside: emit_unclipped(d, index, output, stats); break;
             case ClipResult::clipped: emit_clipped(d, index, polygon, output, stats); break;
+        }
+    };
+    // The lanes' contract (setup_lanes.hpp): no surface, outputs or face-normal corners.
+    const bool lanes = d.setup_group != nullptr && d.surface.empty() && !d.outputs && (d.has_normals || flat) &&
+                       d.vertices.size() <= max_lane_vertices;
+    if (!lanes) {
+        for (std::size_t i = first; i < last; ++i) assemble_one(i);
+    } else {
+        const LaneDraw draw{d.vertices, d.projected, d.viewport, d.options.cull, d.options.shading, d.draw};
+        SetupGroup group;
+        for (std::size_t i = first; i < last; i += SetupGroup::size) {
+            const int count = int(std::min<std::size_t>(SetupGroup::size, last - i));
+            d.setup_group(draw, indices + 3 * i, count, group);
+            for (int k = 0; k < count; ++k) {
+                if (group.set_up >> k & 1) {
+                    if (flat) output.begin_input();
+                    output.slot() = group.triangles[k];
+                    if (flat) output.light_at(group.world[k], group.normal[k]);
+                    output.push();
+                    ++stats.triangles_drawn;
+                } else if (group.rejected >> k & 1) {
+                    ++stats.triangles_culled;
+                } else {
+                    assemble_one(i + std::size_t(k));
+                }
+            }
         }
     }
     output.flush();

@@ -15,6 +15,7 @@
 #include "pipeline/lighting.hpp"
 #include "pipeline/project.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/setup_lanes.hpp"
 #include "pipeline/setup_list.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/types.hpp"
@@ -36,6 +37,9 @@ struct DrawContext {
     std::uint32_t draw;  // DrawRecord index stored in each SetupTriangle
     // Lights flat-shaded triangles' points (Backend::light_vertices).
     LightVertices light = light_vertices;
+    // Culls and sets up groups of triangles over lanes where the draw allows
+    // it (Backend::setup_group); null: one at a time, the reference.
+    SetupGroupLanes setup_group = nullptr;
     // A surface draw's (DrawRecord::surface) surface attributes, one per
     // vertex; empty for every other draw.
     std::span<const VertexSurface> surface = {};

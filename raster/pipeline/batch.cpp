@@ -137,7 +137,7 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
         return;
     }
     assemble({mesh.indices, !mesh.normals.empty(), vertices_, projected_, &shade, shade.lights_in(lights_), options,
-              viewport(), guard_, draw, backend_.light_vertices,
+              viewport(), guard_, draw, backend_.light_vertices, backend_.setup_group,
               surface ? std::span<const VertexSurface>(surface_vertices_).subspan(first_vertex, vertex_count)
                       : std::span<const VertexSurface>(),
               outputs_.planes().per_triangle()});
@@ -275,6 +275,7 @@ void Batch::assemble_pending() {
                     guard_,
                     p->draw,
                     backend_.light_vertices,
+                    backend_.setup_group,
                     p->surface
                         ? std::span<const VertexSurface>(surface_vertices_).subspan(p->first_vertex, p->vertex_count)
                         : std::span<const VertexSurface>(),

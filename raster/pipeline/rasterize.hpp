@@ -18,6 +18,7 @@
 #include "pipeline/project.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/setup_lanes.hpp"
 #include "pipeline/vertex.hpp"
 #include "raster/isa.hpp"
 
@@ -154,6 +155,10 @@ struct Backend {
     // map, least depth kept, no attribute, shading or color (rasterize_depth.inl).
     // Returns how many texels it wrote.
     std::uint64_t (*rasterize_depth)(const DepthTileWork& work);
+    // Culling and setup of a group of input triangles over lanes
+    // (setup_lanes.inl); null in the scalar backend, whose assembly is the
+    // reference, one triangle at a time (assemble.cpp).
+    SetupGroupLanes setup_group;
 };
 
 const Backend& scalar_backend();

@@ -8,6 +8,7 @@
 
 #include "simd/avx2.hpp"
 #include "pipeline/rasterize.hpp"
+#include "pipeline/setup_lanes.hpp"
 
 namespace raster::pipeline {
 namespace isa_avx2 {
@@ -17,6 +18,7 @@ namespace isa_avx2 {
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
+#include "pipeline/setup_lanes.inl"
 }  // namespace isa_avx2
 
 const Backend& avx2_backend() {
@@ -30,7 +32,8 @@ const Backend& avx2_backend() {
                                  &isa_avx2::transform_project_lanes<8>,
                                  &isa_avx2::sample_texture_lanes<8>,
                                  &isa_avx2::compiled_isa,
-                                 &isa_avx2::rasterize_depth_tile_lanes<8>};
+                                 &isa_avx2::rasterize_depth_tile_lanes<8>,
+                                 &isa_avx2::setup_group_lanes<8>};
     return backend;
 }
 

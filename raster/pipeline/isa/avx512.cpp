@@ -8,6 +8,7 @@
 
 #include "simd/avx512.hpp"
 #include "pipeline/rasterize.hpp"
+#include "pipeline/setup_lanes.hpp"
 
 namespace raster::pipeline {
 namespace isa_avx512 {
@@ -17,6 +18,7 @@ namespace isa_avx512 {
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
+#include "pipeline/setup_lanes.inl"
 }  // namespace isa_avx512
 
 const Backend& avx512_backend() {
@@ -30,7 +32,8 @@ const Backend& avx512_backend() {
                                  &isa_avx512::transform_project_lanes<16>,
                                  &isa_avx512::sample_texture_lanes<16>,
                                  &isa_avx512::compiled_isa,
-                                 &isa_avx512::rasterize_depth_tile_lanes<16>};
+                                 &isa_avx512::rasterize_depth_tile_lanes<16>,
+                                 &isa_avx512::setup_group_lanes<16>};
     return backend;
 }
 

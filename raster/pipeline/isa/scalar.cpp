@@ -24,7 +24,8 @@ const Backend& scalar_backend() {
                                  &transform_project_vertices,
                                  &isa_scalar::sample_texture_lanes<1>,
                                  &isa_scalar::compiled_isa,
-                                 &isa_scalar::rasterize_depth_tile_lanes<1>};
+                                 &isa_scalar::rasterize_depth_tile_lanes<1>,
+                                 nullptr};
     return backend;
 }
 

@@ -8,6 +8,7 @@
 
 #include "simd/sse4.hpp"
 #include "pipeline/rasterize.hpp"
+#include "pipeline/setup_lanes.hpp"
 
 namespace raster::pipeline {
 namespace isa_sse4 {
@@ -17,6 +18,7 @@ namespace isa_sse4 {
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
+#include "pipeline/setup_lanes.inl"
 }  // namespace isa_sse4
 
 const Backend& sse4_backend() {
@@ -30,7 +32,8 @@ const Backend& sse4_backend() {
                                  &isa_sse4::transform_project_lanes<4>,
                                  &isa_sse4::sample_texture_lanes<4>,
                                  &isa_sse4::compiled_isa,
-                                 &isa_sse4::rasterize_depth_tile_lanes<4>};
+                                 &isa_sse4::rasterize_depth_tile_lanes<4>,
+                                 &isa_sse4::setup_group_lanes<4>};
     return backend;
 }
 
