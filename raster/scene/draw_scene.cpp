@@ -50,16 +50,18 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputR
     const glm::mat4 view = scene.camera.view();
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& object = scene.objects[i];
+        for (const ModelPart& part : object.parts)
+            if (!blended(part))
+                renderer.draw_surface(*part.mesh, part.material, object.model * part.transform, std::uint32_t(i + 1));
+        // The box is a pass over every position: only an object with blended parts needs it.
+        if (std::none_of(object.parts.begin(), object.parts.end(), blended)) continue;
         std::optional<Box> box;
         for (const ModelPart& part : object.parts) {
-            const glm::mat4 model = object.model * part.transform;
-            if (!blended(part)) renderer.draw_surface(*part.mesh, part.material, model, std::uint32_t(i + 1));
             if (part.mesh->positions.empty()) continue;
-            const Box b = bounding_box(*part.mesh, model);
+            const Box b = bounding_box(*part.mesh, object.model * part.transform);
             box = box ? Box{glm::min(box->min, b.min), glm::max(box->max, b.max)} : b;
         }
-        if (box && std::any_of(object.parts.begin(), object.parts.end(), blended))
-            later.push_back({-(view * glm::vec4(box->center(), 1.0f)).z, i});
+        if (box) later.push_back({-(view * glm::vec4(box->center(), 1.0f)).z, i});
     }
     std::stable_sort(later.begin(), later.end(),
                      [](const Later& a, const Later& b) { return a.distance > b.distance; });
