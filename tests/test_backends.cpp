@@ -465,12 +465,10 @@ TEST_SUITE("backends") {
                             finish_setup(a.window, b.window, c.window, sources, area, shading, glm::vec3(0.0f), 7,
                                          want);
                             const SetupTriangle& got = group.triangles[k];
-                            const int used = shading == Shading::flat      ? 0
-                                             : shading == Shading::gouraud ? 9
-                                                                           : attribute_floats;
+                            // Attributes are assembly's (setup_attributes), from the winding.
                             bool same = std::memcmp(&got, &want, offsetof(SetupTriangle, attributes)) == 0 &&
-                                        std::memcmp(got.attributes, want.attributes, sizeof(float) * used) == 0 &&
-                                        std::memcmp(got.edge_fraction, want.edge_fraction, 3) == 0;
+                                        std::memcmp(got.edge_fraction, want.edge_fraction, 3) == 0 &&
+                                        ((group.front >> k & 1) != 0) == (area < 0);
                             if (shading == Shading::flat) {
                                 // assemble.cpp's flat_point.
                                 const glm::vec3 &p0 = vertices[index[0]].world, &p1 = vertices[index[1]].world,

@@ -251,9 +251,8 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
             case ClipResult::clipped: emit_clipped(d, index, polygon, output, stats); break;
         }
     };
-    // The lanes' contract (setup_lanes.hpp): no surface, outputs or face-normal corners.
-    const bool lanes = d.setup_group != nullptr && d.surface.empty() && !d.outputs && (d.has_normals || flat) &&
-                       d.vertices.size() <= max_lane_vertices;
+    // The lanes' contract (setup_lanes.hpp): no face-normal corners.
+    const bool lanes = d.setup_group != nullptr && (d.has_normals || flat) && d.vertices.size() <= max_lane_vertices;
     if (!lanes) {
         for (std::size_t i = first; i < last; ++i) assemble_one(i);
     } else {
@@ -265,8 +264,14 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
             for (int k = 0; k < count; ++k) {
                 if (group.set_up >> k & 1) {
                     if (flat) output.begin_input();
-                    output.slot() = group.triangles[k];
+                    if (d.outputs) output.set_triangle(std::uint32_t(i) + std::uint32_t(k));
+                    SetupTriangle& t = output.slot();
+                    t = group.triangles[k];
+                    Scratch scratch;  // unused: no face-normal corners
+                    const TriangleSources sources = corners(d, indices + 3 * (i + std::size_t(k)), scratch);
                     if (flat) output.light_at(group.world[k], group.normal[k]);
+                    setup_attributes(sources, (group.front >> k & 1) != 0, d.options.shading, glm::vec3(0.0f), t,
+                                     output.surface_slot(), output.output_slot());
                     output.push();
                     ++stats.triangles_drawn;
                 } else if (group.rejected >> k & 1) {

@@ -81,6 +81,11 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
     out.bary2_w = make_plane(dx1, dy1, dx2, dy2, inv_det, 0.0f, 0.0f, v[2].inv_w);
     out.draw = draw;
 
+    setup_attributes(sources, front, shading, flat_color, out, surface, output);
+}
+
+void setup_attributes(const TriangleSources& sources, bool front, Shading shading, const glm::vec3& flat_color,
+                      SetupTriangle& out, SurfaceSetup* surface, OutputSetup* output) {
     const ClipVertex& s0 = *sources.corner[0];
     const ClipVertex& s1 = *sources.corner[front ? 2 : 1];
     const ClipVertex& s2 = *sources.corner[front ? 1 : 2];

@@ -147,6 +147,12 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
                   std::int64_t area, Shading shading, const glm::vec3& flat_color, std::uint32_t draw,
                   SetupTriangle& out, SurfaceSetup* surface = nullptr, OutputSetup* output = nullptr);
 
+// finish_setup's attributes, its part the lanes (setup_lanes.hpp) leave to
+// it: of `sources` wound as the set-up triangle is ((a, c, b) when `front`),
+// as finish_setup stores them.
+void setup_attributes(const TriangleSources& sources, bool front, Shading shading, const glm::vec3& flat_color,
+                      SetupTriangle& out, SurfaceSetup* surface = nullptr, OutputSetup* output = nullptr);
+
 // Sets up triangle (a, b, c) into `out`; returns false if it is culled by
 // facing, has zero area, covers no pixel center's bounding box inside the
 // image, or has a vertex with w <= 0, non-finite w or non-finite window coordinates.

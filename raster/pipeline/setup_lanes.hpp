@@ -42,8 +42,9 @@ struct SetupGroup {
     // without a window position or not finite, outside a frustum plane).
     // The others are the reference path's: clipped, or past the lanes' range.
     std::uint32_t set_up, rejected;
-    // Gouraud and Phong attributes filled; flat shading's color is not
-    // (assembly lights `world`, `normal` for it).
+    // Bit k: set-up triangle k is front-facing, wound (a, c, b).
+    std::uint32_t front;
+    // All but the attributes, which assembly adds (setup_attributes).
     SetupTriangle triangles[size];
     // Flat shading: the point triangle k is lit at, its centroid and unit
     // face normal (from the corners in input order, as assemble.cpp's
@@ -53,8 +54,7 @@ struct SetupGroup {
 
 // Culls and sets up input triangles [0, count) of `indices` (three each,
 // checked against the vertex count), count <= SetupGroup::size. The draw
-// has vertex normals or is flat-shaded (no face-normal corners), is not a
-// surface draw and its frame has no extra outputs; it has at most
+// has vertex normals or is flat-shaded (no face-normal corners) and at most
 // max_lane_vertices vertices.
 // A draw's vertices are gathered by 32-bit word offsets: at most this many.
 inline constexpr std::size_t max_lane_vertices = 0x7fffffff / (sizeof(ClipVertex) / sizeof(float));

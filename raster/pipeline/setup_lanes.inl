@@ -42,7 +42,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
     // The lanes' results, structure of arrays, for the per-triangle stores.
     alignas(64) std::int32_t edge_a[3][N], edge_b[3][N], edge_c[3][N], fraction[3][N], bounds[4][N];
     alignas(64) float offset[2][N], planes[4][3][N], point[6][N];
-    out.set_up = out.rejected = 0;
+    out.set_up = out.rejected = out.front = 0;
     for (int base = 0; base < count; base += N) {
         const I lane = I::load(block_lanes.index) + I(base);
         const B live = lane < I(count);
@@ -85,6 +85,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
         const B placed = andnot(empty | culled, candidate & in_range & (size < I(1 << 24)));
         out.rejected |= bits(rejected) << base;
         out.set_up |= bits(placed) << base;
+        out.front |= bits(placed & front) << base;
         if (!any(placed)) continue;
         x0.store(bounds[0]);
         y0.store(bounds[1]);
@@ -102,8 +103,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             const I low = a * (I(fixed::half) - fx) + b * (I(fixed::half) - fy) - select(top_left, I(0), I(1));
             a.store(edge_a[k]);
             b.store(edge_b[k]);
-            ((low >> fixed::subpixel_bits) -
-             (a * (xi >> fixed::subpixel_bits) + b * (yi >> fixed::subpixel_bits)))
+            ((low >> fixed::subpixel_bits) - (a * (xi >> fixed::subpixel_bits) + b * (yi >> fixed::subpixel_bits)))
                 .store(edge_c[k]);
             (low & I(fixed::one - 1)).store(fraction[k]);
         };
@@ -152,13 +152,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             (nz * inverse).store(point[5]);
         }
 
-        // Each set-up triangle in its record, as finish_setup stores it. The
-        // attributes are copied a triangle at a time: gathering them for
-        // every lane cost more than the subtractions they feed.
-        alignas(64) std::int32_t corner[3][N];
-        i0.store(corner[0]);
-        s1.store(corner[1]);
-        s2.store(corner[2]);
+        // Each set-up triangle in its record, as finish_setup stores it.
         for (std::uint32_t set = bits(placed); set != 0; set &= set - 1) {
             const int l = __builtin_ctz(set);
             SetupTriangle& t = out.triangles[base + l];
@@ -172,27 +166,14 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             t.max_y = std::int16_t(bounds[3][l]);
             t.offset_x = offset[0][l];
             t.offset_y = offset[1][l];
-            const auto plane_at = [&](int p) { return PlaneEquation{planes[p][0][l], planes[p][1][l], planes[p][2][l]}; };
+            const auto plane_at = [&](int p) {
+                return PlaneEquation{planes[p][0][l], planes[p][1][l], planes[p][2][l]};
+            };
             t.depth = plane_at(0);
             t.inv_w = plane_at(1);
             t.bary1_w = plane_at(2);
             t.bary2_w = plane_at(3);
             t.draw = d.draw;
-            const ClipVertex& a0 = d.vertices[std::size_t(corner[0][l])];
-            const ClipVertex& a1 = d.vertices[std::size_t(corner[1][l])];
-            const ClipVertex& a2 = d.vertices[std::size_t(corner[2][l])];
-            const auto attribute = [&](int slot, const glm::vec3 ClipVertex::*field) {
-                for (int c = 0; c < 3; ++c) {
-                    t.attributes[slot + c] = (a0.*field)[c];
-                    t.attributes[slot + 3 + c] = (a1.*field)[c] - (a0.*field)[c];
-                    t.attributes[slot + 6 + c] = (a2.*field)[c] - (a0.*field)[c];
-                }
-            };
-            if (d.shading == Shading::gouraud) attribute(0, &ClipVertex::color);
-            if (d.shading == Shading::phong) {
-                attribute(0, &ClipVertex::world);
-                attribute(9, &ClipVertex::normal);
-            }
             if (flat) {
                 out.world[base + l] = {point[0][l], point[1][l], point[2][l]};
                 out.normal[base + l] = {point[3][l], point[4][l], point[5][l]};
