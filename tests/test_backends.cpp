@@ -465,8 +465,12 @@ TEST_SUITE("backends") {
                             finish_setup(a.window, b.window, c.window, sources, area, shading, glm::vec3(0.0f), 7,
                                          want);
                             const SetupTriangle& got = group.triangles[k];
-                            // Attributes are assembly's (setup_attributes), from the winding.
+                            // Flat shading's color is assembly's, lit at the point below.
+                            const int used = shading == Shading::flat      ? 0
+                                             : shading == Shading::gouraud ? 9
+                                                                           : attribute_floats;
                             bool same = std::memcmp(&got, &want, offsetof(SetupTriangle, attributes)) == 0 &&
+                                        std::memcmp(got.attributes, want.attributes, sizeof(float) * used) == 0 &&
                                         std::memcmp(got.edge_fraction, want.edge_fraction, 3) == 0 &&
                                         ((group.front >> k & 1) != 0) == (area < 0);
                             if (shading == Shading::flat) {

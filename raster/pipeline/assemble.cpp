@@ -265,13 +265,15 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
                 if (group.set_up >> k & 1) {
                     if (flat) output.begin_input();
                     if (d.outputs) output.set_triangle(std::uint32_t(i) + std::uint32_t(k));
-                    SetupTriangle& t = output.slot();
-                    t = group.triangles[k];
-                    Scratch scratch;  // unused: no face-normal corners
-                    const TriangleSources sources = corners(d, indices + 3 * (i + std::size_t(k)), scratch);
+                    output.slot() = group.triangles[k];
                     if (flat) output.light_at(group.world[k], group.normal[k]);
-                    setup_attributes(sources, (group.front >> k & 1) != 0, d.options.shading, glm::vec3(0.0f), t,
-                                     output.surface_slot(), output.output_slot());
+                    SurfaceSetup* const surface = output.surface_slot();
+                    OutputSetup* const extra = output.output_slot();
+                    if (surface != nullptr || extra != nullptr) {
+                        Scratch scratch;  // unused: no face-normal corners
+                        const TriangleSources sources = corners(d, indices + 3 * (i + std::size_t(k)), scratch);
+                        setup_surface_outputs(sources, (group.front >> k & 1) != 0, d.options.shading, surface, extra);
+                    }
                     output.push();
                     ++stats.triangles_drawn;
                 } else if (group.rejected >> k & 1) {

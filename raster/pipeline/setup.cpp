@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include <glm/geometric.hpp>
 
@@ -81,30 +82,30 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
     out.bary2_w = make_plane(dx1, dy1, dx2, dy2, inv_det, 0.0f, 0.0f, v[2].inv_w);
     out.draw = draw;
 
-    setup_attributes(sources, front, shading, flat_color, out, surface, output);
-}
-
-void setup_attributes(const TriangleSources& sources, bool front, Shading shading, const glm::vec3& flat_color,
-                      SetupTriangle& out, SurfaceSetup* surface, OutputSetup* output) {
     const ClipVertex& s0 = *sources.corner[0];
     const ClipVertex& s1 = *sources.corner[front ? 2 : 1];
     const ClipVertex& s2 = *sources.corner[front ? 1 : 2];
+    const auto attributes = [&](std::span<glm::vec3 ClipVertex::*const> fields) {
+        for (std::size_t f = 0; f < fields.size(); ++f) {
+            const glm::vec3 ClipVertex::*field = fields[f];
+            store(out.attributes + 9 * f, s0.*field);
+            store(out.attributes + 9 * f + 3, s1.*field - s0.*field);
+            store(out.attributes + 9 * f + 6, s2.*field - s0.*field);
+        }
+    };
     switch (shading) {
         case Shading::flat: store(out.attributes, flat_color); break;
-        case Shading::gouraud:
-            store(out.attributes, s0.color);
-            store(out.attributes + 3, s1.color - s0.color);
-            store(out.attributes + 6, s2.color - s0.color);
-            break;
-        case Shading::phong:
-            store(out.attributes, s0.world);
-            store(out.attributes + 3, s1.world - s0.world);
-            store(out.attributes + 6, s2.world - s0.world);
-            store(out.attributes + 9, s0.normal);
-            store(out.attributes + 12, s1.normal - s0.normal);
-            store(out.attributes + 15, s2.normal - s0.normal);
-            break;
+        case Shading::gouraud: attributes(gouraud_attributes); break;
+        case Shading::phong: attributes(phong_attributes); break;
     }
+    setup_surface_outputs(sources, front, shading, surface, output);
+}
+
+void setup_surface_outputs(const TriangleSources& sources, bool front, Shading shading, SurfaceSetup* surface,
+                           OutputSetup* output) {
+    const ClipVertex& s0 = *sources.corner[0];
+    const ClipVertex& s1 = *sources.corner[front ? 2 : 1];
+    const ClipVertex& s2 = *sources.corner[front ? 1 : 2];
     if (output != nullptr) {
         if (shading == Shading::flat) {
             // The face normal flat shading lights with (assemble.cpp), from the corners in their input order.

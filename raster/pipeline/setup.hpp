@@ -147,11 +147,16 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
                   std::int64_t area, Shading shading, const glm::vec3& flat_color, std::uint32_t draw,
                   SetupTriangle& out, SurfaceSetup* surface = nullptr, OutputSetup* output = nullptr);
 
-// finish_setup's attributes, its part the lanes (setup_lanes.hpp) leave to
-// it: of `sources` wound as the set-up triangle is ((a, c, b) when `front`),
-// as finish_setup stores them.
-void setup_attributes(const TriangleSources& sources, bool front, Shading shading, const glm::vec3& flat_color,
-                      SetupTriangle& out, SurfaceSetup* surface = nullptr, OutputSetup* output = nullptr);
+// The ClipVertex fields of Gouraud's and Phong's attribute slots, in slot
+// order, three floats each as a0, a1 - a0, a2 - a0.
+inline constexpr glm::vec3 ClipVertex::*gouraud_attributes[] = {&ClipVertex::color};
+inline constexpr glm::vec3 ClipVertex::*phong_attributes[] = {&ClipVertex::world, &ClipVertex::normal};
+
+// finish_setup's surface and output attributes (`surface`, `output` when not
+// null), the part the lanes (setup_lanes.hpp) leave to assembly: of
+// `sources` wound as the set-up triangle is ((a, c, b) when `front`).
+void setup_surface_outputs(const TriangleSources& sources, bool front, Shading shading, SurfaceSetup* surface,
+                           OutputSetup* output);
 
 // Sets up triangle (a, b, c) into `out`; returns false if it is culled by
 // facing, has zero area, covers no pixel center's bounding box inside the

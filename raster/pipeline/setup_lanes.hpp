@@ -44,7 +44,9 @@ struct SetupGroup {
     std::uint32_t set_up, rejected;
     // Bit k: set-up triangle k is front-facing, wound (a, c, b).
     std::uint32_t front;
-    // All but the attributes, which assembly adds (setup_attributes).
+    // With the attributes but flat shading's color (assembly lights
+    // `world`, `normal` for it); a surface draw's and the outputs'
+    // (setup_surface_outputs) are assembly's.
     SetupTriangle triangles[size];
     // Flat shading: the point triangle k is lit at, its centroid and unit
     // face normal (from the corners in input order, as assemble.cpp's

@@ -152,7 +152,17 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             (nz * inverse).store(point[5]);
         }
 
-        // Each set-up triangle in its record, as finish_setup stores it.
+        // Each set-up triangle in its record, as finish_setup stores it;
+        // the attributes a triangle at a time (gathering them for all
+        // lanes cost more than the subtractions they feed).
+        alignas(64) std::int32_t corner[3][N];
+        i0.store(corner[0]);
+        s1.store(corner[1]);
+        s2.store(corner[2]);
+        const std::span<glm::vec3 ClipVertex::*const> fields =
+            d.shading == Shading::gouraud ? std::span(gouraud_attributes)
+            : d.shading == Shading::phong ? std::span(phong_attributes)
+                                          : std::span<glm::vec3 ClipVertex::*const>();
         for (std::uint32_t set = bits(placed); set != 0; set &= set - 1) {
             const int l = __builtin_ctz(set);
             SetupTriangle& t = out.triangles[base + l];
@@ -174,6 +184,16 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             t.bary1_w = plane_at(2);
             t.bary2_w = plane_at(3);
             t.draw = d.draw;
+            const ClipVertex& a0 = d.vertices[std::size_t(corner[0][l])];
+            const ClipVertex& a1 = d.vertices[std::size_t(corner[1][l])];
+            const ClipVertex& a2 = d.vertices[std::size_t(corner[2][l])];
+            for (std::size_t f = 0; f < fields.size(); ++f)
+                for (int c = 0; c < 3; ++c) {
+                    const glm::vec3 ClipVertex::*field = fields[f];
+                    t.attributes[9 * f + std::size_t(c)] = (a0.*field)[c];
+                    t.attributes[9 * f + std::size_t(c) + 3] = (a1.*field)[c] - (a0.*field)[c];
+                    t.attributes[9 * f + std::size_t(c) + 6] = (a2.*field)[c] - (a0.*field)[c];
+                }
             if (flat) {
                 out.world[base + l] = {point[0][l], point[1][l], point[2][l]};
                 out.normal[base + l] = {point[3][l], point[4][l], point[5][l]};
