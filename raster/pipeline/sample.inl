@@ -49,29 +49,52 @@ Wrapped<N> wrap_coordinate(simd::vfloat<N> s, TextureWrap wrap) {
     return {s, simd::vbool<N>(false)};
 }
 
-// Texel index i in [0, size) on a level `size` texels wide for index i in
-// [-1, size]: repeat wraps round, clamp and mirror (on a folded coordinate,
-// where -1 and size are the mirror images of 0 and size - 1) clamp.
+// Texel index i in [0, size) on a level `size` texels wide, for i in
+// [-1, size) (wrap_below) or [0, size] (wrap_above): repeat wraps round,
+// clamp and mirror (on a folded coordinate, where -1 and size are the
+// mirror images of 0 and size - 1) clamp. GL_LINEAR's lower neighbour at
+// x in [0, size] is in [-1, size) and its upper one in [0, size], so each
+// needs one side.
 template <int N>
-simd::vint<N> wrap_index(simd::vint<N> i, int size, TextureWrap wrap) {
+simd::vint<N> wrap_below(simd::vint<N> i, int size, TextureWrap wrap) {
     using I = simd::vint<N>;
-    if (wrap == TextureWrap::repeat) return select(i < I(0), i + I(size), select(i >= I(size), i - I(size), i));
-    return select(i < I(0), I(0), select(i >= I(size), I(size - 1), i));
+    return select(i < I(0), wrap == TextureWrap::repeat ? i + I(size) : I(0), i);
 }
 
-// The texels at (i, j) of `level` (its indices in range): one 64-bit
-// gather of its packed RGBA16 (TextureLevel).
 template <int N>
-Texel<N> fetch(const TextureLevel& level, simd::vint<N> i, simd::vint<N> j) {
-    using F = simd::vfloat<N>;
+simd::vint<N> wrap_above(simd::vint<N> i, int size, TextureWrap wrap) {
     using I = simd::vint<N>;
-    const auto* words = reinterpret_cast<const std::int32_t*>(level.packed.data());
-    I rg, ba;
-    gather_pairs(words, j * I(level.width) + i, rg, ba);
+    return select(i >= I(size), wrap == TextureWrap::repeat ? i - I(size) : I(size - 1), i);
+}
+
+// A level's texels: its packed RGBA16 (TextureLevel) as 32-bit words,
+// two a texel.
+inline const std::int32_t* level_words(const TextureLevel& level) {
+    return reinterpret_cast<const std::int32_t*>(level.packed.data());
+}
+
+// The texels at `index` (row-major, in range) of a level: one 64-bit
+// gather of each lane's RGBA16, its halves red | green << 16 and blue |
+// alpha << 16.
+template <int N>
+struct TexelWords {
+    simd::vint<N> rg, ba;
+};
+
+template <int N>
+TexelWords<N> fetch_words(const std::int32_t* words, simd::vint<N> index) {
+    TexelWords<N> w;
+    gather_pairs(words, index, w.rg, w.ba);
+    return w;
+}
+
+// Their channels in 16-bit units (0 to 65535): sample_texture scales once,
+// at the end, rather than each of the eight texels trilinear reads.
+template <int N>
+Texel<N> unpack(const TexelWords<N>& w) {
+    using I = simd::vint<N>;
     const I low(0xffff);
-    const F scale(1.0f / 65535.0f);
-    return {to_float(rg & low) * scale, to_float((rg >> 16) & low) * scale, to_float(ba & low) * scale,
-            to_float((ba >> 16) & low) * scale};
+    return {to_float(w.rg & low), to_float((w.rg >> 16) & low), to_float(w.ba & low), to_float((w.ba >> 16) & low)};
 }
 
 template <int N>
@@ -84,6 +107,12 @@ Texel<N> select(simd::vbool<N> m, const Texel<N>& p, const Texel<N>& q) {
     return {select(m, p.r, q.r), select(m, p.g, q.g), select(m, p.b, q.b), select(m, p.a, q.a)};
 }
 
+template <int N>
+Texel<N> scaled(const Texel<N>& t, float scale) {
+    using F = simd::vfloat<N>;
+    return {t.r * F(scale), t.g * F(scale), t.b * F(scale), t.a * F(scale)};
+}
+
 // The nearest texel's index at x in [0, size] on a wrapped axis: floor(x),
 // or on a folded one (mirror) the mirror image of the unfolded index,
 // ceil(x) - 1, which differs where x is a texel edge.
@@ -91,56 +120,98 @@ template <int N>
 simd::vint<N> nearest_index(simd::vfloat<N> x, simd::vbool<N> folded, int size, TextureWrap wrap) {
     using I = simd::vint<N>;
     const I i = select(folded, I(-1) - floor_to_int<N>(-x), floor_to_int<N>(x));
-    return wrap_index<N>(i, size, wrap);
+    return wrap_above<N>(wrap_below<N>(i, size, wrap), size, wrap);
 }
 
-// GL_NEAREST or GL_LINEAR on one level, at wrapped coordinates (s, t).
+// GL_NEAREST on one level, at wrapped coordinates (s, t), in 16-bit units.
 template <int N>
-Texel<N> sample_level(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s, const Wrapped<N>& t,
-                      bool linear) {
+Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s, const Wrapped<N>& t) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
-    const F x = s.s * F(float(level.width)), y = t.s * F(float(level.height));
-    if (!linear) {
-        return fetch<N>(level, nearest_index<N>(x, s.folded, level.width, texture.wrap_s),
-                        nearest_index<N>(y, t.folded, level.height, texture.wrap_t));
-    }
-    // Texel centers at (i + 0.5) / size: the four around (x, y) and the
-    // weights of the upper ones.
-    const F xc = x - F(0.5f), yc = y - F(0.5f);
+    const I i = nearest_index<N>(s.s * F(float(level.width)), s.folded, level.width, texture.wrap_s);
+    const I j = nearest_index<N>(t.s * F(float(level.height)), t.folded, level.height, texture.wrap_t);
+    return unpack<N>(fetch_words<N>(level_words(level), j * I(level.width) + i));
+}
+
+// GL_LINEAR's four texels on one level, read, with the weights of the
+// upper ones: gathered apart from their filtering so that trilinear issues
+// both levels' eight gathers before it waits on any.
+template <int N>
+struct LinearTaps {
+    TexelWords<N> t00, t10, t01, t11;
+    simd::vfloat<N> alpha, beta;
+};
+
+template <int N>
+[[gnu::always_inline]] inline LinearTaps<N> linear_taps(const Texture& texture, const TextureLevel& level,
+                                                        const Wrapped<N>& s, const Wrapped<N>& t) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    // Texel centers at (i + 0.5) / size: the four around (x, y).
+    const F xc = s.s * F(float(level.width)) - F(0.5f), yc = t.s * F(float(level.height)) - F(0.5f);
     const I i0 = floor_to_int<N>(xc), j0 = floor_to_int<N>(yc);
-    const F alpha = xc - to_float(i0), beta = yc - to_float(j0);
-    const I ia = wrap_index<N>(i0, level.width, texture.wrap_s);
-    const I ib = wrap_index<N>(i0 + I(1), level.width, texture.wrap_s);
-    const I ja = wrap_index<N>(j0, level.height, texture.wrap_t);
-    const I jb = wrap_index<N>(j0 + I(1), level.height, texture.wrap_t);
-    const Texel<N> low = lerp<N>(fetch<N>(level, ia, ja), fetch<N>(level, ib, ja), alpha);
-    const Texel<N> high = lerp<N>(fetch<N>(level, ia, jb), fetch<N>(level, ib, jb), alpha);
-    return lerp<N>(low, high, beta);
+    const I ia = wrap_below<N>(i0, level.width, texture.wrap_s);
+    const I ib = wrap_above<N>(i0 + I(1), level.width, texture.wrap_s);
+    const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
+    const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
+    const std::int32_t* words = level_words(level);
+    return {fetch_words<N>(words, ra + ia),
+            fetch_words<N>(words, ra + ib),
+            fetch_words<N>(words, rb + ia),
+            fetch_words<N>(words, rb + ib),
+            xc - to_float(i0),
+            yc - to_float(j0)};
+}
+
+// GL_LINEAR of the taps, in 16-bit units.
+template <int N>
+[[gnu::always_inline]] inline Texel<N> filter(const LinearTaps<N>& taps) {
+    const Texel<N> low = lerp<N>(unpack<N>(taps.t00), unpack<N>(taps.t10), taps.alpha);
+    const Texel<N> high = lerp<N>(unpack<N>(taps.t01), unpack<N>(taps.t11), taps.alpha);
+    return lerp<N>(low, high, taps.beta);
+}
+
+template <int N>
+Texel<N> sample_linear(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s, const Wrapped<N>& t) {
+    return filter<N>(linear_taps<N>(texture, level, s, t));
 }
 
 // Bilinear samples where each live lane has its own level (`level`, in
-// range): once per distinct level among the live lanes, usually one or two.
+// range), in 16-bit units: once per distinct level among the live lanes.
 template <int N>
 Texel<N> sample_levels(const Texture& texture, simd::vint<N> level, const Wrapped<N>& s, const Wrapped<N>& t,
-                       simd::vbool<N> live) {
+                       simd::vbool<N> live, int lo, int hi) {
     using I = simd::vint<N>;
-    alignas(64) std::int32_t levels[N];
-    level.store(levels);
-    int lo = std::numeric_limits<int>::max(), hi = 0;
-    for (std::uint32_t m = bits(live); m != 0; m &= m - 1) {
-        const int l = levels[__builtin_ctz(m)];
-        lo = min_int(lo, l);
-        hi = max_int(hi, l);
-    }
-    if (lo > hi) lo = hi = 0;
-    Texel<N> out = sample_level<N>(texture, texture.levels[std::size_t(lo)], s, t, true);
+    Texel<N> out = sample_linear<N>(texture, texture.levels[std::size_t(lo)], s, t);
     for (int l = lo + 1; l <= hi; ++l) {
         const auto here = andnot(level < I(l), level < I(l + 1));
         if (!any(here & live)) continue;
-        out = select<N>(here, sample_level<N>(texture, texture.levels[std::size_t(l)], s, t, true), out);
+        out = select<N>(here, sample_linear<N>(texture, texture.levels[std::size_t(l)], s, t), out);
     }
     return out;
+}
+
+// The least and greatest of the live lanes' levels (0 if none is live).
+struct LevelRange {
+    int lo, hi;
+};
+
+template <int N>
+LevelRange level_range(simd::vint<N> level, simd::vbool<N> live) {
+    using I = simd::vint<N>;
+    std::uint32_t m = bits(live);
+    if (m == 0) return {0, 0};
+    alignas(64) std::int32_t levels[N];
+    level.store(levels);
+    LevelRange r{levels[__builtin_ctz(m)], levels[__builtin_ctz(m)]};
+    // Usually every live lane has the first one's level.
+    if (!any(live & ((level < I(r.lo)) | (level >= I(r.lo + 1))))) return r;
+    for (; m != 0; m &= m - 1) {
+        const int l = levels[__builtin_ctz(m)];
+        r.lo = min_int(r.lo, l);
+        r.hi = max_int(r.hi, l);
+    }
+    return r;
 }
 
 // The texture coordinates' screen derivatives of a 2x2 pixel quad (the
@@ -162,9 +233,12 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const Wrapped<N> s = wrap_coordinate<N>(u, texture.wrap_s), t = wrap_coordinate<N>(v, texture.wrap_t);
+    constexpr float unit = 1.0f / 65535.0f;
     const int last = int(texture.levels.size()) - 1;
-    if (texture.filter != TextureFilter::trilinear || last == 0)
-        return sample_level<N>(texture, texture.levels[0], s, t, texture.filter != TextureFilter::nearest);
+    if (texture.filter == TextureFilter::nearest)
+        return scaled<N>(sample_nearest<N>(texture, texture.levels[0], s, t), unit);
+    if (texture.filter == TextureFilter::bilinear || last == 0)
+        return scaled<N>(sample_linear<N>(texture, texture.levels[0], s, t), unit);
     const F w(float(texture.levels[0].width)), h(float(texture.levels[0].height));
     const F xu = d.du_dx * w, xv = d.dv_dx * h, yu = d.du_dy * w, yv = d.dv_dy * h;
     const F rho2 = max(madd(xu, xu, xv * xv), madd(yu, yu, yv * yv));
@@ -172,11 +246,22 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     const F lambda = min(F(0.5f) * log2(max(rho2, F(1.0f))), F(float(last)));
     const I level = floor_to_int<N>(lambda);
     const F fraction = lambda - to_float(level);
-    const Texel<N> near = sample_levels<N>(texture, level, s, t, live);
     const auto blended = live & (fraction > F(0.0f));
-    if (!any(blended)) return near;
+    const LevelRange range = level_range<N>(level, live);
+    const int lo = range.lo, hi = range.hi;
+    if (lo == hi) {
+        // Every live lane on one level (the usual case): both levels'
+        // texels are gathered before either is filtered.
+        const LinearTaps<N> near = linear_taps<N>(texture, texture.levels[std::size_t(lo)], s, t);
+        if (!any(blended)) return scaled<N>(filter<N>(near), unit);
+        const LinearTaps<N> next = linear_taps<N>(texture, texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
+        return scaled<N>(lerp<N>(filter<N>(near), filter<N>(next), fraction), unit);
+    }
+    const Texel<N> near = sample_levels<N>(texture, level, s, t, live, lo, hi);
+    if (!any(blended)) return scaled<N>(near, unit);
     const I next = select(level < I(last), level + I(1), I(last));
-    return lerp<N>(near, sample_levels<N>(texture, next, s, t, blended), fraction);
+    const Texel<N> far = sample_levels<N>(texture, next, s, t, blended, min_int(lo + 1, last), min_int(hi + 1, last));
+    return scaled<N>(lerp<N>(near, far, fraction), unit);
 }
 
 // sample_texture at each of `points`, N at a time (Backend::sample_texture).
