@@ -12,3 +12,11 @@ target_compile_definitions(raster_bench PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_threads bench_threads.cpp)
 target_link_libraries(bench_threads PRIVATE raster raster_build_flags benchmark::benchmark)
 target_compile_definitions(bench_threads PRIVATE RASTER_BENCH_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+
+# Every benchmark once (tests/bench_smoke.cmake, about 9 s): optimized
+# builds only, where it is fast (the sanitizer presets build no benchmarks).
+if(RASTER_BUILD_TESTS AND NOT RASTER_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  add_test(NAME bench_smoke COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:raster_bench>
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json -P ${PROJECT_SOURCE_DIR}/tests/bench_smoke.cmake)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
+endif()
