@@ -101,7 +101,8 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
                            material.alpha_map.get(),
                            material.alpha,
                            material.alpha_mode == AlphaMode::mask,
-                           material.alpha_cutoff};
+                           material.alpha_cutoff,
+                           mesh.colors.empty()};
     const bool surface = maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map || maps.mask ||
                          blend || !mesh.colors.empty();
     // Blended draws are left out of the extra outputs (the contract's "Extra outputs").

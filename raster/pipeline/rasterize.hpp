@@ -33,6 +33,9 @@ struct SurfaceDraw {
     float alpha = 1.0f;
     bool mask = false;  // alpha_mode mask: fragments with alpha < alpha_cutoff are discarded
     float alpha_cutoff = 0.5f;
+    // The mesh has no vertex colors (every vertex white), so the color is
+    // the same for every fragment: shade_queue.inl queues none.
+    bool white = false;
 };
 
 // What the fragment stage needs of the draw a triangle came from. A

@@ -213,7 +213,7 @@ struct SurfaceInputs {
     V3<simd::vfloat<N>> first, second;
     V3<simd::vfloat<N>> color;  // the vertex color
     simd::vfloat<N> alpha;      // the vertex alpha times the material's
-    // Then what only maps read (surface_inputs_read counts what a draw reads).
+    // Then what only maps read (surface_inputs_read: what a draw reads).
     simd::vfloat<N> u, v;
     QuadDerivatives<N> derivatives;  // zero unless a map is trilinear
 };
@@ -228,13 +228,27 @@ inline bool has_trilinear_map(const SurfaceDraw& maps) {
 inline bool has_map(const SurfaceDraw& maps) {
     return maps.diffuse_map || maps.specular_map || maps.emission_map || maps.alpha_map;
 }
-// How many of SurfaceInputs' leading floats a draw's shading reads: the
-// texture coordinates only with a map, their derivatives only trilinear.
+// Which of SurfaceInputs' floats a draw's shading reads (bit i the i-th):
+// the vertex color not when it is white, the texture coordinates only with
+// a map, their derivatives only trilinear.
 template <int N>
-int surface_inputs_read(const SurfaceDraw& maps) {
+std::uint32_t surface_inputs_read(const SurfaceDraw& maps) {
     constexpr int lanes = sizeof(simd::vfloat<N>);
-    if (has_trilinear_map(maps)) return surface_input_count<N>;
-    return int(has_map(maps) ? offsetof(SurfaceInputs<N>, derivatives) : offsetof(SurfaceInputs<N>, u)) / lanes;
+    const auto below = [](std::size_t offset) { return (std::uint32_t(1) << (offset / lanes)) - 1; };
+    const std::uint32_t all = below(sizeof(SurfaceInputs<N>));
+    std::uint32_t read = has_trilinear_map(maps) ? all
+                         : has_map(maps)         ? below(offsetof(SurfaceInputs<N>, derivatives))
+                                                 : below(offsetof(SurfaceInputs<N>, u));
+    if (maps.white) read &= ~(below(offsetof(SurfaceInputs<N>, u)) & ~below(offsetof(SurfaceInputs<N>, color)));
+    return read;
+}
+
+// A white draw's vertex color and alpha, which it does not queue.
+template <int N>
+void set_white(SurfaceInputs<N>& in, const SurfaceDraw& maps) {
+    using F = simd::vfloat<N>;
+    in.color = {F(1.0f), F(1.0f), F(1.0f)};
+    in.alpha = F(maps.alpha);
 }
 
 template <int N, Shading S>
@@ -249,9 +263,14 @@ template <int N, Shading S>
     in.v = interpolate1<N>(surface.uv + 3, b);
     in.derivatives = {};
     if (has_trilinear_map(maps)) in.derivatives = quad_derivatives<N>(t, surface.uv, x, y);
-    in.color = {interpolate1<N>(surface.color, b), interpolate1<N>(surface.color + 3, b),
-                interpolate1<N>(surface.color + 6, b)};
-    in.alpha = interpolate1<N>(surface.color + 9, b) * F(maps.alpha);
+    // White: the same values (1 + b1 0 + b2 0 is 1).
+    if (maps.white) {
+        set_white<N>(in, maps);
+    } else {
+        in.color = {interpolate1<N>(surface.color, b), interpolate1<N>(surface.color + 3, b),
+                    interpolate1<N>(surface.color + 6, b)};
+        in.alpha = interpolate1<N>(surface.color + 9, b) * F(maps.alpha);
+    }
     if constexpr (S == Shading::phong) {
         in.first = interpolate<N>(t.attributes, b);
         in.second = interpolate<N>(t.attributes + 9, b);

@@ -45,20 +45,24 @@ struct ShadeQueue {
     alignas(64) float input[inputs][capacity + N];
     alignas(64) std::int32_t pixel[capacity + N];  // index into the target's colors()
     int count = 0;
-    int used = 0;  // the inputs the draw's fragments fill
+    std::uint32_t used = 0;  // the inputs the draw's fragments fill (bit i input[i])
     const DrawRecord* draw = nullptr;
     // Lights and packs the fragments [from, from + N) where `live`, into
     // `colors`; chosen by prepare_queue for the draw's kind.
     void (*shade)(const ShadeQueue&, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
                   std::uint32_t* colors) = nullptr;
 
-    // The queued fragments of `n` inputs in `live`, pixels `at`.
-    [[gnu::always_inline]] void push(int n, const simd::vfloat<N>* values, simd::vint<N> at, simd::vbool<N> live) {
+    // The queued fragments' inputs `read` (bit i values[i]) in `live`, pixels `at`.
+    [[gnu::always_inline]] void push(std::uint32_t read, const simd::vfloat<N>* values, simd::vint<N> at,
+                                     simd::vbool<N> live) {
         // A local count: the stores below might (as far as the compiler
         // knows) write the member.
         const int at_count = count;
-        used = n;
-        for (int i = 0; i < n; ++i) compress(values[i], live).store(input[i] + at_count);
+        used = read;
+        for (std::uint32_t m = read; m != 0; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            compress(values[i], live).store(input[i] + at_count);
+        }
         compress(at, live).store(pixel + at_count);
         count = at_count + popcount_mask(bits(live));
     }
@@ -95,8 +99,13 @@ void shade_queued_surface(const ShadeQueue<N>& q, std::span<const ShadeLight> li
                           std::uint32_t* colors) {
     using F = simd::vfloat<N>;
     std::array<F, ShadeQueue<N>::inputs> values{};
-    for (int i = 0; i < q.used; ++i) values[i] = F::load(q.input[i] + from);
-    const SurfaceColors<N> f = surface_colors<N, S>(std::bit_cast<SurfaceInputs<N>>(values), *q.draw, lights, live);
+    for (std::uint32_t m = q.used; m != 0; m &= m - 1) {
+        const int i = __builtin_ctz(m);
+        values[i] = F::load(q.input[i] + from);
+    }
+    auto in = std::bit_cast<SurfaceInputs<N>>(values);
+    if (q.draw->maps.white) set_white<N>(in, q.draw->maps);
+    const SurfaceColors<N> f = surface_colors<N, S>(in, *q.draw, lights, live);
     const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
     scatter(colors, simd::vint<N>::load(q.pixel + from), pack_rgba8<N, Srgb>(f.color, table, f.kept), f.kept);
 }
@@ -118,7 +127,10 @@ void shade_waiting(ShadeQueue<N>& q, const TileWork& work, bool all) {
         q.shade(q, lights, from, live, colors);
         q.count = 0;
     } else {
-        for (int i = 0; i < q.used; ++i) simd::vfloat<N>::load(q.input[i] + from).store(q.input[i]);
+        for (std::uint32_t m = q.used; m != 0; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            simd::vfloat<N>::load(q.input[i] + from).store(q.input[i]);
+        }
         simd::vint<N>::load(q.pixel + from).store(q.pixel);
         q.count = rest;
     }
@@ -145,10 +157,10 @@ template <int N, Shading S, bool Surface>
         if constexpr (S == Shading::phong) {
             const V3<F> n = interpolate<N>(t.attributes + 9, b);
             const F values[] = {c.x, c.y, c.z, n.x, n.y, n.z};
-            q.push(6, values, at, pass);
+            q.push(0x3f, values, at, pass);
         } else {
             const F values[] = {c.x, c.y, c.z};
-            q.push(3, values, at, pass);
+            q.push(0x7, values, at, pass);
         }
     }
     if (q.full()) shade_waiting(q, work, false);
