@@ -34,7 +34,7 @@ struct Wrapped {
 };
 
 template <int N>
-Wrapped<N> wrap_coordinate(simd::vfloat<N> s, TextureWrap wrap) {
+[[gnu::always_inline]] inline Wrapped<N> wrap_coordinate(simd::vfloat<N> s, TextureWrap wrap) {
     using F = simd::vfloat<N>;
     constexpr float limit = 4194304.0f;
     s = max(min(F(limit), s), F(-limit));

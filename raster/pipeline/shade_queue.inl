@@ -59,10 +59,10 @@ struct ShadeQueue {
         // knows) write the member.
         const int at_count = count;
         used = read;
-        for (std::uint32_t m = read; m != 0; m &= m - 1) {
-            const int i = __builtin_ctz(m);
-            compress(values[i], live).store(input[i] + at_count);
-        }
+        // Unrolled, so that `values` stays in registers.
+#pragma GCC unroll 16
+        for (int i = 0; i < inputs; ++i)
+            if (read >> i & 1) compress(values[i], live).store(input[i] + at_count);
         compress(at, live).store(pixel + at_count);
         count = at_count + popcount_mask(bits(live));
     }
@@ -99,10 +99,9 @@ void shade_queued_surface(const ShadeQueue<N>& q, std::span<const ShadeLight> li
                           std::uint32_t* colors) {
     using F = simd::vfloat<N>;
     std::array<F, ShadeQueue<N>::inputs> values{};
-    for (std::uint32_t m = q.used; m != 0; m &= m - 1) {
-        const int i = __builtin_ctz(m);
-        values[i] = F::load(q.input[i] + from);
-    }
+#pragma GCC unroll 16
+    for (int i = 0; i < ShadeQueue<N>::inputs; ++i)
+        if (q.used >> i & 1) values[i] = F::load(q.input[i] + from);
     auto in = std::bit_cast<SurfaceInputs<N>>(values);
     if (q.draw->maps.white) set_white<N>(in, q.draw->maps);
     const SurfaceColors<N> f = surface_colors<N, S>(in, *q.draw, lights, live);
