@@ -104,6 +104,25 @@ TEST_CASE("surface: a white map, or white vertex colors, draw what the plain mat
     }
 }
 
+TEST_CASE("surface: a textured mesh without vertex colors draws what white vertex colors draw, bit for bit") {
+    // Small triangles, so that their fragments are queued (shade_queue.inl),
+    // which leaves out the white color and alpha of a mesh without colors.
+    const Mesh plain = make_sphere(1.0f, 24, 48);
+    Mesh white = plain;
+    white.colors.assign(white.positions.size(), glm::vec4(1.0f));
+    std::vector<std::uint8_t> rgba(16 * 16 * 4);
+    for (std::size_t i = 0; i < rgba.size(); ++i) rgba[i] = std::uint8_t(i * 37 + i / 5);
+    SurfaceMaterial mapped{.shading = material()};
+    mapped.alpha = 0.75f;
+    mapped.diffuse_map = texture(16, 16, rgba, TextureFilter::trilinear, TextureWrap::repeat);
+    for (const Shading shading : shadings) {
+        CAPTURE(int(shading));
+        const auto expected = render({{&white, mapped}}, shading);
+        CHECK(largest_difference(render({{&plain, mapped}}, shading)->framebuffer(), expected->framebuffer()) == 0);
+        CHECK(channel(expected->framebuffer().pixel(side / 2, side / 2), 0) > 10);
+    }
+}
+
 TEST_CASE("surface: a constant diffuse map or vertex color scales R_a and R_d, not R_s") {
     const glm::vec3 c(128 / 255.0f, 64 / 255.0f, 1.0f);
     Material scaled = material();
