@@ -51,7 +51,7 @@ memory_limit)
   # 16384 x 16384 needs 2 GiB; with 1 GiB of address space the renderer
   # refuses before allocating (not a std::bad_alloc, not the OOM killer).
   # One thread, so the figure does not depend on the machine's cores.
-  expect_refusal "Renderer: a 16384x16384 image needs 2.02 GiB, more than" "$work/out.png" \
+  expect_refusal "Renderer: a 16384x16384 image needs 2.03 GiB, more than" "$work/out.png" \
     sh -c 'ulimit -v 1048576 && exec "$0" render "$1" -o "$2" --threads 1' "$raster" "$data/huge_image.json" \
     "$work/out.png" ;;
 full_disk)

@@ -545,9 +545,11 @@ TEST_SUITE("hostile") {
         const std::uint64_t constructed = in_use() - before;
         CAPTURE(constructed);
         CAPTURE(needed);
-        // Each chunk's set-up triangles are reserved on the chunk's first use.
-        CHECK(constructed < needed);
-        CHECK(double(constructed) >= 0.5 * double(needed));
+        // The chunks' set-up triangles are allocated with the renderer, in
+        // huge pages the first frame touches (platform.hpp); only the tile
+        // lists grow with use.
+        CHECK(double(constructed) <= 1.01 * double(needed));
+        CHECK(double(constructed) >= 0.9 * double(needed));
 
         // A batch is 32 chunks of 1024 triangles at one thread (pipeline/batch.cpp): a
         // frame of that many small triangles, each in one tile, uses every chunk.
@@ -572,13 +574,14 @@ TEST_SUITE("hostile") {
     TEST_CASE("Renderer: a 16384x16384 image takes the 2 GiB it announces and draws a small triangle exactly") {
         // 8 bytes per pixel for the framebuffer: 2 GiB at the largest size (and
         // 2 MiB to align it to huge pages), plus the batch (6.5 MiB of set-up
-        // triangles at one thread), each of its 32 chunks' tile offsets (65536
-        // tiles, 520 KiB a chunk) and a 32 KiB tile per thread; at 2 threads the
-        // batch has 64 chunks.
+        // triangles at one thread, in 8 MiB of huge pages and 2 MiB of their
+        // alignment), each of its 32 chunks' tile offsets (65536 tiles, 520
+        // KiB a chunk) and a 32 KiB tile per thread; at 2 threads the batch
+        // has 64 chunks (12.6 MiB of set-up triangles in 14 and 2).
         const std::uint64_t needed = Renderer::memory_needed(16384, 16384);
         CHECK(needed >= (std::uint64_t(2) << 30));
-        CHECK(Renderer::memory_needed(16384, 16384, 1) < (std::uint64_t(2) << 30) + (std::uint64_t(26) << 20));
-        CHECK(Renderer::memory_needed(16384, 16384, 2) < (std::uint64_t(2) << 30) + (std::uint64_t(48) << 20));
+        CHECK(Renderer::memory_needed(16384, 16384, 1) < (std::uint64_t(2) << 30) + (std::uint64_t(30) << 20));
+        CHECK(Renderer::memory_needed(16384, 16384, 2) < (std::uint64_t(2) << 30) + (std::uint64_t(52) << 20));
         // A triangle of about 16 pixels at the image's center; everything else
         // stays background.
         const float d = 2.0f, half = 8.0f / 16384.0f * d;

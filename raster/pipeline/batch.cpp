@@ -46,9 +46,15 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend,
       guard_(width_, height_),
       tiles_x_(tiles_along(width_)),
       tiles_y_(tiles_along(height_)),
+      setup_memory_(batch_chunks(pool.size()) * chunk_triangles * sizeof(SetupTriangle)),
       workers_(std::size_t(pool.size())) {
     chunks_.reserve(batch_chunks(pool.size()));
-    while (chunks_.size() < chunks_.capacity()) chunks_.emplace_back(pool.size() > 1).bins.resize(width_, height_);
+    auto* const setup = static_cast<SetupTriangle*>(setup_memory_.data());
+    while (chunks_.size() < chunks_.capacity()) {
+        Chunk& chunk = chunks_.emplace_back(pool.size() > 1);
+        chunk.bins.resize(width_, height_);
+        chunk.triangles.use(setup + (chunks_.size() - 1) * chunk_triangles, chunk_triangles);
+    }
     for (WorkerState& worker : workers_) worker.tile.resize(tile_size, tile_size);
     tile_drawn_.resize(std::size_t(tile_count()));
     tile_filled_.assign(tile_drawn_.size(), 1);
@@ -60,17 +66,17 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     const std::uint64_t tiles = std::uint64_t(tiles_along(width)) * std::uint64_t(tiles_along(height));
     const std::uint64_t chunks = batch_chunks(threads);
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
-    // Per chunk: its set-up triangles (reserved on first use) and its bins' tile offsets, cursors
+    // The chunks' set-up triangles, in huge pages; per chunk its bins' tile offsets, cursors
     // and occupancy bits (bins.hpp); the tile entries grow with use and are not counted.
-    const std::uint64_t chunk_bytes =
-        chunk_triangles * sizeof(SetupTriangle) + (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
+    const std::uint64_t setup_bytes = HugePages::bytes_needed(chunks * chunk_triangles * sizeof(SetupTriangle));
+    const std::uint64_t chunk_bytes = (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
     const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), tile_size, samples) : 0;
     // Per chunk with triangle ids or normals: its triangles' OutputSetup.
     const std::uint64_t output_bytes =
         outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
-    return (2 + sizeof(BusyTile)) * tiles + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
+    return (2 + sizeof(BusyTile)) * tiles + setup_bytes + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
            sample_bytes + output_bytes + OutputBuffer::bytes_needed(width, height, samples, outputs);
 }
 
@@ -240,7 +246,7 @@ void Batch::assemble(const DrawContext& draw) {
         const std::size_t take = std::min(count - done, capacity() - triangles_);
         const std::size_t start = triangles_;
         for_each_chunk(start, take, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
-            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.reserved(), chunk.bins,
+            assemble_triangles(draw, done + (lo - start), done + (hi - start), chunk.triangles, chunk.bins,
                                chunk.surfaces, chunk.outputs, counts);
         });
         triangles_ += take;
@@ -282,7 +288,7 @@ void Batch::assemble_pending() {
                         : std::span<const VertexSurface>(),
                     outputs_.planes().per_triangle()};
                 assemble_triangles(draw, std::max(lo, p->first_triangle) - p->first_triangle,
-                                   std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.reserved(),
+                                   std::min(hi, p->first_triangle + p->triangles) - p->first_triangle, chunk.triangles,
                                    chunk.bins, chunk.surfaces, chunk.outputs, counts);
             }
         });

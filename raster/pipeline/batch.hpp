@@ -48,6 +48,7 @@
 #include "pipeline/clip.hpp"
 #include "pipeline/lighting.hpp"
 #include "pipeline/output_planes.hpp"
+#include "pipeline/platform.hpp"
 #include "pipeline/project.hpp"
 #include "pipeline/rasterize.hpp"
 #include "pipeline/render_target.hpp"
@@ -132,14 +133,6 @@ private:
         Bins bins;
         std::vector<SurfaceSetup> surfaces;  // surface draws' triangles' (assemble_triangles)
         std::vector<OutputSetup> outputs;    // in a frame with triangle ids or normals, every triangle's
-
-        // Reserved on a chunk's first use, not up front: a small scene leaves
-        // most chunks unused, and each reservation is a separate mapping (about
-        // 192 KiB) to create, fault in and unmap.
-        SetupList& reserved() {
-            if (triangles.capacity() == 0) triangles.reserve(chunk_triangles);
-            return triangles;
-        }
     };
 
     // A deferred draw: its place in the batch and in the pending arrays.
@@ -220,6 +213,9 @@ private:
     std::vector<PendingDraw> pending_;
     std::vector<std::uint32_t> pending_indices_;
     std::size_t pending_triangles_ = 0;
+    // Every chunk's first chunk_triangles set-up triangles, in huge pages
+    // (platform.hpp); a chunk that needs more grows its own.
+    HugePages setup_memory_;
     std::vector<Chunk> chunks_;
     std::size_t triangles_ = 0;             // input triangles in the current batch
     std::vector<std::uint8_t> tile_drawn_;  // per tile: the framebuffer holds this frame's pixels

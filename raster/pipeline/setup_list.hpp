@@ -28,14 +28,14 @@ public:
     // Reads as an array of size() triangles.
     std::size_t size() const { return size_; }
     std::size_t capacity() const { return capacity_; }
-    const SetupTriangle* data() const { return data_.get(); }
+    const SetupTriangle* data() const { return data_; }
     const SetupTriangle& operator[](std::size_t i) const { return data_[i]; }
-    std::span<const SetupTriangle> triangles() const { return {data_.get(), size_}; }
+    std::span<const SetupTriangle> triangles() const { return {data_, size_}; }
 
     // Asks for triangle i's lines ahead of its use, non-temporally (the
     // back end reads each once; rasterize.inl).
     void prefetch(std::size_t i) const {
-        const auto* t = reinterpret_cast<const char*>(data_.get() + i);
+        const auto* t = reinterpret_cast<const char*>(data_ + i);
         for (std::size_t line = 0; line < sizeof(SetupTriangle); line += 64) __builtin_prefetch(t + line, 0, 0);
     }
 
@@ -43,8 +43,17 @@ public:
     void reserve(std::size_t capacity) {
         if (capacity <= capacity_) return;
         auto grown = std::make_unique_for_overwrite<SetupTriangle[]>(capacity);
-        if (size_ > 0) std::memcpy(grown.get(), data_.get(), size_ * sizeof(SetupTriangle));
-        data_ = std::move(grown);
+        if (size_ > 0) std::memcpy(grown.get(), data_, size_ * sizeof(SetupTriangle));
+        owned_ = std::move(grown);
+        data_ = owned_.get();
+        capacity_ = capacity;
+    }
+    // An empty list in `storage` (room for `capacity`, outliving the list)
+    // until it outgrows it.
+    void use(SetupTriangle* storage, std::size_t capacity) {
+        owned_.reset();
+        data_ = storage;
+        size_ = 0;
         capacity_ = capacity;
     }
     void clear() { size_ = 0; }
@@ -83,7 +92,8 @@ public:
     }
 
 private:
-    std::unique_ptr<SetupTriangle[]> data_;
+    SetupTriangle* data_ = nullptr;           // owned_, or use()'s storage
+    std::unique_ptr<SetupTriangle[]> owned_;  // after growing
     std::size_t size_ = 0, capacity_ = 0;
     bool streaming_;
     SetupTriangle staging_;
