@@ -298,6 +298,80 @@ TEST_CASE("surface: queued shading keeps each pixel's winning triangle's color, 
     }
 }
 
+// The same at several samples per pixel, where a queued fragment's color
+// goes to each sample it passed: every queued draw's picture must be the
+// one the in-place kernel draws, on every ISA. In place are a surface draw
+// without maps (the queued twin has a white map, which changes no color)
+// and any draw with outputs. The triangles overlap many deep, each of its
+// own color (its vertex color; for the lit draws, its own normal), so a
+// sample written out of order shows.
+TEST_CASE("surface: queued shading at 4 and 16 samples keeps each sample's winning triangle's color, on every ISA") {
+    constexpr int triangles = 600;
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    Mesh soup;
+    for (int t = 0; t < triangles; ++t) {
+        const float size = t % 100 == 50 ? 1.2f : 0.12f;  // a few large ones shade in place between
+        const glm::vec3 center(0.8f * unit(rng), 0.8f * unit(rng), 0.5f * unit(rng));
+        const glm::vec3 normal = glm::normalize(glm::vec3(unit(rng), unit(rng), 1.5f));
+        const glm::vec4 color(float(t % 9) / 8, float(t / 9 % 9) / 8, float(t / 81) / 8, 1);
+        for (int v = 0; v < 3; ++v) {
+            soup.positions.push_back(center + size * glm::vec3(unit(rng), unit(rng), 0.3f * unit(rng)));
+            soup.normals.push_back(normal);
+            soup.uvs.push_back({0.5f, 0.5f});
+            soup.colors.push_back(color);
+            soup.indices.push_back(std::uint32_t(3 * t + v));
+        }
+    }
+    SurfaceMaterial plain;
+    plain.shading.ambient = glm::vec3(1.0f);
+    plain.shading.diffuse = glm::vec3(0.0f);
+    plain.shading.specular = glm::vec3(0.0f);
+    SurfaceMaterial mapped = plain;
+    mapped.diffuse_map = texture(2, 2, std::vector<std::uint8_t>(16, 255), TextureFilter::trilinear);
+    enum class Kind { plain_surface, mapped_surface, lit };
+    for (const Isa isa : {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512}) {
+        if (!isa_available(isa)) continue;
+        for (const int count : {4, 16}) {
+            for (const bool reversed : {false, true}) {
+                CAPTURE(int(isa));
+                CAPTURE(count);
+                CAPTURE(reversed);
+                Mesh mesh = soup;
+                if (reversed) std::reverse(mesh.indices.begin(), mesh.indices.end());
+                const auto render = [&](Kind kind, bool outputs) {
+                    Renderer renderer(side, side, {.isa = isa, .threads = 1, .samples = count});
+                    FrameSetup setup;
+                    setup.camera.eye = {0, 0, 3};
+                    setup.lights = lights;
+                    setup.options.shading = Shading::phong;
+                    setup.options.cull = Cull::none;
+                    setup.outputs.triangle_id = outputs;
+                    renderer.begin_frame(setup);
+                    if (kind == Kind::lit) renderer.draw(mesh, material(), glm::mat4(1.0f));
+                    else renderer.draw_surface(mesh, kind == Kind::mapped_surface ? mapped : plain, glm::mat4(1.0f));
+                    renderer.end_frame();
+                    const auto* rgba = reinterpret_cast<const std::uint8_t*>(renderer.framebuffer().color());
+                    return std::vector<std::uint8_t>(rgba, rgba + 4 * side * side);
+                };
+                const auto colors = [](const std::vector<std::uint8_t>& image) {
+                    std::vector<std::uint32_t> pixels(image.size() / 4);
+                    std::memcpy(pixels.data(), image.data(), image.size());
+                    std::sort(pixels.begin(), pixels.end());
+                    return std::unique(pixels.begin(), pixels.end()) - pixels.begin();
+                };
+                const auto in_place = render(Kind::plain_surface, false);
+                CHECK(colors(in_place) > triangles / 2);  // the soup's colors, and their edges' blends
+                CHECK(render(Kind::mapped_surface, false) == in_place);
+                CHECK(render(Kind::mapped_surface, true) == in_place);
+                const auto lit_in_place = render(Kind::lit, true);
+                CHECK(colors(lit_in_place) > triangles / 2);
+                CHECK(render(Kind::lit, false) == lit_in_place);
+            }
+        }
+    }
+}
+
 TEST_CASE("surface: coverage and depth are bit-identical across ISAs and thread counts, textures and masks too") {
     const ViewOptions options{.width = 160, .height = 120};
     std::vector<Scene> scenes;

@@ -18,7 +18,9 @@
 // change to the sample, one float add, the same operations at every width.
 // Shading runs once per pixel per triangle at the pixel center, for the
 // pixels with a sample that passed, and its linear color, quantized to 16
-// bits, goes to those samples.
+// bits, goes to those samples. Small triangles' fragments in costly draws
+// are queued for it with the samples they passed (shade_queue.inl), as at
+// one sample.
 
 // A triangle's changes from the pixel center to each sample.
 struct SampleTerms {
@@ -58,10 +60,13 @@ struct SampleTerms {
 // OutputPlanes' center depth, and a surface draw's alpha test at the center
 // is the one its shading runs anyway. A pixel whose center passes is shaded
 // for that test even when none of its samples pass.
-template <int N, Shading S, bool BlockTerms, int Count, bool Surface, bool Outputs, bool Blend = false>
+//
+// A queued draw (Queue: neither blend, outputs nor alpha test) writes its
+// sample depths at once and queues its fragments with their passing samples.
+template <int N, Shading S, bool BlockTerms, int Count, bool Surface, bool Outputs, bool Blend, bool Queue>
 std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                          [[maybe_unused]] const SurfaceSetup* surface,
-                                         [[maybe_unused]] const OutputSetup* output) {
+                                         [[maybe_unused]] const OutputSetup* output, ShadeQueue<N>& queue) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using M = simd::vbool<N>;
@@ -78,6 +83,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     }
     const FragmentSlots<S, true> slots(t);
     const std::span<const ShadeLight> lights = draw.shade.lights_in(work.lights);
+    prepare_queue<N, S, true, Surface, Count>(queue, work, draw, Queue);
     std::uint64_t shaded = 0;
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
@@ -138,17 +144,21 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 };
                 const F z_center = plane(0);
                 M pass[Count];
+                F z[Count];
                 M shade(false);
+                [[maybe_unused]] I passed(0);  // bit s for each lane's passing samples s (Queue)
                 for (int s = 0; s < count; ++s) {
                     M covered = inside;
                     for (int e = 0; e < edges.count; ++e)
                         covered = covered & (at_center[e] + I(samples.edge[s][edges.crossing[e]]) >= I(0));
                     // Clamped as rasterize.inl clamps.
-                    const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
+                    z[s] = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;
-                    pass[s] = covered & (z < F::load(sample_depth));
-                    // A surface draw's depth waits for its alpha test.
-                    if constexpr (!Surface) store_masked(sample_depth, pass[s], z);
+                    pass[s] = covered & (z[s] < F::load(sample_depth));
+                    // A surface draw's depth waits for its alpha test, but
+                    // for a queued one's, which has none.
+                    if constexpr (!Surface || Queue) store_masked(sample_depth, pass[s], z[s]);
+                    if constexpr (Queue) passed = select(pass[s], passed | I(1 << s), passed);
                     shade = shade | pass[s];
                 }
                 M live = shade;
@@ -164,6 +174,13 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 if (!any(live)) continue;
                 PerspectivePlanes<N> perspective;
                 if constexpr (planes > 1) perspective = {plane(1), plane(2), plane(3)};
+                if constexpr (Queue) {
+                    const I place = queue.push_group(std::int32_t(block) + k, passed);
+                    enqueue<N, S, Surface>(queue, work, t, surface, draw, perspective, I(px) + lx, I(py) + ly, place,
+                                           shade);
+                    shaded += popcount_mask(bits(shade));
+                    continue;
+                }
                 V3<F> color;
                 if constexpr (Surface) {
                     const SurfaceColors<N> f =
@@ -181,8 +198,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     }
                     for (int s = 0; s < count; ++s) {
                         pass[s] = pass[s] & f.kept;
-                        const F z = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
-                        store_masked(depth + std::size_t(s) * block_pixels + k, pass[s], z);
+                        store_masked(depth + std::size_t(s) * block_pixels + k, pass[s], z[s]);
                     }
                     shade = shade & f.kept;
                     if constexpr (Outputs) center = center & f.kept;
@@ -198,13 +214,11 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     }
                 }
                 if (!any(shade)) continue;
-                const F unorm(65535.0f);
-                const I red_green = round_to_int(color.x * unorm) | (round_to_int(color.y * unorm) << 16);
-                const I b16 = round_to_int(color.z * unorm);
+                const SampleWords<N> words = sample_words<N>(color);
                 for (int s = 0; s < count; ++s) {
                     if (!any(pass[s])) continue;
-                    store_masked(rg + std::size_t(s) * block_pixels + k, pass[s], red_green);
-                    store_masked(blue + std::size_t(s) * block_pixels + k, pass[s], b16);
+                    store_masked(rg + std::size_t(s) * block_pixels + k, pass[s], words.red_green);
+                    store_masked(blue + std::size_t(s) * block_pixels + k, pass[s], words.blue);
                 }
                 shaded += popcount_mask(bits(shade));
             }
@@ -213,53 +227,74 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
     return shaded;
 }
 
+// Whether a small triangle's fragments are queued at several samples: as
+// at one (queued_shading), but for the outputs (whose center test shades
+// pixels no sample passed) and Gouraud (whose linear color is cheaper than
+// queuing it, sRGB or not).
+template <Shading S, bool Surface, bool Outputs, bool Blend>
+inline constexpr bool queued_samples = !Outputs && !Blend && (Surface || S == Shading::phong);
+
 template <int N, Shading S, int Count, bool Surface, bool Outputs, bool Blend>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                                        const SurfaceSetup* surface, const OutputSetup* output) {
-    return rasterize_large(t)
-               ? rasterize_triangle_samples<N, S, true, Count, Surface, Outputs, Blend>(work, t, draw, surface, output)
-               : rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend>(work, t, draw, surface,
-                                                                                         output);
+                                        const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
+    if (rasterize_large(t))
+        return rasterize_triangle_samples<N, S, true, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
+                                                                                             output, queue);
+    if constexpr (queued_samples<S, Surface, Outputs, Blend>)
+        if (queued_draw<Surface>(draw))
+            return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, true>(work, t, draw, surface,
+                                                                                                 output, queue);
+    return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
+                                                                                          output, queue);
 }
 
 // The sample count is a template argument, so the per-sample loops unroll
 // and their masks stay in registers.
 template <int N, Shading S, bool Surface, bool Outputs, bool Blend = false>
 std::uint64_t rasterize_shaded_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
-                                       const SurfaceSetup* surface, const OutputSetup* output) {
+                                       const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
     switch (work.samples->samples) {
-        case 2: return rasterize_counted_samples<N, S, 2, Surface, Outputs, Blend>(work, t, draw, surface, output);
-        case 4: return rasterize_counted_samples<N, S, 4, Surface, Outputs, Blend>(work, t, draw, surface, output);
-        case 8: return rasterize_counted_samples<N, S, 8, Surface, Outputs, Blend>(work, t, draw, surface, output);
-        default: return rasterize_counted_samples<N, S, 16, Surface, Outputs, Blend>(work, t, draw, surface, output);
+        case 2:
+            return rasterize_counted_samples<N, S, 2, Surface, Outputs, Blend>(work, t, draw, surface, output, queue);
+        case 4:
+            return rasterize_counted_samples<N, S, 4, Surface, Outputs, Blend>(work, t, draw, surface, output, queue);
+        case 8:
+            return rasterize_counted_samples<N, S, 8, Surface, Outputs, Blend>(work, t, draw, surface, output, queue);
+        default:
+            return rasterize_counted_samples<N, S, 16, Surface, Outputs, Blend>(work, t, draw, surface, output, queue);
     }
 }
 
 template <int N, Shading S>
-std::uint64_t rasterize_shaded_samples(const TileWork& work, std::uint32_t index, const DrawRecord& draw) {
+std::uint64_t rasterize_shaded_samples(const TileWork& work, std::uint32_t index, const DrawRecord& draw,
+                                       ShadeQueue<N>& queue) {
     const SetupTriangle& t = work.setup[index];
     const SurfaceSetup* surface = draw.surface ? work.surface + index : nullptr;
-    if (draw.blend) return rasterize_shaded_samples<N, S, true, false, true>(work, t, draw, surface, nullptr);
+    if (draw.blend) return rasterize_shaded_samples<N, S, true, false, true>(work, t, draw, surface, nullptr, queue);
     if (work.outputs != nullptr && draw.outputs) {
         const OutputSetup* output = work.outputs->per_triangle() ? work.output_setup + index : nullptr;
-        if (draw.surface) return rasterize_shaded_samples<N, S, true, true>(work, t, draw, surface, output);
-        return rasterize_shaded_samples<N, S, false, true>(work, t, draw, nullptr, output);
+        if (draw.surface) return rasterize_shaded_samples<N, S, true, true>(work, t, draw, surface, output, queue);
+        return rasterize_shaded_samples<N, S, false, true>(work, t, draw, nullptr, output, queue);
     }
-    if (draw.surface) return rasterize_shaded_samples<N, S, true, false>(work, t, draw, surface, nullptr);
-    return rasterize_shaded_samples<N, S, false, false>(work, t, draw, nullptr, nullptr);
+    if (draw.surface) return rasterize_shaded_samples<N, S, true, false>(work, t, draw, surface, nullptr, queue);
+    return rasterize_shaded_samples<N, S, false, false>(work, t, draw, nullptr, nullptr, queue);
 }
 
 // rasterize_tile_lanes for a multisampled tile.
 template <int N>
 std::uint64_t rasterize_tile_samples_lanes(const TileWork& work) {
     std::uint64_t shaded = 0;
+    ShadeQueue<N> queue;
     for (const std::uint32_t index : work.triangles) {
         const DrawRecord& draw = work.draws[work.setup[index].draw];
         switch (draw.shading) {
-            case Shading::flat: shaded += rasterize_shaded_samples<N, Shading::flat>(work, index, draw); break;
-            case Shading::gouraud: shaded += rasterize_shaded_samples<N, Shading::gouraud>(work, index, draw); break;
-            case Shading::phong: shaded += rasterize_shaded_samples<N, Shading::phong>(work, index, draw); break;
+            case Shading::flat: shaded += rasterize_shaded_samples<N, Shading::flat>(work, index, draw, queue); break;
+            case Shading::gouraud:
+                shaded += rasterize_shaded_samples<N, Shading::gouraud>(work, index, draw, queue);
+                break;
+            case Shading::phong: shaded += rasterize_shaded_samples<N, Shading::phong>(work, index, draw, queue); break;
         }
     }
+    shade_waiting(queue, work, true);
     return shaded;
 }

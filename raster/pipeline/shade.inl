@@ -146,6 +146,19 @@ template <int N, Shading S>
     return {saturate(c.x), saturate(c.y), saturate(c.z)};
 }
 
+// A multisampled target's words for linear colors in [0, 1]: 16-bit R | G
+// << 16, and B (render_target.hpp, SampleTile).
+template <int N>
+struct SampleWords {
+    simd::vint<N> red_green, blue;
+};
+
+template <int N>
+[[gnu::always_inline]] inline SampleWords<N> sample_words(const V3<simd::vfloat<N>>& color) {
+    const simd::vfloat<N> unorm(65535.0f);
+    return {round_to_int(color.x * unorm) | (round_to_int(color.y * unorm) << 16), round_to_int(color.z * unorm)};
+}
+
 // A surface draw's fragments (rasterize.hpp, DrawRecord::surface): the
 // linear colors and alpha, not clamped, and the lanes kept (live, less
 // those the alpha test discards).

@@ -16,8 +16,20 @@
 // else reads the tile's colors while fragments wait: every draw that does
 // not queue (and the tile's end) shades what is waiting first.
 //
-// Memory: one queue per tile being drawn, on its thread's stack, 17 arrays
-// of 5 N floats: 5.4 KB at 16 lanes; nothing is allocated.
+// A multisampled tile (rasterize_samples.inl) queues the same way, its
+// sample depths written at once, but the colors' way back differs: a
+// fragment's goes to each sample of its pixel that passed, and those are
+// one sample's lanes apart. So the queue also keeps each lane group the
+// rasterizer queued from (where it is, and the samples each lane passed),
+// the lit colors are scattered to their group's lanes in a scratch copy,
+// and then each group, in the order queued, writes its colors to its
+// samples with the in-place kernel's masked stores: the same stores in
+// the same order, so a sample keeps the last color to pass it. It lights
+// everything waiting when full (the groups must all be written at once).
+//
+// Memory: one queue per tile being drawn, on its thread's stack: 17 arrays
+// of 5 N floats and, for the groups, 3 of 5 N x N: 21 KB at 16 lanes;
+// nothing is allocated.
 
 // Whether a small triangle's fragments (rasterize_large) go through the
 // queue: in a draw whose color costs more than the queue does (per-pixel
@@ -43,14 +55,27 @@ struct ShadeQueue {
     // interpolated color, in the first six or three.
     static constexpr int inputs = surface_input_count<N>;
     alignas(64) float input[inputs][capacity + N];
-    alignas(64) std::int32_t pixel[capacity + N];  // index into the target's colors()
+    // Index into the target's colors(), or (multisampled) into `lit_rg`
+    // and `lit_b`: its lane of its group.
+    alignas(64) std::int32_t pixel[capacity + N];
     int count = 0;
     int used = 0;  // the inputs the draw's fragments fill
     const DrawRecord* draw = nullptr;
-    // Lights and packs the fragments [from, from + N) where `live`, into
-    // `colors`; chosen by prepare_queue for the draw's kind.
-    void (*shade)(const ShadeQueue&, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
-                  std::uint32_t* colors) = nullptr;
+    // Multisampled: the lane groups queued from, in order, each with the
+    // index of its first lane's sample 0 in the SampleTile's arrays and,
+    // per lane, bit s for each sample s it passed; and the colors lit for
+    // their lanes, as the SampleTile's words.
+    alignas(64) std::int32_t passed[capacity + N][N];
+    alignas(64) std::uint32_t lit_rg[capacity + N][N];
+    alignas(64) std::uint32_t lit_b[capacity + N][N];
+    std::int32_t group_at[capacity + N];
+    int groups = 0;
+    // Writes the groups' colors to their samples (null at one sample).
+    void (*write_groups)(ShadeQueue&, const TileWork& work) = nullptr;
+    // Lights the fragments [from, from + N) where `live` and writes their
+    // colors; chosen by prepare_queue for the draw's kind.
+    void (*shade)(ShadeQueue&, const TileWork& work, std::span<const ShadeLight> lights, int from,
+                  simd::vbool<N> live) = nullptr;
 
     // The queued fragments of `n` inputs in `live`, pixels `at`.
     [[gnu::always_inline]] void push(int n, const simd::vfloat<N>* values, simd::vint<N> at, simd::vbool<N> live) {
@@ -62,61 +87,127 @@ struct ShadeQueue {
         compress(at, live).store(pixel + at_count);
         count = at_count + popcount_mask(bits(live));
     }
+    // Multisampled: records the lane group at sample index `at` whose
+    // lanes passed `samples`; returns its lanes' places in `lit_rg`.
+    [[gnu::always_inline]] simd::vint<N> push_group(std::int32_t at, simd::vint<N> samples) {
+        const int g = groups++;
+        group_at[g] = at;
+        samples.store(passed[g]);
+        return simd::vint<N>(g * N) + simd::vint<N>::load(block_lanes.index);
+    }
     bool full() const { return count >= capacity; }
 };
 
 // Phong: the lanes' position and normal lit as phong_color lights them.
-template <int N, bool Srgb>
-void shade_queued_phong(const ShadeQueue<N>& q, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
-                        std::uint32_t* colors) {
+template <int N>
+[[gnu::always_inline]] inline V3<simd::vfloat<N>> queued_phong(const ShadeQueue<N>& q,
+                                                               std::span<const ShadeLight> lights, int from,
+                                                               simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const auto at = [&](int i) { return F::load(q.input[i] + from); };
     const V3<F> p{at(0), at(1), at(2)};
     const V3<F> n = normalize(V3<F>{at(3), at(4), at(5)});
     const V3<F> v = normalize(splat<F>(q.draw->shade.eye) - p);
+    return evaluate_lighting<N>(q.draw->shade, lights, p, n, v, live);
+}
+
+template <int N, bool Srgb>
+void shade_queued_phong(ShadeQueue<N>& q, const TileWork& work, std::span<const ShadeLight> lights, int from,
+                        simd::vbool<N> live) {
     const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
-    const simd::vint<N> rgba =
-        pack_rgba8<N, Srgb>(evaluate_lighting<N>(q.draw->shade, lights, p, n, v, live), table, live);
-    scatter(colors, simd::vint<N>::load(q.pixel + from), rgba, live);
+    const simd::vint<N> rgba = pack_rgba8<N, Srgb>(queued_phong<N>(q, lights, from, live), table, live);
+    scatter(work.target->colors(), simd::vint<N>::load(q.pixel + from), rgba, live);
 }
 
 // Gouraud with sRGB: the lanes' interpolated colors encoded.
 template <int N>
-void shade_queued_gouraud(const ShadeQueue<N>& q, std::span<const ShadeLight>, int from, simd::vbool<N> live,
-                          std::uint32_t* colors) {
+void shade_queued_gouraud(ShadeQueue<N>& q, const TileWork& work, std::span<const ShadeLight>, int from,
+                          simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     const V3<F> c{F::load(q.input[0] + from), F::load(q.input[1] + from), F::load(q.input[2] + from)};
-    scatter(colors, simd::vint<N>::load(q.pixel + from), pack_rgba8<N, true>(c, &srgb_table(), live), live);
+    scatter(work.target->colors(), simd::vint<N>::load(q.pixel + from), pack_rgba8<N, true>(c, &srgb_table(), live),
+            live);
 }
 
 // A surface draw's: surface_colors of the lanes' SurfaceInputs.
-template <int N, Shading S, bool Srgb>
-void shade_queued_surface(const ShadeQueue<N>& q, std::span<const ShadeLight> lights, int from, simd::vbool<N> live,
-                          std::uint32_t* colors) {
+template <int N, Shading S>
+[[gnu::always_inline]] inline SurfaceColors<N> queued_surface(const ShadeQueue<N>& q,
+                                                              std::span<const ShadeLight> lights, int from,
+                                                              simd::vbool<N> live) {
     using F = simd::vfloat<N>;
     std::array<F, ShadeQueue<N>::inputs> values{};
     for (int i = 0; i < q.used; ++i) values[i] = F::load(q.input[i] + from);
-    const SurfaceColors<N> f = surface_colors<N, S>(std::bit_cast<SurfaceInputs<N>>(values), *q.draw, lights, live);
-    const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
-    scatter(colors, simd::vint<N>::load(q.pixel + from), pack_rgba8<N, Srgb>(f.color, table, f.kept), f.kept);
+    return surface_colors<N, S>(std::bit_cast<SurfaceInputs<N>>(values), *q.draw, lights, live);
 }
 
-// Lights every whole group waiting, and with `all` the rest too; a rest
-// left waiting moves to the front.
+template <int N, Shading S, bool Srgb>
+void shade_queued_surface(ShadeQueue<N>& q, const TileWork& work, std::span<const ShadeLight> lights, int from,
+                          simd::vbool<N> live) {
+    const SurfaceColors<N> f = queued_surface<N, S>(q, lights, from, live);
+    const SrgbTable* table = Srgb ? &srgb_table() : nullptr;
+    scatter(work.target->colors(), simd::vint<N>::load(q.pixel + from), pack_rgba8<N, Srgb>(f.color, table, f.kept),
+            f.kept);
+}
+
+// A multisampled tile's: the lanes' linear colors as sample words, to
+// their places in their groups.
+template <int N>
+void scatter_lit(ShadeQueue<N>& q, int from, const V3<simd::vfloat<N>>& color, simd::vbool<N> live) {
+    const SampleWords<N> words = sample_words<N>(color);
+    const simd::vint<N> place = simd::vint<N>::load(q.pixel + from);
+    scatter(&q.lit_rg[0][0], place, words.red_green, live);
+    scatter(&q.lit_b[0][0], place, words.blue, live);
+}
+
+template <int N>
+void shade_queued_phong_samples(ShadeQueue<N>& q, const TileWork&, std::span<const ShadeLight> lights, int from,
+                                simd::vbool<N> live) {
+    const V3<simd::vfloat<N>> c = queued_phong<N>(q, lights, from, live);
+    scatter_lit<N>(q, from, {saturate(c.x), saturate(c.y), saturate(c.z)}, live);
+}
+
+template <int N, Shading S>
+void shade_queued_surface_samples(ShadeQueue<N>& q, const TileWork&, std::span<const ShadeLight> lights, int from,
+                                  simd::vbool<N> live) {
+    const SurfaceColors<N> f = queued_surface<N, S>(q, lights, from, live);
+    scatter_lit<N>(q, from, {saturate(f.color.x), saturate(f.color.y), saturate(f.color.z)}, f.kept);
+}
+
+// Each group's colors to the samples its lanes passed, in the order queued,
+// as rasterize_triangle_samples stores them in place.
+template <int N, int Count>
+void write_sample_groups(ShadeQueue<N>& q, const TileWork& work) {
+    using I = simd::vint<N>;
+    for (int g = 0; g < q.groups; ++g) {
+        const I samples = I::load(q.passed[g]);
+        const I red_green = I::load(reinterpret_cast<const std::int32_t*>(q.lit_rg[g]));
+        const I blue = I::load(reinterpret_cast<const std::int32_t*>(q.lit_b[g]));
+        std::uint32_t* rg = work.samples->rg + q.group_at[g];
+        std::uint32_t* b = work.samples->b + q.group_at[g];
+        for (int s = 0; s < Count; ++s) {
+            const simd::vbool<N> pass = I(0) < (samples & I(1 << s));
+            if (!any(pass)) continue;
+            store_masked(rg + s * block_pixels, pass, red_green);
+            store_masked(b + s * block_pixels, pass, blue);
+        }
+    }
+    q.groups = 0;
+}
+
+// Lights every whole group waiting, and with `all` (or multisampled) the
+// rest too; a rest left waiting moves to the front.
 template <int N>
 void shade_waiting(ShadeQueue<N>& q, const TileWork& work, bool all) {
     if (q.count == 0) return;
+    all = all || q.write_groups != nullptr;
     const std::span<const ShadeLight> lights = q.draw->shade.lights_in(work.lights);
-    std::uint32_t* colors = work.target->colors();
     int from = 0;
-    for (; from + N <= q.count; from += N) q.shade(q, lights, from, simd::vbool<N>(true), colors);
+    for (; from + N <= q.count; from += N) q.shade(q, work, lights, from, simd::vbool<N>(true));
     const int rest = q.count - from;
-    if (rest == 0) {
+    if (rest == 0 || all) {
+        if (rest != 0) q.shade(q, work, lights, from, simd::vint<N>::load(block_lanes.index) < simd::vint<N>(rest));
         q.count = 0;
-    } else if (all) {
-        const simd::vbool<N> live = simd::vint<N>::load(block_lanes.index) < simd::vint<N>(rest);
-        q.shade(q, lights, from, live, colors);
-        q.count = 0;
+        if (q.write_groups != nullptr) q.write_groups(q, work);
     } else {
         for (int i = 0; i < q.used; ++i) simd::vfloat<N>::load(q.input[i] + from).store(q.input[i]);
         simd::vint<N>::load(q.pixel + from).store(q.pixel);
@@ -156,14 +247,22 @@ template <int N, Shading S, bool Surface>
 
 // Before a triangle: one that queues joins the fragments of its own draw
 // (another draw's are lit first); one that does not has every waiting
-// fragment lit before it draws.
-template <int N, Shading S, bool Srgb, bool Surface>
+// fragment lit before it draws. Count is the tile's samples per pixel.
+template <int N, Shading S, bool Srgb, bool Surface, int Count = 1>
 void prepare_queue(ShadeQueue<N>& q, const TileWork& work, const DrawRecord& draw, bool queued) {
     if (queued && q.draw == &draw) return;
     if (q.count != 0) shade_waiting(q, work, true);
     q.draw = queued ? &draw : nullptr;
     if (!queued) return;
-    if constexpr (Surface) q.shade = &shade_queued_surface<N, S, Srgb>;
-    else if constexpr (S == Shading::phong) q.shade = &shade_queued_phong<N, Srgb>;
-    else if constexpr (S == Shading::gouraud && Srgb) q.shade = &shade_queued_gouraud<N>;
+    q.write_groups = Count > 1 ? &write_sample_groups<N, Count> : nullptr;
+    if constexpr (Count > 1) {
+        if constexpr (Surface) q.shade = &shade_queued_surface_samples<N, S>;
+        else if constexpr (S == Shading::phong) q.shade = &shade_queued_phong_samples<N>;
+    } else if constexpr (Surface) {
+        q.shade = &shade_queued_surface<N, S, Srgb>;
+    } else if constexpr (S == Shading::phong) {
+        q.shade = &shade_queued_phong<N, Srgb>;
+    } else if constexpr (S == Shading::gouraud && Srgb) {
+        q.shade = &shade_queued_gouraud<N>;
+    }
 }
