@@ -300,9 +300,10 @@ TEST_CASE("surface: queued shading keeps each pixel's winning triangle's color, 
 
 // The same at several samples per pixel, where a queued fragment's color
 // goes to each sample it passed: every queued draw's picture must be the
-// one the in-place kernel draws, on every ISA. In place are a surface draw
-// without maps (the queued twin has a white map, which changes no color)
-// and any draw with outputs. The triangles overlap many deep, each of its
+// one the in-place kernel draws, on every ISA (AVX2 and AVX-512 queue;
+// SSE4 and scalar, which shade in place, must agree as well). In place are
+// a surface draw without maps (the queued twin has a white map, which
+// changes no color) and any draw with outputs. The triangles overlap many deep, each of its
 // own color (its vertex color; for the lit draws, its own normal), so a
 // sample written out of order shows.
 TEST_CASE("surface: queued shading at 4 and 16 samples keeps each sample's winning triangle's color, on every ISA") {

@@ -229,10 +229,12 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
 
 // Whether a small triangle's fragments are queued at several samples: as
 // at one (queued_shading), but for the outputs (whose center test shades
-// pixels no sample passed) and Gouraud (whose linear color is cheaper than
-// queuing it, sRGB or not).
-template <Shading S, bool Surface, bool Outputs, bool Blend>
-inline constexpr bool queued_samples = !Outputs && !Blend && (Surface || S == Shading::phong);
+// pixels no sample passed), Gouraud (whose linear color is cheaper than
+// queuing it, sRGB or not) and fewer than 8 lanes (whose groups are
+// fuller, so that the queue's second pass over the samples costs more than
+// it saves: SSE4 sphere_262k at 16 samples 7% slower, docs/llvmpipe.md).
+template <int N, Shading S, bool Surface, bool Outputs, bool Blend>
+inline constexpr bool queued_samples = N >= 8 && !Outputs && !Blend && (Surface || S == Shading::phong);
 
 template <int N, Shading S, int Count, bool Surface, bool Outputs, bool Blend>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
@@ -240,7 +242,7 @@ std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangl
     if (rasterize_large(t))
         return rasterize_triangle_samples<N, S, true, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
                                                                                              output, queue);
-    if constexpr (queued_samples<S, Surface, Outputs, Blend>)
+    if constexpr (queued_samples<N, S, Surface, Outputs, Blend>)
         if (queued_draw<Surface>(draw))
             return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, true>(work, t, draw, surface,
                                                                                                  output, queue);
