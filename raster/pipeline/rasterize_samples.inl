@@ -133,6 +133,13 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                     if constexpr (BlockTerms) at_center[e] = I(edges.value[e]) + I::load(terms.edge[edge] + k);
                     else at_center[e] = I(edges.value[e]) + (I(t.edges[edge].a) * lx + I(t.edges[edge].b) * ly);
                 }
+                // Lanes with no sample inside every crossing edge (nor
+                // their centers) have nothing to test: a small triangle's
+                // bounds reach lane groups it does not cover.
+                M reached = inside;
+                for (int e = 0; e < edges.count; ++e)
+                    reached = reached & (at_center[e] + I(samples.most[edges.crossing[e]]) >= I(0));
+                if (!any(reached)) continue;
                 F fx, fy;
                 if constexpr (!BlockTerms) {
                     fx = to_float(I(px) + lx) + F(t.offset_x);
