@@ -54,13 +54,13 @@ struct SetupGroup {
     glm::vec3 world[size], normal[size];
 };
 
+// A draw's vertices are gathered by 32-bit word offsets: at most this many.
+inline constexpr std::size_t max_lane_vertices = 0x7fffffff / (sizeof(ClipVertex) / sizeof(float));
+
 // Culls and sets up input triangles [0, count) of `indices` (three each,
 // checked against the vertex count), count <= SetupGroup::size. The draw
 // has vertex normals or is flat-shaded (no face-normal corners) and at most
 // max_lane_vertices vertices.
-// A draw's vertices are gathered by 32-bit word offsets: at most this many.
-inline constexpr std::size_t max_lane_vertices = 0x7fffffff / (sizeof(ClipVertex) / sizeof(float));
-
 using SetupGroupLanes = void (*)(const LaneDraw& draw, const std::uint32_t* indices, int count, SetupGroup& out);
 
 }  // namespace raster::pipeline
