@@ -68,7 +68,7 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     constexpr std::uint64_t pixel_bytes = sizeof(std::uint32_t) + sizeof(float);  // color, depth
     // The chunks' set-up triangles, in huge pages; per chunk its bins' tile offsets, cursors
     // and occupancy bits (bins.hpp); the tile entries grow with use and are not counted.
-    const std::uint64_t setup_bytes = HugePages::bytes_needed(chunks * chunk_triangles * sizeof(SetupTriangle));
+    const std::uint64_t setup_bytes = huge_block_bytes(chunks * chunk_triangles * sizeof(SetupTriangle));
     const std::uint64_t chunk_bytes = (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;

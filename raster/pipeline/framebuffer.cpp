@@ -8,8 +8,7 @@
 #include <string>
 #include <utility>
 
-#include <sys/mman.h>
-
+#include "pipeline/platform.hpp"
 #include "raster/error.hpp"
 
 namespace raster {
@@ -23,41 +22,25 @@ int checked_side(int side, const char* name) {
     return side;
 }
 
-// A block of 2 MiB or more is placed on 2 MiB boundaries and offered to the
-// kernel as transparent huge pages (madvise; where THP is off the hint is
-// ignored). A fresh 4 KiB page costs a fault on first touch, and on the
-// virtual machines this was measured on 512 faults cost about 10 ms, longer
-// than drawing a 512x512 frame; one 2 MiB page costs one fault.
-constexpr std::size_t huge_page = std::size_t(2) << 20;
-
 std::size_t plane_bytes(int width, int height) { return std::size_t(width) * std::size_t(height) * 4; }
-
-std::size_t block_bytes(std::size_t pixels_bytes) {
-    if (pixels_bytes < huge_page) return pixels_bytes;
-    return (pixels_bytes + huge_page - 1) / huge_page * huge_page + huge_page;
-}
 
 }  // namespace
 
 std::uint64_t Framebuffer::memory_needed(int width, int height) {
-    return block_bytes(2 * plane_bytes(checked_side(width, "width"), checked_side(height, "height")));
+    return pipeline::huge_block_bytes(2 * plane_bytes(checked_side(width, "width"), checked_side(height, "height")));
 }
 
 void Framebuffer::allocate() {
     // Two planes of 4-byte pixels and the huge-page rounding must fit a
     // size_t: past that the sizes would wrap (2^31 x 2^31 sides do).
-    if (std::uint64_t(width_) * std::uint64_t(height_) > (SIZE_MAX - 2 * huge_page) / 8) throw std::bad_alloc();
+    if (std::uint64_t(width_) * std::uint64_t(height_) > (SIZE_MAX - 2 * pipeline::huge_page) / 8)
+        throw std::bad_alloc();
     const std::size_t plane = plane_bytes(width_, height_);
     if (plane == 0) return;
-    const std::size_t bytes = block_bytes(2 * plane);
-    block_ = std::malloc(bytes);
+    // The pixels on huge pages (pipeline/platform.hpp).
+    block_ = std::malloc(std::size_t(pipeline::huge_block_bytes(2 * plane)));
     if (block_ == nullptr) throw std::bad_alloc();
-    auto* pixels = static_cast<unsigned char*>(block_);
-    if (bytes != 2 * plane) {
-        const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(pixels);
-        pixels += (huge_page - at % huge_page) % huge_page;
-        ::madvise(pixels, bytes - huge_page, MADV_HUGEPAGE);
-    }
+    auto* pixels = static_cast<unsigned char*>(pipeline::on_huge_pages(block_, 2 * plane));
     // malloc'd storage holds the uint32 and float arrays implicitly (C++20
     // implicit object creation), the depth plane right after the color plane.
     color_ = reinterpret_cast<std::uint32_t*>(pixels);

@@ -21,19 +21,22 @@ std::uint64_t memory_available() {
     return limit;
 }
 
-namespace {
-constexpr std::size_t huge_page = std::size_t(2) << 20;
-}
-
-std::uint64_t HugePages::bytes_needed(std::uint64_t bytes) {
+std::uint64_t huge_block_bytes(std::uint64_t bytes) {
+    if (bytes < huge_page) return bytes;
     return (bytes + huge_page - 1) / huge_page * huge_page + huge_page;
 }
 
-HugePages::HugePages(std::size_t bytes) : block_(std::malloc(std::size_t(bytes_needed(bytes)))) {
+void* on_huge_pages(void* block, std::uint64_t bytes) {
+    if (bytes < huge_page) return block;
+    const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(block);
+    void* const start = static_cast<unsigned char*>(block) + (huge_page - at % huge_page) % huge_page;
+    ::madvise(start, std::size_t(huge_block_bytes(bytes)) - huge_page, MADV_HUGEPAGE);
+    return start;
+}
+
+HugePages::HugePages(std::size_t bytes) : block_(std::malloc(std::size_t(huge_block_bytes(bytes)))) {
     if (block_ == nullptr) throw std::bad_alloc();
-    const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(block_.get());
-    data_ = static_cast<unsigned char*>(block_.get()) + (huge_page - at % huge_page) % huge_page;
-    ::madvise(data_, std::size_t(bytes_needed(bytes)) - huge_page, MADV_HUGEPAGE);
+    data_ = on_huge_pages(block_.get(), bytes);
 }
 
 }  // namespace raster::pipeline

@@ -17,18 +17,27 @@ namespace raster::pipeline {
 // into an error.
 std::uint64_t memory_available();
 
-// Memory for a large buffer on 2 MiB boundaries, offered to the kernel as
-// transparent huge pages (madvise; where THP is off the hint is ignored), as
-// Framebuffer's pixels are: filling 12 MiB then takes 6 page faults instead
-// of 3,072, which on a virtual machine cost more than the writes. Throws
+// A buffer of 2 MiB or more is placed on 2 MiB boundaries and offered to
+// the kernel as transparent huge pages (madvise; where THP is off the hint
+// is ignored). A fresh 4 KiB page costs a fault on first touch, and on the
+// virtual machines this was measured on 512 faults cost about 10 ms, longer
+// than drawing a 512x512 frame; one 2 MiB page costs one fault.
+inline constexpr std::size_t huge_page = std::size_t(2) << 20;
+
+// The bytes to allocate for a buffer of `bytes` so placed: below 2 MiB
+// `bytes` itself (ordinary pages); else whole huge pages and one more to
+// align them (never touched, so never backed by memory).
+std::uint64_t huge_block_bytes(std::uint64_t bytes);
+// Where in `block` (huge_block_bytes(bytes) allocated) the buffer starts:
+// its first 2 MiB boundary, advised as huge pages; below 2 MiB, `block`.
+void* on_huge_pages(void* block, std::uint64_t bytes);
+
+// An owned block for a buffer of `bytes` on huge pages. Throws
 // std::bad_alloc.
 class HugePages {
 public:
     explicit HugePages(std::size_t bytes);
     void* data() const { return data_; }
-    // What a HugePages of `bytes` allocates: whole huge pages, and one more
-    // to align them (never touched, so never backed by memory).
-    static std::uint64_t bytes_needed(std::uint64_t bytes);
 
 private:
     struct Free {
