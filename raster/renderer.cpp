@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <string>
 #include <thread>
@@ -105,13 +106,18 @@ void Renderer::Impl::check_indices(const MeshView& mesh) {
     pool.parallel_for((mesh.indices.size() + index_range - 1) / index_range, [&](std::size_t item, int worker) {
         const std::size_t begin = item * index_range;
         const std::size_t last = std::min(mesh.indices.size(), (item + 1) * index_range);
-        // The largest index first, a loop the compiler vectorizes; only a
-        // range that holds a bad one is searched for it.
-        std::uint32_t largest = 0;
-        for (std::size_t i = begin; i < last; ++i) largest = std::max(largest, mesh.indices[i]);
-        if (largest < vertex_count) return;
+        // First whether any index is out of range: a compare per index and
+        // an OR, which the compiler vectorizes (a running maximum is a chain
+        // of dependent steps on SSE2, four times slower: docs/threads.md);
+        // only a range that holds a bad one is searched for it.
+        if (vertex_count > std::numeric_limits<std::uint32_t>::max()) return;  // every index is in range
+        const std::uint32_t* const indices = mesh.indices.data();
+        const auto count = std::uint32_t(vertex_count);
+        std::uint32_t any_bad = 0;
+        for (std::size_t i = begin; i < last; ++i) any_bad |= std::uint32_t(indices[i] >= count);
+        if (any_bad == 0) return;
         for (std::size_t i = begin; i < last; ++i) {
-            if (mesh.indices[i] >= vertex_count) {
+            if (indices[i] >= count) {
                 std::size_t& first = index_checks[std::size_t(worker)].first_bad;
                 first = std::min(first, i);
                 return;

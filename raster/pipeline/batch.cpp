@@ -131,24 +131,49 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
                vertices_.size() + vertex_count <= capacity();
     };
     if (!joins()) assemble_pending();
-    const bool defer = joins();
-    const std::size_t first_vertex = vertices_.size();
-    transform(mesh, VertexTransform(model, frame_.view_projection), shade, surface);
-    if (defer) {
-        // Indices first: if either append throws, no entry refers to what is missing.
-        const std::size_t first_index = pending_indices_.size();
-        pending_indices_.insert(pending_indices_.end(), mesh.indices.begin(), mesh.indices.end());
-        pending_.push_back({draw, triangles_ + pending_triangles_, triangles, first_index, first_vertex, vertex_count,
-                            !mesh.normals.empty(), surface, options.cull});
-        pending_triangles_ += triangles;
+    const VertexTransform xf(model, frame_.view_projection);
+    if (!joins()) {
+        const std::size_t base = reserve_vertices(vertex_count, surface);
+        pool_.parallel_for(items(vertex_count, vertex_range), [&](std::size_t item, int) {
+            const std::size_t first = item * vertex_range;
+            transform(mesh, xf, shade, surface, base, first, std::min(vertex_count, first + vertex_range));
+        });
+        assemble({mesh.indices, !mesh.normals.empty(), vertices_, projected_, &shade, shade.lights_in(lights_), options,
+                  viewport(), guard_, draw, backend_.light_vertices, backend_.setup_group,
+                  surface ? std::span<const VertexSurface>(surface_vertices_).subspan(base, vertex_count)
+                          : std::span<const VertexSurface>(),
+                  outputs_.planes().per_triangle()});
+        clear_pending();  // only the vertices of this draw, none pending
         return;
     }
-    assemble({mesh.indices, !mesh.normals.empty(), vertices_, projected_, &shade, shade.lights_in(lights_), options,
-              viewport(), guard_, draw, backend_.light_vertices, backend_.setup_group,
-              surface ? std::span<const VertexSurface>(surface_vertices_).subspan(first_vertex, vertex_count)
-                      : std::span<const VertexSurface>(),
-              outputs_.planes().per_triangle()});
-    clear_pending();  // only the vertices of this draw, none pending
+    // Copied, for the mesh may be released once add() returns; if an append
+    // throws, the arrays are cut back, so no entry refers to what is missing.
+    const std::size_t first_index = pending_indices_.size(), first_vertex = vertices_.size();
+    const auto copy = [&](auto& to, const auto& from) {
+        if (from.empty()) return;
+        to.resize(first_vertex + vertex_count);
+        std::copy(from.begin(), from.end(), to.begin() + std::ptrdiff_t(first_vertex));
+    };
+    try {
+        pending_indices_.insert(pending_indices_.end(), mesh.indices.begin(), mesh.indices.end());
+        reserve_vertices(vertex_count, surface);
+        copy(pending_positions_, mesh.positions);
+        copy(pending_normals_, mesh.normals);
+        if (surface) {
+            copy(pending_uvs_, mesh.uvs);
+            copy(pending_colors_, mesh.colors);
+        }
+        pending_.push_back({draw, triangles_ + pending_triangles_, triangles, first_index, first_vertex, vertex_count,
+                            xf, !mesh.normals.empty(), surface && !mesh.uvs.empty(), surface && !mesh.colors.empty(),
+                            surface, options.cull});
+    } catch (...) {
+        pending_indices_.resize(first_index);
+        const auto cut = [&](auto& v) { v.resize(std::min(v.size(), first_vertex)); };
+        cut(vertices_), cut(projected_), cut(surface_vertices_), cut(vertex_specular_);
+        cut(pending_positions_), cut(pending_normals_), cut(pending_uvs_), cut(pending_colors_);
+        throw;
+    }
+    pending_triangles_ += triangles;
 }
 
 void Batch::flush() {
@@ -181,34 +206,56 @@ PixelRect Batch::tile_rect(int index) const {
     return {x, y, std::min(width_, x + tile_size), std::min(height_, y + tile_size)};
 }
 
-void Batch::transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface) {
-    const std::size_t base = vertices_.size(), count = mesh.positions.size();
+std::size_t Batch::reserve_vertices(std::size_t count, bool surface) {
+    const std::size_t base = vertices_.size();
     vertices_.resize(base + count);
     projected_.resize(base + count);
     if (surface) {
         surface_vertices_.resize(base + count);
         vertex_specular_.resize(base + count);
     }
-    const std::span<ClipVertex> out = std::span(vertices_).subspan(base, count);
-    const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, count);
+    return base;
+}
+
+void Batch::transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface,
+                      std::size_t base, std::size_t first, std::size_t last) {
+    const std::span<ClipVertex> out = std::span(vertices_).subspan(base, mesh.positions.size());
+    const std::span<ProjectedVertex> out_projected = std::span(projected_).subspan(base, mesh.positions.size());
     const bool lit = !mesh.normals.empty() && frame_.options.shading == Shading::gouraud;
-    const std::span<const ShadeLight> lights = shade.lights_in(lights_);
-    pool_.parallel_for(items(count, vertex_range), [&](std::size_t item, int) {
-        const std::size_t first = item * vertex_range;
-        const std::size_t last = std::min(count, first + vertex_range);
-        backend_.transform_project(mesh, xf, viewport(), guard_, first, last, out, out_projected);
-        // Lit in a second pass over the range (4096 vertices, 208 KiB, still
-        // in cache), as transform_vertices does; a surface draw's in two
-        // parts (light_point_parts), its specular part beside the vertex.
-        const std::span<glm::vec3> specular =
-            surface && lit ? std::span(vertex_specular_).subspan(base + first, last - first) : std::span<glm::vec3>();
-        if (lit) backend_.light_vertices(shade, lights, out.subspan(first, last - first), specular);
-        if (!surface) return;
-        for (std::size_t i = first; i < last; ++i) {
-            VertexSurface& s = surface_vertices_[base + i];
-            s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
-            s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
-            s.specular = lit ? specular[i - first] : glm::vec3(0.0f);
+    backend_.transform_project(mesh, xf, viewport(), guard_, first, last, out, out_projected);
+    // Lit in a second pass over the range (4096 vertices, 208 KiB, still in
+    // cache), as transform_vertices does; a surface draw's in two parts
+    // (light_point_parts), its specular part beside the vertex.
+    const std::span<glm::vec3> specular =
+        surface && lit ? std::span(vertex_specular_).subspan(base + first, last - first) : std::span<glm::vec3>();
+    if (lit) backend_.light_vertices(shade, shade.lights_in(lights_), out.subspan(first, last - first), specular);
+    if (!surface) return;
+    for (std::size_t i = first; i < last; ++i) {
+        VertexSurface& s = surface_vertices_[base + i];
+        s.uv = mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[i];
+        s.color = mesh.colors.empty() ? glm::vec4(1.0f) : mesh.colors[i];
+        s.specular = lit ? specular[i - first] : glm::vec3(0.0f);
+    }
+}
+
+void Batch::transform_pending() {
+    pool_.parallel_for(items(vertices_.size(), vertex_range), [&](std::size_t item, int) {
+        const std::size_t lo = item * vertex_range, hi = std::min(vertices_.size(), lo + vertex_range);
+        // The pending draws overlapping [lo, hi), in submission order.
+        auto p = std::upper_bound(pending_.begin(), pending_.end(), lo, [](std::size_t at, const PendingDraw& d) {
+            return at < d.first_vertex + d.vertex_count;
+        });
+        for (; p != pending_.end() && p->first_vertex < hi; ++p) {
+            const std::size_t v = p->first_vertex, n = p->vertex_count;
+            const auto part = [&]<class T>(const UninitializedVector<T>& all, bool has) {
+                return has ? std::span<const T>(all).subspan(v, n) : std::span<const T>();
+            };
+            const MeshView mesh{std::span<const glm::vec3>(pending_positions_).subspan(v, n),
+                                part(pending_normals_, p->has_normals),
+                                {},
+                                part(pending_uvs_, p->has_uvs),
+                                part(pending_colors_, p->has_colors)};
+            transform(mesh, p->xf, draws_[p->draw].shade, p->surface, v, std::max(lo, v) - v, std::min(hi, v + n) - v);
         }
     });
 }
@@ -260,6 +307,7 @@ void Batch::assemble_pending() {
         clear_pending();
         return;
     }
+    transform_pending();
     for_each_chunk(
         triangles_, pending_triangles_, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
             // The pending draws overlapping [lo, hi), in submission order.
@@ -301,6 +349,10 @@ void Batch::clear_pending() {
     pending_.clear();
     pending_indices_.clear();
     pending_triangles_ = 0;
+    pending_positions_.clear();
+    pending_normals_.clear();
+    pending_uvs_.clear();
+    pending_colors_.clear();
     vertices_.clear();
     projected_.clear();
     surface_vertices_.clear();

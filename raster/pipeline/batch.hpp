@@ -17,12 +17,14 @@
 // schedule. The back end runs when a batch is full or the frame ends, so
 // per-frame memory is bounded by the batch (docs/threads.md gives the bound).
 //
-// A small draw's assembly is deferred: its vertices are transformed at once,
-// its indices copied, and the assembly of every pending draw runs as one
-// parallel pass when the batch would overflow, a large draw comes, or the
+// A small draw is deferred: its indices and vertex attributes are copied,
+// and the transform and then the assembly of every pending draw run as two
+// parallel passes when the batch would overflow, a large draw comes, or the
 // frame ends, so that many small draws share the workers instead of each
-// giving them a few chunks (docs/threads.md, "The measurements behind the
-// code's choices", has the figures for this file's choices).
+// giving them a few chunks, or running on the calling thread alone (a draw
+// of a few thousand vertices is one transform item). docs/threads.md, "The
+// measurements behind the code's choices", has the figures for this file's
+// choices.
 //
 // The back end draws a tile in its worker's own tile-sized target (see
 // render_target.hpp) and stores it into the framebuffer; tiles no triangle
@@ -41,7 +43,9 @@
 #include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "pipeline/assemble.hpp"
 #include "pipeline/bin.hpp"
@@ -141,11 +145,12 @@ private:
         std::size_t first_triangle;  // batch position of its first triangle
         std::size_t triangles;
         std::size_t first_index;   // into pending_indices_
-        std::size_t first_vertex;  // into vertices_ and projected_
+        std::size_t first_vertex;  // into vertices_, projected_ and the pending attributes
         std::size_t vertex_count;
-        bool has_normals;
-        bool surface;  // its VertexSurface are in surface_vertices_
-        Cull cull;     // the frame's, or none for a double-sided material
+        VertexTransform xf;
+        bool has_normals, has_uvs, has_colors;  // which pending attributes it has
+        bool surface;                           // its VertexSurface are in surface_vertices_
+        Cull cull;                              // the frame's, or none for a double-sided material
     };
 
     // A tile the batch draws, and the first chunk with triangles in it.
@@ -166,10 +171,16 @@ private:
     int tile_count() const { return tiles_x_ * tiles_y_; }
     // Tile `index`'s pixel rectangle, clipped to the image.
     PixelRect tile_rect(int index) const;
-    // Transforms and projects the mesh's vertices, appended to vertices_ and
-    // projected_ (after the pending draws').
-    // A surface draw's VertexSurface go to surface_vertices_ at the same places.
-    void transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface);
+    // Makes room for `count` more vertices in vertices_ and projected_ (and
+    // surface_vertices_ for a surface draw), unwritten; returns where they start.
+    std::size_t reserve_vertices(std::size_t count, bool surface);
+    // Transforms and projects mesh vertices [first, last) into vertices_ and
+    // projected_ from place `base` on (a surface draw's VertexSurface into
+    // surface_vertices_ at the same places); any thread, ranges apart.
+    void transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface,
+                   std::size_t base, std::size_t first, std::size_t last);
+    // The pending draws' vertices, from their copied attributes, in parallel.
+    void transform_pending();
     void assemble(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
     void assemble_pending();
@@ -212,6 +223,11 @@ private:
     std::vector<std::shared_ptr<const Texture>> textures_;
     std::vector<PendingDraw> pending_;
     std::vector<std::uint32_t> pending_indices_;
+    // The pending draws' copied vertex attributes, at their vertices' places
+    // in vertices_ (a draw without normals, uvs or colors leaves those unset).
+    UninitializedVector<glm::vec3> pending_positions_, pending_normals_;
+    UninitializedVector<glm::vec2> pending_uvs_;
+    UninitializedVector<glm::vec4> pending_colors_;
     std::size_t pending_triangles_ = 0;
     // Every chunk's first chunk_triangles set-up triangles, in huge pages
     // (platform.hpp); a chunk that needs more grows its own.
