@@ -258,8 +258,14 @@ void Renderer::end_frame() {
     r.in_frame = false;
 }
 
-const Framebuffer& Renderer::framebuffer() const { return impl_->framebuffer; }
-const FrameOutputs& Renderer::outputs() const { return impl_->batch.outputs(); }
+const Framebuffer& Renderer::framebuffer() const {
+    impl_->batch.wait();
+    return impl_->framebuffer;
+}
+const FrameOutputs& Renderer::outputs() const {
+    impl_->batch.wait();
+    return impl_->batch.outputs();
+}
 const FrameStats& Renderer::stats() const {
     impl_->stats = impl_->batch.stats();
     impl_->stats.shadow_triangles = impl_->shadows.triangles();

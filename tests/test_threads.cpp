@@ -158,6 +158,41 @@ TEST_SUITE("threads") {
         }
     }
 
+    TEST_CASE("start runs a job while the caller goes on; wait, parallel_for or start join it first") {
+        for (const int threads : {1, 2, 3}) {
+            CAPTURE(threads);
+            ThreadPool pool(threads);
+            std::vector<std::atomic<int>> calls(1000);
+            const auto count = [&](std::size_t i, int) { calls[i].fetch_add(1); };
+            pool.start(calls.size(), count);
+            // The next job runs only after every item of the started one.
+            std::atomic<int> unfinished{0};
+            pool.parallel_for(4, [&](std::size_t, int) {
+                for (const auto& c : calls) unfinished += c.load() != 1;
+            });
+            CHECK(unfinished.load() == 0);
+            pool.start(calls.size(), count);
+            pool.wait();
+            int wrong = 0;
+            for (const auto& c : calls) wrong += c.load() != 2;
+            CHECK(wrong == 0);
+            pool.wait();  // nothing started: returns at once
+            const auto fail = [](std::size_t i, int) {
+                if (i == 7) throw std::runtime_error("item 7");
+            };
+            // With no other worker the job runs, and throws, in start().
+            if (threads == 1) {
+                CHECK_THROWS_WITH_AS(pool.start(10, fail), "item 7", std::runtime_error);
+            } else {
+                pool.start(10, fail);
+                CHECK_THROWS_WITH_AS(pool.wait(), "item 7", std::runtime_error);
+            }
+            std::atomic<std::size_t> sum{0};
+            pool.parallel_for(100, [&](std::size_t i, int) { sum += i; });
+            CHECK(sum.load() == 4950);
+        }
+    }
+
     TEST_CASE("a renderer of N threads starts N - 1 worker threads (none for 1) and joins them") {
         // ThreadSanitizer starts a helper thread at the first thread
         // creation: get that over with before counting.
@@ -229,7 +264,11 @@ TEST_SUITE("threads") {
         // pending draws overflow a batch (32768 triangles at these thread
         // counts) and the pending-vertex bound, and the plane runs them
         // early. The reference draws the same meshes padded with 4096 unused
-        // vertices, which takes every draw past the deferral bound.
+        // vertices, which takes every draw past the deferral bound. Every
+        // third sphere has vertex colors and is a surface draw. The deferred
+        // renderer draws from a copy that is overwritten as soon as draw()
+        // returns (a mesh may be released then), so what it defers must be
+        // its own copy.
         raster::Mesh plane = raster::make_plane(2.0f, 80);
         for (glm::vec3& p : plane.positions) p = glm::vec3(p.x, p.z, -0.3f);
         std::vector<raster::Mesh> meshes;
@@ -237,6 +276,8 @@ TEST_SUITE("threads") {
             raster::Mesh m = raster::make_sphere(0.05f, 10, 12);
             for (glm::vec3& p : m.positions)
                 p += glm::vec3(-0.9f + 0.12f * float(k % 16), -0.9f + 0.18f * float(k / 16), 0.0f);
+            if (k % 3 == 0)
+                for (const glm::vec3& p : m.positions) m.colors.push_back({p.x + 1.0f, p.y + 1.0f, 0.5f, 1.0f});
             meshes.push_back(m);
             meshes.push_back(std::move(m));
             if (k == 49) meshes.push_back(plane);
@@ -245,7 +286,12 @@ TEST_SUITE("threads") {
             m.positions.resize(m.positions.size() + 4096, glm::vec3(0.0f));
             m.normals.resize(m.positions.size(), glm::vec3(0.0f, 0.0f, 1.0f));
             m.uvs.resize(m.positions.size());  // primitives carry texture coordinates
+            if (!m.colors.empty()) m.colors.resize(m.positions.size(), glm::vec4(1.0f));
             return m;
+        };
+        const auto draw = [](Renderer& renderer, const raster::Mesh& mesh, const raster::Material& material) {
+            if (mesh.colors.empty()) return renderer.draw(mesh, material, glm::mat4(1.0f));
+            renderer.draw_surface(mesh, raster::SurfaceMaterial{.shading = material}, glm::mat4(1.0f));
         };
         raster::Material red, blue;
         red.diffuse = {0.9f, 0.1f, 0.1f};
@@ -270,8 +316,14 @@ TEST_SUITE("threads") {
                 at_once.begin_frame(setup);
                 for (std::size_t i = 0; i < meshes.size(); ++i) {
                     const raster::Material& material = i % 2 == 0 ? red : blue;
-                    deferred.draw(meshes[i], material, glm::mat4(1.0f));
-                    at_once.draw(padded(meshes[i]), material, glm::mat4(1.0f));
+                    raster::Mesh input = meshes[i];
+                    draw(deferred, input, material);
+                    std::fill(input.positions.begin(), input.positions.end(), glm::vec3(1e30f, -1e30f, 7.0f));
+                    std::fill(input.normals.begin(), input.normals.end(), glm::vec3(0.0f, 1.0f, 0.0f));
+                    std::fill(input.uvs.begin(), input.uvs.end(), glm::vec2(9.0f));
+                    std::fill(input.colors.begin(), input.colors.end(), glm::vec4(0.0f, 1.0f, 0.0f, 0.5f));
+                    std::fill(input.indices.begin(), input.indices.end(), 0u);
+                    draw(at_once, padded(meshes[i]), material);
                 }
                 deferred.end_frame();
                 at_once.end_frame();

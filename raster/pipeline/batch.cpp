@@ -62,6 +62,13 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend,
     if (samples > 1) samples_.resize(tile_count(), tile_size, samples);
 }
 
+Batch::~Batch() {
+    try {
+        wait();
+    } catch (...) {  // a started back end's exception has no one to go to now
+    }
+}
+
 std::uint64_t Batch::memory_needed(int width, int height, int threads, int samples, const OutputRequest& outputs) {
     const std::uint64_t tiles = std::uint64_t(tiles_along(width)) * std::uint64_t(tiles_along(height));
     const std::uint64_t chunks = batch_chunks(threads);
@@ -81,6 +88,7 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
 }
 
 void Batch::begin(const BatchFrame& frame) {
+    wait();  // an abandoned frame's back end
     frame_ = frame;
     if (frame.outputs.depth) frame_.keep_depth = true;  // a one-sample frame's depth output is its z-buffer
     outputs_.begin(width_, height_, samples_.samples(), frame.outputs);
@@ -95,6 +103,8 @@ void Batch::begin(const BatchFrame& frame) {
 
 void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
                 std::uint32_t object_id) {
+    // A started back end reads the draw records and lights in place.
+    if (draws_.size() == draws_.capacity() || lights_.size() + frame_.lights.size() > lights_.capacity()) wait();
     RenderOptions options = frame_.options;
     if (material.double_sided) options.cull = Cull::none;
     // A blended draw receives no shadow (docs/scene-format.md, "Shadows").
@@ -131,6 +141,9 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
                vertices_.size() + vertex_count <= capacity();
     };
     if (!joins()) assemble_pending();
+    // A small draw is not split across batches: one that does not fit what
+    // is left of this batch starts the next, while the workers draw this one.
+    if (small && !joins()) start_tiles();
     const VertexTransform xf(model, frame_.view_projection);
     if (!joins()) {
         const std::size_t base = reserve_vertices(vertex_count, surface);
@@ -196,6 +209,7 @@ void Batch::finish() {
 }
 
 FrameStats Batch::stats() const {
+    wait();
     FrameStats sum;
     for (const WorkerState& w : workers_) accumulate(sum, w.stats);
     return sum;
@@ -298,7 +312,7 @@ void Batch::assemble(const DrawContext& draw) {
         });
         triangles_ += take;
         done += take;
-        if (triangles_ == capacity()) draw_tiles(false);
+        if (triangles_ == capacity()) start_tiles();
     }
 }
 
@@ -342,7 +356,7 @@ void Batch::assemble_pending() {
         });
     triangles_ += pending_triangles_;
     clear_pending();
-    if (triangles_ == capacity()) draw_tiles(false);
+    if (triangles_ == capacity()) start_tiles();
 }
 
 void Batch::clear_pending() {
@@ -361,8 +375,22 @@ void Batch::clear_pending() {
 
 void Batch::draw_tiles(bool last_of_frame) {
     if (triangles_ == 0) return;
-    const bool keep_depth = !last_of_frame || frame_.keep_depth;
+    prepare_tiles(last_of_frame);
+    pool_.parallel_for(busy_tiles_.size(), tile_job_);
+    triangles_ = 0;  // the chunks are emptied as the next batch reaches them (for_each_chunk)
+}
+
+void Batch::start_tiles() {
+    if (triangles_ == 0) return;
+    prepare_tiles(false);
+    pool_.start(busy_tiles_.size(), tile_job_);
+    triangles_ = 0;
+}
+
+void Batch::prepare_tiles(bool last_of_frame) {
+    wait();  // the last batch's back end, which reads busy_tiles_
     const std::size_t used = items(triangles_, chunk_triangles);
+    tile_pass_ = {!last_of_frame || frame_.keep_depth, used, draws_.data(), lights_};
     // for_each_chunk built every full chunk's lists; the last may be partial.
     if (triangles_ % chunk_triangles != 0) chunks_[used - 1].bins.build();
 
@@ -371,7 +399,7 @@ void Batch::draw_tiles(bool last_of_frame) {
     // mesh submitted in order covers a band of tiles; the first chunks,
     // which worker 0 set up, mostly fill the band's first tiles, which it
     // then draws. They are found from the chunks' occupancy bits, 64 tiles
-    // at a time, since this runs on the calling thread while the others wait.
+    // at a time, since this runs on the calling thread while the others may wait.
     busy_tiles_.clear();
     const std::size_t words = (std::size_t(tile_count()) + 63) / 64;
     for (std::size_t w = 0; w < words; ++w) {
@@ -384,64 +412,75 @@ void Batch::draw_tiles(bool last_of_frame) {
             busy_tiles_.push_back({std::uint32_t(w * 64 + std::size_t(bit)), c});
         }
     }
-    pool_.parallel_for(busy_tiles_.size(), [&](std::size_t item, int worker) {
-        const std::size_t tile = busy_tiles_[item].tile;
-        std::size_t c = busy_tiles_[item].first_chunk;
-        WorkerState& state = workers_[std::size_t(worker)];
-        const PixelRect r = tile_rect(int(tile));
-        // A multisampled tile is drawn in place in the SampleBuffer, which
-        // keeps it from batch to batch; resolved after each.
-        const bool multisampled = samples_.samples() > 1;
-        const SampleTile samples =
-            multisampled ? samples_.tile(int(tile), r.x0, r.y0, &state.touched_blocks) : SampleTile{};
-        if (multisampled) {
-            // The frame's first batch here resolves every block, so those
-            // no triangle reaches get the background (SampleTile).
-            state.touched_blocks = tile_drawn_[tile] ? 0 : ~std::uint64_t(0);
-            if (!tile_drawn_[tile]) *samples.live = *samples.composed = 0;
-        } else {
-            state.tile.place(r.x0, r.y0);
-            if (tile_drawn_[tile]) state.tile.load(framebuffer_);
-            else if (!state.tile_cleared) backend_.clear_tile_depth(state.tile);
-            state.tile_cleared = false;
+}
+
+void Batch::draw_tile(std::size_t item, int worker) {
+    const std::size_t used = tile_pass_.used;
+    const std::size_t tile = busy_tiles_[item].tile;
+    std::size_t c = busy_tiles_[item].first_chunk;
+    WorkerState& state = workers_[std::size_t(worker)];
+    const PixelRect r = tile_rect(int(tile));
+    // A multisampled tile is drawn in place in the SampleBuffer, which
+    // keeps it from batch to batch; resolved after each.
+    const bool multisampled = samples_.samples() > 1;
+    const SampleTile samples =
+        multisampled ? samples_.tile(int(tile), r.x0, r.y0, &state.touched_blocks) : SampleTile{};
+    if (multisampled) {
+        // The frame's first batch here resolves every block, so those
+        // no triangle reaches get the background (SampleTile).
+        state.touched_blocks = tile_drawn_[tile] ? 0 : ~std::uint64_t(0);
+        if (!tile_drawn_[tile]) *samples.live = *samples.composed = 0;
+    } else {
+        state.tile.place(r.x0, r.y0);
+        if (tile_drawn_[tile]) state.tile.load(framebuffer_);
+        else if (!state.tile_cleared) backend_.clear_tile_depth(state.tile);
+        state.tile_cleared = false;
+    }
+    // The first two triangles of each of the tile's lists are asked for
+    // before any is drawn: with several threads they come from memory
+    // (setup_list.hpp), and the lane loop's own prefetch only reaches
+    // ahead within a list, so each list would begin with two misses in turn.
+    for (std::size_t k = c; k < used; ++k) {
+        const std::span<const std::uint32_t> list = chunks_[k].bins.tile(int(tile));
+        for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i) chunks_[k].triangles.prefetch(list[i]);
+    }
+    // The outputs' pixels are cleared when a batch first draws the tile in the frame.
+    const bool outputs = outputs_.request().any();
+    if (outputs && !tile_drawn_[tile]) outputs_.clear(r.x0, r.y0, r.x1, r.y1);
+    TileWork work{r.x0,
+                  r.y0,
+                  r.x1,
+                  r.y1,
+                  width_,
+                  height_,
+                  {},
+                  nullptr,
+                  tile_pass_.draws,
+                  tile_pass_.lights,
+                  &state.tile,
+                  multisampled ? &samples : nullptr,
+                  nullptr,
+                  &frame_.resolve};
+    const auto rasterize = multisampled ? backend_.rasterize_tile_samples : backend_.rasterize_tile;
+    for (; c < used; ++c) {
+        work.triangles = chunks_[c].bins.tile(int(tile));
+        if (work.triangles.empty()) continue;
+        work.setup = chunks_[c].triangles.data();
+        work.surface = chunks_[c].surfaces.data();
+        if (outputs) {
+            work.outputs = &outputs_.planes();
+            work.output_setup = chunks_[c].outputs.data();
         }
-        // The first two triangles of each of the tile's lists are asked for
-        // before any is drawn: with several threads they come from memory
-        // (setup_list.hpp), and the lane loop's own prefetch only reaches
-        // ahead within a list, so each list would begin with two misses in turn.
-        for (std::size_t k = c; k < used; ++k) {
-            const std::span<const std::uint32_t> list = chunks_[k].bins.tile(int(tile));
-            for (std::size_t i = 0; i < std::min<std::size_t>(list.size(), 2); ++i)
-                chunks_[k].triangles.prefetch(list[i]);
-        }
-        // The outputs' pixels are cleared when a batch first draws the tile in the frame.
-        const bool outputs = outputs_.request().any();
-        if (outputs && !tile_drawn_[tile]) outputs_.clear(r.x0, r.y0, r.x1, r.y1);
-        TileWork work{r.x0,    r.y0,           r.x1,          r.y1,    width_,      height_,
-                      {},      nullptr,        draws_.data(), lights_, &state.tile, multisampled ? &samples : nullptr,
-                      nullptr, &frame_.resolve};
-        const auto rasterize = multisampled ? backend_.rasterize_tile_samples : backend_.rasterize_tile;
-        for (; c < used; ++c) {
-            work.triangles = chunks_[c].bins.tile(int(tile));
-            if (work.triangles.empty()) continue;
-            work.setup = chunks_[c].triangles.data();
-            work.surface = chunks_[c].surfaces.data();
-            if (outputs) {
-                work.outputs = &outputs_.planes();
-                work.output_setup = chunks_[c].outputs.data();
-            }
-            state.stats.pixels_shaded += rasterize(work);
-        }
-        if (multisampled) {
-            backend_.resolve_tile(samples, framebuffer_, frame_.resolve, keep_depth);
-        } else {
-            backend_.store_tile(state.tile, framebuffer_, frame_.background, keep_depth);
-            state.tile_cleared = true;
-        }
-        tile_drawn_[tile] = 1;
-        tile_filled_[tile] = 0;
-    });
-    triangles_ = 0;  // the chunks are emptied as the next batch reaches them (for_each_chunk)
+        state.stats.pixels_shaded += rasterize(work);
+    }
+    if (multisampled) {
+        backend_.resolve_tile(samples, framebuffer_, frame_.resolve, tile_pass_.keep_depth);
+    } else {
+        backend_.store_tile(state.tile, framebuffer_, frame_.background, tile_pass_.keep_depth);
+        state.tile_cleared = true;
+    }
+    tile_drawn_[tile] = 1;
+    tile_filled_[tile] = 0;
 }
 
 void Batch::fill_undrawn_tiles() {

@@ -95,6 +95,9 @@ public:
     // outlive the batch. Above 1 `samples` per pixel (valid_sample_count)
     // it draws into its SampleBuffer and resolves each tile it stores.
     Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend, int samples = 1);
+    ~Batch();
+    Batch(const Batch&) = delete;
+    Batch& operator=(const Batch&) = delete;
 
     // Bytes a batch for this image, thread count (>= 1) and sample count
     // allocates up front or on first use, the framebuffer not included
@@ -120,9 +123,12 @@ public:
     // The last finished frame's extra outputs.
     const FrameOutputs& outputs() const { return outputs_.view(); }
 
-    // The frame's counts so far, summed over the workers; valid between
-    // calls, when no worker runs.
+    // The frame's counts so far, summed over the workers (after wait()).
     FrameStats stats() const;
+    // Returns once the back end of a full batch, which runs while the caller
+    // goes on adding draws (start_tiles), has drawn its tiles into the
+    // framebuffer and the outputs.
+    void wait() const { pool_.wait(); }
 
 private:
     // One chunk of a batch: its set-up triangles in submission order and their
@@ -195,6 +201,14 @@ private:
     // only if the frame asked to; earlier ones always do, since a later batch
     // reloads the tiles they store.
     void draw_tiles(bool last_of_frame);
+    // The same for a full batch, on the other workers while the caller goes
+    // on (ThreadPool::start): a scene of many small draws spends the calling
+    // thread's time on copying each one (add), which then overlaps the back
+    // end. The next job on the pool, or wait(), joins it.
+    void start_tiles();
+    // Fixes what the back end job of the batch reads (tile_pass_, busy_tiles_).
+    void prepare_tiles(bool last_of_frame);
+    void draw_tile(std::size_t item, int worker);  // the back end job's item: busy_tiles_[item]
     // Fills the tiles no batch of the frame has drawn with the background.
     void fill_undrawn_tiles();
 
@@ -241,6 +255,21 @@ private:
     std::vector<std::uint8_t> tile_filled_;
     std::uint32_t filled_background_ = 0;
     std::vector<WorkerState> workers_;
+    // The back end job's state, fixed when it starts: a started job runs
+    // while the caller appends draws and lights, which add() lets happen only
+    // while their storage does not move.
+    struct TilePass {
+        bool keep_depth = true;
+        std::size_t used = 0;  // chunks
+        const DrawRecord* draws = nullptr;
+        std::span<const ShadeLight> lights;
+    };
+    TilePass tile_pass_;
+    struct TileJob {
+        Batch* batch;
+        void operator()(std::size_t item, int worker) const { batch->draw_tile(item, worker); }
+    };
+    TileJob tile_job_{this};
     SampleBuffer samples_;  // empty, 1 sample, unless multisampled
     OutputBuffer outputs_;  // the extra outputs, empty unless a frame asks for them
 };

@@ -28,6 +28,10 @@ ThreadPool::ThreadPool(int threads) : blocks_(std::make_unique<Block[]>(std::siz
 }
 
 ThreadPool::~ThreadPool() {
+    try {
+        wait();
+    } catch (...) {  // an exception of a job nobody joined has no one to go to
+    }
     {
         const std::lock_guard lock(mutex_);
         stop_ = true;
@@ -37,27 +41,34 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::run(std::size_t count, void* fn, Invoke invoke) {
+    wait();
     if (count == 0) return;
     // One item, or no workers: run inline, with no synchronization at all.
     if (threads_.empty() || count == 1) {
         for (std::size_t i = 0; i < count; ++i) invoke(fn, i, 0);
         return;
     }
-    {
-        const std::lock_guard lock(mutex_);
-        fn_ = fn;
-        invoke_ = invoke;
-        error_ = nullptr;
-        const std::size_t n = std::size_t(size());
-        for (std::size_t w = 0; w < n; ++w) {
-            blocks_[w].next.store(count * w / n, std::memory_order_relaxed);
-            blocks_[w].end = count * (w + 1) / n;
-        }
-        failed_.store(false, std::memory_order_relaxed);
-        open_ = true;
-        generation_.fetch_add(1, std::memory_order_release);
-        if (sleeping_ > 0) wake_.notify_all();
+    open(count, fn, invoke);
+    finish();
+}
+
+void ThreadPool::open(std::size_t count, void* fn, Invoke invoke) {
+    const std::lock_guard lock(mutex_);
+    fn_ = fn;
+    invoke_ = invoke;
+    error_ = nullptr;
+    const std::size_t n = std::size_t(size());
+    for (std::size_t w = 0; w < n; ++w) {
+        blocks_[w].next.store(count * w / n, std::memory_order_relaxed);
+        blocks_[w].end = count * (w + 1) / n;
     }
+    failed_.store(false, std::memory_order_relaxed);
+    open_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
+    if (sleeping_ > 0) wake_.notify_all();
+}
+
+void ThreadPool::finish() {
     work(0);
     // Every index is claimed; those a worker holds finish soon.
     for (int i = 0; i < spin_polls && joined_.load(std::memory_order_acquire) != 0; ++i) spin_pause();

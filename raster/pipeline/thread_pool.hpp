@@ -45,7 +45,7 @@ public:
     // all calls have returned. The first exception a call throws is rethrown
     // here (indices not yet started are skipped). Allocates nothing: `fn` is
     // referred to, not copied. Not reentrant: `fn` must not call
-    // parallel_for on the same pool.
+    // parallel_for on the same pool. A job start() began is finished first.
     template <class Fn>
     void parallel_for(std::size_t count, Fn&& fn) {
         using F = std::remove_reference_t<Fn>;
@@ -53,11 +53,36 @@ public:
             [](void* f, std::size_t index, int worker) { (*static_cast<F*>(f))(index, worker); });
     }
 
+    // Starts fn(index, worker) for every index in [0, count) on the other
+    // workers and returns at once, so that the caller can do serial work
+    // meanwhile; the caller joins the job (claims what is left of it, then
+    // waits for it) in wait() or in the next parallel_for or start(). `fn`
+    // must stay alive and whatever it reads unchanged until then; its
+    // exceptions are rethrown there. With no other worker it runs inline.
+    template <class Fn>
+    void start(std::size_t count, Fn& fn) {
+        wait();
+        if (count == 0) return;
+        if (threads_.empty()) return parallel_for(count, fn);
+        open(count, const_cast<void*>(static_cast<const void*>(std::addressof(fn))),
+             [](void* f, std::size_t index, int worker) { (*static_cast<Fn*>(f))(index, worker); });
+        started_ = true;
+    }
+    // Finishes the job start() began, if any.
+    void wait() {
+        if (started_) {
+            started_ = false;
+            finish();
+        }
+    }
+
 private:
     using Invoke = void (*)(void* fn, std::size_t index, int worker);
 
     void run(std::size_t count, void* fn, Invoke invoke);
-    void work(int worker);  // claims indices of the current job until none are left
+    void open(std::size_t count, void* fn, Invoke invoke);  // publishes a job
+    void finish();                                          // takes part in it, then waits for it
+    void work(int worker);                                  // claims indices of the current job until none are left
     void worker_loop(int worker);
 
     std::vector<std::thread> threads_;
@@ -85,6 +110,7 @@ private:
     void* fn_ = nullptr;
     Invoke invoke_ = nullptr;
     std::exception_ptr error_;
+    bool started_ = false;  // the open job is start()'s, not yet joined by the caller
 
     // Worker w's block of the current job: [next, end) is left to claim.
     // A cache line each, since the owner claims from it once per index.

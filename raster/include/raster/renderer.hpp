@@ -165,8 +165,11 @@ public:
     RASTER_API void end_frame();
 
     // The last finished frame (color 0 and depth 1 before the first
-    // end_frame()); its contents change only in end_frame(). The reference
-    // stays valid while the renderer (or one it was moved into) lives.
+    // end_frame()). Mid-frame it also holds the tiles of the batches drawn so
+    // far, which worker threads may be writing between the calls of draw():
+    // read it after end_frame(), or call framebuffer() again, which waits for
+    // them. The reference stays valid while the renderer (or one it was
+    // moved into) lives.
     RASTER_API const Framebuffer& framebuffer() const;
     // The last finished frame's outputs (FrameSetup::outputs; all empty before
     // a frame asks for one). The pass writes them in place: they hold the
