@@ -161,7 +161,10 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
     }
     // Copied, for the mesh may be released once add() returns; if an append
     // throws, the arrays are cut back, so no entry refers to what is missing.
+    // With no other worker the vertices are transformed now, from the mesh:
+    // nothing would run beside the copy.
     const std::size_t first_index = pending_indices_.size(), first_vertex = vertices_.size();
+    const bool copied = pool_.size() > 1;
     const auto copy = [&](auto& to, const auto& from) {
         if (from.empty()) return;
         to.resize(first_vertex + vertex_count);
@@ -170,11 +173,15 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
     try {
         pending_indices_.insert(pending_indices_.end(), mesh.indices.begin(), mesh.indices.end());
         reserve_vertices(vertex_count, surface);
-        copy(pending_positions_, mesh.positions);
-        copy(pending_normals_, mesh.normals);
-        if (surface) {
-            copy(pending_uvs_, mesh.uvs);
-            copy(pending_colors_, mesh.colors);
+        if (copied) {
+            copy(pending_positions_, mesh.positions);
+            copy(pending_normals_, mesh.normals);
+            if (surface) {
+                copy(pending_uvs_, mesh.uvs);
+                copy(pending_colors_, mesh.colors);
+            }
+        } else {
+            transform(mesh, xf, shade, surface, first_vertex, 0, vertex_count);
         }
         pending_.push_back({draw, triangles_ + pending_triangles_, triangles, first_index, first_vertex, vertex_count,
                             xf, !mesh.normals.empty(), surface && !mesh.uvs.empty(), surface && !mesh.colors.empty(),
@@ -321,7 +328,7 @@ void Batch::assemble_pending() {
         clear_pending();
         return;
     }
-    transform_pending();
+    if (pool_.size() > 1) transform_pending();  // else add() did (it copies nothing)
     for_each_chunk(
         triangles_, pending_triangles_, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
             // The pending draws overlapping [lo, hi), in submission order.

@@ -22,7 +22,8 @@
 // parallel passes when the batch would overflow, a large draw comes, or the
 // frame ends, so that many small draws share the workers instead of each
 // giving them a few chunks, or running on the calling thread alone (a draw
-// of a few thousand vertices is one transform item). docs/threads.md, "The
+// of a few thousand vertices is one transform item); with one thread its
+// vertices are transformed at once instead. docs/threads.md, "The
 // measurements behind the code's choices", has the figures for this file's
 // choices.
 //
@@ -185,7 +186,8 @@ private:
     // surface_vertices_ at the same places); any thread, ranges apart.
     void transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface,
                    std::size_t base, std::size_t first, std::size_t last);
-    // The pending draws' vertices, from their copied attributes, in parallel.
+    // The pending draws' vertices, from their copied attributes, in parallel
+    // (with several threads; add() transforms them with one).
     void transform_pending();
     void assemble(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
