@@ -34,6 +34,14 @@ void* on_huge_pages(void* block, std::uint64_t bytes) {
     return start;
 }
 
+void* allocate_huge(std::size_t bytes) {
+    const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+    void* const p = std::aligned_alloc(huge_page, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+    ::madvise(p, rounded, MADV_HUGEPAGE);
+    return p;
+}
+
 HugePages::HugePages(std::size_t bytes) : block_(std::malloc(std::size_t(huge_block_bytes(bytes)))) {
     if (block_ == nullptr) throw std::bad_alloc();
     data_ = on_huge_pages(block_.get(), bytes);

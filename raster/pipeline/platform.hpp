@@ -32,6 +32,10 @@ std::uint64_t huge_block_bytes(std::uint64_t bytes);
 // its first 2 MiB boundary, advised as huge pages; below 2 MiB, `block`.
 void* on_huge_pages(void* block, std::uint64_t bytes);
 
+// Memory for a buffer of `bytes` >= huge_page that may be reallocated (a
+// vector's, uninitialized.hpp): whole huge pages from aligned_alloc,
+// advised. Freed with std::free. Throws std::bad_alloc.
+void* allocate_huge(std::size_t bytes);
 // An owned block for a buffer of `bytes` on huge pages. Throws
 // std::bad_alloc.
 class HugePages {
