@@ -196,11 +196,6 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
     pending_triangles_ += triangles;
 }
 
-void Batch::flush() {
-    assemble_pending();
-    draw_tiles(false);
-}
-
 void Batch::finish() {
     assemble_pending();
     draw_tiles(true);

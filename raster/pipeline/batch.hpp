@@ -115,8 +115,6 @@ public:
     // `object_id` is its FrameOutputs::object_id (0: its place in the frame plus 1).
     void add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
              std::uint32_t object_id = 0);
-    // Draws every triangle added so far into the framebuffer, depth kept.
-    void flush();
     // The frame's last flush (depth kept only if the frame asked to), then
     // the background into every tile the frame did not draw, then the
     // extra outputs into outputs().
