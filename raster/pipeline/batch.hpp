@@ -5,7 +5,7 @@
 // tile lists, the draws whose assembly is deferred, the frame's draw records
 // and lights, the tile grid and each tile's state, and the flush that hands
 // the tiles to the back end. The renderer (raster/renderer.cpp) checks its
-// input and drives a frame through four calls: begin, add, flush, finish.
+// input and drives a frame through three calls: begin, add, finish.
 //
 // Submission order without a serial step: a batch is a run of the frame's
 // input triangles, cut into chunks of chunk_triangles consecutive ones (a
