@@ -670,17 +670,17 @@ private:
             order.resize(count);
             for (std::size_t v = 0; v < count; ++v) order[v] = std::uint32_t(v);
         }
-        triangulate(order, mode, place, mesh.indices);
+        triangulate(std::move(order), mode, place, mesh.indices);
         if (mesh.normals.empty()) compute_vertex_normals(mesh);
         return mesh;
     }
 
-    void triangulate(const std::vector<std::uint32_t>& order, int mode, const std::string& place,
+    void triangulate(std::vector<std::uint32_t> order, int mode, const std::string& place,
                      std::vector<std::uint32_t>& out) const {
         if (mode == TINYGLTF_MODE_TRIANGLES) {
             if (order.size() % 3 != 0)
                 fail(place, "expected a multiple of 3 vertices for TRIANGLES, got " + std::to_string(order.size()));
-            out = order;
+            out = std::move(order);
             return;
         }
         if (order.size() < 3) return;
