@@ -2,8 +2,11 @@
 // bench/compare can drive both the same way: usage errors (exit status 2),
 // options as `--opt value` or `--opt=value`, whole-number options,
 // `render` dispatch with errors reported as "PROGRAM: message" (exit status
-// 1), and the timed frame loop with its `--stats` line.
+// 1), the timed frame loop with its `--stats` line, and the malloc
+// thresholds both run with.
 #pragma once
+
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +27,17 @@ struct Program {
     const char* name;   // as in messages: "raster"
     const char* usage;  // the --help text
 };
+
+// Raises glibc's mmap threshold to 32 MiB and its trim threshold to 256
+// MiB, so that large blocks a process frees and allocates again (llvmpipe's
+// scene bins every frame; a model file's bytes once parsed, a decoded image
+// once its texture is built) are reused from the heap instead of unmapped
+// and page-faulted in afresh; false if glibc refuses. Before anything large
+// is allocated (docs/llvmpipe.md, "Speed" and "A textured model").
+inline bool tune_malloc() {
+    constexpr int mmap_threshold = 32 << 20, trim_threshold = 256 << 20;
+    return mallopt(M_MMAP_THRESHOLD, mmap_threshold) == 1 && mallopt(M_TRIM_THRESHOLD, trim_threshold) == 1;
+}
 
 [[noreturn]] inline void usage_error(const Program& program, const std::string& message) {
     std::fprintf(stderr, "%s: %s\nTry '%s --help'.\n", program.name, message.c_str(), program.name);

@@ -326,6 +326,9 @@ int view(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A view or a batch allocates and frees model-sized blocks; llvmpipe's
+    // reference runs tuned the same way. Speed only: a refusal leaves glibc's defaults.
+    raster::cli::tune_malloc();
     return raster::cli::run(
         program, argc, argv, [&] { return render(parse_render(argc, argv)); },
         [&](std::string_view command) {

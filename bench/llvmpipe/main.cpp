@@ -1,8 +1,6 @@
 // raster-llvmpipe: the reference renderer's command line, shaped like
 // `raster render` so bench/compare parses both the same way. The thread count
 // is llvmpipe's own: LP_NUM_THREADS in the environment.
-#include <malloc.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -65,9 +63,7 @@ void apply(MallocMode mode) {
                                          std::string("--malloc default, but ") + name + " is set in the environment");
         return;
     }
-    constexpr int mmap_threshold = 32 << 20, trim_threshold = 256 << 20;
-    if (mallopt(M_MMAP_THRESHOLD, mmap_threshold) != 1 || mallopt(M_TRIM_THRESHOLD, trim_threshold) != 1)
-        throw raster::Error("mallopt refused the malloc thresholds");
+    if (!raster::cli::tune_malloc()) throw raster::Error("mallopt refused the malloc thresholds");
 }
 
 const char* describe(MallocMode mode) {
