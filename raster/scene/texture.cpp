@@ -3,7 +3,6 @@
 // colors", built once at load so that sampling only filters.
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -138,7 +137,10 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
 }
 
 void pack_texture_levels(Texture& texture) {
-    const auto unorm16 = [](float c) { return std::uint32_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 65535.0f)); };
+    // Rounded half up, as lround rounds these non-negative values (equal for
+    // every float in [0, 1], checked exhaustively: docs/textures.md), without
+    // its call per channel: in double, adding 0.5 is exact and truncation is floor.
+    const auto unorm16 = [](float c) { return std::uint32_t(double(std::clamp(c, 0.0f, 1.0f) * 65535.0f) + 0.5); };
     for (TextureLevel& level : texture.levels) {
         level.packed.resize(2 * level.texels.size());
         for (std::size_t i = 0; i < level.texels.size(); ++i) {
