@@ -5,11 +5,13 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,8 @@
 #include <glm/matrix.hpp>
 
 #include "isa_under_test.hpp"
+#include "pipeline/lighting.hpp"
+#include "pipeline/vertex.hpp"
 #include "pipeline/shadow_map.hpp"
 #include "pipeline/thread_pool.hpp"
 #include "raster/error.hpp"
@@ -147,6 +151,33 @@ int border_mismatches(const ShadowLookup& m) {
     return wrong;
 }
 
+// The least and greatest texel of each summary square, from the map's
+// texels (ShadowLookup::summary's layout).
+std::vector<float> brute_summary(const ShadowLookup& m) {
+    const int n = m.resolution, columns = shadow_summary_columns(n);
+    std::vector<float> out(2 * std::size_t(columns) * std::size_t(columns));
+    for (int b = 0; b < columns; ++b)
+        for (int a = 0; a < columns; ++a) {
+            float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+            for (int j = b * shadow_summary_tile; j < std::min(n, (b + 1) * shadow_summary_tile); ++j)
+                for (int i = a * shadow_summary_tile; i < std::min(n, (a + 1) * shadow_summary_tile); ++i) {
+                    lo = std::min(lo, m.texels[shadow_texel(i, j, m.stride)]);
+                    hi = std::max(hi, m.texels[shadow_texel(i, j, m.stride)]);
+                }
+            out[2 * std::size_t(b * columns + a)] = lo;
+            out[2 * std::size_t(b * columns + a) + 1] = hi;
+        }
+    return out;
+}
+
+// Summary squares that differ from the map's texels under them.
+int summary_mismatches(const ShadowLookup& m) {
+    const std::vector<float> want = brute_summary(m);
+    int wrong = 0;
+    for (std::size_t k = 0; k < want.size(); ++k) wrong += std::memcmp(&m.summary[k], &want[k], sizeof(float)) != 0;
+    return wrong;
+}
+
 std::vector<float> render_map(const Light& light, std::span<const ShadowCaster> casters, Isa isa, int threads,
                               std::uint64_t* texels_written = nullptr) {
     ThreadPool pool(threads);
@@ -156,6 +187,7 @@ std::vector<float> render_map(const Light& light, std::span<const ShadowCaster> 
     if (texels_written) *texels_written = maps.texels();
     REQUIRE(maps.lookups()[0] != nullptr);
     CHECK(border_mismatches(*maps.lookups()[0]) == 0);
+    CHECK(summary_mismatches(*maps.lookups()[0]) == 0);
     return map_texels(*maps.lookups()[0]);
 }
 
@@ -389,7 +421,7 @@ TEST_SUITE("shadows") {
         Renderer renderer(32, 32, {.threads = 2});
         draw(renderer, scene, lights, casters);
         CHECK(renderer.stats().shadow_texels > 16384ull * 16384ull / 4);
-        // An address-space limit below the 1 GiB map: refused with the light
+        // An address-space limit below the 1.03 GiB map: refused with the light
         // named, before anything is drawn. Not under the sanitizers, whose
         // shadow memory an address-space limit would starve.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -409,7 +441,7 @@ TEST_SUITE("shadows") {
         }
         ::setrlimit(RLIMIT_AS, &saved);
         CHECK(message.find("lights[0] 16384x16384") != std::string::npos);
-        CHECK(message.find("1.00 GiB") != std::string::npos);
+        CHECK(message.find("1.03 GiB") != std::string::npos);  // the texels and their summary
     }
 
     TEST_CASE("a masked caster's shadow has the holes its alpha test cuts") {
@@ -456,6 +488,147 @@ TEST_SUITE("shadows") {
             const std::vector<float> got = render_map(light, with_mask, test::isa_under_test(), 3);
             CHECK(std::memcmp(got.data(), reference.data(), got.size() * sizeof(float)) == 0);
         }
+    }
+
+    TEST_CASE("the summary's shortcut gives the per-texel count: random maps and lookups, every ISA") {
+        // A directional map in the identity frame (s = (1 + x) N / 2,
+        // t = (1 - y) N / 2, depth -z), of random plateaus with scattered
+        // outliers, looked up in clusters of 16 points (a lane group at every
+        // width) near summary square edges, the map's border and beyond it,
+        // at depths equal to, next to and away from the texels'; V must be
+        // what counting the clamped window's texels gives, exactly.
+        const Backend& backend = backend_for(test::isa_under_test());
+        std::mt19937 rng(2026);
+        const auto uniform = [&](float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); };
+        const auto pick = [&](int count) { return int(rng() % unsigned(count)); };
+        int groups = 0, decided = 0;
+        for (const int n : {72, 100, 37})
+            for (const int pcf : {1, 3, 5})
+                for (const float bias : {0.0f, 1.0f / 256.0f}) {
+                    ShadowLookup m;
+                    m.resolution = n;
+                    m.stride = shadow_stride(n);
+                    m.bias = bias;
+                    m.pcf = pcf;
+                    m.near = 0.0f;
+                    m.far = 1.0f;
+                    m.scale = 1.0f;
+                    std::vector<float> buffer(std::size_t(m.stride) * std::size_t(n + 2 * shadow_border + 1),
+                                              std::numeric_limits<float>::quiet_NaN());
+                    float* const origin = buffer.data() + shadow_texel(shadow_row_start, shadow_border, m.stride);
+                    const int cell_w = 4 + pick(20), cell_h = 4 + pick(20);
+                    std::vector<float> cells(64 * 64);
+                    for (float& c : cells) c = float(pick(33)) / 32.0f;
+                    std::vector<float> texels(std::size_t(n) * std::size_t(n));
+                    for (int j = 0; j < n; ++j)
+                        for (int i = 0; i < n; ++i)
+                            texels[std::size_t(j * n + i)] = pick(20) == 0
+                                                                 ? float(pick(33)) / 32.0f
+                                                                 : cells[std::size_t(j / cell_h * 64 + i / cell_w)];
+                    for (int j = -shadow_border; j < n + shadow_border; ++j)
+                        for (int i = -shadow_border; i < n + shadow_border; ++i)
+                            origin[shadow_texel(i, j, m.stride)] =
+                                texels[std::size_t(std::clamp(j, 0, n - 1) * n + std::clamp(i, 0, n - 1))];
+                    m.texels = origin;
+                    const std::vector<float> summary = brute_summary(m);
+                    m.summary = summary.data();
+
+                    ShadeLight light;
+                    light.to_light = {0.0f, 0.0f, 1.0f};
+                    light.kd = glm::vec3(1.0f);
+                    light.shadow = &m;
+                    const ShadeLight lights[] = {light};
+                    ShadeParams shade;
+                    shade.eye = {0.0f, 0.0f, 10.0f};
+                    shade.light_count = 1;
+
+                    const float half = 0.5f * float(n);
+                    const auto texel_at = [&](int i, int j) {
+                        return texels[std::size_t(std::clamp(j, 0, n - 1) * n + std::clamp(i, 0, n - 1))];
+                    };
+                    std::vector<ClipVertex> vertices;
+                    for (int cluster = 0; cluster < 600; ++cluster) {
+                        const auto near_edge = [&] {
+                            switch (pick(3)) {
+                                case 0:
+                                    return float(pick(n / shadow_summary_tile + 1) * shadow_summary_tile) +
+                                           uniform(-2.5f, 2.5f);
+                                case 1: return pick(2) ? uniform(-1.0f, 3.0f) : float(n) + uniform(-3.0f, 1.0f);
+                                default: return uniform(0.0f, float(n));
+                            }
+                        };
+                        const float cs = near_edge(), ct = near_edge();
+                        const float spread = std::array{0.5f, 2.0f, 6.0f}[std::size_t(pick(3))];
+                        const float base = texel_at(int(std::floor(cs)), int(std::floor(ct)));
+                        const int mode = pick(3);
+                        for (int lane = 0; lane < 16; ++lane) {
+                            const float ls = cs + uniform(-spread, spread), lt = ct + uniform(-spread, spread);
+                            float depth = base;
+                            // A third of the clusters all below or all above their texel.
+                            switch (mode == 0 ? pick(8) : mode + 2) {
+                                case 0: depth = texel_at(int(std::floor(ls)), int(std::floor(lt))); break;
+                                case 1: depth = std::nextafter(base, 2.0f); break;
+                                case 2: depth = std::nextafter(base, -1.0f); break;
+                                case 3: depth = base + 1.0f / 32.0f; break;
+                                case 4: depth = base - 1.0f / 32.0f; break;
+                                case 5: depth = uniform(-0.1f, 1.1f); break;
+                                default: break;
+                            }
+                            ClipVertex v{};
+                            // Depth z_p = depth + bias, so that z_p - bias lands on (or next to) a texel.
+                            v.world = {ls / half - 1.0f, 1.0f - lt / half, -(depth + bias)};
+                            v.normal = {0.0f, 0.0f, 1.0f};
+                            vertices.push_back(v);
+                        }
+                    }
+                    backend.light_vertices(shade, std::span<const ShadeLight>(lights, 1), vertices, {});
+
+                    int wrong = 0;
+                    for (std::size_t first = 0; first < vertices.size(); first += 16) {
+                        // The summary's decision over this cluster's 16 points (the lane group at width 16).
+                        int i0 = n, i1 = -1, j0 = n, j1 = -1;
+                        std::vector<std::pair<bool, float>> lanes;
+                        for (std::size_t k = first; k < first + 16; ++k) {
+                            const glm::vec3 d = vertices[k].world;
+                            const float x = (d.x * 1.0f + d.y * 0.0f) + d.z * 0.0f;
+                            const float y = (d.x * 0.0f + d.y * 1.0f) + d.z * 0.0f;
+                            const float z = -((d.x * 0.0f + d.y * 0.0f) + d.z * 1.0f);
+                            const float s = (1.0f + x * m.scale) * half, t = (1.0f - y * m.scale) * half;
+                            const bool inside =
+                                z >= m.near && z <= m.far && s >= 0.0f && s < float(n) && t >= 0.0f && t < float(n);
+                            float want = 1.0f;
+                            const float reference = (z - m.near) / (m.far - m.near) - m.bias;
+                            if (inside) {
+                                const int i = int(std::floor(s)), j = int(std::floor(t)), reach = pcf / 2;
+                                int count = 0;
+                                for (int dj = -reach; dj <= reach; ++dj)
+                                    for (int di = -reach; di <= reach; ++di)
+                                        count += texel_at(i + di, j + dj) >= reference;
+                                want = float(count) * (1.0f / float(pcf * pcf));
+                                i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
+                                lanes.push_back({true, reference});
+                            }
+                            wrong += std::memcmp(&vertices[k].color.x, &want, sizeof want) != 0;
+                        }
+                        if (lanes.empty()) continue;
+                        ++groups;
+                        const int reach = pcf / 2, columns = shadow_summary_columns(n);
+                        float lo = 2.0f, hi = -1.0f;
+                        constexpr int tile = shadow_summary_tile;
+                        for (int b = std::max(j0 - reach, 0) / tile; b <= std::min(j1 + reach, n - 1) / tile; ++b)
+                            for (int a = std::max(i0 - reach, 0) / tile; a <= std::min(i1 + reach, n - 1) / tile; ++a) {
+                                lo = std::min(lo, summary[std::size_t(2 * (b * columns + a))]);
+                                hi = std::max(hi, summary[std::size_t(2 * (b * columns + a) + 1)]);
+                            }
+                        decided += std::all_of(lanes.begin(), lanes.end(),
+                                               [&](const auto& l) { return lo >= l.second || !(hi >= l.second); });
+                    }
+                    CHECK_MESSAGE(wrong == 0, "resolution " << n << ", pcf " << pcf << ", bias " << bias);
+                }
+        // Both ways through the lookup were taken, often.
+        MESSAGE("lane groups of 16: " << groups << ", decided by the summary alone: " << decided);
+        CHECK(decided > groups / 20);
+        CHECK(groups - decided > groups / 20);
     }
 
     TEST_CASE("bad shadow settings and casters are refused by begin_frame") {

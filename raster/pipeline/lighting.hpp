@@ -12,7 +12,9 @@
 // light before both terms.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -140,6 +142,11 @@ template <int N>
     }
 }
 
+// The most summary squares shadow_lit reads for a lane group; a group
+// whose windows reach more (a map much finer than the screen) goes
+// straight to its texels, where they rarely agree anyway.
+inline constexpr int shadow_summary_reach = 9;
+
 // How many texels of the (2 Reach + 1)^2 window centred on texel (i, j)
 // of `m` hold at least `reference`, in the lanes of `wanted`
 // (shadow_visibility).
@@ -152,14 +159,55 @@ template <int N>
 // out of them (permute) instead of gathering them from memory: the same
 // texels and comparisons, so the same count, for a fraction of the cost of
 // 9 or 25 gathers.
+//
+// First the map's summary (ShadowLookup::summary): over the squares the
+// wanted lanes' windows reach, if the least texel is at least a lane's
+// reference, every texel of its window is (the same float >=), and if the
+// greatest is not, none is; a NaN reference fails both compares, as it
+// fails every texel's. When that settles every wanted lane, no texel is
+// read.
 template <int N, int Reach>
 [[gnu::always_inline]] inline simd::vfloat<N> shadow_lit(const ShadowLookup& m, simd::vint<N> i, simd::vint<N> j,
                                                          simd::vfloat<N> reference, simd::vbool<N> wanted) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
+    constexpr int width = 2 * Reach + 1;
+    // The least and greatest i and j of the wanted lanes.
+    std::int32_t i0, i1, j0, j1;
+    if constexpr (N == 16) {
+        i0 = reduce_min(i, wanted), i1 = reduce_max(i, wanted);
+        j0 = reduce_min(j, wanted), j1 = reduce_max(j, wanted);
+    } else {
+        alignas(64) std::int32_t at_i[N], at_j[N];
+        i.store(at_i);
+        j.store(at_j);
+        i0 = j0 = std::numeric_limits<std::int32_t>::max();
+        i1 = j1 = std::numeric_limits<std::int32_t>::min();
+        for (std::uint32_t set = bits(wanted); set != 0; set &= set - 1) {
+            const int lane = __builtin_ctz(set);
+            i0 = std::min(i0, at_i[lane]), i1 = std::max(i1, at_i[lane]);
+            j0 = std::min(j0, at_j[lane]), j1 = std::max(j1, at_j[lane]);
+        }
+    }
+    {
+        const int last = m.resolution - 1, columns = shadow_summary_columns(m.resolution);
+        const int a0 = std::max(i0 - Reach, 0) / shadow_summary_tile;
+        const int a1 = std::min(i1 + Reach, last) / shadow_summary_tile;
+        const int b0 = std::max(j0 - Reach, 0) / shadow_summary_tile;
+        const int b1 = std::min(j1 + Reach, last) / shadow_summary_tile;
+        if ((a1 - a0 + 1) * (b1 - b0 + 1) <= shadow_summary_reach) {
+            float lo = m.summary[2 * (b0 * columns + a0)], hi = m.summary[2 * (b0 * columns + a0) + 1];
+            for (int b = b0; b <= b1; ++b)
+                for (int a = a0; a <= a1; ++a) {
+                    lo = std::min(lo, m.summary[2 * (b * columns + a)]);
+                    hi = std::max(hi, m.summary[2 * (b * columns + a) + 1]);
+                }
+            const auto all_lit = F(lo) >= reference, some_lit = F(hi) >= reference;
+            if (!any(andnot(all_lit, some_lit & wanted))) return select(all_lit, F(float(width * width)), F(0.0f));
+        }
+    }
     // One count per window column, so that the adds form 2 Reach + 1
     // short chains rather than one long one; their sum is exact.
-    constexpr int width = 2 * Reach + 1;
     F lit[width];
     for (F& l : lit) l = F(0.0f);
     const auto total = [&] {
@@ -168,8 +216,6 @@ template <int N, int Reach>
         return sum;
     };
     if constexpr (N == 16) {
-        const std::int32_t i0 = reduce_min(i, wanted), i1 = reduce_max(i, wanted);
-        const std::int32_t j0 = reduce_min(j, wanted), j1 = reduce_max(j, wanted);
         if (i1 - i0 + 2 * Reach < shadow_span && j1 - j0 + 2 * Reach < 16) {
             const I column = i - I(i0);  // of (i, j) in each row loaded, less Reach
             for (std::int32_t row = j0 - Reach; row <= j1 + Reach; ++row) {

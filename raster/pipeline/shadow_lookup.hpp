@@ -25,6 +25,10 @@ struct ShadowLookup {
     float bias = 0.0f;
     int pcf = 1;
     const float* texels = nullptr;  // texel (0, 0) of the map, shadow_texel() layout
+    // The least and greatest texel of each shadow_summary_tile square of
+    // the map, row-major, shadow_summary_columns(N) a row: tile (a, b)'s
+    // are summary[2 (b columns + a)] and the float after it.
+    const float* summary = nullptr;
 };
 
 // The map is row-major with a border of this many texels on every side
@@ -34,6 +38,17 @@ struct ShadowLookup {
 // shadow_span texels from any column of the map (shadow_visibility).
 inline constexpr int shadow_border = 2;
 inline constexpr int shadow_span = 32;
+
+// The side of a square of texels whose least and greatest values the
+// summary keeps (ShadowLookup::summary); the squares on the right and
+// bottom edges hold what is left of the map (N need not be a multiple).
+// Where every texel of the squares a lookup's windows reach (clamped to
+// the map, which is what the border repeats) is at least a lane's
+// reference, or none is, the lane's count is known without its texels.
+inline constexpr int shadow_summary_tile = 8;
+inline int shadow_summary_columns(int resolution) {
+    return (resolution + shadow_summary_tile - 1) / shadow_summary_tile;
+}
 
 // Where texel (i, j), -shadow_border <= i, j < N + shadow_border, is
 // stored relative to texel (0, 0) (ShadowLookup::texels).

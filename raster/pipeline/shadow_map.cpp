@@ -65,6 +65,43 @@ void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
     simd::baseline::stream_fence();
 }
 
+// Floats of a map's summary (ShadowLookup::summary).
+std::size_t summary_floats(int resolution) {
+    const std::size_t columns = std::size_t(shadow_summary_columns(resolution));
+    return 2 * columns * columns;
+}
+
+// Writes the summary squares of a drawn tile (DepthTileWork::texels, still
+// in the cache) into `summary`, `columns` squares a row: each square is one
+// of the tile's 8x8 blocks, or the part of it inside the map. A tile no
+// triangle reached is all 1, as it was cleared.
+void summarize_depth_tile(const DepthTileWork& work, bool drawn, float* summary, int columns) {
+    static_assert(shadow_summary_tile == block_size);
+    for (int y = work.y0; y < work.y1; y += block_size)
+        for (int x = work.x0; x < work.x1; x += block_size) {
+            float lo = 1.0f, hi = 1.0f;
+            if (drawn) {
+                const float* block =
+                    work.texels +
+                    std::size_t((y - work.y0) / block_size * work.blocks_x + (x - work.x0) / block_size) * block_pixels;
+                lo = hi = block[0];
+                if (x + block_size <= work.x1 && y + block_size <= work.y1) {
+                    simd::baseline::widen_bounds(block, block_pixels, lo, hi);
+                } else {
+                    for (int by = 0; by < std::min(block_size, work.y1 - y); ++by)
+                        for (int bx = 0; bx < std::min(block_size, work.x1 - x); ++bx) {
+                            lo = std::min(lo, block[by * block_size + bx]);
+                            hi = std::max(hi, block[by * block_size + bx]);
+                        }
+                }
+            }
+            float* square =
+                summary + 2 * (std::size_t(y / block_size) * std::size_t(columns) + std::size_t(x / block_size));
+            square[0] = lo;
+            square[1] = hi;
+        }
+}
+
 // The map on 2 MiB boundaries, offered to the kernel as transparent huge
 // pages (as Framebuffer's pixels are): the lookup reads a few texels from
 // each of many rows, a row (N floats) apart, so with 4 KiB pages almost
@@ -195,7 +232,8 @@ glm::mat4 shadow_clip_matrix(const ShadowLookup& p) {
 std::uint64_t shadow_memory_needed(std::span<const Light> lights) {
     std::uint64_t bytes = 0;
     for (const Light& light : lights)
-        if (light.shadow.enabled) bytes += map_bytes(light.shadow.resolution);
+        if (light.shadow.enabled)
+            bytes += map_bytes(light.shadow.resolution) + summary_floats(light.shadow.resolution) * sizeof(float);
     return bytes;
 }
 
@@ -246,7 +284,10 @@ void ShadowMaps::render(std::span<const Light> lights, std::span<const ShadowCas
             map.texels = allocate_map(floats);
             map.capacity = floats;
         }
+        const std::size_t squares = summary_floats(map.lookup.resolution);
+        if (map.summary.size() < squares) map.summary.resize(squares);
         map.lookup.texels = map.texels.get() + shadow_texel(shadow_row_start, shadow_border, map.lookup.stride);
+        map.lookup.summary = map.summary.data();
         draw(map, casters);
     }
     // Pointed to once every map is placed: maps_ may have moved as it grew.
@@ -354,9 +395,11 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         work.range = p.far - p.near;
         std::fill(work.texels, work.texels + tile_texels, 1.0f);
         std::uint64_t written = 0;
+        bool drawn = false;
         for (std::size_t k = 0; k < ranges.size(); ++k) {
             work.triangles = chunks_[k].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
+            drawn = true;
             work.setup = chunks_[k].triangles.data();
             const SurfaceDraw& mask = masks_[ranges[k].caster];
             work.mask = mask.mask ? &mask : nullptr;
@@ -364,6 +407,7 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
             written += backend_.rasterize_depth(work);
         }
         store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_row_start, shadow_border, p.stride));
+        summarize_depth_tile(work, drawn, map.summary.data(), shadow_summary_columns(n));
         counts_[std::size_t(worker)].texels += written;
     });
     for (const WorkerCount& count : counts_) texels_ += count.texels;

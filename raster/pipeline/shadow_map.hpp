@@ -50,7 +50,8 @@ ShadowLookup shadow_projection(const Light& light, const glm::vec3& c, float r);
 // between near and far, and w = Z for a spot (1 for a directional light).
 glm::mat4 shadow_clip_matrix(const ShadowLookup& p);
 
-// Bytes of the maps `lights` ask for (their padded texels as floats).
+// Bytes of the maps `lights` ask for (their padded texels as floats, and
+// their summaries: ShadowLookup::summary).
 std::uint64_t shadow_memory_needed(std::span<const Light> lights);
 
 // Floats of a map row before its texel 0: the left border and padding up to
@@ -95,7 +96,8 @@ private:
     struct Map {
         ShadowLookup lookup;
         MapTexels texels;
-        std::size_t capacity = 0;  // floats allocated
+        std::size_t capacity = 0;    // floats allocated
+        std::vector<float> summary;  // ShadowLookup::summary
     };
     // Input triangles per front-end work item; each chunk is set up and
     // binned by one worker into its own list.
