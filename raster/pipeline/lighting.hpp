@@ -145,7 +145,7 @@ template <int N>
 // The most summary squares shadow_lit reads for a lane group; a group
 // whose windows reach more (a map much finer than the screen) goes
 // straight to its texels, where they rarely agree anyway.
-inline constexpr int shadow_summary_reach = 9;
+inline constexpr int shadow_summary_squares = 9;
 
 // How many texels of the (2 Reach + 1)^2 window centred on texel (i, j)
 // of `m` hold at least `reference`, in the lanes of `wanted`
@@ -195,7 +195,7 @@ template <int N, int Reach>
         const int a1 = std::min(i1 + Reach, last) / shadow_summary_tile;
         const int b0 = std::max(j0 - Reach, 0) / shadow_summary_tile;
         const int b1 = std::min(j1 + Reach, last) / shadow_summary_tile;
-        if ((a1 - a0 + 1) * (b1 - b0 + 1) <= shadow_summary_reach) {
+        if ((a1 - a0 + 1) * (b1 - b0 + 1) <= shadow_summary_squares) {
             float lo = m.summary[2 * (b0 * columns + a0)], hi = m.summary[2 * (b0 * columns + a0) + 1];
             for (int b = b0; b <= b1; ++b)
                 for (int a = a0; a <= a1; ++a) {

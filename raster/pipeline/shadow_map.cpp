@@ -72,11 +72,11 @@ std::size_t summary_floats(int resolution) {
 }
 
 // Writes the summary squares of a drawn tile (DepthTileWork::texels, still
-// in the cache) into `summary`, `columns` squares a row: each square is one
-// of the tile's 8x8 blocks, or the part of it inside the map. A tile no
-// triangle reached is all 1, as it was cleared.
+// in the cache) into `summary`, `columns` squares a row: each square is
+// whole 8x8 blocks of the tile, or the part of them inside the map. A tile
+// no triangle reached is all 1, as it was cleared.
 void summarize_depth_tile(const DepthTileWork& work, bool drawn, float* summary, int columns) {
-    static_assert(shadow_summary_tile == block_size);
+    static_assert(shadow_summary_tile % block_size == 0 && tile_size % shadow_summary_tile == 0);
     for (int y = work.y0; y < work.y1; y += block_size)
         for (int x = work.x0; x < work.x1; x += block_size) {
             float lo = 1.0f, hi = 1.0f;
@@ -95,10 +95,12 @@ void summarize_depth_tile(const DepthTileWork& work, bool drawn, float* summary,
                         }
                 }
             }
-            float* square =
-                summary + 2 * (std::size_t(y / block_size) * std::size_t(columns) + std::size_t(x / block_size));
-            square[0] = lo;
-            square[1] = hi;
+            float* square = summary + 2 * (std::size_t(y / shadow_summary_tile) * std::size_t(columns) +
+                                           std::size_t(x / shadow_summary_tile));
+            // The square's first block sets it, the others widen it.
+            const bool first = x % shadow_summary_tile == 0 && y % shadow_summary_tile == 0;
+            square[0] = first ? lo : std::min(square[0], lo);
+            square[1] = first ? hi : std::max(square[1], hi);
         }
 }
 
