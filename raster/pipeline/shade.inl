@@ -233,6 +233,16 @@ struct SurfaceInputs {
 template <int N>
 inline constexpr int surface_input_count = sizeof(SurfaceInputs<N>) / sizeof(simd::vfloat<N>);
 
+// f(i, member) for the i-th float lanes of `in`, in member order: how the
+// queue moves them (a copy of the whole struct through memory, std::bit_cast,
+// compiled to rep movs, a tenth of the rasterizer's time at AVX2).
+template <class In, class Visit>
+[[gnu::always_inline]] inline void visit_inputs(In& in, Visit&& f) {
+    f(0, in.first.x), f(1, in.first.y), f(2, in.first.z), f(3, in.second.x), f(4, in.second.y), f(5, in.second.z);
+    f(6, in.color.x), f(7, in.color.y), f(8, in.color.z), f(9, in.alpha), f(10, in.u), f(11, in.v);
+    f(12, in.derivatives.du_dx), f(13, in.derivatives.dv_dx), f(14, in.derivatives.du_dy), f(15, in.derivatives.dv_dy);
+}
+
 inline bool has_trilinear_map(const SurfaceDraw& maps) {
     const auto trilinear = [](const Texture* map) { return map && map->filter == TextureFilter::trilinear; };
     return trilinear(maps.diffuse_map) || trilinear(maps.specular_map) || trilinear(maps.emission_map) ||

@@ -59,7 +59,7 @@ struct ShadeQueue {
     // and `lit_b`: its lane of its group.
     alignas(64) std::int32_t pixel[capacity + N];
     int count = 0;
-    std::uint32_t used = 0;  // the inputs the draw's fragments fill (bit i input[i])
+    std::uint32_t used = 0;  // the inputs the draw's fragments fill (bit i input[i]), set per draw
     const DrawRecord* draw = nullptr;
     // Multisampled: the lane groups queued from, in order, each with the
     // index of its first lane's sample 0 in the SampleTile's arrays and,
@@ -77,17 +77,24 @@ struct ShadeQueue {
     void (*shade)(ShadeQueue&, const TileWork& work, std::span<const ShadeLight> lights, int from,
                   simd::vbool<N> live) = nullptr;
 
-    // The queued fragments' inputs `read` (bit i values[i]) in `live`, pixels `at`.
-    [[gnu::always_inline]] void push(std::uint32_t read, const simd::vfloat<N>* values, simd::vint<N> at,
-                                     simd::vbool<N> live) {
-        // A local count: the stores below might (as far as the compiler
-        // knows) write the member.
+    // The queued fragments' inputs in `live`, pixels `at`: a surface draw's
+    // SurfaceInputs (those `used`), or else values[i] as input[i], all used.
+    template <class Values>
+    [[gnu::always_inline]] void push(const Values& values, simd::vint<N> at, simd::vbool<N> live) {
+        // A local count and mask: the stores below might (as far as the
+        // compiler knows) write the members.
         const int at_count = count;
-        used = read;
-        // Unrolled, so that `values` stays in registers.
-#pragma GCC unroll 16
-        for (int i = 0; i < inputs; ++i)
-            if (read >> i & 1) compress(values[i], live).store(input[i] + at_count);
+        const std::uint32_t read = used;
+        const auto store = [&](int i, simd::vfloat<N> value) { compress(value, live).store(input[i] + at_count); };
+        if constexpr (std::is_same_v<Values, SurfaceInputs<N>>) {
+            visit_inputs(values, [&](int i, simd::vfloat<N> value) {
+                if (read >> i & 1) store(i, value);
+            });
+        } else {
+            // Unrolled, so that `values` stays in registers.
+            const auto each = [&]<std::size_t... I>(std::index_sequence<I...>) { (store(int(I), values[I]), ...); };
+            each(std::make_index_sequence<std::extent_v<Values>>{});
+        }
         compress(at, live).store(pixel + at_count);
         count = at_count + popcount_mask(bits(live));
     }
@@ -139,11 +146,8 @@ template <int N, Shading S>
                                                               std::span<const ShadeLight> lights, int from,
                                                               simd::vbool<N> live) {
     using F = simd::vfloat<N>;
-    std::array<F, ShadeQueue<N>::inputs> values{};
-#pragma GCC unroll 16
-    for (int i = 0; i < ShadeQueue<N>::inputs; ++i)
-        if (q.used >> i & 1) values[i] = F::load(q.input[i] + from);
-    auto in = std::bit_cast<SurfaceInputs<N>>(values);
+    SurfaceInputs<N> in;
+    visit_inputs(in, [&](int i, F& value) { value = q.used >> i & 1 ? F::load(q.input[i] + from) : F(0.0f); });
     if (q.draw->maps.white) set_white<N>(in, q.draw->maps);
     return surface_colors<N, S>(in, *q.draw, lights, live);
 }
@@ -237,9 +241,7 @@ template <int N, Shading S, bool Surface>
                                            simd::vint<N> at, simd::vbool<N> pass) {
     using F = simd::vfloat<N>;
     if constexpr (Surface) {
-        const auto values =
-            std::bit_cast<std::array<F, surface_input_count<N>>>(surface_inputs<N, S>(t, *surface, draw, planes, x, y));
-        q.push(surface_inputs_read<N>(draw.maps), values.data(), at, pass);
+        q.push(surface_inputs<N, S>(t, *surface, draw, planes, x, y), at, pass);
     } else {
         const Barycentrics<N> b = perspective_barycentrics<N>(planes);
         // Phong's world position, Gouraud's color.
@@ -247,10 +249,10 @@ template <int N, Shading S, bool Surface>
         if constexpr (S == Shading::phong) {
             const V3<F> n = interpolate<N>(t.attributes + 9, b);
             const F values[] = {c.x, c.y, c.z, n.x, n.y, n.z};
-            q.push(0x3f, values, at, pass);
+            q.push(values, at, pass);
         } else {
             const F values[] = {c.x, c.y, c.z};
-            q.push(0x7, values, at, pass);
+            q.push(values, at, pass);
         }
     }
     if (q.full()) shade_waiting(q, work, false);
@@ -266,6 +268,7 @@ void prepare_queue(ShadeQueue<N>& q, const TileWork& work, const DrawRecord& dra
     q.draw = queued ? &draw : nullptr;
     if (!queued) return;
     q.write_groups = Count > 1 ? &write_sample_groups<N, Count> : nullptr;
+    q.used = Surface ? surface_inputs_read<N>(draw.maps) : S == Shading::phong ? 0x3f : 0x7;
     if constexpr (Count > 1) {
         if constexpr (Surface) q.shade = &shade_queued_surface_samples<N, S>;
         else if constexpr (S == Shading::phong) q.shade = &shade_queued_phong_samples<N>;
