@@ -58,6 +58,7 @@ enum class LaneOp {
     stream,
     istream,
     load_halves,
+    mulhi16,
     gather,
     gather_pairs_first,
     gather_pairs_second,

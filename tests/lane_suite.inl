@@ -92,6 +92,7 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 for (int l = 0; l < N; ++l) x.i_out[k + l] = streamed[l];
                 break;
             }
+            case LaneOp::mulhi16: put(mulhi16(i, j)); break;
             case LaneOp::gather: put(gather(x.j, i & I(x.n - 1))); break;
             case LaneOp::gather_pairs_first:
             case LaneOp::gather_pairs_second: {

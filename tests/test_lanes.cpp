@@ -170,11 +170,22 @@ TEST_SUITE("lanes") {
                        {LaneOp::iselect, "iselect"},
                        {LaneOp::istore, "istore"},
                        {LaneOp::istream, "istream"},
+                       {LaneOp::mulhi16, "mulhi16"},
                        {LaneOp::gather, "gather"},
                        {LaneOp::gather_pairs_first, "gather_pairs_first"},
                        {LaneOp::gather_pairs_second, "gather_pairs_second"}};
         for (const auto& op : int_ops)
             check_same_ints(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
+
+        // The scalar reference's mulhi16 against the products in 64 bits.
+        const Outputs high = run(&apply_lanes_scalar, LaneOp::mulhi16, in);
+        int wrong_high = 0;
+        for (int k = 0; k < lanes; ++k) {
+            const auto x = std::uint64_t(std::uint32_t(in.i[k])), y = std::uint64_t(std::uint32_t(in.j[k]));
+            const std::uint64_t low = (x & 0xffff) * (y & 0xffff) >> 16, top = (x >> 16) * (y >> 16) >> 16;
+            wrong_high += std::uint32_t(high.i[k]) != std::uint32_t(low | top << 16);
+        }
+        CHECK(wrong_high == 0);
 
         if (isa == Isa::avx512) {
             const Outputs halves = run(simd, LaneOp::load_halves, in);

@@ -91,6 +91,7 @@ struct vint<8> {
         return _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_max_epi32(a.v, b.v), a.v));
     }
     friend vbool<8> operator<(vint a, vint b) { return _mm256_castsi256_ps(_mm256_cmpgt_epi32(b.v, a.v)); }
+    friend vint mulhi16(vint a, vint b) { return _mm256_mulhi_epu16(a.v, b.v); }
     friend vfloat<8> to_float(vint a) { return _mm256_cvtepi32_ps(a.v); }
     friend void store_masked(std::uint32_t* p, vbool<8> m, vint a) {
         _mm256_maskstore_epi32(reinterpret_cast<int*>(p), _mm256_castps_si256(m.v), a.v);

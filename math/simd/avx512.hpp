@@ -106,6 +106,7 @@ struct vint<16> {
     friend vint operator>>(vint a, int s) { return _mm512_sra_epi32(a.v, _mm_cvtsi32_si128(s)); }
     friend vbool<16> operator>=(vint a, vint b) { return _mm512_cmpge_epi32_mask(a.v, b.v); }
     friend vbool<16> operator<(vint a, vint b) { return _mm512_cmplt_epi32_mask(a.v, b.v); }
+    friend vint mulhi16(vint a, vint b) { return _mm512_mulhi_epu16(a.v, b.v); }
     friend vfloat<16> to_float(vint a) { return _mm512_cvtepi32_ps(a.v); }
     friend void store_masked(std::uint32_t* p, vbool<16> m, vint a) { _mm512_mask_storeu_epi32(p, m.v, a.v); }
     friend vint select(vbool<16> m, vint a, vint b) { return _mm512_mask_blend_epi32(m.v, b.v, a.v); }

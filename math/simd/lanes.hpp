@@ -15,7 +15,9 @@
 //   powering) at the wider widths;
 //   comparisons < <= > >= == returning vbool (false on NaN, as in C++);
 //   i + j, i - j, i * j (low 32 bits), i | j, i & j, i << s, i >> s
-//   (arithmetic); i >= j, i < j;
+//   (arithmetic); i >= j, i < j; mulhi16(i, j): each lane's two unsigned
+//   16-bit halves multiplied, the high 16 bits of each product in its half
+//   (fixed-point weights on 16-bit channels: pipeline/sample.inl);
 //   to_float(i), round_to_int(a) (nearest even), as_int(a) / as_float(i)
 //   (the same bits); m & m, m | m, andnot(m, m) (~m1 & m2), any(m), all(m),
 //   bits(m) (lane k in bit k);

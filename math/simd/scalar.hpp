@@ -98,6 +98,11 @@ struct vint<1> {
     friend vint operator>>(vint a, int s) { return a.v >> s; }  // arithmetic (C++20)
     friend vbool<1> operator>=(vint a, vint b) { return a.v >= b.v; }
     friend vbool<1> operator<(vint a, vint b) { return a.v < b.v; }
+    friend vint mulhi16(vint a, vint b) {
+        const auto x = std::uint32_t(a.v), y = std::uint32_t(b.v);
+        const std::uint32_t low = ((x & 0xffffu) * (y & 0xffffu)) >> 16, high = ((x >> 16) * (y >> 16)) >> 16;
+        return std::int32_t(low | high << 16);
+    }
     friend vfloat<1> to_float(vint a) { return static_cast<float>(a.v); }
     friend void store_masked(std::uint32_t* p, vbool<1> m, vint a) {
         if (m.v) *p = std::uint32_t(a.v);

@@ -95,6 +95,7 @@ struct vint<4> {
         return _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_max_epi32(a.v, b.v), a.v));
     }
     friend vbool<4> operator<(vint a, vint b) { return _mm_castsi128_ps(_mm_cmplt_epi32(a.v, b.v)); }
+    friend vint mulhi16(vint a, vint b) { return _mm_mulhi_epu16(a.v, b.v); }
     friend vfloat<4> to_float(vint a) { return _mm_cvtepi32_ps(a.v); }
     friend void store_masked(std::uint32_t* p, vbool<4> m, vint a) {
         float* f = reinterpret_cast<float*>(p);

@@ -88,29 +88,42 @@ TexelWords<N> fetch_words(const std::int32_t* words, simd::vint<N> index) {
     return w;
 }
 
-// Their channels in 16-bit units (0 to 65535): sample_texture scales once,
-// at the end, rather than each of the eight texels trilinear reads.
+// Their channels scaled to [0, 1]: the filters work on the words, so this
+// is once a sample, not once for each of the eight texels trilinear reads.
 template <int N>
 Texel<N> unpack(const TexelWords<N>& w) {
+    using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const I low(0xffff);
-    return {to_float(w.rg & low), to_float((w.rg >> 16) & low), to_float(w.ba & low), to_float((w.ba >> 16) & low)};
+    const F unit(1.0f / 65535.0f);
+    return {to_float(w.rg & low) * unit, to_float((w.rg >> 16) & low) * unit, to_float(w.ba & low) * unit,
+            to_float((w.ba >> 16) & low) * unit};
 }
 
 template <int N>
-Texel<N> lerp(const Texel<N>& p, const Texel<N>& q, simd::vfloat<N> t) {
-    return {madd(q.r - p.r, t, p.r), madd(q.g - p.g, t, p.g), madd(q.b - p.b, t, p.b), madd(q.a - p.a, t, p.a)};
+TexelWords<N> select(simd::vbool<N> m, const TexelWords<N>& p, const TexelWords<N>& q) {
+    return {select(m, p.rg, q.rg), select(m, p.ba, q.ba)};
+}
+
+// A weight t in [0, 1) as t 65536 (0 to 65535) in both halves of each
+// lane, as mulhi16 applies it to a texel word's two channels.
+template <int N>
+simd::vint<N> both_halves(simd::vint<N> t) {
+    return t | (t << 16);
+}
+
+// p + (q - p) t on each 16-bit half, t from both_halves: p - p t + q t with
+// each product truncated, so t = 0 (or p = q) gives p exactly and the
+// result stays in [0, 65535] (no half carries into the other); it is within
+// one unit of the exact value.
+template <int N>
+simd::vint<N> lerp16(simd::vint<N> p, simd::vint<N> q, simd::vint<N> t) {
+    return (p - mulhi16(p, t)) + mulhi16(q, t);
 }
 
 template <int N>
-Texel<N> select(simd::vbool<N> m, const Texel<N>& p, const Texel<N>& q) {
-    return {select(m, p.r, q.r), select(m, p.g, q.g), select(m, p.b, q.b), select(m, p.a, q.a)};
-}
-
-template <int N>
-Texel<N> scaled(const Texel<N>& t, float scale) {
-    using F = simd::vfloat<N>;
-    return {t.r * F(scale), t.g * F(scale), t.b * F(scale), t.a * F(scale)};
+TexelWords<N> lerp16(const TexelWords<N>& p, const TexelWords<N>& q, simd::vint<N> t) {
+    return {lerp16<N>(p.rg, q.rg, t), lerp16<N>(p.ba, q.ba, t)};
 }
 
 // The nearest texel's index at x in [0, size] on a wrapped axis: floor(x),
@@ -123,7 +136,7 @@ simd::vint<N> nearest_index(simd::vfloat<N> x, simd::vbool<N> folded, int size, 
     return wrap_above<N>(wrap_below<N>(i, size, wrap), size, wrap);
 }
 
-// GL_NEAREST on one level, at wrapped coordinates (s, t), in 16-bit units.
+// GL_NEAREST on one level, at wrapped coordinates (s, t).
 template <int N>
 Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s, const Wrapped<N>& t) {
     using F = simd::vfloat<N>;
@@ -134,12 +147,13 @@ Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const
 }
 
 // GL_LINEAR's four texels on one level, read, with the weights of the
-// upper ones: gathered apart from their filtering so that trilinear issues
-// both levels' eight gathers before it waits on any.
+// upper ones (in 16-bit units, both_halves): gathered apart from their
+// filtering so that trilinear issues both levels' eight gathers before it
+// waits on any.
 template <int N>
 struct LinearTaps {
     TexelWords<N> t00, t10, t01, t11;
-    simd::vfloat<N> alpha, beta;
+    simd::vint<N> alpha, beta;
 };
 
 template <int N>
@@ -147,46 +161,39 @@ template <int N>
                                                         const Wrapped<N>& s, const Wrapped<N>& t) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
-    // Texel centers at (i + 0.5) / size: the four around (x, y).
-    const F xc = s.s * F(float(level.width)) - F(0.5f), yc = t.s * F(float(level.height)) - F(0.5f);
-    const I i0 = floor_to_int<N>(xc), j0 = floor_to_int<N>(yc);
+    // Texel centers at (i + 0.5) / size: the four around (x, y), from x - 0.5
+    // in 16.16 fixed point (sides up to 8192: below 2^29), whose integer
+    // part is the lower texel and whose fraction the upper ones' weight.
+    const auto fixed = [](F c, int size) { return round_to_int(c * F(float(size) * 65536.0f) - F(32768.0f)); };
+    const I xf = fixed(s.s, level.width), yf = fixed(t.s, level.height);
+    const I i0 = xf >> 16, j0 = yf >> 16;
     const I ia = wrap_below<N>(i0, level.width, texture.wrap_s);
     const I ib = wrap_above<N>(i0 + I(1), level.width, texture.wrap_s);
     const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
     const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
     const std::int32_t* words = level_words(level);
-    return {fetch_words<N>(words, ra + ia),
-            fetch_words<N>(words, ra + ib),
-            fetch_words<N>(words, rb + ia),
-            fetch_words<N>(words, rb + ib),
-            xc - to_float(i0),
-            yc - to_float(j0)};
+    return {fetch_words<N>(words, ra + ia), fetch_words<N>(words, ra + ib), fetch_words<N>(words, rb + ia),
+            fetch_words<N>(words, rb + ib), both_halves<N>(xf & I(0xffff)), both_halves<N>(yf & I(0xffff))};
 }
 
-// GL_LINEAR of the taps, in 16-bit units.
+// GL_LINEAR of the taps, in 16-bit fixed point on the texel words.
 template <int N>
-[[gnu::always_inline]] inline Texel<N> filter(const LinearTaps<N>& taps) {
-    const Texel<N> low = lerp<N>(unpack<N>(taps.t00), unpack<N>(taps.t10), taps.alpha);
-    const Texel<N> high = lerp<N>(unpack<N>(taps.t01), unpack<N>(taps.t11), taps.alpha);
-    return lerp<N>(low, high, taps.beta);
-}
-
-template <int N>
-Texel<N> sample_linear(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s, const Wrapped<N>& t) {
-    return filter<N>(linear_taps<N>(texture, level, s, t));
+[[gnu::always_inline]] inline TexelWords<N> filter(const LinearTaps<N>& taps) {
+    return lerp16<N>(lerp16<N>(taps.t00, taps.t10, taps.alpha), lerp16<N>(taps.t01, taps.t11, taps.alpha), taps.beta);
 }
 
 // Bilinear samples where each live lane has its own level (`level`, in
-// range), in 16-bit units: once per distinct level among the live lanes.
+// range): once per distinct level among the live lanes.
 template <int N>
-Texel<N> sample_levels(const Texture& texture, simd::vint<N> level, const Wrapped<N>& s, const Wrapped<N>& t,
-                       simd::vbool<N> live, int lo, int hi) {
+TexelWords<N> sample_levels(const Texture& texture, simd::vint<N> level, const Wrapped<N>& s, const Wrapped<N>& t,
+                            simd::vbool<N> live, int lo, int hi) {
     using I = simd::vint<N>;
-    Texel<N> out = sample_linear<N>(texture, texture.levels[std::size_t(lo)], s, t);
+    const auto at = [&](int l) { return filter<N>(linear_taps<N>(texture, texture.levels[std::size_t(l)], s, t)); };
+    TexelWords<N> out = at(lo);
     for (int l = lo + 1; l <= hi; ++l) {
         const auto here = andnot(level < I(l), level < I(l + 1));
         if (!any(here & live)) continue;
-        out = select<N>(here, sample_linear<N>(texture, texture.levels[std::size_t(l)], s, t), out);
+        out = select<N>(here, at(l), out);
     }
     return out;
 }
@@ -233,35 +240,36 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const Wrapped<N> s = wrap_coordinate<N>(u, texture.wrap_s), t = wrap_coordinate<N>(v, texture.wrap_t);
-    constexpr float unit = 1.0f / 65535.0f;
     const int last = int(texture.levels.size()) - 1;
-    if (texture.filter == TextureFilter::nearest)
-        return scaled<N>(sample_nearest<N>(texture, texture.levels[0], s, t), unit);
+    if (texture.filter == TextureFilter::nearest) return sample_nearest<N>(texture, texture.levels[0], s, t);
     if (texture.filter == TextureFilter::bilinear || last == 0)
-        return scaled<N>(sample_linear<N>(texture, texture.levels[0], s, t), unit);
+        return unpack<N>(filter<N>(linear_taps<N>(texture, texture.levels[0], s, t)));
     const F w(float(texture.levels[0].width)), h(float(texture.levels[0].height));
     const F xu = d.du_dx * w, xv = d.dv_dx * h, yu = d.du_dy * w, yv = d.dv_dy * h;
     const F rho2 = max(madd(xu, xu, xv * xv), madd(yu, yu, yv * yv));
     // 0.5 log2(rho^2) = log2(rho); rho^2 below 1 (or 0, or NaN) is level 0.
     const F lambda = min(F(0.5f) * log2(max(rho2, F(1.0f))), F(float(last)));
-    const I level = floor_to_int<N>(lambda);
-    const F fraction = lambda - to_float(level);
-    const auto blended = live & (fraction > F(0.0f));
+    // lambda in 16.16 fixed point (at most 13 here): the level and the
+    // next one's weight.
+    const I fixed = round_to_int(lambda * F(65536.0f));
+    const I level = fixed >> 16, fraction = fixed & I(0xffff);
+    const auto blended = live & (I(0) < fraction);
     const LevelRange range = level_range<N>(level, live);
     const int lo = range.lo, hi = range.hi;
     if (lo == hi) {
         // Every live lane on one level (the usual case): both levels'
         // texels are gathered before either is filtered.
         const LinearTaps<N> near = linear_taps<N>(texture, texture.levels[std::size_t(lo)], s, t);
-        if (!any(blended)) return scaled<N>(filter<N>(near), unit);
+        if (!any(blended)) return unpack<N>(filter<N>(near));
         const LinearTaps<N> next = linear_taps<N>(texture, texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
-        return scaled<N>(lerp<N>(filter<N>(near), filter<N>(next), fraction), unit);
+        return unpack<N>(lerp16<N>(filter<N>(near), filter<N>(next), both_halves<N>(fraction)));
     }
-    const Texel<N> near = sample_levels<N>(texture, level, s, t, live, lo, hi);
-    if (!any(blended)) return scaled<N>(near, unit);
+    const TexelWords<N> near = sample_levels<N>(texture, level, s, t, live, lo, hi);
+    if (!any(blended)) return unpack<N>(near);
     const I next = select(level < I(last), level + I(1), I(last));
-    const Texel<N> far = sample_levels<N>(texture, next, s, t, blended, min_int(lo + 1, last), min_int(hi + 1, last));
-    return scaled<N>(lerp<N>(near, far, fraction), unit);
+    const TexelWords<N> far =
+        sample_levels<N>(texture, next, s, t, blended, min_int(lo + 1, last), min_int(hi + 1, last));
+    return unpack<N>(lerp16<N>(near, far, both_halves<N>(fraction)));
 }
 
 // sample_texture at each of `points`, N at a time (Backend::sample_texture).
