@@ -10,11 +10,10 @@
 #include <new>
 #include <string>
 
-#include <sys/mman.h>
-
 #include <glm/geometric.hpp>
 
 #include "pipeline/clip.hpp"
+#include "pipeline/platform.hpp"
 #include "raster/error.hpp"
 #include "simd/baseline.hpp"
 
@@ -104,17 +103,11 @@ void summarize_depth_tile(const DepthTileWork& work, bool drawn, float* summary,
         }
 }
 
-// The map on 2 MiB boundaries, offered to the kernel as transparent huge
-// pages (as Framebuffer's pixels are): the lookup reads a few texels from
-// each of many rows, a row (N floats) apart, so with 4 KiB pages almost
-// every row it reads is a TLB miss of its own (docs/shadows.md).
+// The map on huge pages (platform.hpp), even a small one: the lookup reads
+// a few texels from each of many rows, a row (N floats) apart, so with 4 KiB
+// pages almost every row it reads is a TLB miss of its own (docs/shadows.md).
 ShadowMaps::MapTexels allocate_map(std::size_t floats) {
-    constexpr std::size_t huge_page = std::size_t(2) << 20;
-    const std::size_t bytes = (floats * sizeof(float) + huge_page - 1) / huge_page * huge_page;
-    void* block = std::aligned_alloc(huge_page, bytes);
-    if (block == nullptr) throw std::bad_alloc();
-    ::madvise(block, bytes, MADV_HUGEPAGE);
-    return ShadowMaps::MapTexels(static_cast<float*>(block));
+    return ShadowMaps::MapTexels(static_cast<float*>(allocate_huge(std::max(floats * sizeof(float), huge_page))));
 }
 
 std::string gibibytes(std::uint64_t bytes) {

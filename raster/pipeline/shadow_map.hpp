@@ -86,7 +86,7 @@ public:
     std::uint64_t texels() const { return texels_; }
     double milliseconds() const { return milliseconds_; }
 
-    // A map's texels, from std::aligned_alloc (allocate_map, shadow_map.cpp).
+    // A map's texels, from allocate_huge (platform.hpp; allocate_map, shadow_map.cpp).
     struct FreeTexels {
         void operator()(float* texels) const { std::free(texels); }
     };
