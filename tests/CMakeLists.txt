@@ -1,8 +1,12 @@
 find_package(doctest CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+# The doctest runner (main.cpp), compiled once for every test executable:
+# doctest's implementation is the slowest file of each to compile.
+add_library(raster_test_main OBJECT main.cpp)
+target_link_libraries(raster_test_main PRIVATE raster raster_build_flags doctest::doctest)
+
 add_executable(raster_tests
-  main.cpp
   stb_image.cpp
   test_scene.cpp
   test_obj.cpp
@@ -50,7 +54,7 @@ if(RASTER_SIMD)
   set_source_files_properties(isa/lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "${RASTER_AVX512_FLAGS}")
 endif()
 target_include_directories(raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(raster_tests PRIVATE raster_internal raster_test_support raster_math raster_build_flags doctest::doctest
+target_link_libraries(raster_tests PRIVATE raster_test_main raster_internal raster_test_support raster_math raster_build_flags doctest::doctest
   nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(raster_tests PRIVATE
   RASTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -93,8 +97,8 @@ endif()
 
 # Parity with Mesa's llvmpipe: only where bench/llvmpipe found OSMesa.
 if(TARGET raster_llvmpipe_gl)
-  add_executable(raster_parity_tests main.cpp test_llvmpipe_parity.cpp)
-  target_link_libraries(raster_parity_tests PRIVATE raster raster_llvmpipe_gl raster_build_flags doctest::doctest)
+  add_executable(raster_parity_tests test_llvmpipe_parity.cpp)
+  target_link_libraries(raster_parity_tests PRIVATE raster_test_main raster raster_llvmpipe_gl raster_build_flags doctest::doctest)
   # scene_files.hpp only: this test links the public library, not raster_test_support's internals.
   target_include_directories(raster_parity_tests PRIVATE support)
   target_compile_definitions(raster_parity_tests PRIVATE
@@ -105,13 +109,19 @@ if(TARGET raster_llvmpipe_gl)
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-osmesa.supp")
 endif()
 
-# The thread suite also runs on its own, so the tsan preset can run just it.
-add_test(NAME threads COMMAND raster_tests -ts=threads)
+# The thread suite also runs on its own, from an executable of just it, so
+# that the tsan preset compiles and runs only it.
+add_executable(raster_thread_tests test_threads.cpp)
+target_include_directories(raster_thread_tests PRIVATE ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(raster_thread_tests PRIVATE raster_test_main raster_internal raster_test_support raster_build_flags
+  doctest::doctest Threads::Threads)
+target_compile_definitions(raster_thread_tests PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME threads COMMAND raster_thread_tests)
 
 # Its own executable: it replaces the global operator new to count allocations.
-add_executable(raster_alloc_tests main.cpp test_allocations.cpp)
+add_executable(raster_alloc_tests test_allocations.cpp)
 target_include_directories(raster_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(raster_alloc_tests PRIVATE raster raster_build_flags doctest::doctest)
+target_link_libraries(raster_alloc_tests PRIVATE raster_test_main raster raster_build_flags doctest::doctest)
 target_compile_definitions(raster_alloc_tests PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME allocations COMMAND raster_alloc_tests)
 

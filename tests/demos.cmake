@@ -1,8 +1,8 @@
 # Tests of the demos (demos/): their shared helpers, and every demo run at a
 # small size into a fresh folder under the build dir, its pictures checked to
 # exist and show rendered shading (check_png). Included when the demos are built.
-add_executable(demo_common_tests main.cpp test_demo_common.cpp)
-target_link_libraries(demo_common_tests PRIVATE raster_demo_common raster_build_flags doctest::doctest)
+add_executable(demo_common_tests test_demo_common.cpp)
+target_link_libraries(demo_common_tests PRIVATE raster_test_main raster_demo_common raster_build_flags doctest::doctest)
 add_test(NAME demo_common COMMAND demo_common_tests)
 
 # A caption-only sheet has under 10 colors (background, three text colors);

@@ -7,11 +7,15 @@
 #include <cstdint>
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*() values that
 // -Wuninitialized reports at every use (GCC bug 105593, fixed in GCC 13).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
+#else
+#include <immintrin.h>
+#endif
 
 #include "simd/lanes.hpp"
 

@@ -161,10 +161,8 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
     }
     // Copied, for the mesh may be released once add() returns; if an append
     // throws, the arrays are cut back, so no entry refers to what is missing.
-    // With no other worker the vertices are transformed now, from the mesh:
-    // nothing would run beside the copy.
     const std::size_t first_index = pending_indices_.size(), first_vertex = vertices_.size();
-    const bool copied = pool_.size() > 1;
+    const bool copied = copies_pending();
     const auto copy = [&](auto& to, const auto& from) {
         if (from.empty()) return;
         to.resize(first_vertex + vertex_count);
@@ -323,7 +321,7 @@ void Batch::assemble_pending() {
         clear_pending();
         return;
     }
-    if (pool_.size() > 1) transform_pending();  // else add() did (it copies nothing)
+    if (copies_pending()) transform_pending();  // else add() transformed them
     for_each_chunk(
         triangles_, pending_triangles_, [&](Chunk& chunk, std::size_t lo, std::size_t hi, FrameStats& counts) {
             // The pending draws overlapping [lo, hi), in submission order.

@@ -184,8 +184,11 @@ private:
     // surface_vertices_ at the same places); any thread, ranges apart.
     void transform(const MeshView& mesh, const VertexTransform& xf, const ShadeParams& shade, bool surface,
                    std::size_t base, std::size_t first, std::size_t last);
-    // The pending draws' vertices, from their copied attributes, in parallel
-    // (with several threads; add() transforms them with one).
+    // Whether add() copies a small draw's attributes for transform_pending():
+    // only with another worker to share that pass; with one, it transforms
+    // them at once, from the mesh.
+    bool copies_pending() const { return pool_.size() > 1; }
+    // The pending draws' vertices, from their copied attributes, in parallel.
     void transform_pending();
     void assemble(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
