@@ -2,7 +2,7 @@
 # whole frames of the test scenes, PNG writing (README, "Performance").
 find_package(benchmark REQUIRED)
 
-add_executable(raster_bench main.cpp backend_bench.cpp frame_bench.cpp png_bench.cpp texture_bench.cpp)
+add_executable(raster_bench main.cpp backend_bench.cpp fill_bench.cpp frame_bench.cpp png_bench.cpp texture_bench.cpp)
 # pipeline_test_util.hpp and scene_files.hpp are shared with the tests (tests/support/).
 target_include_directories(raster_bench PRIVATE ${PROJECT_SOURCE_DIR}/raster)
 target_link_libraries(raster_bench PRIVATE raster_internal raster_test_support raster_math raster_build_flags

@@ -10,6 +10,7 @@ inline constexpr Isa isas[] = {Isa::scalar, Isa::sse4, Isa::avx2, Isa::avx512};
 
 void register_backend_benchmarks();
 void register_frame_benchmarks();
+void register_fill_benchmarks();
 void register_png_benchmarks();
 void register_texture_benchmarks();
 

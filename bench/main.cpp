@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     raster::bench::register_backend_benchmarks();
     raster::bench::register_frame_benchmarks();
+    raster::bench::register_fill_benchmarks();
     raster::bench::register_png_benchmarks();
     raster::bench::register_texture_benchmarks();
     benchmark::RunSpecifiedBenchmarks();

@@ -1,6 +1,5 @@
-// Non-temporal stores and a min/max scan on the baseline ISA, for the code
-// outside the per-ISA kernels (pipeline/render_target.cpp,
-// pipeline/setup_list.hpp, pipeline/shadow_map.cpp), which is
+// Non-temporal stores on the baseline ISA, for the code outside the per-ISA
+// kernels (pipeline/render_target.cpp, pipeline/setup_list.hpp), which is
 // compiled without ISA flags: SSE2, which every x86-64 CPU has, and plain
 // stores elsewhere. With the lane headers (lanes.hpp) this is the only place
 // an ISA's intrinsics appear. Include only from translation units built with
@@ -53,36 +52,6 @@ void stream_fill(T* dst, T value, std::size_t count) {
     for (; i + 4 <= count; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(dst + i), v);
 #endif
     for (; i < count; ++i) dst[i] = value;
-}
-
-// Lowers `lo` and raises `hi` to the least and greatest of the `count`
-// floats (a multiple of 16) at `from` (16-byte aligned), none of them NaN.
-inline void widen_bounds(const float* from, std::size_t count, float& lo, float& hi) {
-#if defined(__SSE2__)
-    // Four accumulators of each, so the minps and maxps chains overlap.
-    __m128 l[4], h[4];
-    for (int k = 0; k < 4; ++k) {
-        l[k] = _mm_set1_ps(lo);
-        h[k] = _mm_set1_ps(hi);
-    }
-    for (std::size_t i = 0; i < count; i += 16)
-        for (int k = 0; k < 4; ++k) {
-            const __m128 v = _mm_load_ps(from + i + 4 * k);
-            l[k] = _mm_min_ps(l[k], v);
-            h[k] = _mm_max_ps(h[k], v);
-        }
-    __m128 a = _mm_min_ps(_mm_min_ps(l[0], l[1]), _mm_min_ps(l[2], l[3]));
-    __m128 b = _mm_max_ps(_mm_max_ps(h[0], h[1]), _mm_max_ps(h[2], h[3]));
-    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
-    b = _mm_max_ps(b, _mm_shuffle_ps(b, b, _MM_SHUFFLE(1, 0, 3, 2)));
-    lo = _mm_cvtss_f32(_mm_min_ss(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1))));
-    hi = _mm_cvtss_f32(_mm_max_ss(b, _mm_shuffle_ps(b, b, _MM_SHUFFLE(2, 3, 0, 1))));
-#else
-    for (std::size_t i = 0; i < count; ++i) {
-        lo = from[i] < lo ? from[i] : lo;
-        hi = from[i] > hi ? from[i] : hi;
-    }
-#endif
 }
 
 // Non-temporal stores are weakly ordered: this orders them before the

@@ -114,6 +114,15 @@ struct DepthTileWork {
     const SurfaceSetup* surface = nullptr;
 };
 
+// The map a drawn DepthTileWork is copied into (depth_tile_memory.inl):
+// texel (0, 0) (shadow_texel layout) and its summary (ShadowLookup).
+struct DepthMapView {
+    float* texels;
+    int stride;
+    float* summary;
+    int summary_columns;  // shadow_summary_columns(N)
+};
+
 // Where to sample a texture, as the fragment stage has it: the texture
 // coordinates and their quad derivatives (sample.inl).
 struct TexturePoint {
@@ -158,6 +167,11 @@ struct Backend {
     // map, least depth kept, no attribute, shading or color (rasterize_depth.inl).
     // Returns how many texels it wrote.
     std::uint64_t (*rasterize_depth)(const DepthTileWork& work);
+    // Its tile's passes over memory (depth_tile_memory.inl): the work's
+    // texels to 1 before its first triangle, and the drawn tile (or, if no
+    // triangle reached it, `drawn` false, 1s) into the map and its summary.
+    void (*clear_depth_tile)(const DepthTileWork& work);
+    void (*store_depth_tile)(const DepthTileWork& work, bool drawn, const DepthMapView& map);
     // Culling and setup of a group of input triangles over lanes
     // (setup_lanes.inl); null in the scalar backend, whose assembly is the
     // reference, one triangle at a time (assemble.cpp).

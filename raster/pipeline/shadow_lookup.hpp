@@ -39,6 +39,17 @@ struct ShadowLookup {
 inline constexpr int shadow_border = 2;
 inline constexpr int shadow_span = 32;
 
+// Floats of a map row before its texel 0: the left border and padding up to
+// a cache line, so that texel 0 of every row starts a 64-byte line and the
+// pass writes its tiles' rows in whole lines (depth_tile_memory.inl).
+inline constexpr int shadow_row_start = 16;
+static_assert(shadow_row_start >= shadow_border);
+
+// Floats from one row of an N x N map to the next: the row's start, N
+// texels, the right border and the slack after it (above),
+// rounded up to a whole number of 64-byte cache lines.
+inline int shadow_stride(int resolution) { return (shadow_row_start + resolution + shadow_span - 1 + 15) / 16 * 16; }
+
 // The side of a square of texels whose least and greatest values the
 // summary keeps (ShadowLookup::summary); the squares on the right and
 // bottom edges hold what is left of the map (N need not be a multiple).

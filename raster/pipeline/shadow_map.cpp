@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <limits>
 #include <new>
 #include <string>
@@ -15,7 +14,6 @@
 #include "pipeline/clip.hpp"
 #include "pipeline/platform.hpp"
 #include "raster/error.hpp"
-#include "simd/baseline.hpp"
 
 namespace raster::pipeline {
 
@@ -31,76 +29,10 @@ std::uint64_t map_bytes(int resolution) {
     return std::uint64_t(shadow_stride(resolution)) * std::uint64_t(resolution + 2 * shadow_border) * sizeof(float);
 }
 
-// Copies a drawn tile (DepthTileWork::texels) into its rows of the map,
-// `origin` the map's texel (0, 0); a tile on the map's edge also writes
-// the border beyond it (and, on the right, the slack after that), so the
-// tiles together write every float of the map the lookup reads once. The
-// whole blocks' rows go with non-temporal stores: the map is larger than
-// the caches, and a plain store would read every line before writing it.
-void store_depth_tile(const DepthTileWork& work, int stride, float* origin) {
-    const int n = work.size;
-    const int left = work.x0 == 0 ? -shadow_border : work.x0;
-    const int right = work.x1 == n ? stride - shadow_row_start : work.x1;
-    for (int y = work.y0; y < work.y1; ++y) {
-        float* row = origin + shadow_texel(0, y, stride);
-        const float* from = work.texels + std::size_t((y - work.y0) / block_size * work.blocks_x) * block_pixels +
-                            std::size_t(y % block_size) * block_size;
-        int x = work.x0;
-        for (; x + block_size <= work.x1; x += block_size, from += block_pixels)
-            simd::baseline::stream_copy(row + x, from, sizeof(float) * block_size);
-        std::memcpy(row + x, from, sizeof(float) * std::size_t(work.x1 - x));
-        // Only on the map's edges: row[0] and row[n - 1] are other tiles'
-        // texels, a cache miss each for a tile inside the map.
-        if (left < work.x0) std::fill(row + left, row + work.x0, row[0]);
-        if (work.x1 < right) std::fill(row + work.x1, row + right, row[n - 1]);
-    }
-    const auto repeat = [&](int from, int first, int last) {
-        for (int y = first; y < last; ++y)
-            std::memcpy(origin + shadow_texel(left, y, stride), origin + shadow_texel(left, from, stride),
-                        sizeof(float) * std::size_t(right - left));
-    };
-    if (work.y0 == 0) repeat(0, -shadow_border, 0);
-    if (work.y1 == n) repeat(n - 1, n, n + shadow_border);
-    simd::baseline::stream_fence();
-}
-
 // Floats of a map's summary (ShadowLookup::summary).
 std::size_t summary_floats(int resolution) {
     const std::size_t columns = std::size_t(shadow_summary_columns(resolution));
     return 2 * columns * columns;
-}
-
-// Writes the summary squares of a drawn tile (DepthTileWork::texels, still
-// in the cache) into `summary`, `columns` squares a row: each square is
-// whole 8x8 blocks of the tile, or the part of them inside the map. A tile
-// no triangle reached is all 1, as it was cleared.
-void summarize_depth_tile(const DepthTileWork& work, bool drawn, float* summary, int columns) {
-    static_assert(shadow_summary_tile % block_size == 0 && tile_size % shadow_summary_tile == 0);
-    for (int y = work.y0; y < work.y1; y += block_size)
-        for (int x = work.x0; x < work.x1; x += block_size) {
-            float lo = 1.0f, hi = 1.0f;
-            if (drawn) {
-                const float* block =
-                    work.texels +
-                    std::size_t((y - work.y0) / block_size * work.blocks_x + (x - work.x0) / block_size) * block_pixels;
-                lo = hi = block[0];
-                if (x + block_size <= work.x1 && y + block_size <= work.y1) {
-                    simd::baseline::widen_bounds(block, block_pixels, lo, hi);
-                } else {
-                    for (int by = 0; by < std::min(block_size, work.y1 - y); ++by)
-                        for (int bx = 0; bx < std::min(block_size, work.x1 - x); ++bx) {
-                            lo = std::min(lo, block[by * block_size + bx]);
-                            hi = std::max(hi, block[by * block_size + bx]);
-                        }
-                }
-            }
-            float* square = summary + 2 * (std::size_t(y / shadow_summary_tile) * std::size_t(columns) +
-                                           std::size_t(x / shadow_summary_tile));
-            // The square's first block sets it, the others widen it.
-            const bool first = x % shadow_summary_tile == 0 && y % shadow_summary_tile == 0;
-            square[0] = first ? lo : std::min(square[0], lo);
-            square[1] = first ? hi : std::max(square[1], hi);
-        }
 }
 
 // The map on huge pages (platform.hpp), even a small one: the lookup reads
@@ -376,6 +308,9 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
     if (!tiles_) tiles_ = std::make_unique_for_overwrite<float[]>(std::size_t(pool_.size()) * tile_texels);
     const int tiles_x = (n + tile_size - 1) / tile_size;
     const int tiles = tiles_x * tiles_x;
+    static_assert(tile_size % shadow_summary_tile == 0, "a summary square inside one tile");
+    const DepthMapView view{map.texels.get() + shadow_texel(shadow_row_start, shadow_border, p.stride), p.stride,
+                            map.summary.data(), shadow_summary_columns(n)};
     pool_.parallel_for(std::size_t(tiles), [&](std::size_t tile, int worker) {
         DepthTileWork work{};
         work.x0 = int(tile) % tiles_x * tile_size;
@@ -388,12 +323,12 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
         work.perspective = p.perspective;
         work.near = p.near;
         work.range = p.far - p.near;
-        std::fill(work.texels, work.texels + tile_texels, 1.0f);
         std::uint64_t written = 0;
         bool drawn = false;
         for (std::size_t k = 0; k < ranges.size(); ++k) {
             work.triangles = chunks_[k].bins.tile(int(tile));
             if (work.triangles.empty()) continue;
+            if (!drawn) backend_.clear_depth_tile(work);
             drawn = true;
             work.setup = chunks_[k].triangles.data();
             const SurfaceDraw& mask = masks_[ranges[k].caster];
@@ -401,8 +336,7 @@ void ShadowMaps::draw(Map& map, std::span<const ShadowCaster> casters) {
             work.surface = mask.mask ? chunks_[k].surfaces.data() : nullptr;
             written += backend_.rasterize_depth(work);
         }
-        store_depth_tile(work, p.stride, map.texels.get() + shadow_texel(shadow_row_start, shadow_border, p.stride));
-        summarize_depth_tile(work, drawn, map.summary.data(), shadow_summary_columns(n));
+        backend_.store_depth_tile(work, drawn, view);
         counts_[std::size_t(worker)].texels += written;
     });
     for (const WorkerCount& count : counts_) texels_ += count.texels;

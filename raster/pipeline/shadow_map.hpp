@@ -54,17 +54,6 @@ glm::mat4 shadow_clip_matrix(const ShadowLookup& p);
 // their summaries: ShadowLookup::summary).
 std::uint64_t shadow_memory_needed(std::span<const Light> lights);
 
-// Floats of a map row before its texel 0: the left border and padding up to
-// a cache line, so that texel 0 of every row starts a 64-byte line and the
-// pass writes its tiles' rows in whole lines (store_depth_tile).
-inline constexpr int shadow_row_start = 16;
-static_assert(shadow_row_start >= shadow_border);
-
-// Floats from one row of an N x N map to the next: the row's start, N
-// texels, the right border and the slack after it (shadow_lookup.hpp),
-// rounded up to a whole number of 64-byte cache lines.
-inline int shadow_stride(int resolution) { return (shadow_row_start + resolution + shadow_span - 1 + 15) / 16 * 16; }
-
 // The frame's shadow maps, one per shadowed light, reused across frames.
 class ShadowMaps {
 public:

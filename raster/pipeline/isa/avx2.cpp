@@ -15,6 +15,7 @@ namespace isa_avx2 {
 #include "pipeline/rasterize.inl"
 #include "pipeline/rasterize_samples.inl"
 #include "pipeline/rasterize_depth.inl"
+#include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -33,6 +34,8 @@ const Backend& avx2_backend() {
                                  &isa_avx2::sample_texture_lanes<8>,
                                  &isa_avx2::compiled_isa,
                                  &isa_avx2::rasterize_depth_tile_lanes<8>,
+                                 &isa_avx2::clear_depth_tile_lanes<8>,
+                                 &isa_avx2::store_depth_tile_lanes<8>,
                                  &isa_avx2::setup_group_lanes<8>};
     return backend;
 }

@@ -15,6 +15,7 @@ namespace isa_avx512 {
 #include "pipeline/rasterize.inl"
 #include "pipeline/rasterize_samples.inl"
 #include "pipeline/rasterize_depth.inl"
+#include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -33,6 +34,8 @@ const Backend& avx512_backend() {
                                  &isa_avx512::sample_texture_lanes<16>,
                                  &isa_avx512::compiled_isa,
                                  &isa_avx512::rasterize_depth_tile_lanes<16>,
+                                 &isa_avx512::clear_depth_tile_lanes<16>,
+                                 &isa_avx512::store_depth_tile_lanes<16>,
                                  &isa_avx512::setup_group_lanes<16>};
     return backend;
 }

@@ -10,6 +10,7 @@ namespace isa_scalar {
 #include "pipeline/rasterize.inl"
 #include "pipeline/rasterize_samples.inl"
 #include "pipeline/rasterize_depth.inl"
+#include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
 }  // namespace isa_scalar
 
@@ -25,6 +26,8 @@ const Backend& scalar_backend() {
                                  &isa_scalar::sample_texture_lanes<1>,
                                  &isa_scalar::compiled_isa,
                                  &isa_scalar::rasterize_depth_tile_lanes<1>,
+                                 &isa_scalar::clear_depth_tile_lanes<1>,
+                                 &isa_scalar::store_depth_tile_lanes<1>,
                                  nullptr};
     return backend;
 }

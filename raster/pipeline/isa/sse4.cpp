@@ -15,6 +15,7 @@ namespace isa_sse4 {
 #include "pipeline/rasterize.inl"
 #include "pipeline/rasterize_samples.inl"
 #include "pipeline/rasterize_depth.inl"
+#include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
@@ -33,6 +34,8 @@ const Backend& sse4_backend() {
                                  &isa_sse4::sample_texture_lanes<4>,
                                  &isa_sse4::compiled_isa,
                                  &isa_sse4::rasterize_depth_tile_lanes<4>,
+                                 &isa_sse4::clear_depth_tile_lanes<4>,
+                                 &isa_sse4::store_depth_tile_lanes<4>,
                                  &isa_sse4::setup_group_lanes<4>};
     return backend;
 }
