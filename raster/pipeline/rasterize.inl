@@ -335,23 +335,26 @@ std::uint64_t rasterize_shaded(const TileWork& work, std::uint32_t index, const 
     return rasterize_shaded<N, S, false, false>(work, t, draw, nullptr, nullptr, queue);
 }
 
+// Requests the first `bytes` of set-up triangle `t`, whose turn comes soon,
+// line by line. Non-temporal: each is read by one tile alone (or a
+// neighbour), and a line left in this core's cache would cost the front end
+// an invalidation when it rewrites the chunk.
+inline void prefetch_setup(const SetupTriangle& t, std::size_t bytes) {
+    const auto* from = reinterpret_cast<const char*>(&t);
+    for (std::size_t line = 0; line < bytes; line += 64) __builtin_prefetch(from + line, 0, 0);
+}
+
 template <int N>
 std::uint64_t rasterize_tile_lanes(const TileWork& work) {
     // Set-up triangles written by other threads come from memory
     // (setup_list.hpp): the lines of the triangle after next are requested
-    // now, so small triangles do not wait for each in turn. Non-temporal:
-    // each is read by this tile alone (or a neighbour), and a line left in
-    // this core's cache would cost the front end an invalidation when it
-    // rewrites the chunk.
+    // now, so small triangles do not wait for each in turn (prefetch_setup).
     constexpr std::size_t ahead = 2;
     std::uint64_t shaded = 0;
     ShadeQueue<N> queue;
     const std::size_t count = work.triangles.size();
     for (std::size_t i = 0; i < count; ++i) {
-        if (i + ahead < count) {
-            const auto* next = reinterpret_cast<const char*>(work.setup + work.triangles[i + ahead]);
-            for (std::size_t line = 0; line < sizeof(SetupTriangle); line += 64) __builtin_prefetch(next + line, 0, 0);
-        }
+        if (i + ahead < count) prefetch_setup(work.setup[work.triangles[i + ahead]], sizeof(SetupTriangle));
         const std::uint32_t index = work.triangles[i];
         const DrawRecord& draw = work.draws[work.setup[index].draw];
         switch (draw.shading) {

@@ -127,8 +127,17 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
 
 template <int N, bool Masked>
 std::uint64_t rasterize_depth_triangles(const DepthTileWork& work) {
+    // As the color pass does (rasterize_tile_lanes): the triangle after
+    // next requested now, its first two lines, all a plain caster reads
+    // (edges, bounds, the depth and 1/w planes); a masked caster's
+    // barycentric planes are in them too.
+    constexpr std::size_t ahead = 2, bytes = 128;
+    static_assert(offsetof(SetupTriangle, bary2_w) + sizeof(PlaneEquation) <= bytes);
     std::uint64_t written = 0;
-    for (const std::uint32_t index : work.triangles) {
+    const std::size_t count = work.triangles.size();
+    for (std::size_t i = 0; i < count; ++i) {
+        if (i + ahead < count) prefetch_setup(work.setup[work.triangles[i + ahead]], bytes);
+        const std::uint32_t index = work.triangles[i];
         const SetupTriangle& t = work.setup[index];
         const SurfaceSetup* surface = Masked ? work.surface + index : nullptr;
         if (rasterize_large(t))
