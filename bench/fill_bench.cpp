@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
 
 #include <benchmark/benchmark.h>
 
@@ -66,7 +67,27 @@ Camera fill_camera() {
     return camera;
 }
 
-void count(benchmark::State& state, std::uint64_t triangles, std::uint64_t pixels) {
+// Times frames of `renderer` with `setup`, each drawing `mesh` (none if
+// null), after one untimed frame that grows and touches the renderer's
+// buffers (without it the depth path's first frame, its vectors growing,
+// was most of the time at 16 px); `counted` gives a frame's triangles and
+// pixels (or texels) from its stats.
+template <class Counted>
+void time_frames(benchmark::State& state, Renderer& renderer, const FrameSetup& setup, const Mesh* mesh,
+                 Counted counted) {
+    const auto frame = [&] {
+        renderer.begin_frame(setup);
+        if (mesh) renderer.draw(*mesh, Material{}, glm::mat4(1.0f));
+        renderer.end_frame();
+    };
+    frame();
+    std::uint64_t triangles = 0, pixels = 0;
+    for (auto _ : state) {
+        frame();
+        const auto [t, p] = counted(renderer.stats());
+        triangles += t;
+        pixels += p;
+    }
     state.counters["triangles"] = benchmark::Counter(double(triangles), benchmark::Counter::kIsRate);
     state.counters["pixels"] = benchmark::Counter(double(pixels), benchmark::Counter::kIsRate);
 }
@@ -81,19 +102,8 @@ void flat_fill_benchmark(benchmark::State& state, Isa isa, int area) {
     FrameSetup setup{.camera = fill_camera(), .lights = lights};
     setup.options = {.shading = Shading::flat, .cull = Cull::none};
     Renderer renderer(side, side, {.isa = isa, .threads = 1});
-    const auto frame = [&] {
-        renderer.begin_frame(setup);
-        renderer.draw(mesh, Material{}, glm::mat4(1.0f));
-        renderer.end_frame();
-    };
-    frame();  // the renderer's buffers grown and touched before the timing
-    std::uint64_t triangles = 0, pixels = 0;
-    for (auto _ : state) {
-        frame();
-        triangles += renderer.stats().triangles_drawn;
-        pixels += renderer.stats().pixels_shaded;
-    }
-    count(state, triangles, pixels);
+    time_frames(state, renderer, setup, &mesh,
+                [](const FrameStats& stats) { return std::pair(stats.triangles_drawn, stats.pixels_shaded); });
 }
 
 void depth_fill_benchmark(benchmark::State& state, Isa isa, int area) {
@@ -113,18 +123,8 @@ void depth_fill_benchmark(benchmark::State& state, Isa isa, int area) {
     FrameSetup setup{.camera = fill_camera(), .lights = lights};
     setup.shadow_casters = casters;
     Renderer renderer(1, 1, {.isa = isa, .threads = 1});
-    const auto frame = [&] {
-        renderer.begin_frame(setup);
-        renderer.end_frame();
-    };
-    frame();  // as above
-    std::uint64_t triangles = 0, texels = 0;
-    for (auto _ : state) {
-        frame();
-        triangles += renderer.stats().shadow_triangles;
-        texels += renderer.stats().shadow_texels;
-    }
-    count(state, triangles, texels);
+    time_frames(state, renderer, setup, nullptr,
+                [](const FrameStats& stats) { return std::pair(stats.shadow_triangles, stats.shadow_texels); });
 }
 
 }  // namespace
