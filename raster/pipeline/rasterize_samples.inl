@@ -22,11 +22,13 @@
 // are queued for it with the samples they passed (shade_queue.inl), as at
 // one sample.
 
-// A triangle's changes from the pixel center to each sample.
+// A triangle's changes from the pixel center to each sample. A sample is
+// inside edge k where the edge at its pixel's center is at least
+// `inside[s][k]`, the change negated: one compare per sample and edge.
 struct SampleTerms {
-    std::int32_t edge[max_samples][3];  // of each edge function (exact)
-    float depth[max_samples];           // of the depth plane
-    std::int32_t least[3], most[3];     // of each edge, over the samples
+    std::int32_t inside[max_samples][3];  // of each edge function (exact), negated
+    float depth[max_samples];             // of the depth plane
+    std::int32_t least[3], most[3];       // of each edge, over the samples
 
     SampleTerms(const SetupTriangle& t, std::span<const SampleOffset> offsets) {
         for (int k = 0; k < 3; ++k) least[k] = most[k] = 0;
@@ -38,7 +40,7 @@ struct SampleTerms {
                 // and 0 <= f < 256 (the low 4 bits of f never carry past a
                 // multiple of 256): int32, as |a ox + b oy| < 2^28.
                 const std::int32_t change = (e.a * o.x + e.b * o.y + (t.edge_fraction[k] >> 4)) >> 4;
-                edge[s][k] = change;
+                inside[s][k] = -change;
                 least[k] = change < least[k] ? change : least[k];
                 most[k] = change > most[k] ? change : most[k];
             }
@@ -138,7 +140,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 // bounds reach lane groups it does not cover.
                 M reached = inside;
                 for (int e = 0; e < edges.count; ++e)
-                    reached = reached & (at_center[e] + I(samples.most[edges.crossing[e]]) >= I(0));
+                    reached = reached & (at_center[e] >= I(-samples.most[edges.crossing[e]]));
                 if (!any(reached)) continue;
                 F fx, fy;
                 if constexpr (!BlockTerms) {
@@ -157,7 +159,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 for (int s = 0; s < count; ++s) {
                     M covered = inside;
                     for (int e = 0; e < edges.count; ++e)
-                        covered = covered & (at_center[e] + I(samples.edge[s][edges.crossing[e]]) >= I(0));
+                        covered = covered & (at_center[e] >= I(samples.inside[s][edges.crossing[e]]));
                     // Clamped as rasterize.inl clamps.
                     z[s] = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;

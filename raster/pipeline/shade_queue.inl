@@ -198,7 +198,6 @@ void write_sample_groups(ShadeQueue<N>& q, const TileWork& work) {
         std::uint32_t* b = work.samples->b + q.group_at[g];
         for (int s = 0; s < Count; ++s) {
             const simd::vbool<N> pass = I(0) < (samples & I(1 << s));
-            if (!any(pass)) continue;
             store_masked(rg + s * block_pixels, pass, red_green);
             store_masked(b + s * block_pixels, pass, blue);
         }
