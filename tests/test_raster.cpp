@@ -120,7 +120,7 @@ private:
 class SampleTriangleRasterizer {
 public:
     SampleTriangleRasterizer(int width, int height, int samples) : width_(width), height_(height), samples_(samples) {
-        buffer_.resize(tiles_x() * tiles_y(), tile_size, samples);
+        buffer_.resize(tiles_x() * tiles_y(), 0, tile_size, samples);
         bins_.resize(width, height);
         draw_.shading = Shading::flat;
     }
@@ -497,7 +497,7 @@ TEST_CASE("multisampled coverage oracle: alpha over a transparent background cou
     for (const Offsets& table : tables) {
         CAPTURE(table.samples);
         SampleBuffer buffer;
-        buffer.resize(1, tile_size, table.samples);
+        buffer.resize(1, 0, tile_size, table.samples);
         std::uint64_t touched = 0;
         const SampleTile tile = buffer.tile(0, 0, 0, &touched);
         Framebuffer fb(side, side);
@@ -534,7 +534,7 @@ TEST_CASE("multisampled coverage oracle: alpha over a transparent background cou
                 const TileWork work{0, 0, side, side, side, side, list, &t, &draw, {}, nullptr, &tile};
                 backend.rasterize_tile_samples(work);
             }
-            backend.resolve_tile(tile, fb, transparent, false);
+            backend.resolve_tile(tile, fb, transparent, false, nullptr);
             for (int py = 0; py < side; ++py)
                 for (int px = 0; px < side; ++px) {
                     int covered = 0;

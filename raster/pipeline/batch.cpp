@@ -59,7 +59,7 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend,
     tile_drawn_.resize(std::size_t(tile_count()));
     tile_filled_.assign(tile_drawn_.size(), 1);
     busy_tiles_.reserve(tile_drawn_.size());
-    if (samples > 1) samples_.resize(tile_count(), tile_size, samples);
+    if (samples > 1) samples_.resize(tile_count(), pool.size(), tile_size, samples);
 }
 
 Batch::~Batch() {
@@ -79,7 +79,7 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     const std::uint64_t chunk_bytes = (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
-    const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), tile_size, samples) : 0;
+    const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), threads, tile_size, samples) : 0;
     // Per chunk with triangle ids or normals: its triangles' OutputSetup.
     const std::uint64_t output_bytes =
         outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
@@ -392,7 +392,7 @@ void Batch::start_tiles() {
 void Batch::prepare_tiles(bool last_of_frame) {
     wait();  // the last batch's back end, which reads busy_tiles_
     const std::size_t used = items(triangles_, chunk_triangles);
-    tile_pass_ = {!last_of_frame || frame_.keep_depth, used, draws_.data(), lights_};
+    tile_pass_ = {!last_of_frame || frame_.keep_depth, last_of_frame, used, draws_.data(), lights_};
     // for_each_chunk built every full chunk's lists; the last may be partial.
     if (triangles_ % chunk_triangles != 0) chunks_[used - 1].bins.build();
 
@@ -422,11 +422,15 @@ void Batch::draw_tile(std::size_t item, int worker) {
     std::size_t c = busy_tiles_[item].first_chunk;
     WorkerState& state = workers_[std::size_t(worker)];
     const PixelRect r = tile_rect(int(tile));
-    // A multisampled tile is drawn in place in the SampleBuffer, which
-    // keeps it from batch to batch; resolved after each.
+    // A multisampled tile is drawn in the worker's scratch tile when the
+    // frame first draws it, else in place in the SampleBuffer, which keeps
+    // it from batch to batch (render_target.hpp); resolved after each.
     const bool multisampled = samples_.samples() > 1;
-    const SampleTile samples =
-        multisampled ? samples_.tile(int(tile), r.x0, r.y0, &state.touched_blocks) : SampleTile{};
+    SampleTile samples{}, kept{};
+    if (multisampled) {
+        kept = samples_.tile(int(tile), r.x0, r.y0, &state.touched_blocks);
+        samples = tile_drawn_[tile] ? kept : samples_.scratch(worker, r.x0, r.y0, &state.touched_blocks);
+    }
     if (multisampled) {
         // The frame's first batch here resolves every block, so those
         // no triangle reaches get the background (SampleTile).
@@ -476,7 +480,8 @@ void Batch::draw_tile(std::size_t item, int worker) {
         state.stats.pixels_shaded += rasterize(work);
     }
     if (multisampled) {
-        backend_.resolve_tile(samples, framebuffer_, frame_.resolve, tile_pass_.keep_depth);
+        const bool keep = !tile_drawn_[tile] && !tile_pass_.last;
+        backend_.resolve_tile(samples, framebuffer_, frame_.resolve, tile_pass_.keep_depth, keep ? &kept : nullptr);
     } else {
         backend_.store_tile(state.tile, framebuffer_, frame_.background, tile_pass_.keep_depth);
         state.tile_cleared = true;

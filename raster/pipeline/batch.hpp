@@ -260,6 +260,7 @@ private:
     // while their storage does not move.
     struct TilePass {
         bool keep_depth = true;
+        bool last = false;     // the frame's last batch
         std::size_t used = 0;  // chunks
         const DrawRecord* draws = nullptr;
         std::span<const ShadeLight> lights;

@@ -135,9 +135,11 @@ struct Backend {
     // The same for a multisampled frame (rasterize_samples.inl,
     // tile_memory.inl): drawing a tile of the SampleBuffer (TileWork::
     // samples), which clears the blocks it reaches first in the frame, and
-    // resolving the blocks it touched into the framebuffer after each batch.
+    // resolving the blocks it touched into the framebuffer after each batch,
+    // and, with `keep`, streaming their samples to that tile (SampleBuffer).
     std::uint64_t (*rasterize_tile_samples)(const TileWork& work);
-    void (*resolve_tile)(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth);
+    void (*resolve_tile)(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth,
+                         const SampleTile* keep);
     // Gouraud vertex lighting (vertex.hpp): the scalar backend's is the
     // reference, light_vertices; the others light a lane-set of vertices
     // at a time (light_vertices.inl).

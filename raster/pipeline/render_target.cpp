@@ -110,15 +110,17 @@ std::int32_t sample_reach(int samples) {
     return reach * 16;
 }
 
-void SampleBuffer::resize(int tiles, int tile_side, int samples) {
+void SampleBuffer::resize(int tiles, int workers, int tile_side, int samples) {
     samples_ = samples;
     tile_side_ = tile_side;
-    const std::size_t n = std::size_t(tiles) * std::size_t(tile_side) * std::size_t(tile_side) * std::size_t(samples);
+    tiles_ = tiles;
+    const std::size_t count = std::size_t(tiles) + std::size_t(workers);
+    const std::size_t n = count * std::size_t(tile_side) * std::size_t(tile_side) * std::size_t(samples);
     depth_.assign(n, far_depth);
     rg_.assign(n, 0u);
     b_.assign(n, 0u);
-    live_.assign(std::size_t(tiles), ~std::uint64_t(0));
-    composed_.assign(std::size_t(tiles), 0);
+    live_.assign(count, ~std::uint64_t(0));
+    composed_.assign(count, 0);
 }
 
 SampleTile SampleBuffer::tile(int index, int x, int y, std::uint64_t* touched) {

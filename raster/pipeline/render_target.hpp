@@ -193,23 +193,37 @@ inline constexpr std::uint32_t background_sample = 0xffffffffu;
 // earlier ones left (a resolved 8-bit pixel cannot be split again). Each
 // tile's samples are contiguous (SampleTile), so a worker draws a tile in
 // place, with no load or store of its own: 12 bytes a sample.
+//
+// Beside the image's tiles it keeps one per worker, in which a tile is
+// drawn when a batch first draws it in the frame: there it stays in the
+// worker's cache, where the image's tiles, larger than the caches, were
+// read from memory each frame and written back. Its resolve streams the
+// samples to the image's tile (resolve_tile), unless the batch is the
+// frame's last, so that a later batch finds them; a tile drawn again is
+// drawn in place.
 class SampleBuffer {
 public:
     // Room for `tiles` tiles of tile_side x tile_side pixels (a multiple of
-    // block_size) at `samples` per pixel; depths far, colors 0.
-    void resize(int tiles, int tile_side, int samples);
-    static std::uint64_t bytes_needed(int tiles, int tile_side, int samples) {
-        return std::uint64_t(tiles) * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
+    // block_size) and `workers` scratch tiles at `samples` per pixel; depths
+    // far, colors 0.
+    void resize(int tiles, int workers, int tile_side, int samples);
+    static std::uint64_t bytes_needed(int tiles, int workers, int tile_side, int samples) {
+        const std::uint64_t count = std::uint64_t(tiles) + std::uint64_t(workers);
+        return count * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
                    (sizeof(float) + 2 * sizeof(std::uint32_t)) +
-               2 * std::uint64_t(tiles) * sizeof(std::uint64_t);
+               2 * count * sizeof(std::uint64_t);
     }
     int samples() const { return samples_; }
     // Tile `index`, whose top-left pixel is image pixel (x, y), with
     // its live mask (every block live after resize) and `touched`.
     SampleTile tile(int index, int x, int y, std::uint64_t* touched);
+    // Worker `worker`'s scratch tile, placed at image pixel (x, y).
+    SampleTile scratch(int worker, int x, int y, std::uint64_t* touched) {
+        return tile(tiles_ + worker, x, y, touched);
+    }
 
 private:
-    int samples_ = 1, tile_side_ = 0;
+    int samples_ = 1, tile_side_ = 0, tiles_ = 0;
     std::vector<float, LineAligned<float>> depth_;
     std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
     std::vector<std::uint64_t> live_, composed_;  // per tile

@@ -126,8 +126,14 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
 // width: every ISA resolves to the same bits. Where keep_depth, the pixel's
 // depth is its nearest sample's. A pixel no triangle reached is the packed
 // background exactly, as in a single-sample frame.
+//
+// With `keep` (a tile drawn in a worker's scratch tile, SampleBuffer), the
+// samples it reads are also streamed there, and its live and composed
+// blocks become the tile's: a line streamed skips the read a normal store
+// makes, and the image's tiles are larger than the caches.
 template <int N>
-void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth) {
+void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth,
+                        const SampleTile* keep) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const int rows = min_int(tile.blocks_side * block_size, fb.height() - tile.origin_y);
@@ -161,6 +167,11 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                     const F d = F::load(tile.depth + at);
                     const I rg = I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at));
                     const I blue = I::load(reinterpret_cast<const std::int32_t*>(tile.b + at));
+                    if (keep != nullptr) {
+                        d.stream(keep->depth + at);
+                        rg.stream(reinterpret_cast<std::int32_t*>(keep->rg + at));
+                        blue.stream(reinterpret_cast<std::int32_t*>(keep->b + at));
+                    }
                     // background_sample is -1 as an int32: the only word >= -1 and < 0.
                     const simd::vbool<N> drawn =
                         composed ? andnot(blue >= I(-1), simd::vbool<N>(true)) | (blue >= I(0)) : d < F(far_depth);
@@ -203,5 +214,10 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 }
             }
         }
+    }
+    if (keep != nullptr) {
+        *keep->live = *tile.live;
+        *keep->composed = *tile.composed;
+        simd::stream_fence();
     }
 }
