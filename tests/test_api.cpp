@@ -350,9 +350,10 @@ TEST_SUITE("api") {
                   "Renderer::memory_needed: " + std::to_string(samples) +
                       " samples per pixel, expected 1, 2, 4, 8 or 16");
         }
-        // 1920x1080 is 30 x 17 tiles of 64 x 64 pixels.
+        // 1920x1080 is 30 x 17 tiles of 64 x 64 pixels, and each of the 2
+        // threads has a scratch tile of its own (SampleBuffer).
         const std::uint64_t one = Renderer::memory_needed(1920, 1080, 2);
-        const std::uint64_t tiles = 30 * 17, tile_pixels = tiles * 64 * 64;
+        const std::uint64_t tiles = 30 * 17 + 2, tile_pixels = tiles * 64 * 64;
         for (const int samples : {2, 4, 8, 16})
             CHECK(Renderer::memory_needed(1920, 1080, 2, samples) - one ==
                   tile_pixels * std::uint64_t(samples) * 12 + tiles * 16);  // per tile: live and composed masks
