@@ -167,11 +167,6 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                     const F d = F::load(tile.depth + at);
                     const I rg = I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at));
                     const I blue = I::load(reinterpret_cast<const std::int32_t*>(tile.b + at));
-                    if (keep != nullptr) {
-                        d.stream(keep->depth + at);
-                        rg.stream(reinterpret_cast<std::int32_t*>(keep->rg + at));
-                        blue.stream(reinterpret_cast<std::int32_t*>(keep->b + at));
-                    }
                     // background_sample is -1 as an int32: the only word >= -1 and < 0.
                     const simd::vbool<N> drawn =
                         composed ? andnot(blue >= I(-1), simd::vbool<N>(true)) | (blue >= I(0)) : d < F(far_depth);
@@ -201,6 +196,20 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 const I packed = rgb | (round_to_int(alpha * alpha_scale) << 24);
                 select(covered > F(0.0f), packed, I(static_cast<std::int32_t>(background.packed))).store(color + k);
                 nearest.store(depth + k);
+            }
+            // One array at a time in address order, each line whole before
+            // the next: narrower vectors streamed to many lines at once
+            // leave lines partly written (docs/llvmpipe.md).
+            if (keep != nullptr) {
+                const std::size_t end = block + std::size_t(tile.samples) * block_pixels;
+                for (std::size_t i = block; i < end; i += N) F::load(tile.depth + i).stream(keep->depth + i);
+                const auto stream_words = [&](const std::uint32_t* from, std::uint32_t* to) {
+                    for (std::size_t i = block; i < end; i += N)
+                        I::load(reinterpret_cast<const std::int32_t*>(from + i))
+                            .stream(reinterpret_cast<std::int32_t*>(to + i));
+                };
+                stream_words(tile.rg, keep->rg);
+                stream_words(tile.b, keep->b);
             }
         }
         {

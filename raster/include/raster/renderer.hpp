@@ -94,8 +94,9 @@ struct RendererConfig {
     // Samples per pixel: 1, 2, 4, 8 or 16 (valid_sample_count, limits.hpp),
     // at the standard positions (docs/scene-format.md, "render").
     // Above 1 the renderer keeps a color and a depth per sample for the whole
-    // image (12 bytes a sample, memory_needed) and resolves each tile into
-    // the framebuffer as a batch finishes with it.
+    // image, and one 64x64 tile's per thread (12 bytes a sample,
+    // memory_needed), and resolves each tile into the framebuffer as a
+    // batch finishes with it.
     int samples = 1;
 };
 
