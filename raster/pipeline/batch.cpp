@@ -79,7 +79,8 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     const std::uint64_t chunk_bytes = (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
     // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
-    const std::uint64_t sample_bytes = samples > 1 ? SampleBuffer::bytes_needed(int(tiles), threads, tile_size, samples) : 0;
+    const std::uint64_t sample_bytes =
+        samples > 1 ? SampleBuffer::bytes_needed(int(tiles), threads, tile_size, samples) : 0;
     // Per chunk with triangle ids or normals: its triangles' OutputSetup.
     const std::uint64_t output_bytes =
         outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
