@@ -126,8 +126,14 @@ void store_tile_lanes(RenderTarget& tile, Framebuffer& fb, std::uint32_t backgro
 // width: every ISA resolves to the same bits. Where keep_depth, the pixel's
 // depth is its nearest sample's. A pixel no triangle reached is the packed
 // background exactly, as in a single-sample frame.
+//
+// With `keep` (a tile drawn in a worker's scratch tile, SampleBuffer), the
+// samples it reads are also streamed there, and its live and composed
+// blocks become the tile's: a line streamed skips the read a normal store
+// makes, and the image's tiles are larger than the caches.
 template <int N>
-void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth) {
+void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBackground& background, bool keep_depth,
+                        const SampleTile* keep) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     const int rows = min_int(tile.blocks_side * block_size, fb.height() - tile.origin_y);
@@ -191,6 +197,20 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 select(covered > F(0.0f), packed, I(static_cast<std::int32_t>(background.packed))).store(color + k);
                 nearest.store(depth + k);
             }
+            // One array at a time in address order, each line whole before
+            // the next: narrower vectors streamed to many lines at once
+            // leave lines partly written (docs/llvmpipe.md).
+            if (keep != nullptr) {
+                const std::size_t end = block + std::size_t(tile.samples) * block_pixels;
+                for (std::size_t i = block; i < end; i += N) F::load(tile.depth + i).stream(keep->depth + i);
+                const auto stream_words = [&](const std::uint32_t* from, std::uint32_t* to) {
+                    for (std::size_t i = block; i < end; i += N)
+                        I::load(reinterpret_cast<const std::int32_t*>(from + i))
+                            .stream(reinterpret_cast<std::int32_t*>(to + i));
+                };
+                stream_words(tile.rg, keep->rg);
+                stream_words(tile.b, keep->b);
+            }
         }
         {
             const int height = min_int(block_size, rows - by * block_size);
@@ -203,5 +223,10 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 }
             }
         }
+    }
+    if (keep != nullptr) {
+        *keep->live = *tile.live;
+        *keep->composed = *tile.composed;
+        simd::stream_fence();
     }
 }
