@@ -429,8 +429,6 @@ void Batch::draw_tile(std::size_t item, int worker) {
     if (multisampled) {
         kept = samples_.tile(int(tile), r.x0, r.y0, &state.touched_blocks);
         samples = tile_drawn_[tile] ? kept : samples_.scratch(worker, r.x0, r.y0, &state.touched_blocks);
-    }
-    if (multisampled) {
         // The frame's first batch here resolves every block, so those
         // no triangle reaches get the background (SampleTile).
         state.touched_blocks = tile_drawn_[tile] ? 0 : ~std::uint64_t(0);
