@@ -160,6 +160,67 @@ struct NoLaneTerms {
     explicit NoLaneTerms(const SetupTriangle&) {}
 };
 
+// Whether every value triangle t's edges take at the pixels of the blocks
+// holding [x0, x1) x [y0, y1) (within the tile, 64 x 64 pixels) fits
+// int32: E is affine, so it is within |E| at the blocks' first pixel (here
+// below 2^30) plus 63 (|a| + |b|) (here below 63 2^23 < 2^30). A
+// mesh's small triangle always fits (its edges are a few thousand at
+// most); one mostly outside the image, whose bounds the image clips, may
+// not.
+inline bool edges_fit_int32(const SetupTriangle& t, int x0, int y0) {
+    const int bx = x0 & ~(block_size - 1), by = y0 & ~(block_size - 1);
+    bool fit = true;
+    for (int k = 0; k < 3; ++k) {
+        const EdgeFunction& e = t.edges[k];
+        const std::int64_t at = e.c + std::int64_t(e.a) * bx + std::int64_t(e.b) * by;
+        const std::uint32_t reach = std::uint32_t(e.a + (1 << 22)) | std::uint32_t(e.b + (1 << 22));
+        fit = fit & (std::uint64_t(at + (std::int64_t(1) << 30)) < (std::uint64_t(1) << 31)) & (reach < (1u << 23));
+    }
+    return fit;
+}
+
+// A small triangle's three edges over the lane groups of its blocks, when
+// they fit int32 there (edges_fit_int32) and a lane group is whole block
+// rows (N >= 8): then no block needs classifying, since a pixel is covered
+// where the three values ORed have no sign bit, and the values step by b
+// from one lane group to the next. Exact: the same integers as at the pixel.
+template <int N>
+struct SmallEdges {
+    simd::vint<N> lanes[3];  // a x + b y of the lanes of a block's first group
+    simd::vint<N> step[3];   // to the next group, N / 8 rows down: b N / 8
+    simd::vint<N> at[3];     // at the current group's lanes
+
+    explicit SmallEdges(const SetupTriangle& t) {
+        using I = simd::vint<N>;
+        static_assert(N % block_size == 0, "a lane group is whole block rows");
+        const I lx = I::load(block_lanes.x), ly = I::load(block_lanes.y);
+        for (int e = 0; e < 3; ++e) {
+            lanes[e] = I(t.edges[e].a) * lx + I(t.edges[e].b) * ly;
+            step[e] = I(t.edges[e].b * (N / block_size));
+        }
+    }
+    // The first lane group of row `row` of the block at (px, py).
+    void place(const SetupTriangle& t, int px, int py, int row) {
+        for (int e = 0; e < 3; ++e) {
+            const EdgeFunction& f = t.edges[e];
+            at[e] = simd::vint<N>(std::int32_t(f.c + std::int64_t(f.a) * px + std::int64_t(f.b) * (py + row))) +
+                    lanes[e];
+        }
+    }
+    // The current group's covered lanes; moves on to the next group.
+    simd::vbool<N> covered() {
+        const simd::vbool<N> inside = simd::vint<N>(-1) < (at[0] | at[1] | at[2]);
+        for (int e = 0; e < 3; ++e) at[e] = at[e] + step[e];
+        return inside;
+    }
+};
+
+// The kernel's way through a small triangle's blocks: SmallEdges where the
+// lanes allow and a blend draw's blocks are not composed on reaching them
+// (SmallEdges does not classify the blocks it visits), else BlockEdges.
+template <int N, bool Blend>
+inline constexpr bool small_edges = N % block_size == 0 && !Blend;
+
 // One triangle's part of the tile. The draw's shading mode, sRGB flag and
 // whether it is a surface draw (`surface` its triangle's attributes) are
 // template arguments, so the lane loop carries no branch on them; so is
@@ -170,7 +231,8 @@ struct NoLaneTerms {
 // after shading, which may discard fragments (alpha test); a blend draw's
 // (Blend, a surface draw, never in the outputs) never, and its color goes
 // over the target's (blend_rgba8).
-template <int N, Shading S, bool Srgb, bool BlockTerms, bool Surface, bool Outputs, bool Blend, bool Queue>
+template <int N, Shading S, bool Srgb, bool BlockTerms, bool Small, bool Surface, bool Outputs, bool Blend,
+          bool Queue>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                  [[maybe_unused]] const SurfaceSetup* surface,
                                  [[maybe_unused]] const OutputSetup* output, ShadeQueue<N>& queue) {
@@ -180,15 +242,19 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
     static_assert(block_pixels % N == 0, "a block is a whole number of lane groups");
     constexpr int planes = plane_count<S, Surface>;
 
+    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    if constexpr (Small)
+        if (!edges_fit_int32(t, x0, y0))
+            return rasterize_triangle<N, S, Srgb, false, false, Surface, Outputs, Blend, Queue>(work, t, draw, surface,
+                                                                                                output, queue);
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
-    BlockEdges block_edges(t);
+    std::conditional_t<Small, SmallEdges<N>, BlockEdges> block_edges(t);
     const FragmentSlots<S, Srgb> slots(t);
     const std::span<const ShadeLight> lights = draw.shade.lights_in(work.lights);
     prepare_queue<N, S, Srgb, Surface>(queue, work, draw, Queue);
     [[maybe_unused]] std::uint32_t* const colors = work.target->colors();
     std::uint64_t shaded = 0;
-    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
-    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
     for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
         // Only the lane groups holding rows of the triangle's bounds can
         // be covered; small triangles skip the rest of the block.
@@ -196,12 +262,17 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
         const int first_px = x0 & ~(block_size - 1);
         for (int px = first_px; px < x1; px += block_size) {
-            // A large triangle's blocks step along the row; a small one's
-            // (a block or two) are placed afresh, which is faster for them.
-            if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
-            else block_edges.next_block();
-            EdgeAtBlock edges;
-            if (!block_edges.classify(edges)) continue;
+            [[maybe_unused]] EdgeAtBlock edges;
+            if constexpr (Small) {
+                block_edges.place(t, px, py, first / block_size);
+            } else {
+                // A large triangle's blocks step along the row; a small
+                // one's (a block or two) are placed afresh, which is faster
+                // for them.
+                if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
+                else block_edges.next_block();
+                if (!block_edges.classify(edges)) continue;
+            }
             // A tile an earlier batch drew copies a block from the image
             // when a triangle first reaches it (render_target.hpp).
             if (const std::uint64_t unloaded = work.target->unloaded_blocks(); unloaded != 0) {
@@ -226,8 +297,12 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
                     else return I(t.edges[e].a) * lx + I(t.edges[e].b) * ly;
                 };
                 M covered(true);
-                for (int e = 0; e < edges.count; ++e)
-                    covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
+                if constexpr (Small) {
+                    covered = block_edges.covered();
+                } else {
+                    for (int e = 0; e < edges.count; ++e)
+                        covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
+                }
                 if (clipped) covered = covered & (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
                 if (!any(covered)) continue;
                 F fx, fy;
@@ -304,13 +379,15 @@ template <int N, Shading S, bool Srgb, bool Surface, bool Outputs, bool Blend>
 std::uint64_t rasterize_sized(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                               const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
     if (rasterize_large(t))
-        return rasterize_triangle<N, S, Srgb, true, Surface, Outputs, Blend, false>(work, t, draw, surface, output,
-                                                                                    queue);
+        return rasterize_triangle<N, S, Srgb, true, false, Surface, Outputs, Blend, false>(work, t, draw, surface,
+                                                                                           output, queue);
+    constexpr bool small = small_edges<N, Blend>;
     if constexpr (queued_shading<S, Srgb, Surface, Blend>)
         if (queued_draw<Surface>(draw))
-            return rasterize_triangle<N, S, Srgb, false, Surface, Outputs, Blend, true>(work, t, draw, surface, output,
+            return rasterize_triangle<N, S, Srgb, false, small, Surface, Outputs, Blend, true>(work, t, draw, surface,
+                                                                                               output, queue);
+    return rasterize_triangle<N, S, Srgb, false, small, Surface, Outputs, Blend, false>(work, t, draw, surface, output,
                                                                                         queue);
-    return rasterize_triangle<N, S, Srgb, false, Surface, Outputs, Blend, false>(work, t, draw, surface, output, queue);
 }
 
 template <int N, Shading S, bool Surface, bool Outputs, bool Blend = false>
