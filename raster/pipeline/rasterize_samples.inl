@@ -22,17 +22,19 @@
 // are queued for it with the samples they passed (shade_queue.inl), as at
 // one sample.
 
-// A triangle's changes from the pixel center to each sample. A sample is
-// inside edge k where the edge at its pixel's center is at least
+// A triangle's changes from the pixel center to each of its Count samples
+// (`offsets`, Count of them: a constant count, so the loop unrolls). A
+// sample is inside edge k where the edge at its pixel's center is at least
 // `inside[s][k]`, the change negated: one compare per sample and edge.
+template <int Count>
 struct SampleTerms {
-    std::int32_t inside[max_samples][3];  // of each edge function (exact), negated
-    float depth[max_samples];             // of the depth plane
-    std::int32_t least[3], most[3];       // of each edge, over the samples
+    std::int32_t inside[Count][3];   // of each edge function (exact), negated
+    float depth[Count];              // of the depth plane
+    std::int32_t least[3], most[3];  // of each edge, over the samples
 
     SampleTerms(const SetupTriangle& t, std::span<const SampleOffset> offsets) {
         for (int k = 0; k < 3; ++k) least[k] = most[k] = 0;
-        for (std::size_t s = 0; s < offsets.size(); ++s) {
+        for (std::size_t s = 0; s < std::size_t(Count); ++s) {
             const SampleOffset o = offsets[s];
             for (int k = 0; k < 3; ++k) {
                 const EdgeFunction& e = t.edges[k];
@@ -76,7 +78,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
 
     const SampleTile& tile = *work.samples;
     constexpr int count = Count;
-    const SampleTerms samples(t, sample_offsets(count));
+    const SampleTerms<Count> samples(t, sample_offsets(count));
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
     BlockEdges block_edges(t);
     for (int k = 0; k < 3; ++k) {
