@@ -141,6 +141,17 @@ inline vfloat<16> permute(vfloat<16> t, vint<16> i) { return _mm512_permutexvar_
 inline vfloat<16> permute(vfloat<16> lo, vfloat<16> hi, vint<16> i) { return _mm512_permutex2var_ps(lo.v, i.v, hi.v); }
 inline std::int32_t reduce_min(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_min_epi32(m.v, a.v); }
 inline std::int32_t reduce_max(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_max_epi32(m.v, a.v); }
+// The least low half and the least high half of the lanes of `m` as
+// unsigned 16-bit numbers (lanes outside `m` count as 0xffff in both),
+// (high << 16) | low: two 16-lane reductions in the steps of one.
+inline std::uint32_t reduce_min_halves(vint<16> a, vbool<16> m) {
+    const __m512i v = _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), m.v, a.v);
+    const __m256i x = _mm256_min_epu16(_mm512_castsi512_si256(v), _mm512_extracti64x4_epi64(v, 1));
+    __m128i y = _mm_min_epu16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+    y = _mm_min_epu16(y, _mm_shuffle_epi32(y, 0x4e));
+    y = _mm_min_epu16(y, _mm_shuffle_epi32(y, 0xb1));
+    return std::uint32_t(_mm_cvtsi128_si32(y));
+}
 
 }  // namespace raster::simd
 

@@ -22,6 +22,7 @@
 
 #include "simd/lanes.hpp"
 #include "pipeline/shadow_lookup.hpp"
+#include "raster/limits.hpp"
 #include "raster/types.hpp"
 
 namespace raster::pipeline {
@@ -175,8 +176,16 @@ template <int N, int Reach>
     // The least and greatest i and j of the wanted lanes.
     std::int32_t i0, i1, j0, j1;
     if constexpr (N == 16) {
-        i0 = reduce_min(i, wanted), i1 = reduce_max(i, wanted);
-        j0 = reduce_min(j, wanted), j1 = reduce_max(j, wanted);
+        // A wanted lane's i and j are in [0, N), N <= max_shadow_resolution
+        // < 2^16: both fit one lane's halves, and 0xffffffff less that
+        // holds 0xffff - i and 0xffff - j, whose least values give the
+        // greatest i and j; two reductions for four.
+        static_assert(max_shadow_resolution <= 0x10000);
+        const I packed = (j << 16) | i;
+        const std::uint32_t least = reduce_min_halves(packed, wanted);
+        const std::uint32_t most = ~reduce_min_halves(I(-1) - packed, wanted);
+        i0 = std::int32_t(least & 0xffff), j0 = std::int32_t(least >> 16);
+        i1 = std::int32_t(most & 0xffff), j1 = std::int32_t(most >> 16);
     } else {
         alignas(64) std::int32_t at_i[N], at_j[N];
         i.store(at_i);
@@ -195,15 +204,30 @@ template <int N, int Reach>
         const int a1 = std::min(i1 + Reach, last) / shadow_summary_tile;
         const int b0 = std::max(j0 - Reach, 0) / shadow_summary_tile;
         const int b1 = std::min(j1 + Reach, last) / shadow_summary_tile;
-        if ((a1 - a0 + 1) * (b1 - b0 + 1) <= shadow_summary_squares) {
-            float lo = m.summary[2 * (b0 * columns + a0)], hi = m.summary[2 * (b0 * columns + a0) + 1];
+        const float* const square = m.summary + 2 * (b0 * columns + a0);
+        const auto settle = [&](float lo, float hi, F& count) {
+            const auto all_lit = F(lo) >= reference, some_lit = F(hi) >= reference;
+            count = select(all_lit, F(float(width * width)), F(0.0f));
+            return !any(andnot(all_lit, some_lit & wanted));
+        };
+        F count;
+        if (a1 - a0 <= 1 && b1 - b0 <= 1) {
+            // At most 2 x 2 squares, the usual case, read as 2 x 2 (a0 or
+            // b0 twice where there is one): no loop, whose exits a varying
+            // count of squares would mispredict.
+            const int da = 2 * (a1 - a0), db = 2 * (b1 - b0) * columns;
+            const float lo = std::min(std::min(square[0], square[da]), std::min(square[db], square[db + da]));
+            const float hi =
+                std::max(std::max(square[1], square[da + 1]), std::max(square[db + 1], square[db + da + 1]));
+            if (settle(lo, hi, count)) return count;
+        } else if ((a1 - a0 + 1) * (b1 - b0 + 1) <= shadow_summary_squares) {
+            float lo = square[0], hi = square[1];
             for (int b = b0; b <= b1; ++b)
                 for (int a = a0; a <= a1; ++a) {
                     lo = std::min(lo, m.summary[2 * (b * columns + a)]);
                     hi = std::max(hi, m.summary[2 * (b * columns + a) + 1]);
                 }
-            const auto all_lit = F(lo) >= reference, some_lit = F(hi) >= reference;
-            if (!any(andnot(all_lit, some_lit & wanted))) return select(all_lit, F(float(width * width)), F(0.0f));
+            if (settle(lo, hi, count)) return count;
         }
     }
     // One count per window column, so that the adds form 2 Reach + 1
