@@ -38,8 +38,10 @@
 //   from lo, 8-15 from hi (two 8-pixel block rows as one image row);
 //   permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
 //   table in a register), permute(lo, hi, i) the same of the 32 lanes of
-//   lo then hi; and reduce_min(i, m), reduce_max(i, m): the
-//   least and greatest lane of vint i where m is set (m not empty).
+//   lo then hi; reduce_min(i, m), reduce_max(i, m): the
+//   least and greatest lane of vint i where m is set (m not empty); and
+//   reduce_min_halves(i, m): the least low and high 16-bit halves of those
+//   lanes, unsigned, as (high << 16) | low.
 //
 // Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
 // tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each
