@@ -61,6 +61,13 @@ if(RASTER_BUILD_FUZZERS)
                         "or -DCMAKE_CXX_COMPILER=clang++")
   endif()
   target_compile_options(raster_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+  # The fuzzers' time is fixed and the backends' kernels are a small part of
+  # what their inputs reach: the backends call the runtime's address checks
+  # instead of inlining them, which compiles them in 60% of the time
+  # (README, after the two commands).
+  if(RASTER_SANITIZE MATCHES "address")
+    list(APPEND RASTER_ISA_OPTIMIZE -mllvm -asan-instrumentation-with-call-threshold=0)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)
