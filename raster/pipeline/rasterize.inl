@@ -203,8 +203,8 @@ struct SmallEdges {
     void place(const SetupTriangle& t, int px, int py, int row) {
         for (int e = 0; e < 3; ++e) {
             const EdgeFunction& f = t.edges[e];
-            at[e] = simd::vint<N>(std::int32_t(f.c + std::int64_t(f.a) * px + std::int64_t(f.b) * (py + row))) +
-                    lanes[e];
+            at[e] =
+                simd::vint<N>(std::int32_t(f.c + std::int64_t(f.a) * px + std::int64_t(f.b) * (py + row))) + lanes[e];
         }
     }
     // The current group's covered lanes; moves on to the next group.
@@ -231,8 +231,7 @@ inline constexpr bool small_edges = N % block_size == 0 && !Blend;
 // after shading, which may discard fragments (alpha test); a blend draw's
 // (Blend, a surface draw, never in the outputs) never, and its color goes
 // over the target's (blend_rgba8).
-template <int N, Shading S, bool Srgb, bool BlockTerms, bool Small, bool Surface, bool Outputs, bool Blend,
-          bool Queue>
+template <int N, Shading S, bool Srgb, bool BlockTerms, bool Small, bool Surface, bool Outputs, bool Blend, bool Queue>
 std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                  [[maybe_unused]] const SurfaceSetup* surface,
                                  [[maybe_unused]] const OutputSetup* output, ShadeQueue<N>& queue) {
