@@ -210,8 +210,11 @@ struct SmallEdges {
     // The current group's covered lanes; moves on to the next group.
     simd::vbool<N> covered() {
         const simd::vbool<N> inside = simd::vint<N>(-1) < (at[0] | at[1] | at[2]);
-        for (int e = 0; e < 3; ++e) at[e] = at[e] + step[e];
+        next_group();
         return inside;
+    }
+    void next_group() {
+        for (int e = 0; e < 3; ++e) at[e] = at[e] + step[e];
     }
 };
 

@@ -67,7 +67,7 @@ struct SampleTerms {
 //
 // A queued draw (Queue: neither blend, outputs nor alpha test) writes its
 // sample depths at once and queues its fragments with their passing samples.
-template <int N, Shading S, bool BlockTerms, int Count, bool Surface, bool Outputs, bool Blend, bool Queue>
+template <int N, Shading S, bool BlockTerms, bool Small, int Count, bool Surface, bool Outputs, bool Blend, bool Queue>
 std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                          [[maybe_unused]] const SurfaceSetup* surface,
                                          [[maybe_unused]] const OutputSetup* output, ShadeQueue<N>& queue) {
@@ -78,42 +78,69 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
 
     const SampleTile& tile = *work.samples;
     constexpr int count = Count;
+    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    if constexpr (Small)
+        if (!edges_fit_int32(t, x0, y0))
+            return rasterize_triangle_samples<N, S, false, false, Count, Surface, Outputs, Blend, Queue>(
+                work, t, draw, surface, output, queue);
     const SampleTerms<Count> samples(t, sample_offsets(count));
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
-    BlockEdges block_edges(t);
-    for (int k = 0; k < 3; ++k) {
-        block_edges.least[k] += samples.least[k];
-        block_edges.most[k] += samples.most[k];
+    std::conditional_t<Small, SmallEdges<N>, BlockEdges> block_edges(t);
+    if constexpr (!Small) {
+        for (int k = 0; k < 3; ++k) {
+            block_edges.least[k] += samples.least[k];
+            block_edges.most[k] += samples.most[k];
+        }
     }
     const FragmentSlots<S, true> slots(t);
     const std::span<const ShadeLight> lights = draw.shade.lights_in(work.lights);
     prepare_queue<N, S, true, Surface, Count>(queue, work, draw, Queue);
     std::uint64_t shaded = 0;
-    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
-    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    // The edges a lane group tests: a small triangle's walk tests all three
+    // (it classifies no block), the classified walk those crossing the block.
+    [[maybe_unused]] EdgeAtBlock edges;
+    const auto tested = [&] {
+        if constexpr (Small) return 3;
+        else return edges.count;
+    };
+    const auto edge_of = [&](int e) {
+        if constexpr (Small) return e;
+        else return edges.crossing[e];
+    };
     for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
         const int first = (max_int(y0 - py, 0) * block_size) / N * N;
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
         const int first_px = x0 & ~(block_size - 1);
         for (int px = first_px; px < x1; px += block_size) {
-            if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
-            else block_edges.next_block();
-            EdgeAtBlock edges;
-            if (!block_edges.classify(edges)) continue;
+            if constexpr (Small) {
+                block_edges.place(t, px, py, first / block_size);
+            } else {
+                if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
+                else block_edges.next_block();
+                if (!block_edges.classify(edges)) continue;
+            }
             const bool clipped = px + block_size > work.width || py + block_size > work.height;
             [[maybe_unused]] float at_block[planes];
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             // A block first reached this frame has its samples cleared
-            // (render_target.hpp, SampleTile).
+            // (render_target.hpp, SampleTile): by the classified walk when
+            // it classifies the block, by a small triangle's when a lane
+            // group first reaches a sample, so that the blocks of its
+            // bounds it does not reach stay as they are.
             const int bit = (py - tile.origin_y) / block_size * tile.blocks_side + (px - tile.origin_x) / block_size;
             const std::size_t block = std::size_t(bit) * std::size_t(count) * block_pixels;
-            if ((*tile.live >> bit & 1) == 0) {
-                const F far(far_depth);
-                for (std::size_t k = 0; k < std::size_t(count) * block_pixels; k += N)
-                    far.store(tile.depth + block + k);
-                *tile.live |= std::uint64_t(1) << bit;
-            }
-            *tile.touched |= std::uint64_t(1) << bit;
+            const auto reach_block = [&] {
+                if ((*tile.live >> bit & 1) == 0) {
+                    const F far(far_depth);
+                    for (std::size_t k = 0; k < std::size_t(count) * block_pixels; k += N)
+                        far.store(tile.depth + block + k);
+                    *tile.live |= std::uint64_t(1) << bit;
+                }
+                *tile.touched |= std::uint64_t(1) << bit;
+            };
+            bool reached_block = !Small;
+            if constexpr (!Small) reach_block();
             if constexpr (Blend) {
                 if ((*tile.composed >> bit & 1) == 0) {
                     for (std::size_t i = block; i < block + std::size_t(count) * block_pixels; ++i)
@@ -130,20 +157,28 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M inside(true);
                 if (clipped) inside = (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
-                // The crossing edges at the pixel centers of these lanes.
+                // The tested edges at the pixel centers of these lanes.
                 I at_center[3];
-                for (int e = 0; e < edges.count; ++e) {
-                    const int edge = edges.crossing[e];
-                    if constexpr (BlockTerms) at_center[e] = I(edges.value[e]) + I::load(terms.edge[edge] + k);
-                    else at_center[e] = I(edges.value[e]) + (I(t.edges[edge].a) * lx + I(t.edges[edge].b) * ly);
+                if constexpr (Small) {
+                    for (int e = 0; e < 3; ++e) at_center[e] = block_edges.at[e];
+                    block_edges.next_group();
+                } else {
+                    for (int e = 0; e < edges.count; ++e) {
+                        const int edge = edges.crossing[e];
+                        if constexpr (BlockTerms) at_center[e] = I(edges.value[e]) + I::load(terms.edge[edge] + k);
+                        else at_center[e] = I(edges.value[e]) + (I(t.edges[edge].a) * lx + I(t.edges[edge].b) * ly);
+                    }
                 }
-                // Lanes with no sample inside every crossing edge (nor
+                // Lanes with no sample inside every tested edge (nor
                 // their centers) have nothing to test: a small triangle's
                 // bounds reach lane groups it does not cover.
                 M reached = inside;
-                for (int e = 0; e < edges.count; ++e)
-                    reached = reached & (at_center[e] >= I(-samples.most[edges.crossing[e]]));
+                for (int e = 0; e < tested(); ++e) reached = reached & (at_center[e] >= I(-samples.most[edge_of(e)]));
                 if (!any(reached)) continue;
+                if (!reached_block) {
+                    reach_block();
+                    reached_block = true;
+                }
                 F fx, fy;
                 if constexpr (!BlockTerms) {
                     fx = to_float(I(px) + lx) + F(t.offset_x);
@@ -160,8 +195,8 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 [[maybe_unused]] I passed(0);  // bit s for each lane's passing samples s (Queue)
                 for (int s = 0; s < count; ++s) {
                     M covered = inside;
-                    for (int e = 0; e < edges.count; ++e)
-                        covered = covered & (at_center[e] >= I(samples.inside[s][edges.crossing[e]]));
+                    for (int e = 0; e < tested(); ++e)
+                        covered = covered & (at_center[e] >= I(samples.inside[s][edge_of(e)]));
                     // Clamped as rasterize.inl clamps.
                     z[s] = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;
@@ -177,7 +212,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 [[maybe_unused]] F z_clamped;
                 if constexpr (Outputs) {
                     center = inside;
-                    for (int e = 0; e < edges.count; ++e) center = center & (at_center[e] >= I(0));
+                    for (int e = 0; e < tested(); ++e) center = center & (at_center[e] >= I(0));
                     z_clamped = min(max(z_center, F(0.0f)), F(1.0f));
                     center = center & (z_clamped < F::load(center_depth + k));
                     live = live | center;
@@ -251,14 +286,15 @@ template <int N, Shading S, int Count, bool Surface, bool Outputs, bool Blend>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                         const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
     if (rasterize_large(t))
-        return rasterize_triangle_samples<N, S, true, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
-                                                                                             output, queue);
+        return rasterize_triangle_samples<N, S, true, false, Count, Surface, Outputs, Blend, false>(work, t, draw,
+                                                                                                    surface, output, queue);
+    constexpr bool small = small_edges<N, Blend>;
     if constexpr (queued_samples<N, S, Surface, Outputs, Blend>)
         if (queued_draw<Surface>(draw))
-            return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, true>(work, t, draw, surface,
+            return rasterize_triangle_samples<N, S, false, small, Count, Surface, Outputs, Blend, true>(
+                work, t, draw, surface, output, queue);
+    return rasterize_triangle_samples<N, S, false, small, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
                                                                                                  output, queue);
-    return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
-                                                                                          output, queue);
 }
 
 // The sample count is a template argument, so the per-sample loops unroll
