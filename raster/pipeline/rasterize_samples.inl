@@ -286,8 +286,8 @@ template <int N, Shading S, int Count, bool Surface, bool Outputs, bool Blend>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                         const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
     if (rasterize_large(t))
-        return rasterize_triangle_samples<N, S, true, false, Count, Surface, Outputs, Blend, false>(work, t, draw,
-                                                                                                    surface, output, queue);
+        return rasterize_triangle_samples<N, S, true, false, Count, Surface, Outputs, Blend, false>(
+            work, t, draw, surface, output, queue);
     constexpr bool small = small_edges<N, Blend>;
     if constexpr (queued_samples<N, S, Surface, Outputs, Blend>)
         if (queued_draw<Surface>(draw))
