@@ -22,31 +22,62 @@
 // are queued for it with the samples they passed (shade_queue.inl), as at
 // one sample.
 
-// A triangle's changes from the pixel center to each of its Count samples
-// (`offsets`, Count of them: a constant count, so the loop unrolls). A
-// sample is inside edge k where the edge at its pixel's center is at least
-// `inside[s][k]`, the change negated: one compare per sample and edge.
-template <int Count>
-struct SampleTerms {
-    std::int32_t inside[Count][3];   // of each edge function (exact), negated
-    float depth[Count];              // of the depth plane
-    std::int32_t least[3], most[3];  // of each edge, over the samples
+// The standard offsets of Count samples (sample_offsets) as lanes,
+// structure of arrays, padded to whole lane groups with copies of sample 0.
+// Built once per ISA and count.
+template <int N, int Count>
+struct SampleOffsetLanes {
+    static constexpr int size = (Count + N - 1) / N * N;
+    alignas(64) std::int32_t x[size], y[size];
 
-    SampleTerms(const SetupTriangle& t, std::span<const SampleOffset> offsets) {
-        for (int k = 0; k < 3; ++k) least[k] = most[k] = 0;
-        for (std::size_t s = 0; s < std::size_t(Count); ++s) {
-            const SampleOffset o = offsets[s];
+    SampleOffsetLanes() {
+        const std::span<const SampleOffset> offsets = sample_offsets(Count);
+        for (int s = 0; s < size; ++s) {
+            const SampleOffset o = offsets[std::size_t(s < Count ? s : 0)];
+            x[s] = o.x;
+            y[s] = o.y;
+        }
+    }
+    static const SampleOffsetLanes& get() {
+        static const SampleOffsetLanes lanes;
+        return lanes;
+    }
+};
+
+// A triangle's changes from the pixel center to each of its Count samples
+// (a constant count, so the loops unroll), computed N samples at a time. A
+// sample is inside edge k where the edge at its pixel's center is at least
+// `inside[k][s]`, the change negated: one compare per sample and edge.
+template <int N, int Count>
+struct SampleTerms {
+    static constexpr int size = SampleOffsetLanes<N, Count>::size;
+    alignas(64) std::int32_t inside[3][size];  // of each edge function (exact), negated
+    alignas(64) float depth[size];             // of the depth plane
+    std::int32_t least[3], most[3];            // of each edge, over the samples
+
+    explicit SampleTerms(const SetupTriangle& t) {
+        using I = simd::vint<N>;
+        using F = simd::vfloat<N>;
+        const SampleOffsetLanes<N, Count>& offsets = SampleOffsetLanes<N, Count>::get();
+        for (int s = 0; s < size; s += N) {
+            const I x = I::load(offsets.x + s), y = I::load(offsets.y + s);
             for (int k = 0; k < 3; ++k) {
                 const EdgeFunction& e = t.edges[k];
                 // floor((f + 16 u) / 256) = (u + f / 16) >> 4 for whole u
                 // and 0 <= f < 256 (the low 4 bits of f never carry past a
                 // multiple of 256): int32, as |a ox + b oy| < 2^28.
-                const std::int32_t change = (e.a * o.x + e.b * o.y + (t.edge_fraction[k] >> 4)) >> 4;
-                inside[s][k] = -change;
-                least[k] = change < least[k] ? change : least[k];
-                most[k] = change > most[k] ? change : most[k];
+                const I change = (I(e.a) * x + I(e.b) * y + I(t.edge_fraction[k] >> 4)) >> 4;
+                (I(0) - change).store(inside[k] + s);
             }
-            depth[s] = t.depth.dx * (float(o.x) / 16.0f) + t.depth.dy * (float(o.y) / 16.0f);
+            const F unit(1.0f / 16.0f);
+            (F(t.depth.dx) * (to_float(x) * unit) + F(t.depth.dy) * (to_float(y) * unit)).store(depth + s);
+        }
+        for (int k = 0; k < 3; ++k) {
+            least[k] = most[k] = 0;
+            for (int s = 0; s < Count; ++s) {
+                least[k] = min_int(least[k], -inside[k][s]);
+                most[k] = max_int(most[k], -inside[k][s]);
+            }
         }
     }
 };
@@ -84,7 +115,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
         if (!edges_fit_int32(t, x0, y0))
             return rasterize_triangle_samples<N, S, false, false, Count, Surface, Outputs, Blend, Queue>(
                 work, t, draw, surface, output, queue);
-    const SampleTerms<Count> samples(t, sample_offsets(count));
+    const SampleTerms<N, Count> samples(t);
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
     std::conditional_t<Small, SmallEdges<N>, BlockEdges> block_edges(t);
     if constexpr (!Small) {
@@ -196,7 +227,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 for (int s = 0; s < count; ++s) {
                     M covered = inside;
                     for (int e = 0; e < tested(); ++e)
-                        covered = covered & (at_center[e] >= I(samples.inside[s][edge_of(e)]));
+                        covered = covered & (at_center[e] >= I(samples.inside[edge_of(e)][s]));
                     // Clamped as rasterize.inl clamps.
                     z[s] = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;
