@@ -12,7 +12,10 @@
 // every sample as at the pixel center. A block's classification widens each
 // edge's extremes by the samples' least and greatest constants, so a block
 // inside all three edges at every sample (the common case in large
-// triangles) takes no edge test at all, only the per-sample depth test.
+// triangles) takes no edge test at all, only the per-sample depth test. A
+// small triangle's blocks are not classified where the one-sample kernel
+// does not classify them (rasterize.inl, SmallEdges): each sample tests
+// all three edges.
 //
 // Depth at a sample is the plane at the pixel center plus the plane's
 // change to the sample, one float add, the same operations at every width.
@@ -83,8 +86,9 @@ struct SampleTerms {
 };
 
 // The per-sample form of rasterize_triangle (rasterize.inl), which says
-// what is shared: block classification, the lazy terms of large
-// triangles, the image-edge mask, Outputs. A blend draw (Blend, never in
+// what is shared: block classification or a small triangle's walk
+// without it (Small), the lazy terms of large triangles, the image-edge
+// mask, Outputs. A blend draw (Blend, never in
 // the outputs) writes no depth and blends into each sample that passed
 // (blend_samples), in blocks it has composed first (render_target.hpp,
 // SampleTile::composed).
