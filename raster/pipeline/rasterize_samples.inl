@@ -12,7 +12,10 @@
 // every sample as at the pixel center. A block's classification widens each
 // edge's extremes by the samples' least and greatest constants, so a block
 // inside all three edges at every sample (the common case in large
-// triangles) takes no edge test at all, only the per-sample depth test.
+// triangles) takes no edge test at all, only the per-sample depth test. A
+// small triangle's blocks are not classified where the one-sample kernel
+// does not classify them (rasterize.inl, SmallEdges): each sample tests
+// all three edges.
 //
 // Depth at a sample is the plane at the pixel center plus the plane's
 // change to the sample, one float add, the same operations at every width.
@@ -22,38 +25,70 @@
 // are queued for it with the samples they passed (shade_queue.inl), as at
 // one sample.
 
-// A triangle's changes from the pixel center to each of its Count samples
-// (`offsets`, Count of them: a constant count, so the loop unrolls). A
-// sample is inside edge k where the edge at its pixel's center is at least
-// `inside[s][k]`, the change negated: one compare per sample and edge.
-template <int Count>
-struct SampleTerms {
-    std::int32_t inside[Count][3];   // of each edge function (exact), negated
-    float depth[Count];              // of the depth plane
-    std::int32_t least[3], most[3];  // of each edge, over the samples
+// The standard offsets of Count samples (sample_offsets) as lanes,
+// structure of arrays, padded to whole lane groups with copies of sample 0.
+// Built once per ISA and count.
+template <int N, int Count>
+struct SampleOffsetLanes {
+    static constexpr int size = (Count + N - 1) / N * N;
+    alignas(64) std::int32_t x[size], y[size];
 
-    SampleTerms(const SetupTriangle& t, std::span<const SampleOffset> offsets) {
-        for (int k = 0; k < 3; ++k) least[k] = most[k] = 0;
-        for (std::size_t s = 0; s < std::size_t(Count); ++s) {
-            const SampleOffset o = offsets[s];
+    SampleOffsetLanes() {
+        const std::span<const SampleOffset> offsets = sample_offsets(Count);
+        for (int s = 0; s < size; ++s) {
+            const SampleOffset o = offsets[std::size_t(s < Count ? s : 0)];
+            x[s] = o.x;
+            y[s] = o.y;
+        }
+    }
+    static const SampleOffsetLanes& get() {
+        static const SampleOffsetLanes lanes;
+        return lanes;
+    }
+};
+
+// A triangle's changes from the pixel center to each of its Count samples
+// (a constant count, so the loops unroll), computed N samples at a time. A
+// sample is inside edge k where the edge at its pixel's center is at least
+// `inside[k][s]`, the change negated: one compare per sample and edge.
+template <int N, int Count>
+struct SampleTerms {
+    static constexpr int size = SampleOffsetLanes<N, Count>::size;
+    alignas(64) std::int32_t inside[3][size];  // of each edge function (exact), negated
+    alignas(64) float depth[size];             // of the depth plane
+    std::int32_t least[3], most[3];            // of each edge, over the samples
+
+    explicit SampleTerms(const SetupTriangle& t) {
+        using I = simd::vint<N>;
+        using F = simd::vfloat<N>;
+        const SampleOffsetLanes<N, Count>& offsets = SampleOffsetLanes<N, Count>::get();
+        for (int s = 0; s < size; s += N) {
+            const I x = I::load(offsets.x + s), y = I::load(offsets.y + s);
             for (int k = 0; k < 3; ++k) {
                 const EdgeFunction& e = t.edges[k];
                 // floor((f + 16 u) / 256) = (u + f / 16) >> 4 for whole u
                 // and 0 <= f < 256 (the low 4 bits of f never carry past a
                 // multiple of 256): int32, as |a ox + b oy| < 2^28.
-                const std::int32_t change = (e.a * o.x + e.b * o.y + (t.edge_fraction[k] >> 4)) >> 4;
-                inside[s][k] = -change;
-                least[k] = change < least[k] ? change : least[k];
-                most[k] = change > most[k] ? change : most[k];
+                const I change = (I(e.a) * x + I(e.b) * y + I(t.edge_fraction[k] >> 4)) >> 4;
+                (I(0) - change).store(inside[k] + s);
             }
-            depth[s] = t.depth.dx * (float(o.x) / 16.0f) + t.depth.dy * (float(o.y) / 16.0f);
+            const F unit(1.0f / 16.0f);
+            (F(t.depth.dx) * (to_float(x) * unit) + F(t.depth.dy) * (to_float(y) * unit)).store(depth + s);
+        }
+        for (int k = 0; k < 3; ++k) {
+            least[k] = most[k] = 0;
+            for (int s = 0; s < Count; ++s) {
+                least[k] = min_int(least[k], -inside[k][s]);
+                most[k] = max_int(most[k], -inside[k][s]);
+            }
         }
     }
 };
 
 // The per-sample form of rasterize_triangle (rasterize.inl), which says
-// what is shared: block classification, the lazy terms of large
-// triangles, the image-edge mask, Outputs. A blend draw (Blend, never in
+// what is shared: block classification or a small triangle's walk
+// without it (Small), the lazy terms of large triangles, the image-edge
+// mask, Outputs. A blend draw (Blend, never in
 // the outputs) writes no depth and blends into each sample that passed
 // (blend_samples), in blocks it has composed first (render_target.hpp,
 // SampleTile::composed).
@@ -67,7 +102,7 @@ struct SampleTerms {
 //
 // A queued draw (Queue: neither blend, outputs nor alpha test) writes its
 // sample depths at once and queues its fragments with their passing samples.
-template <int N, Shading S, bool BlockTerms, int Count, bool Surface, bool Outputs, bool Blend, bool Queue>
+template <int N, Shading S, bool BlockTerms, bool Small, int Count, bool Surface, bool Outputs, bool Blend, bool Queue>
 std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                          [[maybe_unused]] const SurfaceSetup* surface,
                                          [[maybe_unused]] const OutputSetup* output, ShadeQueue<N>& queue) {
@@ -78,42 +113,69 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
 
     const SampleTile& tile = *work.samples;
     constexpr int count = Count;
-    const SampleTerms<Count> samples(t, sample_offsets(count));
+    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
+    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    if constexpr (Small)
+        if (!edges_fit_int32(t, x0, y0))
+            return rasterize_triangle_samples<N, S, false, false, Count, Surface, Outputs, Blend, Queue>(
+                work, t, draw, surface, output, queue);
+    const SampleTerms<N, Count> samples(t);
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
-    BlockEdges block_edges(t);
-    for (int k = 0; k < 3; ++k) {
-        block_edges.least[k] += samples.least[k];
-        block_edges.most[k] += samples.most[k];
+    std::conditional_t<Small, SmallEdges<N>, BlockEdges> block_edges(t);
+    if constexpr (!Small) {
+        for (int k = 0; k < 3; ++k) {
+            block_edges.least[k] += samples.least[k];
+            block_edges.most[k] += samples.most[k];
+        }
     }
     const FragmentSlots<S, true> slots(t);
     const std::span<const ShadeLight> lights = draw.shade.lights_in(work.lights);
     prepare_queue<N, S, true, Surface, Count>(queue, work, draw, Queue);
     std::uint64_t shaded = 0;
-    const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
-    const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    // The edges a lane group tests: a small triangle's walk tests all three
+    // (it classifies no block), the classified walk those crossing the block.
+    [[maybe_unused]] EdgeAtBlock edges;
+    const auto tested = [&] {
+        if constexpr (Small) return 3;
+        else return edges.count;
+    };
+    const auto edge_of = [&](int e) {
+        if constexpr (Small) return e;
+        else return edges.crossing[e];
+    };
     for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
         const int first = (max_int(y0 - py, 0) * block_size) / N * N;
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
         const int first_px = x0 & ~(block_size - 1);
         for (int px = first_px; px < x1; px += block_size) {
-            if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
-            else block_edges.next_block();
-            EdgeAtBlock edges;
-            if (!block_edges.classify(edges)) continue;
+            if constexpr (Small) {
+                block_edges.place(t, px, py, first / block_size);
+            } else {
+                if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
+                else block_edges.next_block();
+                if (!block_edges.classify(edges)) continue;
+            }
             const bool clipped = px + block_size > work.width || py + block_size > work.height;
             [[maybe_unused]] float at_block[planes];
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             // A block first reached this frame has its samples cleared
-            // (render_target.hpp, SampleTile).
+            // (render_target.hpp, SampleTile): by the classified walk when
+            // it classifies the block, by a small triangle's when a lane
+            // group first reaches a sample, so that the blocks of its
+            // bounds it does not reach stay as they are.
             const int bit = (py - tile.origin_y) / block_size * tile.blocks_side + (px - tile.origin_x) / block_size;
             const std::size_t block = std::size_t(bit) * std::size_t(count) * block_pixels;
-            if ((*tile.live >> bit & 1) == 0) {
-                const F far(far_depth);
-                for (std::size_t k = 0; k < std::size_t(count) * block_pixels; k += N)
-                    far.store(tile.depth + block + k);
-                *tile.live |= std::uint64_t(1) << bit;
-            }
-            *tile.touched |= std::uint64_t(1) << bit;
+            const auto reach_block = [&] {
+                if ((*tile.live >> bit & 1) == 0) {
+                    const F far(far_depth);
+                    for (std::size_t k = 0; k < std::size_t(count) * block_pixels; k += N)
+                        far.store(tile.depth + block + k);
+                    *tile.live |= std::uint64_t(1) << bit;
+                }
+                *tile.touched |= std::uint64_t(1) << bit;
+            };
+            bool reached_block = !Small;
+            if constexpr (!Small) reach_block();
             if constexpr (Blend) {
                 if ((*tile.composed >> bit & 1) == 0) {
                     for (std::size_t i = block; i < block + std::size_t(count) * block_pixels; ++i)
@@ -130,20 +192,28 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 const I lx = I::load(block_lanes.x + k), ly = I::load(block_lanes.y + k);
                 M inside(true);
                 if (clipped) inside = (I(px) + lx < I(work.width)) & (I(py) + ly < I(work.height));
-                // The crossing edges at the pixel centers of these lanes.
+                // The tested edges at the pixel centers of these lanes.
                 I at_center[3];
-                for (int e = 0; e < edges.count; ++e) {
-                    const int edge = edges.crossing[e];
-                    if constexpr (BlockTerms) at_center[e] = I(edges.value[e]) + I::load(terms.edge[edge] + k);
-                    else at_center[e] = I(edges.value[e]) + (I(t.edges[edge].a) * lx + I(t.edges[edge].b) * ly);
+                if constexpr (Small) {
+                    for (int e = 0; e < 3; ++e) at_center[e] = block_edges.at[e];
+                    block_edges.next_group();
+                } else {
+                    for (int e = 0; e < edges.count; ++e) {
+                        const int edge = edges.crossing[e];
+                        if constexpr (BlockTerms) at_center[e] = I(edges.value[e]) + I::load(terms.edge[edge] + k);
+                        else at_center[e] = I(edges.value[e]) + (I(t.edges[edge].a) * lx + I(t.edges[edge].b) * ly);
+                    }
                 }
-                // Lanes with no sample inside every crossing edge (nor
+                // Lanes with no sample inside every tested edge (nor
                 // their centers) have nothing to test: a small triangle's
                 // bounds reach lane groups it does not cover.
                 M reached = inside;
-                for (int e = 0; e < edges.count; ++e)
-                    reached = reached & (at_center[e] >= I(-samples.most[edges.crossing[e]]));
+                for (int e = 0; e < tested(); ++e) reached = reached & (at_center[e] >= I(-samples.most[edge_of(e)]));
                 if (!any(reached)) continue;
+                if (!reached_block) {
+                    reach_block();
+                    reached_block = true;
+                }
                 F fx, fy;
                 if constexpr (!BlockTerms) {
                     fx = to_float(I(px) + lx) + F(t.offset_x);
@@ -160,8 +230,8 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 [[maybe_unused]] I passed(0);  // bit s for each lane's passing samples s (Queue)
                 for (int s = 0; s < count; ++s) {
                     M covered = inside;
-                    for (int e = 0; e < edges.count; ++e)
-                        covered = covered & (at_center[e] >= I(samples.inside[s][edges.crossing[e]]));
+                    for (int e = 0; e < tested(); ++e)
+                        covered = covered & (at_center[e] >= I(samples.inside[edge_of(e)][s]));
                     // Clamped as rasterize.inl clamps.
                     z[s] = min(max(z_center + F(samples.depth[s]), F(0.0f)), F(1.0f));
                     float* sample_depth = depth + std::size_t(s) * block_pixels + k;
@@ -177,7 +247,7 @@ std::uint64_t rasterize_triangle_samples(const TileWork& work, const SetupTriang
                 [[maybe_unused]] F z_clamped;
                 if constexpr (Outputs) {
                     center = inside;
-                    for (int e = 0; e < edges.count; ++e) center = center & (at_center[e] >= I(0));
+                    for (int e = 0; e < tested(); ++e) center = center & (at_center[e] >= I(0));
                     z_clamped = min(max(z_center, F(0.0f)), F(1.0f));
                     center = center & (z_clamped < F::load(center_depth + k));
                     live = live | center;
@@ -251,14 +321,15 @@ template <int N, Shading S, int Count, bool Surface, bool Outputs, bool Blend>
 std::uint64_t rasterize_counted_samples(const TileWork& work, const SetupTriangle& t, const DrawRecord& draw,
                                         const SurfaceSetup* surface, const OutputSetup* output, ShadeQueue<N>& queue) {
     if (rasterize_large(t))
-        return rasterize_triangle_samples<N, S, true, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
-                                                                                             output, queue);
+        return rasterize_triangle_samples<N, S, true, false, Count, Surface, Outputs, Blend, false>(
+            work, t, draw, surface, output, queue);
+    constexpr bool small = small_edges<N, Blend>;
     if constexpr (queued_samples<N, S, Surface, Outputs, Blend>)
         if (queued_draw<Surface>(draw))
-            return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, true>(work, t, draw, surface,
+            return rasterize_triangle_samples<N, S, false, small, Count, Surface, Outputs, Blend, true>(
+                work, t, draw, surface, output, queue);
+    return rasterize_triangle_samples<N, S, false, small, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
                                                                                                  output, queue);
-    return rasterize_triangle_samples<N, S, false, Count, Surface, Outputs, Blend, false>(work, t, draw, surface,
-                                                                                          output, queue);
 }
 
 // The sample count is a template argument, so the per-sample loops unroll
