@@ -472,6 +472,7 @@ TEST_SUITE("backends") {
                             bool same = std::memcmp(&got, &want, offsetof(SetupTriangle, attributes)) == 0 &&
                                         std::memcmp(got.attributes, want.attributes, sizeof(float) * used) == 0 &&
                                         std::memcmp(got.edge_fraction, want.edge_fraction, 3) == 0 &&
+                                        got.small_extent == want.small_extent &&
                                         ((group.front >> k & 1) != 0) == (area < 0);
                             if (shading == Shading::flat) {
                                 // assemble.cpp's flat_point.

@@ -244,7 +244,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
     if constexpr (Small)
-        if (!edges_fit_int32(t, x0, y0))
+        if (!t.small_extent && !edges_fit_int32(t, x0, y0))
             return rasterize_triangle<N, S, Srgb, false, false, Surface, Outputs, Blend, Queue>(work, t, draw, surface,
                                                                                                 output, queue);
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);

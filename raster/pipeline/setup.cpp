@@ -68,6 +68,10 @@ void finish_setup(const WindowVertex& a, const WindowVertex& b, const WindowVert
     const bool front = area < 0;
     const WindowVertex v[3] = {a, front ? c : b, front ? b : c};
     for (int k = 0; k < 3; ++k) out.edges[k] = make_edge(v[k], v[(k + 1) % 3], out.edge_fraction[k]);
+    const auto below_2_15 = [](std::int32_t p, std::int32_t q, std::int32_t r) {
+        return std::max({p, q, r}) - std::min({p, q, r}) < (1 << 15);
+    };
+    out.small_extent = below_2_15(a.x, b.x, c.x) && below_2_15(a.y, b.y, c.y);
 
     const float x0 = fixed::to_float(v[0].x), y0 = fixed::to_float(v[0].y);
     const float dx1 = fixed::to_float(v[1].x - v[0].x), dy1 = fixed::to_float(v[1].y - v[0].y);

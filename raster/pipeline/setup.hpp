@@ -51,6 +51,11 @@ struct alignas(64) SetupTriangle {
     // (e00 - bias in make_edge, setup.cpp): with them, E at a sample
     // position 1/16 pixel steps away is exact (rasterize_samples.inl).
     std::uint8_t edge_fraction[3];
+    // Its extent is below 2^15 sub-pixels (128 pixels) along x and y, so
+    // its edge values at the pixels within 8 of its bounds are below 2^24
+    // and |a|, |b| below 2^15: the kernel's edges_fit_int32 holds without
+    // being checked (rasterize.inl).
+    bool small_extent;
 };
 static_assert(sizeof(SetupTriangle) == 192);
 

@@ -179,6 +179,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
                 t.edges[k] = {edge_a[k][l], edge_b[k][l], edge_c[k][l]};
                 t.edge_fraction[k] = std::uint8_t(fraction[k][l]);
             }
+            t.small_extent = true;  // in_range
             t.min_x = std::int16_t(bounds[0][l]);
             t.min_y = std::int16_t(bounds[1][l]);
             t.max_x = std::int16_t(bounds[2][l]);
