@@ -75,8 +75,7 @@ enum class LaneOp {
 // out. `load_halves` (width 16 only; nothing elsewhere) writes
 // load_halves(a + k, b + k) to f_out and load_halves(i + k, j + k) to i_out.
 // `gather` looks i up in j, masked to [0, n) (n a power of two here), and
-// `gather_pairs_first` / `_second` the pair of words at i of j, i masked
-// to [0, n / 2) (odd i too: a pair at any 4-byte alignment);
+// `gather_pairs_first` / `_second` the pair i of j masked to [0, n / 2);
 // `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
 // `compress` writes compress(i, a < b) to i_out and compress(a, a < b) to
 // f_out; `scatter` fills i_out with -1, then scatters i where a < b to the

@@ -110,9 +110,9 @@ inline void gather_pairs(const std::int32_t* p, vint<8> i, vint<8>& first, vint<
     const auto* q = reinterpret_cast<const long long*>(p);
     // Each half's pairs, then within each half its even words before its odd ones.
     const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-    const __m256i low = _mm256_permutevar8x32_epi32(_mm256_i32gather_epi64(q, _mm256_castsi256_si128(i.v), 4), split);
+    const __m256i low = _mm256_permutevar8x32_epi32(_mm256_i32gather_epi64(q, _mm256_castsi256_si128(i.v), 8), split);
     const __m256i high =
-        _mm256_permutevar8x32_epi32(_mm256_i32gather_epi64(q, _mm256_extracti128_si256(i.v, 1), 4), split);
+        _mm256_permutevar8x32_epi32(_mm256_i32gather_epi64(q, _mm256_extracti128_si256(i.v, 1), 8), split);
     first = _mm256_permute2x128_si256(low, high, 0x20);
     second = _mm256_permute2x128_si256(low, high, 0x31);
 }

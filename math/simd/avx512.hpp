@@ -124,8 +124,8 @@ inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
 inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
 inline vint<16> gather(const std::int32_t* p, vint<16> i) { return _mm512_i32gather_epi32(i.v, p, 4); }
 inline void gather_pairs(const std::int32_t* p, vint<16> i, vint<16>& first, vint<16>& second) {
-    const __m512i low = _mm512_i32gather_epi64(_mm512_castsi512_si256(i.v), p, 4);
-    const __m512i high = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(i.v, 1), p, 4);
+    const __m512i low = _mm512_i32gather_epi64(_mm512_castsi512_si256(i.v), p, 8);
+    const __m512i high = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(i.v, 1), p, 8);
     // The even 32-bit words of low then high, and the odd ones.
     const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
     first = _mm512_permutex2var_epi32(low, even, high);

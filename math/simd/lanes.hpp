@@ -25,9 +25,8 @@
 //   set (may read and rewrite the others: the caller owns all N);
 //   select(m, i, j) on vint too; i.store(p); gather(p, i): p[i] of each
 //   lane (a table lookup; the indices in bounds); gather_pairs(p, i, a, b):
-//   a = p[i], b = p[i + 1] of each lane, one 64-bit load a lane at any
-//   4-byte alignment (half the loads of two gathers, which is what a
-//   gather's cost counts);
+//   a = p[2 i], b = p[2 i + 1] of each lane, one 64-bit load a lane (half
+//   the loads of two gathers, which is what a gather's cost counts);
 //   compress(a, m) and compress(i, m): the lanes where m is set, in lane
 //   order, moved to the lowest lanes (the others unspecified);
 //   scatter(p, i, j, m): p[i] = j of each lane where m is set, in lane

@@ -118,8 +118,8 @@ inline vint<1> as_int(vfloat<1> a) { return std::bit_cast<std::int32_t>(a.v); }
 inline vfloat<1> as_float(vint<1> a) { return std::bit_cast<float>(a.v); }
 inline vint<1> gather(const std::int32_t* p, vint<1> i) { return p[i.v]; }
 inline void gather_pairs(const std::int32_t* p, vint<1> i, vint<1>& first, vint<1>& second) {
-    first = p[i.v];
-    second = p[std::ptrdiff_t(i.v) + 1];
+    first = p[2 * std::ptrdiff_t(i.v)];
+    second = p[2 * std::ptrdiff_t(i.v) + 1];
 }
 inline vfloat<1> compress(vfloat<1> a, vbool<1>) { return a; }
 inline vint<1> compress(vint<1> a, vbool<1>) { return a; }

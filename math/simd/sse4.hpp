@@ -117,7 +117,7 @@ inline vint<4> gather(const std::int32_t* p, vint<4> i) {
 }
 inline void gather_pairs(const std::int32_t* p, vint<4> i, vint<4>& first, vint<4>& second) {
     const auto pair = [p](int k) {
-        return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + k));
+        return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + 2 * std::ptrdiff_t(k)));
     };
     // (a0 b0 a1 b1) and (a2 b2 a3 b3), each reordered to (a a b b).
     const __m128i low = _mm_shuffle_epi32(

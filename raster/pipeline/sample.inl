@@ -84,7 +84,7 @@ struct TexelWords {
 template <int N>
 TexelWords<N> fetch_words(const std::int32_t* words, simd::vint<N> index) {
     TexelWords<N> w;
-    gather_pairs(words, index + index, w.rg, w.ba);
+    gather_pairs(words, index, w.rg, w.ba);
     return w;
 }
 

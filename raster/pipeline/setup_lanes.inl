@@ -48,19 +48,15 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
         const B live = lane < I(count);
         // Lanes past the count repeat triangle 0, computed and not stored.
         const I first = select(live, lane, I(0)) * I(3);
-        I i0, i1;
-        gather_pairs(index_words, first, i0, i1);
-        const I i2 = gather(index_words, first + I(2));
-        // Each corner's record in two 64-bit gathers and one 32-bit: x and
-        // y, depth and 1 / w, and the code.
-        const I w0_at = i0 * I(projected_words), w1_at = i1 * I(projected_words), w2_at = i2 * I(projected_words);
+        const I i0 = gather(index_words, first), i1 = gather(index_words, first + I(1)),
+                i2 = gather(index_words, first + I(2));
+        const auto window = [&](I v, int word) { return gather(projected, v * I(projected_words) + I(word)); };
         const auto vertex = [&](I v, int word) { return as_float(gather(vertices, v * I(vertex_words) + I(word))); };
 
         // assemble_triangles' order: a vertex not finite, then all outside
         // one plane, reject; a plane cuts it: the reference clips; then a
         // vertex with no window position rejects (emit_unclipped).
-        const I c0 = gather(projected, w0_at + I(4)), c1 = gather(projected, w1_at + I(4)),
-                c2 = gather(projected, w2_at + I(4));
+        const I c0 = window(i0, 4), c1 = window(i1, 4), c2 = window(i2, 4);
         const I any_code = c0 | c1 | c2;
         const B early = ((any_code & I(std::int32_t(vertex_not_finite))) >= I(1)) | nonzero(c0 & c1 & c2);
         const B clipped = andnot(early, (any_code & I(std::int32_t(outcode_clip_bits))) >= I(1));
@@ -68,10 +64,8 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
         const B candidate = andnot(rejected | clipped, live);
         rejected = rejected & live;
 
-        I ax, ay, bx, by, cx, cy;
-        gather_pairs(projected, w0_at, ax, ay);
-        gather_pairs(projected, w1_at, bx, by);
-        gather_pairs(projected, w2_at, cx, cy);
+        const I ax = window(i0, 0), ay = window(i0, 1), bx = window(i1, 0), by = window(i1, 1);
+        const I cx = window(i2, 0), cy = window(i2, 1);
         const I x_min = lesser(lesser(ax, bx), cx), x_max = greater(greater(ax, bx), cx);
         const I y_min = lesser(lesser(ay, by), cy), y_max = greater(greater(ay, by), cy);
         const B in_range = ((x_max - x_min) < I(1 << 15)) & ((y_max - y_min) < I(1 << 15));
@@ -129,12 +123,9 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             ((du1 * dy2 - du2 * dy1) * inv_det).store(planes[p][1]);
             ((du2 * dx1 - du1 * dx2) * inv_det).store(planes[p][2]);
         };
-        I z0, iw0, zb, iwb, zc, iwc;
-        gather_pairs(projected, w0_at + I(2), z0, iw0);
-        gather_pairs(projected, w1_at + I(2), zb, iwb);
-        gather_pairs(projected, w2_at + I(2), zc, iwc);
-        const F w0 = as_float(iw0), w1 = as_float(select(front, iwc, iwb)), w2 = as_float(select(front, iwb, iwc));
-        plane(0, as_float(z0), as_float(select(front, zc, zb)), as_float(select(front, zb, zc)));
+        const auto window_float = [&](I v, int word) { return as_float(window(v, word)); };
+        const F w0 = window_float(i0, 3), w1 = window_float(s1, 3), w2 = window_float(s2, 3);
+        plane(0, window_float(i0, 2), window_float(s1, 2), window_float(s2, 2));
         plane(1, w0, w1, w2);
         plane(2, F(0.0f), w1, F(0.0f));
         plane(3, F(0.0f), F(0.0f), w2);
