@@ -165,9 +165,10 @@ struct NoLaneTerms {
 // int32: E is affine, so it is within |E| at the blocks' first pixel (here
 // below 2^30) plus 63 (|a| + |b|) (here below 63 2^23 < 2^30). A
 // mesh's small triangle always fits (its edges are a few thousand at
-// most); one mostly outside the image, whose bounds the image clips, may
-// not.
+// most), and setup marks those it knows fit (small_extent, setup.hpp);
+// one mostly outside the image, whose bounds the image clips, may not.
 inline bool edges_fit_int32(const SetupTriangle& t, int x0, int y0) {
+    if (t.small_extent) return true;
     const int bx = x0 & ~(block_size - 1), by = y0 & ~(block_size - 1);
     bool fit = true;
     for (int k = 0; k < 3; ++k) {
@@ -247,7 +248,7 @@ std::uint64_t rasterize_triangle(const TileWork& work, const SetupTriangle& t, c
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
     if constexpr (Small)
-        if (!t.small_extent && !edges_fit_int32(t, x0, y0))
+        if (!edges_fit_int32(t, x0, y0))
             return rasterize_triangle<N, S, Srgb, false, false, Surface, Outputs, Blend, Queue>(work, t, draw, surface,
                                                                                                 output, queue);
     [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, planes>, NoLaneTerms> terms(t);
