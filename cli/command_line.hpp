@@ -7,9 +7,12 @@
 #pragma once
 
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -32,11 +35,28 @@ struct Program {
 // MiB, so that large blocks a process frees and allocates again (llvmpipe's
 // scene bins every frame; a model file's bytes once parsed, a decoded image
 // once its texture is built) are reused from the heap instead of unmapped
-// and page-faulted in afresh; false if glibc refuses. Before anything large
-// is allocated (docs/llvmpipe.md, "Speed" and "A textured model").
+// and page-faulted in afresh; false if glibc refuses. Then grows the main
+// heap by 64 MiB at once and advises it as transparent huge pages, what
+// glibc's glibc.malloc.hugetlb=1 tunable does (a tunable only the
+// environment sets): a model's arrays then fault in 2 MiB at a time, not
+// 4 KiB. Where the kernel gives no huge pages the advice does nothing.
+// Before anything large is allocated (docs/llvmpipe.md, "Speed" and "A
+// textured model").
 inline bool tune_malloc() {
-    constexpr int mmap_threshold = 32 << 20, trim_threshold = 256 << 20;
-    return mallopt(M_MMAP_THRESHOLD, mmap_threshold) == 1 && mallopt(M_TRIM_THRESHOLD, trim_threshold) == 1;
+    constexpr int mmap_threshold = 32 << 20, trim_threshold = 256 << 20, top_pad = 64 << 20;
+    if (mallopt(M_MMAP_THRESHOLD, mmap_threshold) != 1 || mallopt(M_TRIM_THRESHOLD, trim_threshold) != 1 ||
+        mallopt(M_TOP_PAD, top_pad) != 1)
+        return false;
+    // A block the heap's free space cannot hold makes it grow by the pad; the
+    // heap then reaches from the block to the program break.
+    void* const block = std::malloc(std::size_t(1) << 20);
+    const auto start = reinterpret_cast<std::uintptr_t>(block), end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    std::free(block);
+    constexpr std::uintptr_t huge_page = std::uintptr_t(2) << 20;
+    const std::uintptr_t first = (start + huge_page - 1) / huge_page * huge_page;
+    if (block != nullptr && first < end && end - first <= std::uintptr_t(2 * top_pad))
+        madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);
+    return true;
 }
 
 [[noreturn]] inline void usage_error(const Program& program, const std::string& message) {

@@ -33,8 +33,9 @@ Options:
   --malloc MODE       tuned (default): glibc's M_MMAP_THRESHOLD raised to 32 MiB
                       and M_TRIM_THRESHOLD to 256 MiB before the context is
                       made, so the scene bins llvmpipe allocates and frees every
-                      frame stay in the heap; default: glibc's own thresholds
-                      (refused while MALLOC_*_ or GLIBC_TUNABLES is set)
+                      frame stay in the heap, and the heap grown by 64 MiB on
+                      transparent huge pages, as raster runs; default: glibc's
+                      own (refused while MALLOC_*_ or GLIBC_TUNABLES is set)
   --samples N         a multisampled framebuffer of N samples (1 to GL_MAX_SAMPLES,
                       4 on llvmpipe) instead of the scene's render.samples
   --size WxH          view: the image's size (default 512x512)
@@ -67,7 +68,8 @@ void apply(MallocMode mode) {
 }
 
 const char* describe(MallocMode mode) {
-    return mode == MallocMode::tuned ? "tuned (M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 256 MiB)" : "glibc defaults";
+    return mode == MallocMode::tuned ? "tuned (M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 256 MiB, heap on huge pages)"
+                                     : "glibc defaults";
 }
 
 // What both commands take besides raster::cli::RenderArgs.
