@@ -60,6 +60,12 @@ target_compile_definitions(raster_tests PRIVATE
   RASTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RASTER_SIMD=$<BOOL:${RASTER_SIMD}>)
+# Under ASan or TSan the allocator and the address space are the
+# sanitizer's: the tests that measure them are skipped (GCC defines
+# __SANITIZE_ADDRESS__ for this, clang 14 does not).
+if(RASTER_SANITIZE MATCHES "address|thread")
+  target_compile_definitions(raster_tests PRIVATE RASTER_SANITIZER_ALLOCATOR)
+endif()
 
 # The whole suite once per ISA (RASTER_ISA picks the backend every
 # Renderer and the differential tests use); a CPU without the ISA makes

@@ -1,9 +1,12 @@
 # Run by ctest (tests/CMakeLists.txt) on the SIMD backends' object files:
-# every weak (COMDAT) function or object such a file defines must be in its
-# own isa_<name> namespace or be a template at its own lane width (<4>, <8>,
+# every weak (COMDAT) function such a file defines must be in its own
+# isa_<name> namespace or be a template at its own lane width (<4>, <8>,
 # <16>). Anything else is an inline function the linker may merge with the
 # copy another translation unit compiled for a lower ISA, so that code built
-# with -mavx512f would run on the scalar path. Arguments: -DNM=<nm>
+# with -mavx512f would run on the scalar path. Weak objects (nm's V: inline
+# constants, clang's typeinfo of function types for -fsanitize=function,
+# exception tables' DW.ref.* pointers) hold data, the same in every
+# translation unit, and no instructions. Arguments: -DNM=<nm>
 # -DOBJECTS=<object files separated by |>.
 string(REPLACE "|" ";" objects "${OBJECTS}")
 set(checked 0)
@@ -20,13 +23,8 @@ foreach(object IN LISTS objects)
     endif()
     string(REPLACE "\n" ";" lines "${symbols}")
     foreach(line IN LISTS lines)
-      if(line MATCHES "^[0-9a-f]+ [WV] (.*)$")
+      if(line MATCHES "^[0-9a-f]+ W (.*)$")
         set(symbol "${CMAKE_MATCH_1}")
-        # DW.ref.* are the exception tables' pointers to the personality
-        # routine (data, identical in every TU, no instructions to merge).
-        if(symbol MATCHES "^DW\\.ref\\.")
-          continue()
-        endif()
         string(FIND "${symbol}" "isa_${isa}::" in_namespace)
         string(FIND "${symbol}" "<${width}>" at_width)
         if(in_namespace EQUAL -1 AND at_width EQUAL -1)

@@ -96,7 +96,8 @@ TEST_SUITE("api") {
 
     TEST_CASE("Framebuffer is a value: copies are independent, moves leave an empty one") {
         // 600 x 500: 2.4 MB, past the size that takes huge-page-aligned storage.
-        for (const auto& [w, h] : {std::pair{3, 2}, std::pair{600, 500}}) {
+        for (const auto& size : {std::pair{3, 2}, std::pair{600, 500}}) {
+            const int w = size.first, h = size.second;
             CAPTURE(w);
             raster::Framebuffer a(w, h);
             a.clear(0x11223344u, 0.25f);
@@ -157,7 +158,8 @@ TEST_SUITE("api") {
         // 640 x 480 x 8 bytes is over 2 MiB: the framebuffer is huge-page
         // aligned and tiles leave by streamed stores; 200 x 130 takes the
         // plain stores of an unaligned framebuffer.
-        for (const auto& [width, height] : {std::pair{640, 480}, std::pair{200, 130}}) {
+        for (const auto& size : {std::pair{640, 480}, std::pair{200, 130}}) {
+            const int width = size.first, height = size.second;
             // 32768 copies of a near triangle fill one batch at 2 threads
             // (32 chunks of 1024, pipeline/batch.cpp): the far triangle, alone in
             // the next batch, is hidden by them only if the first batch's
@@ -188,7 +190,8 @@ TEST_SUITE("api") {
             const bool frames[][2] = {{true, false}, {true, false}, {false, false}, {true, true},
                                       {false, true}, {true, false}, {true, true}};
             raster::Renderer discarding(width, height, {.threads = 2});
-            for (const auto& [draw, keep_depth] : frames) {
+            for (const auto& frame : frames) {
+                const bool draw = frame[0], keep_depth = frame[1];
                 render(discarding, draw, keep_depth);
                 raster::Renderer fresh(width, height, {.threads = 2});
                 render(fresh, draw, true);

@@ -506,7 +506,8 @@ TEST_SUITE("hostile") {
     }
 
     TEST_CASE("Renderer: image sizes outside 1 to 16384 are refused before allocating") {
-        for (const auto& [w, h] : {std::pair{0, 1}, {1, 0}, {-1, 5}, {16385, 1}, {1, 16385}, {INT32_MAX, INT32_MAX}}) {
+        for (const auto& size : {std::pair{0, 1}, {1, 0}, {-1, 5}, {16385, 1}, {1, 16385}, {INT32_MAX, INT32_MAX}}) {
+            const int w = size.first, h = size.second;
             CAPTURE(w);
             CAPTURE(h);
             CHECK_THROWS_AS(Renderer(w, h), Error);
@@ -529,7 +530,7 @@ TEST_SUITE("hostile") {
     }
 
     TEST_CASE("Renderer: memory_needed is what a renderer allocates once its triangle batch has been used") {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef RASTER_SANITIZER_ALLOCATOR
         MESSAGE("skipped: the sanitizer's allocator does not report through mallinfo2");
 #else
         // glibc counts heap bytes in use (uordblks) and mmapped blocks (hblkhd,

@@ -169,9 +169,14 @@ TEST_CASE("write_png of rendered scenes reads back bit for bit, as small as zlib
     // 1280x720 (2.6 MiB of rows: parts on several threads where there are
     // cores); within 2% of zlib's size for the same rows (level 1, Z_RLE).
     ScratchFolder folder;
-    for (const auto& [scene_file, width, height] : {std::tuple{std::string("bench/scenes/bunny_512.json"), 512, 512},
-                                                    std::tuple{std::string("demos/scenes/default.json"), 1280, 720}}) {
-        CAPTURE(scene_file);
+    struct SceneSize {
+        std::string scene_file;
+        int width, height;
+    };
+    for (const SceneSize& size :
+         {SceneSize{"bench/scenes/bunny_512.json", 512, 512}, SceneSize{"demos/scenes/default.json", 1280, 720}}) {
+        const auto& [scene_file, width, height] = size;
+        CAPTURE(size.scene_file);
         raster::Scene scene = raster::load_scene(fs::path(RASTER_SOURCE_DIR) / scene_file);
         scene.image.width = width;
         scene.image.height = height;

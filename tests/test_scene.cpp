@@ -445,15 +445,15 @@ TEST_CASE("scene: each refusal names the file, the JSON path and what was expect
          },
          "lights[0].position", "missing; expected a point: an array of 3 numbers"},
         {[](json& j) {
-             j["lights"] = {point_light({{"direction", {0, -1, 0}}, {"color", {1, 1, 1}}})};
+             j["lights"] = json::array({point_light({{"direction", {0, -1, 0}}, {"color", {1, 1, 1}}})});
          },
          "lights[0].direction", "unknown key for a point light" + light_keys},
         {[](json& j) {
-             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"attenuation", {1, -0.5, 0}}})};
+             j["lights"] = json::array({point_light({{"color", {1, 1, 1}}, {"attenuation", {1, -0.5, 0}}})});
          },
          "lights[0].attenuation[1]", "expected a number >= 0, got -0.5"},
         {[](json& j) {
-             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"attenuation", {0, 0, 0}}})};
+             j["lights"] = json::array({point_light({{"color", {1, 1, 1}}, {"attenuation", {0, 0, 0}}})});
          },
          "lights[0].attenuation", "expected [a, b, c] not all 0, got [0, 0, 0]"},
         {[](json& j) {
@@ -484,26 +484,26 @@ TEST_CASE("scene: each refusal names the file, the JSON path and what was expect
                              {"color", {1, 1, 1}}}};
          },
          "lights[0].exponent", "expected a number >= 0, got -2"},
-        {[](json& j) { j["lights"] = {point_light(json::object())}; }, "lights[0].color",
+        {[](json& j) { j["lights"] = json::array({point_light(json::object())}); }, "lights[0].color",
          "missing; expected color (an array of 3 numbers), or both diffuse and specular"},
         {[](json& j) {
-             j["lights"] = {point_light({{"diffuse", {1, 1, 1}}})};
+             j["lights"] = json::array({point_light({{"diffuse", {1, 1, 1}}})});
          },
          "lights[0].specular", "missing; expected specular with diffuse (or color for both)"},
         {[](json& j) {
-             j["lights"] = {point_light({{"specular", {1, 1, 1}}})};
+             j["lights"] = json::array({point_light({{"specular", {1, 1, 1}}})});
          },
          "lights[0].diffuse", "missing; expected diffuse with specular (or color for both)"},
         {[](json& j) {
-             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"diffuse", {1, 1, 1}}, {"specular", {1, 1, 1}}})};
+             j["lights"] = json::array({point_light({{"color", {1, 1, 1}}, {"diffuse", {1, 1, 1}}, {"specular", {1, 1, 1}}})});
          },
          "lights[0].diffuse", "expected either color or both diffuse and specular, not color and diffuse"},
         {[](json& j) {
-             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"specular", {1, 1, 1}}})};
+             j["lights"] = json::array({point_light({{"color", {1, 1, 1}}, {"specular", {1, 1, 1}}})});
          },
          "lights[0].specular", "expected either color or both diffuse and specular, not color and specular"},
         {[](json& j) {
-             j["lights"] = {point_light({{"color", {1, 1, 1}}, {"ambient", true}})};
+             j["lights"] = json::array({point_light({{"color", {1, 1, 1}}, {"ambient", true}})});
          },
          "lights[0].ambient", "expected an array of 3 numbers, got true"},
         {[](json& j) {
@@ -1079,7 +1079,7 @@ TEST_CASE("scene: shadow on directional and spot lights (format 2), its defaults
         json light = type == "point" ? point_light({{"color", {1, 1, 1}}})
                                      : json{{"type", "directional"}, {"direction", {0, -1, 0}}, {"color", {1, 1, 1}}};
         light["shadow"] = shadow;
-        k["lights"] = {light};
+        k["lights"] = json::array({light});
         return scene_error(k.dump());
     };
     const auto expect = [](const std::optional<raster::InputError>& e, const std::string& path,

@@ -424,7 +424,7 @@ TEST_SUITE("shadows") {
         // An address-space limit below the 1.03 GiB map: refused with the light
         // named, before anything is drawn. Not under the sanitizers, whose
         // shadow memory an address-space limit would starve.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef RASTER_SANITIZER_ALLOCATOR
         return;
 #endif
         rlimit saved{};

@@ -44,8 +44,8 @@ TEST_SUITE("view") {
         REQUIRE(base.objects.size() == 1);
         REQUIRE(base.objects[0].parts.size() == 1);
         const raster::MeshView& mesh = *base.objects[0].parts[0].mesh;
-        for (const auto& [azimuth, elevation] :
-             {std::pair{0.0f, 0.0f}, {90.0f, 0.0f}, {30.0f, 20.0f}, {-135.0f, -60.0f}}) {
+        for (const auto& angles : {std::pair{0.0f, 0.0f}, {90.0f, 0.0f}, {30.0f, 20.0f}, {-135.0f, -60.0f}}) {
+            const float azimuth = angles.first, elevation = angles.second;
             CAPTURE(azimuth);
             CAPTURE(elevation);
             raster::Scene scene = base;

@@ -76,7 +76,7 @@ struct ShadeParams {
 
     // This draw's lights within `all`, the array make_shade_params appended to.
     std::span<const ShadeLight> lights_in(std::span<const ShadeLight> all) const {
-        return all.subspan(first_light, light_count);
+        return std::span<const ShadeLight>(all.data() + first_light, light_count);
     }
 };
 

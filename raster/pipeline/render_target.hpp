@@ -64,15 +64,22 @@ public:
     int origin_y() const { return origin_y_; }
     std::size_t pixel_count() const { return color_.size(); }  // whole blocks
     // The block holding image pixel (px, py), which must lie in the target.
-    std::uint32_t* color_block_at(int px, int py) { return color_.data() + offset(px, py); }
-    float* depth_block_at(int px, int py) { return depth_.data() + offset(px, py); }
+    // These and the row accessors below are always inlined: the SIMD
+    // backends call them, and a copy compiled for one ISA must not serve
+    // the others (tests/check_isa_symbols.cmake).
+    [[gnu::always_inline]] std::uint32_t* color_block_at(int px, int py) { return color_.data() + offset(px, py); }
+    [[gnu::always_inline]] float* depth_block_at(int px, int py) { return depth_.data() + offset(px, py); }
     // Every block's colors, the block at the origin first (color_block_at
     // is an offset from it).
     std::uint32_t* colors() { return color_.data(); }
     // The target's part of image row py, which must cross the target: its
     // pixel x (from the target's left edge) is at row_pixel(x) from this.
-    const std::uint32_t* color_row(int py) const { return color_.data() + offset(origin_x_, py) + in_block(py); }
-    const float* depth_row(int py) const { return depth_.data() + offset(origin_x_, py) + in_block(py); }
+    [[gnu::always_inline]] const std::uint32_t* color_row(int py) const {
+        return color_.data() + offset(origin_x_, py) + in_block(py);
+    }
+    [[gnu::always_inline]] const float* depth_row(int py) const {
+        return depth_.data() + offset(origin_x_, py) + in_block(py);
+    }
     // Blocks are stored one after another, a block's rows one after another.
     static std::size_t row_pixel(int x) {
         return std::size_t(unsigned(x) / block_size) * block_pixels + unsigned(x) % block_size;
@@ -111,7 +118,7 @@ public:
     std::uint64_t composed_blocks() const { return reloaded_ ? ~std::uint64_t(0) : composed_; }
 
 private:
-    std::size_t offset(int px, int py) const {
+    [[gnu::always_inline]] std::size_t offset(int px, int py) const {
         const int bx = (px - origin_x_) / block_size, by = (py - origin_y_) / block_size;
         return (std::size_t(by) * blocks_x_ + bx) * block_pixels;
     }

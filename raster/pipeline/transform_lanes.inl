@@ -21,9 +21,13 @@ void transform_project_lanes(const MeshView& mesh, const VertexTransform& xf, co
     using I = simd::vint<N>;
     using B = simd::vbool<N>;
     const bool has_normals = !mesh.normals.empty();
-    const glm::mat4& vp = xf.view_projection;
-    const glm::mat4& m = xf.model;
-    const glm::mat3& nm = xf.normal_matrix;
+    // The matrices' elements column by column, as glm stores them: its
+    // operator[] is an inline function all the backends would share, one
+    // ISA's copy serving the others (tests/check_isa_symbols.cmake).
+    static_assert(sizeof(glm::mat4) == 16 * sizeof(float) && sizeof(glm::mat3) == 9 * sizeof(float));
+    const float* vp = reinterpret_cast<const float*>(&xf.view_projection);
+    const float* m = reinterpret_cast<const float*>(&xf.model);
+    const float* nm = reinterpret_cast<const float*>(&xf.normal_matrix);
     const F width(static_cast<float>(viewport.width)), height(static_cast<float>(viewport.height));
     const F zero(0.0f), one(1.0f), half(0.5f), largest(std::numeric_limits<float>::max());
     const F limit(fixed::max_coordinate), subpixels(static_cast<float>(fixed::one));
@@ -39,15 +43,17 @@ void transform_project_lanes(const MeshView& mesh, const VertexTransform& xf, co
             const std::size_t i = base + (k < count ? k : 0);
             const glm::vec3& p = mesh.positions[i];
             const glm::vec3 n = has_normals ? mesh.normals[i] : glm::vec3(0.0f);
-            for (int c = 0; c < 3; ++c) {
-                in[c][k] = p[c];
-                in[3 + c][k] = n[c];
-            }
+            in[0][k] = p.x;
+            in[1][k] = p.y;
+            in[2][k] = p.z;
+            in[3][k] = n.x;
+            in[4][k] = n.y;
+            in[5][k] = n.z;
         }
         const F px = F::load(in[0]), py = F::load(in[1]), pz = F::load(in[2]);
         // Column j of a mat4 times (x, y, z, 1), row r.
-        const auto row4 = [&](const glm::mat4& a, int r) {
-            return (F(a[0][r]) * px + F(a[1][r]) * py) + (F(a[2][r]) * pz + F(a[3][r]));
+        const auto row4 = [&](const float* a, int r) {
+            return (F(a[r]) * px + F(a[4 + r]) * py) + (F(a[8 + r]) * pz + F(a[12 + r]));
         };
         const F cx = row4(vp, 0), cy = row4(vp, 1), cz = row4(vp, 2), cw = row4(vp, 3);
         cx.store(clip[0]);
@@ -57,7 +63,7 @@ void transform_project_lanes(const MeshView& mesh, const VertexTransform& xf, co
         for (int r = 0; r < 3; ++r) row4(m, r).store(world[r]);
         if (has_normals) {
             const F nx = F::load(in[3]), ny = F::load(in[4]), nz = F::load(in[5]);
-            const auto row3 = [&](int r) { return F(nm[0][r]) * nx + F(nm[1][r]) * ny + F(nm[2][r]) * nz; };
+            const auto row3 = [&](int r) { return F(nm[r]) * nx + F(nm[3 + r]) * ny + F(nm[6 + r]) * nz; };
             const F tx = row3(0), ty = row3(1), tz = row3(2);
             const F inv = one / sqrt(tx * tx + ty * ty + tz * tz);
             (tx * inv).store(normal[0]);
