@@ -495,7 +495,8 @@ TEST_CASE("scene: each refusal names the file, the JSON path and what was expect
          },
          "lights[0].diffuse", "missing; expected diffuse with specular (or color for both)"},
         {[](json& j) {
-             j["lights"] = json::array({point_light({{"color", {1, 1, 1}}, {"diffuse", {1, 1, 1}}, {"specular", {1, 1, 1}}})});
+             j["lights"] =
+                 json::array({point_light({{"color", {1, 1, 1}}, {"diffuse", {1, 1, 1}}, {"specular", {1, 1, 1}}})});
          },
          "lights[0].diffuse", "expected either color or both diffuse and specular, not color and diffuse"},
         {[](json& j) {
