@@ -51,11 +51,11 @@ inline bool tune_malloc() {
     // heap then reaches from the block to the program break.
     void* const block = std::malloc(std::size_t(1) << 20);
     const auto start = reinterpret_cast<std::uintptr_t>(block), end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    std::free(block);
     constexpr std::uintptr_t huge_page = std::uintptr_t(2) << 20;
     const std::uintptr_t first = (start + huge_page - 1) / huge_page * huge_page;
     if (block != nullptr && first < end && end - first <= std::uintptr_t(2 * top_pad))
         madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);
+    std::free(block);
     return true;
 }
 
