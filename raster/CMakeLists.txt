@@ -73,6 +73,9 @@ raster_layer(raster_scene
   scene/view.cpp
 )
 target_link_libraries(raster_scene PRIVATE nlohmann_json::nlohmann_json)
+# Nothing reads floating-point exception flags; without the flag, GCC keeps
+# the texture packing's compares and conversions scalar (docs/textures.md).
+set_source_files_properties(scene/texture.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(raster_scene SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}/..)
 
 raster_layer(raster_image

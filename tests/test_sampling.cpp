@@ -4,8 +4,10 @@
 // double, on integer texel indices), within 1/255 per channel.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -92,6 +94,31 @@ double worst_error(const Texture& t, const std::vector<TexturePoint>& points) {
 }
 
 constexpr TextureWrap wraps[] = {TextureWrap::repeat, TextureWrap::clamp, TextureWrap::mirror};
+
+TEST_CASE("sampling: the packed levels hold each channel rounded to 16 bits as lround does, clamped, NaN as 0") {
+    // Halfway points and their neighbours, the ends, and random values.
+    std::vector<float> values = {0.0f, 1.0f, -0.0f, -1.0f, 2.0f, std::nanf(""), 1e-30f};
+    for (int k = 0; k < 65535; k += 97) {
+        const float half = (float(k) + 0.5f) / 65535.0f;
+        values.insert(values.end(), {half, std::nextafter(half, 0.0f), std::nextafter(half, 1.0f)});
+    }
+    std::mt19937 random(7);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    while (values.size() % 4 != 0 || values.size() < 40000) values.push_back(unit(random));
+    Texture t;
+    t.levels.push_back({int(values.size() / 4), 1, std::vector<glm::vec4>(values.size() / 4), {}});
+    std::memcpy(t.levels[0].texels.data(), values.data(), values.size() * sizeof(float));
+    pack_texture_levels(t);
+    REQUIRE(t.levels[0].packed.size() == values.size() / 2);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+        const float c = values[k];
+        const long want = std::isnan(c) ? 0 : std::lround(std::clamp(c, 0.0f, 1.0f) * 65535.0f);
+        const std::uint32_t word = t.levels[0].packed[k / 2];
+        CAPTURE(k);
+        CAPTURE(c);
+        CHECK(long(k % 2 == 0 ? word & 0xffff : word >> 16) == want);
+    }
+}
 
 TEST_CASE("sampling: nearest and bilinear at texel centers, texel corners and anywhere, each wrap, within 1/255") {
     CAPTURE(test::isa_name(test::isa_under_test()));

@@ -148,26 +148,54 @@ const char* component_name(int component_type) {
 
 // One component as a float: normalized integers as the specification maps
 // them (unsigned c / max, signed max(c / max, -1)), other integers as they are.
-float component(const unsigned char* p, int component_type, bool normalized) {
-    const auto load = [p]<class T>(T) {
-        T value;
-        std::memcpy(&value, p, sizeof value);
-        return value;
-    };
-    // glTF's normalized integers: c / max, and at least -1 for signed types.
-    const auto integer = [&]<class T>(T type) {
-        const float c = float(load(type));
-        if (!normalized) return c;
-        const float n = c / float(std::numeric_limits<T>::max());
-        return std::is_signed_v<T> ? std::max(n, -1.0f) : n;
-    };
+// An accessor's `count` elements of `Components` components of type T,
+// `stride` bytes apart from `base`, as floats into `out`: one loop per
+// component type and count, not a branch per component (a 100k-triangle
+// GLB's accessors are most of its read: docs/mesh-files.md).
+template <class T, int Components>
+void convert_elements(const unsigned char* base, std::size_t count, std::size_t stride, bool normalized, float* out) {
+    for (std::size_t e = 0; e < count; ++e) {
+        T values[Components];
+        std::memcpy(values, base + e * stride, sizeof values);
+        for (int c = 0; c < Components; ++c) {
+            float v = float(values[c]);
+            // glTF's normalized integers: c / max, and at least -1 for signed types.
+            if constexpr (std::is_integral_v<T>) {
+                if (normalized) {
+                    v /= float(std::numeric_limits<T>::max());
+                    if constexpr (std::is_signed_v<T>) v = std::max(v, -1.0f);
+                }
+            }
+            out[e * Components + std::size_t(c)] = v;
+        }
+    }
+}
+
+template <class T>
+void convert_elements(const unsigned char* base, std::size_t count, std::size_t stride, int components, bool normalized,
+                      float* out) {
+    switch (components) {
+        case 1: return convert_elements<T, 1>(base, count, stride, normalized, out);
+        case 2: return convert_elements<T, 2>(base, count, stride, normalized, out);
+        case 3: return convert_elements<T, 3>(base, count, stride, normalized, out);
+        default: return convert_elements<T, 4>(base, count, stride, normalized, out);
+    }
+}
+
+void convert_elements(int component_type, const unsigned char* base, std::size_t count, std::size_t stride,
+                      int components, bool normalized, float* out) {
     switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: return integer(std::int8_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return integer(std::uint8_t{});
-        case TINYGLTF_COMPONENT_TYPE_SHORT: return integer(std::int16_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return integer(std::uint16_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return float(load(std::uint32_t{}));
-        default: return load(float{});
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+            return convert_elements<std::int8_t>(base, count, stride, components, normalized, out);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return convert_elements<std::uint8_t>(base, count, stride, components, normalized, out);
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+            return convert_elements<std::int16_t>(base, count, stride, components, normalized, out);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return convert_elements<std::uint16_t>(base, count, stride, components, normalized, out);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+            return convert_elements<std::uint32_t>(base, count, stride, components, false, out);
+        default: return convert_elements<float>(base, count, stride, components, false, out);
     }
 }
 
@@ -538,13 +566,14 @@ private:
                             " bytes, got " + std::to_string(needed) + " bytes needed");
         }
         const unsigned char* base = buffer.data.data() + view.byteOffset + accessor.byteOffset;
-        for (std::size_t e = 0; e < accessor.count; ++e) {
-            for (int c = 0; c < components; ++c) {
-                const float v =
-                    component(base + e * stride + std::size_t(c) * size, accessor.componentType, accessor.normalized);
-                if (!std::isfinite(v))
-                    fail(place, "expected finite numbers, got a non-finite one in element " + std::to_string(e));
-                values[e * std::size_t(components) + std::size_t(c)] = v;
+        convert_elements(accessor.componentType, base, accessor.count, stride, components, accessor.normalized,
+                         values.data());
+        // Only float components can be non-finite.
+        if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+            const auto bad = std::find_if_not(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
+            if (bad != values.end()) {
+                fail(place, "expected finite numbers, got a non-finite one in element " +
+                                std::to_string(std::size_t(bad - values.begin()) / std::size_t(components)));
             }
         }
         return values;

@@ -138,16 +138,20 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
 
 void pack_texture_levels(Texture& texture) {
     // Rounded half up, as lround rounds these non-negative values (equal for
-    // every float in [0, 1], checked exhaustively: docs/textures.md), without
-    // its call per channel: in double, adding 0.5 is exact and truncation is floor.
-    const auto unorm16 = [](float c) { return std::uint32_t(double(std::clamp(c, 0.0f, 1.0f) * 65535.0f) + 0.5); };
+    // every float in [0, 1]: docs/textures.md), in float steps that
+    // vectorize: the product's floor is its truncation, and its fraction is
+    // exact. A NaN channel packs as 0.
+    const auto unorm16 = [](float c) {
+        const float p = std::min(1.0f, std::max(0.0f, c)) * 65535.0f;
+        const auto floor = std::int32_t(p);
+        return std::uint32_t(floor + std::int32_t(p - float(floor) >= 0.5f));
+    };
     for (TextureLevel& level : texture.levels) {
+        // Word k packs channels 2k and 2k + 1 of the texels read as floats (R | G << 16, B | A << 16).
         level.packed.resize(2 * level.texels.size());
-        for (std::size_t i = 0; i < level.texels.size(); ++i) {
-            const glm::vec4& t = level.texels[i];
-            level.packed[2 * i] = unorm16(t.r) | unorm16(t.g) << 16;
-            level.packed[2 * i + 1] = unorm16(t.b) | unorm16(t.a) << 16;
-        }
+        const float* channels = &level.texels.data()->r;
+        for (std::size_t k = 0; k < level.packed.size(); ++k)
+            level.packed[k] = unorm16(channels[2 * k]) | unorm16(channels[2 * k + 1]) << 16;
     }
 }
 
