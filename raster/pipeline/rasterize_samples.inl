@@ -27,13 +27,13 @@
 
 // The standard offsets of Count samples (sample_offsets) as lanes,
 // structure of arrays, padded to whole lane groups with copies of sample 0.
-// Built once per ISA and count.
+// Built at compile time, once per ISA and count.
 template <int N, int Count>
 struct SampleOffsetLanes {
     static constexpr int size = (Count + N - 1) / N * N;
     alignas(64) std::int32_t x[size], y[size];
 
-    SampleOffsetLanes() {
+    constexpr SampleOffsetLanes() : x{}, y{} {
         const std::span<const SampleOffset> offsets = sample_offsets(Count);
         for (int s = 0; s < size; ++s) {
             const SampleOffset o = offsets[std::size_t(s < Count ? s : 0)];
@@ -41,11 +41,9 @@ struct SampleOffsetLanes {
             y[s] = o.y;
         }
     }
-    static const SampleOffsetLanes& get() {
-        static const SampleOffsetLanes lanes;
-        return lanes;
-    }
 };
+template <int N, int Count>
+inline constexpr SampleOffsetLanes<N, Count> sample_offset_lanes{};
 
 // A triangle's changes from the pixel center to each of its Count samples
 // (a constant count, so the loops unroll), computed N samples at a time. A
@@ -61,7 +59,7 @@ struct SampleTerms {
     explicit SampleTerms(const SetupTriangle& t) {
         using I = simd::vint<N>;
         using F = simd::vfloat<N>;
-        const SampleOffsetLanes<N, Count>& offsets = SampleOffsetLanes<N, Count>::get();
+        const SampleOffsetLanes<N, Count>& offsets = sample_offset_lanes<N, Count>;
         for (int s = 0; s < size; s += N) {
             const I x = I::load(offsets.x + s), y = I::load(offsets.y + s);
             for (int k = 0; k < 3; ++k) {

@@ -86,24 +86,6 @@ void RenderTarget::copy_run(const Framebuffer& fb, std::size_t pixel, std::size_
     std::copy_n(fb.depth() + image, count, depth_.data() + pixel);
 }
 
-std::span<const SampleOffset> sample_offsets(int samples) {
-    // The table of docs/scene-format.md, "Anti-aliasing".
-    static constexpr SampleOffset one[] = {{0, 0}};
-    static constexpr SampleOffset two[] = {{4, 4}, {-4, -4}};
-    static constexpr SampleOffset four[] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
-    static constexpr SampleOffset eight[] = {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}};
-    static constexpr SampleOffset sixteen[] = {{1, 1},  {-1, -3}, {-3, 2}, {4, -1}, {-5, -2}, {2, 5},
-                                               {5, 3},  {3, -5},  {-2, 6}, {0, -7}, {-4, -6}, {-6, 4},
-                                               {-8, 0}, {7, -4},  {6, 7},  {-7, -8}};
-    switch (samples) {
-        case 2: return two;
-        case 4: return four;
-        case 8: return eight;
-        case 16: return sixteen;
-        default: return one;
-    }
-}
-
 std::int32_t sample_reach(int samples) {
     int reach = 0;
     for (const SampleOffset o : sample_offsets(samples)) reach = std::max({reach, std::abs(o.x), std::abs(o.y)});

@@ -145,8 +145,28 @@ struct SampleOffset {
     int x, y;
 };
 // The standard positions of Direct3D 11 and Vulkan for `samples`
-// (valid_sample_count), in their table's order (docs/scene-format.md).
-std::span<const SampleOffset> sample_offsets(int samples);
+// (valid_sample_count), in their table's order (docs/scene-format.md,
+// "Anti-aliasing"). Constant, so that the kernels' tables of them are
+// built at compile time.
+namespace sample_table {
+inline constexpr SampleOffset one[] = {{0, 0}};
+inline constexpr SampleOffset two[] = {{4, 4}, {-4, -4}};
+inline constexpr SampleOffset four[] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
+inline constexpr SampleOffset eight[] = {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}};
+inline constexpr SampleOffset sixteen[] = {{1, 1},  {-1, -3}, {-3, 2}, {4, -1}, {-5, -2}, {2, 5},
+                                           {5, 3},  {3, -5},  {-2, 6}, {0, -7}, {-4, -6}, {-6, 4},
+                                           {-8, 0}, {7, -4},  {6, 7},  {-7, -8}};
+}  // namespace sample_table
+constexpr std::span<const SampleOffset> sample_offsets(int samples) {
+    using namespace sample_table;
+    switch (samples) {
+        case 2: return two;
+        case 4: return four;
+        case 8: return eight;
+        case 16: return sixteen;
+        default: return one;
+    }
+}
 // How far from a pixel's center its farthest sample lies along x or y, in
 // 1/256 pixel (setup's Viewport::sample_reach): 0 for one sample, at most
 // half a pixel.
