@@ -153,9 +153,8 @@ inline constexpr SampleOffset one[] = {{0, 0}};
 inline constexpr SampleOffset two[] = {{4, 4}, {-4, -4}};
 inline constexpr SampleOffset four[] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
 inline constexpr SampleOffset eight[] = {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}};
-inline constexpr SampleOffset sixteen[] = {{1, 1},  {-1, -3}, {-3, 2}, {4, -1}, {-5, -2}, {2, 5},
-                                           {5, 3},  {3, -5},  {-2, 6}, {0, -7}, {-4, -6}, {-6, 4},
-                                           {-8, 0}, {7, -4},  {6, 7},  {-7, -8}};
+inline constexpr SampleOffset sixteen[] = {{1, 1},  {-1, -3}, {-3, 2},  {4, -1}, {-5, -2}, {2, 5},  {5, 3}, {3, -5},
+                                           {-2, 6}, {0, -7},  {-4, -6}, {-6, 4}, {-8, 0},  {7, -4}, {6, 7}, {-7, -8}};
 }  // namespace sample_table
 constexpr std::span<const SampleOffset> sample_offsets(int samples) {
     using namespace sample_table;
