@@ -115,15 +115,20 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
     texture.wrap_t = wrap_t;
     texture.srgb = srgb;
     TextureLevel base{width, height, std::vector<glm::vec4>(texels), {}};
+    // Each channel's linear value by a table, chosen once.
     const pipeline::SrgbDecodeTable& decode = pipeline::srgb_decode8_table();
+    std::array<float, 256> unorm{}, color{};
+    for (int c = 0; c < 256; ++c) {
+        unorm[std::size_t(c)] = float(c) / 255.0f;
+        color[std::size_t(c)] = srgb ? decode[c] : unorm[std::size_t(c)];
+    }
     for (int y = 0; y < height; ++y) {
         // Image row y (from the top) is OpenGL's row height - 1 - y.
         const std::uint8_t* row = rgba.data() + std::size_t(y) * std::size_t(width) * 4;
         glm::vec4* out = base.texels.data() + std::size_t(height - 1 - y) * std::size_t(width);
         for (int x = 0; x < width; ++x) {
             const std::uint8_t* t = row + 4 * std::size_t(x);
-            const auto linear = [&](std::uint8_t c) { return srgb ? decode[c] : float(c) / 255.0f; };
-            out[x] = {linear(t[0]), linear(t[1]), linear(t[2]), float(t[3]) / 255.0f};
+            out[x] = {color[t[0]], color[t[1]], color[t[2]], unorm[t[3]]};
         }
     }
     texture.levels.push_back(std::move(base));
