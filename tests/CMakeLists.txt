@@ -131,6 +131,16 @@ target_link_libraries(raster_alloc_tests PRIVATE raster_test_main raster raster_
 target_compile_definitions(raster_alloc_tests PRIVATE RASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME allocations COMMAND raster_alloc_tests)
 
+# The CLI's malloc tuning: its own executable, as it changes the process's malloc.
+add_executable(raster_tune_malloc_test test_tune_malloc.cpp)
+target_include_directories(raster_tune_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(raster_tune_malloc_test PRIVATE raster_build_flags)
+if(RASTER_SANITIZE MATCHES "address|thread")
+  target_compile_definitions(raster_tune_malloc_test PRIVATE RASTER_SANITIZER_ALLOCATOR)
+endif()
+add_test(NAME cli_tune_malloc COMMAND raster_tune_malloc_test)
+set_tests_properties(cli_tune_malloc PROPERTIES SKIP_RETURN_CODE 77)
+
 # The CLI's command line (tests/cli_args.sh).
 foreach(case help equals size counts view view_errors outputs samples)
   add_test(NAME cli_args_${case}
