@@ -162,20 +162,42 @@ void resolve_tile_lanes(const SampleTile& tile, Framebuffer& fb, const ResolveBa
                 // `opacity`: the drawn samples' alpha, in 16-bit unorm units
                 // (65535 each but for blended ones).
                 F r(0.0f), g(0.0f), b(0.0f), covered(0.0f), opacity(0.0f), nearest(far_depth);
-                for (int s = 0; s < tile.samples; ++s) {
-                    const std::size_t at = block + std::size_t(s) * block_pixels + std::size_t(k);
-                    const F d = F::load(tile.depth + at);
-                    const I rg = I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at));
-                    const I blue = I::load(reinterpret_cast<const std::int32_t*>(tile.b + at));
-                    // background_sample is -1 as an int32: the only word >= -1 and < 0.
-                    const simd::vbool<N> drawn =
-                        composed ? andnot(blue >= I(-1), simd::vbool<N>(true)) | (blue >= I(0)) : d < F(far_depth);
-                    r += select(drawn, to_float(rg & low16), F(0.0f));
-                    g += select(drawn, to_float((rg >> 16) & low16), F(0.0f));
-                    b += select(drawn, to_float(blue & low16), F(0.0f));
-                    covered += select(drawn, F(1.0f), F(0.0f));
-                    opacity += select(drawn, unorm - to_float((blue >> 16) & low16), F(0.0f));
-                    nearest = min(nearest, d);
+                if (!composed) {
+                    // Only opaque draws reached the block: every drawn
+                    // sample's `b` is B alone and its opacity 65535. Sums of
+                    // whole numbers, so the same bits as the float sums below.
+                    I ri(0), gi(0), bi(0), count_drawn(0);
+                    for (int s = 0; s < tile.samples; ++s) {
+                        const std::size_t at = block + std::size_t(s) * block_pixels + std::size_t(k);
+                        const F d = F::load(tile.depth + at);
+                        const simd::vbool<N> drawn = d < F(far_depth);
+                        const I rg = select(drawn, I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at)), I(0));
+                        ri = ri + (rg & low16);
+                        gi = gi + ((rg >> 16) & low16);
+                        bi = bi + select(drawn, I::load(reinterpret_cast<const std::int32_t*>(tile.b + at)), I(0));
+                        count_drawn = count_drawn + select(drawn, I(1), I(0));
+                        nearest = min(nearest, d);
+                    }
+                    r = to_float(ri);
+                    g = to_float(gi);
+                    b = to_float(bi);
+                    covered = to_float(count_drawn);
+                    opacity = covered * unorm;
+                } else {
+                    for (int s = 0; s < tile.samples; ++s) {
+                        const std::size_t at = block + std::size_t(s) * block_pixels + std::size_t(k);
+                        const F d = F::load(tile.depth + at);
+                        const I rg = I::load(reinterpret_cast<const std::int32_t*>(tile.rg + at));
+                        const I blue = I::load(reinterpret_cast<const std::int32_t*>(tile.b + at));
+                        // background_sample is -1 as an int32: the only word >= -1 and < 0.
+                        const simd::vbool<N> drawn = andnot(blue >= I(-1), simd::vbool<N>(true)) | (blue >= I(0));
+                        r += select(drawn, to_float(rg & low16), F(0.0f));
+                        g += select(drawn, to_float((rg >> 16) & low16), F(0.0f));
+                        b += select(drawn, to_float(blue & low16), F(0.0f));
+                        covered += select(drawn, F(1.0f), F(0.0f));
+                        opacity += select(drawn, unorm - to_float((blue >> 16) & low16), F(0.0f));
+                        nearest = min(nearest, d);
+                    }
                 }
                 const F uncovered = count - covered;
                 // In samples; exactly `covered` when no sample is blended.
