@@ -19,24 +19,39 @@ namespace {
 
 SrgbTable build_srgb_table() {
     constexpr std::int32_t span = 1 << SrgbTable::low_bits;
+    const std::int32_t one = std::bit_cast<std::int32_t>(1.0f);
     const auto reference = [](std::int32_t bits) { return srgb_encode8_reference(std::bit_cast<float>(bits)); };
+    // The curve's 255 steps: steps[v - 1] the bits of the least float the
+    // reference encodes as v or more. Each is searched for near the real
+    // curve's crossing of v - 1/2 (where sRGB decodes it), which lies within
+    // a few floats of it, so a search takes about 10 evaluations, not 30.
+    std::int32_t steps[255];
+    for (int v = 1; v <= 255; ++v) {
+        const double y = (v - 0.5) / 255.0;
+        const double c = y <= 0.04045 ? y / 12.92 : std::pow((y + 0.055) / 1.055, 2.4);
+        const std::int32_t guess = std::bit_cast<std::int32_t>(float(c));
+        // The bracket (lo, hi], widened until reference(lo) < v <= reference(hi).
+        std::int32_t lo = guess, hi = guess;
+        for (std::int32_t width = 64; lo > 0 && reference(lo) >= v; width *= 2) lo = std::max(guess - width, 0);
+        for (std::int32_t width = 64; hi <= one && reference(hi) < v; width *= 2) hi = std::min(guess + width, one + 1);
+        while (hi - lo > 1) {
+            const std::int32_t mid = lo + (hi - lo) / 2;
+            if (reference(mid) >= v) hi = mid;
+            else lo = mid;
+        }
+        steps[v - 1] = hi;
+    }
     SrgbTable table{};
+    int below = 0;  // the steps at or before the entry's first float
     for (int i = 0; i < SrgbTable::entries; ++i) {
         const std::int32_t begin = SrgbTable::first + i * span;
-        const std::int32_t end = std::min(begin + span, std::bit_cast<std::int32_t>(1.0f) + 1);
-        const std::int32_t value = reference(begin);
-        // The first float of the entry past its first value: the curve is
-        // monotonic, so a binary search finds it.
-        std::int32_t lo = begin, hi = end;
-        while (lo < hi) {
-            const std::int32_t mid = lo + (hi - lo) / 2;
-            if (reference(mid) > value) hi = mid;
-            else lo = mid + 1;
-        }
-        if (lo < end && reference(end - 1) > value + 1)
-            throw std::logic_error("srgb_table: an entry holds two steps of the curve");
-        const std::int32_t step = lo == end ? span : lo - begin;
-        table.entry[i] = value * span + (span - step);
+        const std::int32_t end = std::min(begin + span, one + 1);
+        while (below < 255 && steps[below] <= begin) ++below;
+        int inside = below;
+        while (inside < 255 && steps[inside] < end) ++inside;
+        if (inside - below > 1) throw std::logic_error("srgb_table: an entry holds two steps of the curve");
+        const std::int32_t step = inside > below ? steps[below] - begin : span;
+        table.entry[i] = below * span + (span - step);
     }
     for (int e = -9; e <= 0; ++e) table.binade_scale[e + 9] = float(255.0 * 1.055 * std::exp2(5.0 * e / 12.0));
     return table;

@@ -35,8 +35,8 @@ struct SrgbTable {
     // (srgb_encode8 at width 16).
     alignas(64) float binade_scale[16];
 };
-// Built from the reference on first use (thread-safe; cheap: 1,665 binary
-// searches).
+// Built from the reference on first use (thread-safe; cheap: about 2,300
+// evaluations of the reference, for the curve's 255 steps).
 const SrgbTable& srgb_table();
 
 // srgb_encode8_reference of each lane by the table, c in [0, 1] (saturated:
