@@ -260,6 +260,7 @@ TEST_SUITE("api") {
             .positions = {reinterpret_cast<const glm::vec3*>(arrays->positions.data()), sphere.positions.size()},
             .normals = {reinterpret_cast<const glm::vec3*>(arrays->normals.data()), sphere.normals.size()},
             .indices = arrays->indices,
+            .uvs = {},
             .colors = {reinterpret_cast<const glm::vec4*>(arrays->colors.data()), sphere.colors.size()}};
         REQUIRE(static_cast<const void*>(arrays->view.positions.data()) != sphere.positions.data());
 
@@ -343,7 +344,8 @@ TEST_SUITE("api") {
         CHECK(raster::Framebuffer::memory_needed(0, 0) == 0);
     }
 
-    TEST_CASE("the sample count: refused outside 1, 2, 4, 8, 16; memory_needed counts 12 bytes a sample") {
+    TEST_CASE(
+        "the sample count: refused outside 1, 2, 4, 8, 16; memory_needed counts 12 bytes a sample, in huge pages") {
         using raster::Renderer;
         for (const int samples : {0, 3, 32, -1}) {
             CAPTURE(samples);
@@ -354,12 +356,17 @@ TEST_SUITE("api") {
                       " samples per pixel, expected 1, 2, 4, 8 or 16");
         }
         // 1920x1080 is 30 x 17 tiles of 64 x 64 pixels, and each of the 2
-        // threads has a scratch tile of its own (SampleBuffer).
+        // threads has a scratch tile of its own (SampleBuffer). Each of the
+        // three planes (depth and two color words) is in whole 2 MiB pages,
+        // and one more to align them.
         const std::uint64_t one = Renderer::memory_needed(1920, 1080, 2);
         const std::uint64_t tiles = 30 * 17 + 2, tile_pixels = tiles * 64 * 64;
-        for (const int samples : {2, 4, 8, 16})
+        constexpr std::uint64_t page = 2 << 20;
+        for (const int samples : {2, 4, 8, 16}) {
+            const std::uint64_t plane = tile_pixels * std::uint64_t(samples) * 4;
             CHECK(Renderer::memory_needed(1920, 1080, 2, samples) - one ==
-                  tile_pixels * std::uint64_t(samples) * 12 + tiles * 16);  // per tile: live and composed masks
+                  3 * ((plane + page - 1) / page * page + page) + tiles * 16);  // per tile: live and composed masks
+        }
         MESSAGE("1920x1080, 16 samples, 2 threads: ", Renderer::memory_needed(1920, 1080, 2, 16), " bytes");
         CHECK(Renderer(8, 8, {.threads = 1, .samples = 4}).samples() == 4);
         CHECK(Renderer(8, 8, {.threads = 1}).samples() == 1);

@@ -17,16 +17,22 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <limits>
 #include <new>
 #include <span>
 #include <vector>
 
+#include "pipeline/platform.hpp"
 #include "raster/framebuffer.hpp"
 #include "raster/limits.hpp"
 
 namespace raster::pipeline {
 
-// Allocates on cache-line boundaries.
+// Allocates on cache-line boundaries, and from 2 MiB on in whole huge
+// pages (platform.hpp): a multisampled frame's samples at 1080p are 100 MB,
+// which in 4 KiB pages faulted 17,500 times, some 150 ms, before the first
+// frame drew anything (docs/llvmpipe.md).
 template <class T>
 struct LineAligned {
     using value_type = T;
@@ -34,9 +40,18 @@ struct LineAligned {
     LineAligned() = default;
     template <class U>
     explicit LineAligned(const LineAligned<U>&) {}
-    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), line)); }
+    T* allocate(std::size_t n) {
+        if (n > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_array_new_length();
+        if (n * sizeof(T) >= huge_page) return static_cast<T*>(allocate_huge(n * sizeof(T)));
+        return static_cast<T*>(::operator new(n * sizeof(T), line));
+    }
     // The unsized form: clang does not declare sized deallocation by default.
-    void deallocate(T* p, std::size_t) { ::operator delete(p, line); }
+    void deallocate(T* p, std::size_t n) {
+        if (n * sizeof(T) >= huge_page) return std::free(p);
+        ::operator delete(p, line);
+    }
+    // What allocate(n) takes, as memory_needed counts it.
+    static std::uint64_t bytes(std::uint64_t n) { return huge_block_bytes(n * sizeof(T)); }
     bool operator==(const LineAligned&) const = default;
 };
 
@@ -235,8 +250,8 @@ public:
     void resize(int tiles, int workers, int tile_side, int samples);
     static std::uint64_t bytes_needed(int tiles, int workers, int tile_side, int samples) {
         const std::uint64_t count = std::uint64_t(tiles) + std::uint64_t(workers);
-        return count * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples) *
-                   (sizeof(float) + 2 * sizeof(std::uint32_t)) +
+        const std::uint64_t n = count * std::uint64_t(tile_side) * std::uint64_t(tile_side) * std::uint64_t(samples);
+        return LineAligned<float>::bytes(n) + 2 * LineAligned<std::uint32_t>::bytes(n) +
                2 * count * sizeof(std::uint64_t);
     }
     int samples() const { return samples_; }
