@@ -1,11 +1,14 @@
 // The extra outputs at paths (buffer_io.hpp): camera Z from the z-buffer,
-// and depth maps and camera files encoded whole in memory, then put at the
-// path by io::OutputFile, which never destroys what is there.
+// and depth maps and camera files encoded straight into an io::OutputFile,
+// which never destroys what is there. Not encoded into memory first: a
+// 1080p normal map is 25 MB, and a string stream grown to it copied and
+// page-faulted about twice that (docs/outputs.md).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <ostream>
+#include <streambuf>
 #include <string>
 
 #include "io/output_file.hpp"
@@ -25,6 +28,39 @@ std::string lower_extension(const std::filesystem::path& file) {
 void write_bytes(const std::filesystem::path& file, const char* what, const std::string& bytes) {
     io::OutputFile out(file, what);
     out.write(bytes.data(), bytes.size());  // a failed write is reported by commit()
+    out.commit();
+}
+
+// An output stream into an OutputFile. It never fails the stream: the
+// file's first failed write is what commit() reports, with the path and
+// the system's reason.
+class OutputFileBuffer : public std::streambuf {
+public:
+    explicit OutputFileBuffer(io::OutputFile& out) : out_(out) {}
+
+protected:
+    std::streamsize xsputn(const char* bytes, std::streamsize count) override {
+        out_.write(bytes, std::size_t(count));
+        return count;
+    }
+    int_type overflow(int_type c) override {
+        if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+        const char byte = traits_type::to_char_type(c);
+        out_.write(&byte, 1);
+        return c;
+    }
+
+private:
+    io::OutputFile& out_;
+};
+
+// Encodes into the file at `file` with encode(std::ostream&), then commits.
+template <class Encode>
+void write_encoded(const std::filesystem::path& file, const char* what, Encode&& encode) {
+    io::OutputFile out(file, what);
+    OutputFileBuffer buffer(out);
+    std::ostream stream(&buffer);
+    encode(stream);
     out.commit();
 }
 
@@ -78,17 +114,16 @@ void write_depth(const std::filesystem::path& file, BufferView<float> depth, flo
     if (depth.channels != 1)
         throw Error(file.string() + ": cannot write depth: expected one channel, got " +
                     std::to_string(depth.channels));
-    std::ostringstream bytes;
-    switch (*kind) {
-        case DepthFile::npy: encode_npy(bytes, depth); break;
-        case DepthFile::exr: encode_exr(bytes, depth, {"Z"}); break;
-        case DepthFile::png: {
-            const std::vector<std::uint16_t> png = depth_to_png16(depth.values, png_scale);
-            encode_png16(bytes, {png, depth.width, depth.height, 1});
-            break;
+    // Refused before the file is opened: a bad scale writes nothing.
+    const std::vector<std::uint16_t> png =
+        *kind == DepthFile::png ? depth_to_png16(depth.values, png_scale) : std::vector<std::uint16_t>();
+    write_encoded(file, "depth", [&](std::ostream& bytes) {
+        switch (*kind) {
+            case DepthFile::npy: encode_npy(bytes, depth); break;
+            case DepthFile::exr: encode_exr(bytes, depth, {"Z"}); break;
+            case DepthFile::png: encode_png16(bytes, {png, depth.width, depth.height, 1}); break;
         }
-    }
-    write_bytes(file, "depth", std::move(bytes).str());
+    });
 }
 
 void write_camera_json(const std::filesystem::path& file, const Camera& camera, int width, int height) {
@@ -102,10 +137,10 @@ void write_normals(const std::filesystem::path& file, BufferView<float> normals)
     if (normals.channels != 3)
         throw Error(file.string() + ": cannot write normals: expected three channels, got " +
                     std::to_string(normals.channels));
-    std::ostringstream bytes;
-    if (ext == ".npy") encode_npy(bytes, normals);
-    else encode_exr(bytes, normals, {"X", "Y", "Z"});
-    write_bytes(file, "normals", std::move(bytes).str());
+    write_encoded(file, "normals", [&](std::ostream& bytes) {
+        if (ext == ".npy") encode_npy(bytes, normals);
+        else encode_exr(bytes, normals, {"X", "Y", "Z"});
+    });
 }
 
 std::optional<IdFile> id_file_kind(const std::filesystem::path& file) {
@@ -120,25 +155,24 @@ void write_ids(const std::filesystem::path& file, BufferView<std::uint32_t> ids,
     if (!kind) throw Error(file.string() + ": cannot write ids: expected a name ending in .npy or .png");
     if (ids.channels != 1)
         throw Error(file.string() + ": cannot write ids: expected one channel, got " + std::to_string(ids.channels));
-    std::ostringstream bytes;
     if (*kind == IdFile::npy) {
-        encode_npy(bytes, ids);
-    } else {
-        std::vector<std::uint16_t> png(ids.values.size());
-        for (std::size_t i = 0; i < png.size(); ++i) {
-            const std::uint32_t v = ids.values[i] + png_offset;
-            if (v > 0xffffu) {
-                const std::size_t width = std::size_t(std::max(ids.width, 1));
-                throw Error(file.string() + ": cannot write ids: pixel (" + std::to_string(i % width) + ", " +
-                            std::to_string(i / width) + ") holds " + std::to_string(ids.values[i]) +
-                            ", more than a 16-bit PNG holds (" + std::to_string(0xffffu - png_offset) +
-                            " at most here); write a .npy instead");
-            }
-            png[i] = std::uint16_t(v);
-        }
-        encode_png16(bytes, {png, ids.width, ids.height, 1});
+        write_encoded(file, "ids", [&](std::ostream& bytes) { encode_npy(bytes, ids); });
+        return;
     }
-    write_bytes(file, "ids", std::move(bytes).str());
+    // Refused before the file is opened: an id a 16-bit PNG cannot hold writes nothing.
+    std::vector<std::uint16_t> png(ids.values.size());
+    for (std::size_t i = 0; i < png.size(); ++i) {
+        const std::uint32_t v = ids.values[i] + png_offset;
+        if (v > 0xffffu) {
+            const std::size_t width = std::size_t(std::max(ids.width, 1));
+            throw Error(file.string() + ": cannot write ids: pixel (" + std::to_string(i % width) + ", " +
+                        std::to_string(i / width) + ") holds " + std::to_string(ids.values[i]) +
+                        ", more than a 16-bit PNG holds (" + std::to_string(0xffffu - png_offset) +
+                        " at most here); write a .npy instead");
+        }
+        png[i] = std::uint16_t(v);
+    }
+    write_encoded(file, "ids", [&](std::ostream& bytes) { encode_png16(bytes, {png, ids.width, ids.height, 1}); });
 }
 
 }  // namespace raster

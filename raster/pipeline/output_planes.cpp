@@ -19,11 +19,13 @@ std::uint64_t OutputBuffer::bytes_needed(int width, int height, int samples, con
     std::uint64_t bytes = 0;
     const std::uint64_t blocks =
         std::uint64_t((width + block_size - 1) / block_size) * std::uint64_t((height + block_size - 1) / block_size);
+    // Each plane as LineAligned allocates it (from 2 MiB on, in huge pages).
     if (request.any() && samples > 1)
-        bytes += LineAligned<float>::bytes(blocks * block_pixels) + (request.depth ? 4 * pixels : 0);
-    if (request.normal) bytes += 12 * pixels;
-    if (request.object_id) bytes += 4 * pixels;
-    if (request.triangle_id) bytes += 4 * pixels;
+        bytes +=
+            LineAligned<float>::bytes(blocks * block_pixels) + (request.depth ? LineAligned<float>::bytes(pixels) : 0);
+    if (request.normal) bytes += LineAligned<float>::bytes(3 * pixels);
+    if (request.object_id) bytes += LineAligned<std::uint32_t>::bytes(pixels);
+    if (request.triangle_id) bytes += LineAligned<std::uint32_t>::bytes(pixels);
     return bytes;
 }
 

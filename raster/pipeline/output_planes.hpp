@@ -63,8 +63,8 @@ private:
     OutputRequest request_{};
     int width_ = 0, height_ = 0, samples_ = 1;
     std::vector<float, LineAligned<float>> center_depth_;
-    std::vector<float> normal_, depth_;  // depth_: the center depth row-major
-    std::vector<std::uint32_t> object_id_, triangle_id_;
+    std::vector<float, LineAligned<float>> normal_, depth_;  // depth_: the center depth row-major
+    std::vector<std::uint32_t, LineAligned<std::uint32_t>> object_id_, triangle_id_;
     OutputPlanes planes_{};
     FrameOutputs view_{};
 };
