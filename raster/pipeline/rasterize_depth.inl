@@ -40,7 +40,7 @@ simd::vbool<N> alpha_kept(const SetupTriangle& t, const SurfaceSetup& surface, c
     return andnot(alpha < F(maps.alpha_cutoff), pass);
 }
 
-template <int N, bool Perspective, bool BlockTerms, bool Masked>
+template <int N, bool Perspective, bool BlockTerms, bool Masked, bool Small = false>
 std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTriangle& t,
                                        [[maybe_unused]] const SurfaceSetup* surface) {
     using F = simd::vfloat<N>;
@@ -48,21 +48,28 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
     using M = simd::vbool<N>;
     // The plane read: depth (directional) or 1/w (spot), plane_equations' order.
     constexpr int plane = Perspective ? 1 : 0;
-    [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, plane + 1>, NoLaneTerms> terms(t);
-    BlockEdges block_edges(t);
     std::uint64_t written = 0;
     const int x0 = max_int(t.min_x, work.x0), x1 = min_int(t.max_x + 1, work.x1);
     const int y0 = max_int(t.min_y, work.y0), y1 = min_int(t.max_y + 1, work.y1);
+    if constexpr (Small)
+        if (!edges_fit_int32(t, x0, y0))
+            return rasterize_depth_triangle<N, Perspective, false, Masked, false>(work, t, surface);
+    [[maybe_unused]] const std::conditional_t<BlockTerms, LaneTerms<N, plane + 1>, NoLaneTerms> terms(t);
+    std::conditional_t<Small, SmallEdges<N>, BlockEdges> block_edges(t);
     for (int py = y0 & ~(block_size - 1); py < y1; py += block_size) {
         // Only the lane groups holding rows of the triangle's bounds.
         const int first = (max_int(y0 - py, 0) * block_size) / N * N;
         const int last = (min_int(y1 - py, block_size) * block_size + N - 1) / N * N;
         const int first_px = x0 & ~(block_size - 1);
         for (int px = first_px; px < x1; px += block_size) {
-            if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
-            else block_edges.next_block();
-            EdgeAtBlock edges;
-            if (!block_edges.classify(edges)) continue;
+            [[maybe_unused]] EdgeAtBlock edges;
+            if constexpr (Small) {
+                block_edges.place(t, px, py, first / block_size);
+            } else {
+                if (!BlockTerms || px == first_px) block_edges.place(t, px, py);
+                else block_edges.next_block();
+                if (!block_edges.classify(edges)) continue;
+            }
             [[maybe_unused]] float at_block[plane + 1];
             if constexpr (BlockTerms) terms.at_block(px, py, at_block);
             const bool clipped = px + block_size > work.size || py + block_size > work.size;
@@ -83,7 +90,7 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
                 // Clamped to [0, 1] as the color pass clamps (rasterize.inl).
                 return min(max(z, F(0.0f)), F(1.0f));
             };
-            if (!Masked && edges.count == 0 && !clipped) {
+            if (!Masked && !Small && edges.count == 0 && !clipped) {
                 // Inside every edge: no coverage test, no branch, and an
                 // unmasked store of min(z, stored), which is z where z is
                 // less and the stored bits elsewhere, as the masked store.
@@ -101,8 +108,12 @@ std::uint64_t rasterize_depth_triangle(const DepthTileWork& work, const SetupTri
                     else return I(t.edges[e].a) * lx + I(t.edges[e].b) * ly;
                 };
                 M covered(true);
-                for (int e = 0; e < edges.count; ++e)
-                    covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
+                if constexpr (Small) {
+                    covered = block_edges.covered();
+                } else {
+                    for (int e = 0; e < edges.count; ++e)
+                        covered = covered & (I(edges.value[e]) + edge_term(edges.crossing[e]) >= I(0));
+                }
                 if (clipped) covered = covered & (I(px) + lx < I(work.size)) & (I(py) + ly < I(work.size));
                 // No branch on coverage for a small plain triangle's lane
                 // groups: whether one is covered is hard to predict there. A
@@ -133,6 +144,9 @@ std::uint64_t rasterize_depth_triangles(const DepthTileWork& work) {
     // barycentric planes are in them too.
     constexpr std::size_t ahead = 2, bytes = 128;
     static_assert(offsetof(SetupTriangle, bary2_w) + sizeof(PlaneEquation) <= bytes);
+    // A small plain triangle's edges step over its lane groups
+    // (SmallEdges), as in the color pass, where the lanes allow.
+    constexpr bool small = !Masked && small_edges<N, false>;
     std::uint64_t written = 0;
     const std::size_t count = work.triangles.size();
     for (std::size_t i = 0; i < count; ++i) {
@@ -144,8 +158,8 @@ std::uint64_t rasterize_depth_triangles(const DepthTileWork& work) {
             written += work.perspective ? rasterize_depth_triangle<N, true, true, Masked>(work, t, surface)
                                         : rasterize_depth_triangle<N, false, true, Masked>(work, t, surface);
         else
-            written += work.perspective ? rasterize_depth_triangle<N, true, false, Masked>(work, t, surface)
-                                        : rasterize_depth_triangle<N, false, false, Masked>(work, t, surface);
+            written += work.perspective ? rasterize_depth_triangle<N, true, false, Masked, small>(work, t, surface)
+                                        : rasterize_depth_triangle<N, false, false, Masked, small>(work, t, surface);
     }
     return written;
 }
