@@ -7,6 +7,10 @@
 // Large triangles (rasterize_large) take their edges and planes from block
 // terms (LaneTerms) as the color pass does; the choice depends on the
 // triangle alone, so every ISA and thread count computes the same bits.
+// Small plain ones step their edges over the lane groups (SmallEdges) where
+// those fit int32 and a lane group is whole block rows, as the color pass
+// does: the same integers at every texel as BlockEdges, without its block
+// classification or per-lane multiplies.
 // Blocks inside every edge store min(z, stored) with no coverage test or
 // branch; the lane groups of the others blend and store whole, a small
 // triangle's with no branch on coverage.
