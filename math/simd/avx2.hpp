@@ -137,6 +137,7 @@ inline __m256i compress_permutation(vbool<8> m) {
 inline vfloat<8> compress(vfloat<8> a, vbool<8> m) { return _mm256_permutevar8x32_ps(a.v, compress_permutation(m)); }
 inline vint<8> compress(vint<8> a, vbool<8> m) { return _mm256_permutevar8x32_epi32(a.v, compress_permutation(m)); }
 inline void scatter(std::uint32_t* p, vint<8> i, vint<8> a, vbool<8> m) { scatter_lanes<8>(p, i, a, m); }
+inline vfloat<8> permute(vfloat<8> t, vint<8> i) { return _mm256_permutevar8x32_ps(t.v, i.v); }
 
 }  // namespace raster::simd
 

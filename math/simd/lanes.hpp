@@ -36,9 +36,9 @@
 //   stream_fence() orders such stores before later ones (sfence);
 //   at width 16 only, load_halves(lo, hi) for vfloat and vint: lanes 0-7
 //   from lo, 8-15 from hi (two 8-pixel block rows as one image row);
-//   permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
-//   table in a register), permute(lo, hi, i) the same of the 32 lanes of
-//   lo then hi; reduce_min(i, m), reduce_max(i, m): the
+//   at widths 8 and 16, permute(t, i): lane i & (N - 1) of vfloat t in
+//   each lane (a table in a register); at 16, permute(lo, hi, i) the same
+//   of the 32 lanes of lo then hi; reduce_min(i, m), reduce_max(i, m): the
 //   least and greatest lane of vint i where m is set (m not empty); and
 //   reduce_min_halves(i, m): the least low and high 16-bit halves of those
 //   lanes, unsigned, as (high << 16) | low.

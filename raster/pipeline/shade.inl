@@ -215,6 +215,40 @@ QuadDerivatives<N> quad_derivatives(const SetupTriangle& t, const float* uv, sim
     return {u10 - u00, v10 - v00, u01 - u00, v01 - v00};
 }
 
+// The same from the lanes' own texture coordinates (u, v at their pixels,
+// from `planes`), where a lane group holds the quads' pixels, so that their
+// three points cost permutes instead of evaluations: 16 lanes are two
+// block rows, whole quads; 8 lanes are one row, and the quads' other row
+// is evaluated once, from the planes one row down (an even row) or up. The
+// points are quad_derivatives', rounded apart (a pixel's own plane values
+// instead of the top-left's plus a step). Other widths use quad_derivatives.
+template <int N>
+QuadDerivatives<N> group_quad_derivatives(const SetupTriangle& t, const float* uv, const PerspectivePlanes<N>& planes,
+                                          simd::vfloat<N> u, simd::vfloat<N> v, simd::vint<N> x, simd::vint<N> y) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    if constexpr (N == 2 * block_size) {
+        const I tl = I::load(block_lanes.index) & I(~(1 | block_size));
+        const I tr = tl | I(1), bl = tl | I(block_size);
+        const F u00 = permute(u, tl), v00 = permute(v, tl);
+        return {permute(u, tr) - u00, permute(v, tr) - v00, permute(u, bl) - u00, permute(v, bl) - v00};
+    } else if constexpr (N == block_size) {
+        const simd::vbool<N> odd = I(0) < (y & I(1));
+        const auto other = [&](F at, const PlaneEquation& p) { return at + select(odd, F(-p.dy), F(p.dy)); };
+        const Barycentrics<N> b = perspective_barycentrics<N>(
+            {other(planes.inv_w, t.inv_w), other(planes.bary1_w, t.bary1_w), other(planes.bary2_w, t.bary2_w)});
+        const F u_other = interpolate1<N>(uv, b), v_other = interpolate1<N>(uv + 3, b);
+        const F u_top = select(odd, u_other, u), v_top = select(odd, v_other, v);
+        const F u_bottom = select(odd, u, u_other), v_bottom = select(odd, v, v_other);
+        const I tl = I::load(block_lanes.index) & I(~1), tr = tl | I(1);
+        const F u00 = permute(u_top, tl), v00 = permute(v_top, tl);
+        return {permute(u_top, tr) - u00, permute(v_top, tr) - v00, permute(u_bottom, tl) - u00,
+                permute(v_bottom, tl) - v00};
+    } else {
+        return quad_derivatives<N>(t, uv, x, y);
+    }
+}
+
 // What a surface fragment's shading reads of its triangle, interpolated at
 // its lane (surface_inputs), so that it can be shaded apart from the
 // triangle (shade_queue.inl keeps these for several triangles' fragments).
@@ -285,7 +319,7 @@ template <int N, Shading S>
     in.u = interpolate1<N>(surface.uv, b);
     in.v = interpolate1<N>(surface.uv + 3, b);
     in.derivatives = {};
-    if (has_trilinear_map(maps)) in.derivatives = quad_derivatives<N>(t, surface.uv, x, y);
+    if (has_trilinear_map(maps)) in.derivatives = group_quad_derivatives<N>(t, surface.uv, planes, in.u, in.v, x, y);
     // White: the same values (1 + b1 0 + b2 0 is 1).
     if (maps.white) {
         set_white<N>(in, maps);
