@@ -62,6 +62,8 @@ enum class LaneOp {
     gather,
     gather_pairs_first,
     gather_pairs_second,
+    pair_order_first,
+    pair_order_second,
     srgb_encode8,
     compress,
     scatter,
@@ -76,6 +78,8 @@ enum class LaneOp {
 // load_halves(a + k, b + k) to f_out and load_halves(i + k, j + k) to i_out.
 // `gather` looks i up in j, masked to [0, n) (n a power of two here), and
 // `gather_pairs_first` / `_second` the pair i of j masked to [0, n / 2);
+// `pair_order_first` / `_second` the same pair's words times i (mulhi16),
+// multiplied in pair order (to_pair_order) and then put in lane order;
 // `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
 // `compress` writes compress(i, a < b) to i_out and compress(a, a < b) to
 // f_out; `scatter` fills i_out with -1, then scatters i where a < b to the

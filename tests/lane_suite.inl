@@ -101,6 +101,15 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 put(op == LaneOp::gather_pairs_first ? first : second);
                 break;
             }
+            case LaneOp::pair_order_first:
+            case LaneOp::pair_order_second: {
+                I lo, hi, wlo, whi, first, second;
+                gather_pair_order(x.j, i & I(x.n / 2 - 1), lo, hi);
+                to_pair_order(i, wlo, whi);
+                from_pair_order(mulhi16(lo, wlo), mulhi16(hi, whi), first, second);
+                put(op == LaneOp::pair_order_first ? first : second);
+                break;
+            }
             case LaneOp::compress:
                 put(compress(i, a < b));
                 compress(a, a < b).store(fo);

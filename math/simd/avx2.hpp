@@ -106,15 +106,26 @@ inline vint<8> round_to_int(vfloat<8> a) { return _mm256_cvtps_epi32(a.v); }
 inline vint<8> as_int(vfloat<8> a) { return _mm256_castps_si256(a.v); }
 inline vfloat<8> as_float(vint<8> a) { return _mm256_castsi256_ps(a.v); }
 inline vint<8> gather(const std::int32_t* p, vint<8> i) { return _mm256_i32gather_epi32(p, i.v, 4); }
-inline void gather_pairs(const std::int32_t* p, vint<8> i, vint<8>& first, vint<8>& second) {
+inline void gather_pair_order(const std::int32_t* p, vint<8> i, vint<8>& lo, vint<8>& hi) {
     const auto* q = reinterpret_cast<const long long*>(p);
-    // Each half's pairs, then within each half its even words before its odd ones.
+    lo = _mm256_i32gather_epi64(q, _mm256_castsi256_si128(i.v), 8);
+    hi = _mm256_i32gather_epi64(q, _mm256_extracti128_si256(i.v, 1), 8);
+}
+inline void to_pair_order(vint<8> i, vint<8>& lo, vint<8>& hi) {
+    lo = _mm256_permutevar8x32_epi32(i.v, _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3));
+    hi = _mm256_permutevar8x32_epi32(i.v, _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7));
+}
+inline void from_pair_order(vint<8> lo, vint<8> hi, vint<8>& first, vint<8>& second) {
+    // Each half's even words before its odd ones, then the halves' evens and odds.
     const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-    const __m256i low = _mm256_permutevar8x32_epi32(_mm256_i32gather_epi64(q, _mm256_castsi256_si128(i.v), 8), split);
-    const __m256i high =
-        _mm256_permutevar8x32_epi32(_mm256_i32gather_epi64(q, _mm256_extracti128_si256(i.v, 1), 8), split);
+    const __m256i low = _mm256_permutevar8x32_epi32(lo.v, split), high = _mm256_permutevar8x32_epi32(hi.v, split);
     first = _mm256_permute2x128_si256(low, high, 0x20);
     second = _mm256_permute2x128_si256(low, high, 0x31);
+}
+inline void gather_pairs(const std::int32_t* p, vint<8> i, vint<8>& first, vint<8>& second) {
+    vint<8> lo, hi;
+    gather_pair_order(p, i, lo, hi);
+    from_pair_order(lo, hi, first, second);
 }
 
 // compress: the set lanes' indices, 3 bits each, for every 8-bit mask.

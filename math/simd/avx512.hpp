@@ -123,13 +123,24 @@ inline vint<16> round_to_int(vfloat<16> a) { return _mm512_cvtps_epi32(a.v); }
 inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
 inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
 inline vint<16> gather(const std::int32_t* p, vint<16> i) { return _mm512_i32gather_epi32(i.v, p, 4); }
-inline void gather_pairs(const std::int32_t* p, vint<16> i, vint<16>& first, vint<16>& second) {
-    const __m512i low = _mm512_i32gather_epi64(_mm512_castsi512_si256(i.v), p, 8);
-    const __m512i high = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(i.v, 1), p, 8);
-    // The even 32-bit words of low then high, and the odd ones.
+inline void gather_pair_order(const std::int32_t* p, vint<16> i, vint<16>& lo, vint<16>& hi) {
+    lo = _mm512_i32gather_epi64(_mm512_castsi512_si256(i.v), p, 8);
+    hi = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(i.v, 1), p, 8);
+}
+inline void to_pair_order(vint<16> i, vint<16>& lo, vint<16>& hi) {
+    lo = _mm512_permutexvar_epi32(_mm512_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7), i.v);
+    hi = _mm512_permutexvar_epi32(_mm512_setr_epi32(8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13, 14, 14, 15, 15), i.v);
+}
+inline void from_pair_order(vint<16> lo, vint<16> hi, vint<16>& first, vint<16>& second) {
+    // The even 32-bit words of lo then hi, and the odd ones.
     const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
-    first = _mm512_permutex2var_epi32(low, even, high);
-    second = _mm512_permutex2var_epi32(low, _mm512_add_epi32(even, _mm512_set1_epi32(1)), high);
+    first = _mm512_permutex2var_epi32(lo.v, even, hi.v);
+    second = _mm512_permutex2var_epi32(lo.v, _mm512_add_epi32(even, _mm512_set1_epi32(1)), hi.v);
+}
+inline void gather_pairs(const std::int32_t* p, vint<16> i, vint<16>& first, vint<16>& second) {
+    vint<16> lo, hi;
+    gather_pair_order(p, i, lo, hi);
+    from_pair_order(lo, hi, first, second);
 }
 inline vfloat<16> compress(vfloat<16> a, vbool<16> m) { return _mm512_maskz_compress_ps(m.v, a.v); }
 inline vint<16> compress(vint<16> a, vbool<16> m) { return _mm512_maskz_compress_epi32(m.v, a.v); }

@@ -26,7 +26,14 @@
 //   select(m, i, j) on vint too; i.store(p); gather(p, i): p[i] of each
 //   lane (a table lookup; the indices in bounds); gather_pairs(p, i, a, b):
 //   a = p[2 i], b = p[2 i + 1] of each lane, one 64-bit load a lane (half
-//   the loads of two gathers, which is what a gather's cost counts);
+//   the loads of two gathers, which is what a gather's cost counts), and
+//   its parts: gather_pair_order(p, i, lo, hi), the same 64-bit loads in
+//   pair order (the first N/2 lanes' pairs in lo, the others' in hi, each
+//   lane's two words side by side; at width 1, lo and hi are the two words),
+//   from_pair_order(lo, hi, a, b) that puts them in lane order, and
+//   to_pair_order(i, lo, hi), each lane of i twice in pair order (so that
+//   lane-wise arithmetic on pairs, such as mulhi16, can take per-lane
+//   operands without moving the pairs);
 //   compress(a, m) and compress(i, m): the lanes where m is set, in lane
 //   order, moved to the lowest lanes (the others unspecified);
 //   scatter(p, i, j, m): p[i] = j of each lane where m is set, in lane

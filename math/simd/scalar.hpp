@@ -117,9 +117,18 @@ inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std:
 inline vint<1> as_int(vfloat<1> a) { return std::bit_cast<std::int32_t>(a.v); }
 inline vfloat<1> as_float(vint<1> a) { return std::bit_cast<float>(a.v); }
 inline vint<1> gather(const std::int32_t* p, vint<1> i) { return p[i.v]; }
+// One lane: its pair is the two vints, so pair order is lane order.
+inline void gather_pair_order(const std::int32_t* p, vint<1> i, vint<1>& lo, vint<1>& hi) {
+    lo = p[2 * std::ptrdiff_t(i.v)];
+    hi = p[2 * std::ptrdiff_t(i.v) + 1];
+}
+inline void to_pair_order(vint<1> i, vint<1>& lo, vint<1>& hi) { lo = hi = i; }
+inline void from_pair_order(vint<1> lo, vint<1> hi, vint<1>& first, vint<1>& second) {
+    first = lo;
+    second = hi;
+}
 inline void gather_pairs(const std::int32_t* p, vint<1> i, vint<1>& first, vint<1>& second) {
-    first = p[2 * std::ptrdiff_t(i.v)];
-    second = p[2 * std::ptrdiff_t(i.v) + 1];
+    gather_pair_order(p, i, first, second);
 }
 inline vfloat<1> compress(vfloat<1> a, vbool<1>) { return a; }
 inline vint<1> compress(vint<1> a, vbool<1>) { return a; }

@@ -115,17 +115,27 @@ inline vint<4> gather(const std::int32_t* p, vint<4> i) {
     return _mm_setr_epi32(p[_mm_cvtsi128_si32(i.v)], p[_mm_extract_epi32(i.v, 1)], p[_mm_extract_epi32(i.v, 2)],
                           p[_mm_extract_epi32(i.v, 3)]);
 }
-inline void gather_pairs(const std::int32_t* p, vint<4> i, vint<4>& first, vint<4>& second) {
+// Pair order: (a0 b0 a1 b1) and (a2 b2 a3 b3).
+inline void gather_pair_order(const std::int32_t* p, vint<4> i, vint<4>& lo, vint<4>& hi) {
     const auto pair = [p](int k) {
         return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + 2 * std::ptrdiff_t(k)));
     };
-    // (a0 b0 a1 b1) and (a2 b2 a3 b3), each reordered to (a a b b).
-    const __m128i low = _mm_shuffle_epi32(
-        _mm_unpacklo_epi64(pair(_mm_cvtsi128_si32(i.v)), pair(_mm_extract_epi32(i.v, 1))), _MM_SHUFFLE(3, 1, 2, 0));
-    const __m128i high = _mm_shuffle_epi32(
-        _mm_unpacklo_epi64(pair(_mm_extract_epi32(i.v, 2)), pair(_mm_extract_epi32(i.v, 3))), _MM_SHUFFLE(3, 1, 2, 0));
-    first = _mm_unpacklo_epi64(low, high);
-    second = _mm_unpackhi_epi64(low, high);
+    lo = _mm_unpacklo_epi64(pair(_mm_cvtsi128_si32(i.v)), pair(_mm_extract_epi32(i.v, 1)));
+    hi = _mm_unpacklo_epi64(pair(_mm_extract_epi32(i.v, 2)), pair(_mm_extract_epi32(i.v, 3)));
+}
+inline void to_pair_order(vint<4> i, vint<4>& lo, vint<4>& hi) {
+    lo = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(1, 1, 0, 0));
+    hi = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(3, 3, 2, 2));
+}
+inline void from_pair_order(vint<4> lo, vint<4> hi, vint<4>& first, vint<4>& second) {
+    const __m128 l = _mm_castsi128_ps(lo.v), h = _mm_castsi128_ps(hi.v);
+    first = _mm_castps_si128(_mm_shuffle_ps(l, h, _MM_SHUFFLE(2, 0, 2, 0)));
+    second = _mm_castps_si128(_mm_shuffle_ps(l, h, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+inline void gather_pairs(const std::int32_t* p, vint<4> i, vint<4>& first, vint<4>& second) {
+    vint<4> lo, hi;
+    gather_pair_order(p, i, lo, hi);
+    from_pair_order(lo, hi, first, second);
 }
 
 // compress: the byte shuffle that moves the set lanes down, for every 4-bit mask.

@@ -73,18 +73,38 @@ inline const std::int32_t* level_words(const TextureLevel& level) {
     return reinterpret_cast<const std::int32_t*>(level.packed.data());
 }
 
-// The texels at `index` (row-major, in range) of a level: one 64-bit
-// gather of each lane's RGBA16, its halves red | green << 16 and blue |
-// alpha << 16.
+// A texel's two 32-bit words, red | green << 16 and blue | alpha << 16, for
+// N lanes: in lane order, `a` the first word of each lane and `b` the
+// second; or in pair order (math/simd, gather_pair_order), as the 64-bit
+// loads leave them, each lane's two words side by side. The filters'
+// arithmetic is the same on either, given weights in the same order, so
+// GL_LINEAR's texels are filtered in pair order and only the result is
+// put in lane order: one reorder a sample, not one for each texel read.
 template <int N>
 struct TexelWords {
-    simd::vint<N> rg, ba;
+    simd::vint<N> a, b;
 };
 
+// The texels at `index` (row-major, in range) of a level: one 64-bit load
+// of each lane's RGBA16, in lane order or in pair order.
 template <int N>
 TexelWords<N> fetch_words(const std::int32_t* words, simd::vint<N> index) {
     TexelWords<N> w;
-    gather_pairs(words, index, w.rg, w.ba);
+    gather_pairs(words, index, w.a, w.b);
+    return w;
+}
+
+template <int N>
+TexelWords<N> fetch_pairs(const std::int32_t* words, simd::vint<N> index) {
+    TexelWords<N> w;
+    gather_pair_order(words, index, w.a, w.b);
+    return w;
+}
+
+template <int N>
+TexelWords<N> lane_order(const TexelWords<N>& pairs) {
+    TexelWords<N> w;
+    from_pair_order(pairs.a, pairs.b, w.a, w.b);
     return w;
 }
 
@@ -96,23 +116,32 @@ Texel<N> unpack(const TexelWords<N>& w) {
     using I = simd::vint<N>;
     const I low(0xffff);
     const F unit(1.0f / 65535.0f);
-    return {to_float(w.rg & low) * unit, to_float((w.rg >> 16) & low) * unit, to_float(w.ba & low) * unit,
-            to_float((w.ba >> 16) & low) * unit};
+    return {to_float(w.a & low) * unit, to_float((w.a >> 16) & low) * unit, to_float(w.b & low) * unit,
+            to_float((w.b >> 16) & low) * unit};
 }
 
 template <int N>
 TexelWords<N> select(simd::vbool<N> m, const TexelWords<N>& p, const TexelWords<N>& q) {
-    return {select(m, p.rg, q.rg), select(m, p.ba, q.ba)};
+    return {select(m, p.a, q.a), select(m, p.b, q.b)};
 }
 
 // A weight t in [0, 1) as t 65536 (0 to 65535) in both halves of each
-// lane, as mulhi16 applies it to a texel word's two channels.
+// lane, as mulhi16 applies it to a texel word's two channels: for both
+// words of a lane in lane order, or (pair_weights) in pair order.
 template <int N>
-simd::vint<N> both_halves(simd::vint<N> t) {
-    return t | (t << 16);
+TexelWords<N> lane_weights(simd::vint<N> t) {
+    const simd::vint<N> w = t | (t << 16);
+    return {w, w};
 }
 
-// p + (q - p) t on each 16-bit half, t from both_halves: p - p t + q t with
+template <int N>
+TexelWords<N> pair_weights(simd::vint<N> t) {
+    TexelWords<N> w;
+    to_pair_order(t | (t << 16), w.a, w.b);
+    return w;
+}
+
+// p + (q - p) t on each 16-bit half, t from lane_weights: p - p t + q t with
 // each product truncated, so t = 0 (or p = q) gives p exactly and the
 // result stays in [0, 65535] (no half carries into the other); it is within
 // one unit of the exact value.
@@ -122,8 +151,8 @@ simd::vint<N> lerp16(simd::vint<N> p, simd::vint<N> q, simd::vint<N> t) {
 }
 
 template <int N>
-TexelWords<N> lerp16(const TexelWords<N>& p, const TexelWords<N>& q, simd::vint<N> t) {
-    return {lerp16<N>(p.rg, q.rg, t), lerp16<N>(p.ba, q.ba, t)};
+TexelWords<N> lerp16(const TexelWords<N>& p, const TexelWords<N>& q, const TexelWords<N>& t) {
+    return {lerp16<N>(p.a, q.a, t.a), lerp16<N>(p.b, q.b, t.b)};
 }
 
 // The nearest texel's index at x in [0, size] on a wrapped axis: floor(x),
@@ -147,13 +176,13 @@ Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const
 }
 
 // GL_LINEAR's four texels on one level, read, with the weights of the
-// upper ones (in 16-bit units, both_halves): gathered apart from their
-// filtering so that trilinear issues both levels' eight gathers before it
-// waits on any.
+// upper ones (in 16-bit units), all in pair order: gathered apart from
+// their filtering so that trilinear issues both levels' eight gathers
+// before it waits on any.
 template <int N>
 struct LinearTaps {
     TexelWords<N> t00, t10, t01, t11;
-    simd::vint<N> alpha, beta;
+    TexelWords<N> alpha, beta;
 };
 
 template <int N>
@@ -172,23 +201,26 @@ template <int N>
     const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
     const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
     const std::int32_t* words = level_words(level);
-    return {fetch_words<N>(words, ra + ia), fetch_words<N>(words, ra + ib), fetch_words<N>(words, rb + ia),
-            fetch_words<N>(words, rb + ib), both_halves<N>(xf & I(0xffff)), both_halves<N>(yf & I(0xffff))};
+    return {fetch_pairs<N>(words, ra + ia), fetch_pairs<N>(words, ra + ib),  fetch_pairs<N>(words, rb + ia),
+            fetch_pairs<N>(words, rb + ib), pair_weights<N>(xf & I(0xffff)), pair_weights<N>(yf & I(0xffff))};
 }
 
-// GL_LINEAR of the taps, in 16-bit fixed point on the texel words.
+// GL_LINEAR of the taps, in 16-bit fixed point on the texel words (in
+// pair order).
 template <int N>
 [[gnu::always_inline]] inline TexelWords<N> filter(const LinearTaps<N>& taps) {
     return lerp16<N>(lerp16<N>(taps.t00, taps.t10, taps.alpha), lerp16<N>(taps.t01, taps.t11, taps.alpha), taps.beta);
 }
 
 // Bilinear samples where each live lane has its own level (`level`, in
-// range): once per distinct level among the live lanes.
+// range): once per distinct level among the live lanes, in lane order.
 template <int N>
 TexelWords<N> sample_levels(const Texture& texture, simd::vint<N> level, const Wrapped<N>& s, const Wrapped<N>& t,
                             simd::vbool<N> live, int lo, int hi) {
     using I = simd::vint<N>;
-    const auto at = [&](int l) { return filter<N>(linear_taps<N>(texture, texture.levels[std::size_t(l)], s, t)); };
+    const auto at = [&](int l) {
+        return lane_order<N>(filter<N>(linear_taps<N>(texture, texture.levels[std::size_t(l)], s, t)));
+    };
     TexelWords<N> out = at(lo);
     for (int l = lo + 1; l <= hi; ++l) {
         const auto here = andnot(level < I(l), level < I(l + 1));
@@ -243,7 +275,7 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     const int last = int(texture.levels.size()) - 1;
     if (texture.filter == TextureFilter::nearest) return sample_nearest<N>(texture, texture.levels[0], s, t);
     if (texture.filter == TextureFilter::bilinear || last == 0)
-        return unpack<N>(filter<N>(linear_taps<N>(texture, texture.levels[0], s, t)));
+        return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture, texture.levels[0], s, t))));
     const F w(float(texture.levels[0].width)), h(float(texture.levels[0].height));
     const F xu = d.du_dx * w, xv = d.dv_dx * h, yu = d.du_dy * w, yv = d.dv_dy * h;
     const F rho2 = max(madd(xu, xu, xv * xv), madd(yu, yu, yv * yv));
@@ -260,16 +292,16 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
         // Every live lane on one level (the usual case): both levels'
         // texels are gathered before either is filtered.
         const LinearTaps<N> near = linear_taps<N>(texture, texture.levels[std::size_t(lo)], s, t);
-        if (!any(blended)) return unpack<N>(filter<N>(near));
+        if (!any(blended)) return unpack<N>(lane_order<N>(filter<N>(near)));
         const LinearTaps<N> next = linear_taps<N>(texture, texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
-        return unpack<N>(lerp16<N>(filter<N>(near), filter<N>(next), both_halves<N>(fraction)));
+        return unpack<N>(lane_order<N>(lerp16<N>(filter<N>(near), filter<N>(next), pair_weights<N>(fraction))));
     }
     const TexelWords<N> near = sample_levels<N>(texture, level, s, t, live, lo, hi);
     if (!any(blended)) return unpack<N>(near);
     const I next = select(level < I(last), level + I(1), I(last));
     const TexelWords<N> far =
         sample_levels<N>(texture, next, s, t, blended, min_int(lo + 1, last), min_int(hi + 1, last));
-    return unpack<N>(lerp16<N>(near, far, both_halves<N>(fraction)));
+    return unpack<N>(lerp16<N>(near, far, lane_weights<N>(fraction)));
 }
 
 // sample_texture at each of `points`, N at a time (Backend::sample_texture).
