@@ -26,7 +26,14 @@
 //   select(m, i, j) on vint too; i.store(p); gather(p, i): p[i] of each
 //   lane (a table lookup; the indices in bounds); gather_pairs(p, i, a, b):
 //   a = p[2 i], b = p[2 i + 1] of each lane, one 64-bit load a lane (half
-//   the loads of two gathers, which is what a gather's cost counts);
+//   the loads of two gathers, which is what a gather's cost counts), and
+//   its parts: gather_pair_order(p, i, lo, hi), the same 64-bit loads in
+//   pair order (the first N/2 lanes' pairs in lo, the others' in hi, each
+//   lane's two words side by side; at width 1, lo and hi are the two words),
+//   from_pair_order(lo, hi, a, b) that puts them in lane order, and
+//   to_pair_order(i, lo, hi), each lane of i twice in pair order (so that
+//   lane-wise arithmetic on pairs, such as mulhi16, can take per-lane
+//   operands without moving the pairs);
 //   compress(a, m) and compress(i, m): the lanes where m is set, in lane
 //   order, moved to the lowest lanes (the others unspecified);
 //   scatter(p, i, j, m): p[i] = j of each lane where m is set, in lane
@@ -36,9 +43,9 @@
 //   stream_fence() orders such stores before later ones (sfence);
 //   at width 16 only, load_halves(lo, hi) for vfloat and vint: lanes 0-7
 //   from lo, 8-15 from hi (two 8-pixel block rows as one image row);
-//   permute(t, i): lane i & 15 of vfloat t in each lane (a 16-entry
-//   table in a register), permute(lo, hi, i) the same of the 32 lanes of
-//   lo then hi; reduce_min(i, m), reduce_max(i, m): the
+//   at widths 8 and 16, permute(t, i): lane i & (N - 1) of vfloat t in
+//   each lane (a table in a register); at 16, permute(lo, hi, i) the same
+//   of the 32 lanes of lo then hi; reduce_min(i, m), reduce_max(i, m): the
 //   least and greatest lane of vint i where m is set (m not empty); and
 //   reduce_min_halves(i, m): the least low and high 16-bit halves of those
 //   lanes, unsigned, as (high << 16) | low.
