@@ -1,15 +1,21 @@
 // The OBJ reader and smooth normals (raster/include/raster/mesh_io.hpp).
 #include <doctest/doctest.h>
 
+#include <bit>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "input_error.hpp"
 #include "raster/mesh_io.hpp"
+#include "scene/mesh_reading.hpp"
 
 using raster::Mesh;
 using raster::parse_obj;
@@ -257,4 +263,82 @@ TEST_CASE("obj: a 100k-line file") {
     std::size_t not_up = 0;
     for (const glm::vec3& n : mesh.normals) not_up += !near(n, glm::vec3(0, 1, 0), 1e-5f);
     CHECK(not_up == 0);
+}
+
+// The readers' number words (mesh_reading.hpp) against std::from_chars, the
+// oracle they must equal bit for bit: the same acceptance, and the same
+// double (so the same float) for every word, on the forms their fast paths
+// take, the ones they leave to from_chars and malformed ones.
+TEST_CASE("OBJ number words read as std::from_chars reads them") {
+    std::mt19937_64 random(20261225);
+    const auto pick = [&](std::string_view from) { return from[random() % from.size()]; };
+    const auto digits = [&](int most) {
+        std::string d;
+        for (int n = int(random() % std::uint64_t(most + 1)); n > 0; --n) d += pick("0123456789");
+        return d;
+    };
+    std::vector<std::string> words = {"0",
+                                      "-0",
+                                      "-0.0",
+                                      ".5",
+                                      "5.",
+                                      "-.5",
+                                      "1e",
+                                      "1e+",
+                                      "1e-5",
+                                      "1E22",
+                                      "1e23",
+                                      "1e-22",
+                                      "1e-23",
+                                      "9007199254740993",
+                                      "9007199254740992",
+                                      "-",
+                                      ".",
+                                      "+1",
+                                      "inf",
+                                      "nan",
+                                      "1.2.3",
+                                      "1e5x",
+                                      "0x1p3",
+                                      "1e-400",
+                                      "1e400",
+                                      "00012",
+                                      "1e0005",
+                                      "123456789012345678901234",
+                                      "4.35",
+                                      "0.1"};
+    for (int k = 0; k < 300000; ++k) {
+        std::string w;
+        if (random() % 8 == 0) w += '-';
+        w += digits(12);
+        if (random() % 3 != 0) {
+            w += '.';
+            w += digits(12);
+        }
+        if (random() % 4 == 0) {
+            w += pick("eE");
+            if (random() % 2 == 0) w += pick("+-");
+            w += digits(3);
+        }
+        if (random() % 50 == 0) w.insert(random() % (w.size() + 1), 1, pick(".-+e x"));
+        words.push_back(w);
+    }
+    std::size_t mismatches = 0;
+    for (const std::string& w : words) {
+        double expected = 0.0, got = 0.0;
+        const auto [end, error] = std::from_chars(w.data(), w.data() + w.size(), expected);
+        const bool accepted = !w.empty() && error == std::errc() && end == w.data() + w.size();
+        const bool read = raster::scene::parse_double(w, got);
+        if (read != accepted ||
+            (accepted && std::bit_cast<std::uint64_t>(got) != std::bit_cast<std::uint64_t>(expected))) {
+            if (++mismatches <= 5) MESSAGE("double word '" << w << "'");
+        }
+        long long expected_integer = 0, got_integer = 0;
+        const auto [end_i, error_i] = std::from_chars(w.data(), w.data() + w.size(), expected_integer);
+        const bool integer = !w.empty() && error_i == std::errc() && end_i == w.data() + w.size();
+        if (raster::scene::parse_integer(w, got_integer) != integer || (integer && got_integer != expected_integer)) {
+            if (++mismatches <= 5) MESSAGE("integer word '" << w << "'");
+        }
+    }
+    CHECK(mismatches == 0);
 }

@@ -69,6 +69,79 @@ inline std::string quote(std::string_view word) {
     return text;
 }
 
+// `word` as std::from_chars reads a whole decimal word into a double
+// (correctly rounded); false unless all of it is a number. The common form,
+// an optional '-', at most 19 digits around an optional '.' and an optional
+// exponent, whose digits are below 2^53 and whose power of ten p is exact in
+// double (|p| <= 22), is one IEEE multiply or divide of exact operands and
+// so rounds as from_chars does (Clinger's fast path); every other word goes
+// to from_chars. A text mesh is mostly such numbers, and from_chars took
+// about 190 instructions each (docs/mesh-files.md, "Reading speed").
+inline bool parse_double(std::string_view word, double& value) {
+    const auto slow = [&] {
+        const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+        return error == std::errc() && end == word.data() + word.size() && !word.empty();
+    };
+    static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    std::size_t i = 0;
+    const bool negative = i < word.size() && word[i] == '-';
+    i += negative;
+    std::uint64_t digits = 0;
+    int count = 0, fraction = 0;
+    bool point = false;
+    for (; i < word.size(); ++i) {
+        const char c = word[i];
+        if (c >= '0' && c <= '9') {
+            digits = digits * 10 + std::uint64_t(c - '0');
+            ++count;
+            fraction += point;
+        } else if (c == '.' && !point) {
+            point = true;
+        } else {
+            break;
+        }
+    }
+    int exponent = 0;
+    if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
+        std::size_t j = i + 1;
+        const bool below = j < word.size() && word[j] == '-';
+        j += below || (j < word.size() && word[j] == '+');
+        const std::size_t first = j;
+        for (; j < word.size() && word[j] >= '0' && word[j] <= '9' && j - first < 4; ++j)
+            exponent = exponent * 10 + (word[j] - '0');
+        if (j == first) return slow();
+        exponent = below ? -exponent : exponent;
+        i = j;
+    }
+    const int power = exponent - fraction;
+    if (i != word.size() || count == 0 || count > 19 || digits > (std::uint64_t(1) << 53) || power < -22 || power > 22)
+        return slow();
+    const double mantissa = double(digits);
+    value = power < 0 ? mantissa / powers[-power] : mantissa * powers[power];
+    if (negative) value = -value;
+    return true;
+}
+
+// `word` as std::from_chars reads a whole decimal integer into a long long;
+// false unless all of it is one. Up to 18 digits are exact in the loop;
+// longer words go to from_chars, which reports their overflow.
+inline bool parse_integer(std::string_view word, long long& value) {
+    const bool negative = !word.empty() && word[0] == '-';
+    const std::string_view digits = word.substr(negative);
+    if (digits.empty() || digits.size() > 18) {
+        const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+        return error == std::errc() && end == word.data() + word.size() && !word.empty();
+    }
+    long long v = 0;
+    for (const char c : digits) {
+        if (c < '0' || c > '9') return false;
+        v = v * 10 + (c - '0');
+    }
+    value = negative ? -v : v;
+    return true;
+}
+
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 
 // The whitespace-separated words of a text, across lines, with the line of

@@ -3,9 +3,11 @@
 // (load_obj_model) also `vt`, vertex colors, `mtllib` and `usemtl`; every
 // other record is skipped. The reader
 // walks the text once, splitting it into string_views and converting with
-// std::from_chars: no allocation or stream per token, so a 100k-line file is
-// read in tens of milliseconds.
+// the exact fast paths of mesh_reading.hpp (std::from_chars for the rest):
+// no allocation or stream per token, so a 100k-line file is read in tens of
+// milliseconds.
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -13,7 +15,6 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -30,7 +31,10 @@ namespace {
 
 using scene::unit_or_up;
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+// Every blank is at most ' ', so a token's characters take one compare.
+bool is_blank(char c) {
+    return static_cast<unsigned char>(c) <= ' ' && (c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f');
+}
 
 // The whitespace-separated tokens of one line, as views into the text.
 class Tokens {
@@ -67,11 +71,42 @@ struct VertexKey {
     std::uint32_t position, normal, texcoord;
     bool operator==(const VertexKey&) const = default;
 };
-struct VertexKeyHash {
-    std::size_t operator()(const VertexKey& k) const {
-        return std::hash<std::uint64_t>()(std::uint64_t(k.position) << 32 | k.normal) ^
-               std::size_t(k.texcoord) * std::size_t(0x9E3779B97F4A7C15ull);
+
+// The index of each distinct vertex key in the order keys first come:
+// open addressing (linear probing) over a power-of-two table at most half
+// full, allocated once for the keys it is sized for. The std::unordered_map
+// it replaces allocated a node per vertex and was a sixth of a model's load
+// (docs/mesh-files.md, "Reading speed").
+class VertexIndex {
+public:
+    explicit VertexIndex(std::size_t keys) : mask_(std::bit_ceil(2 * keys + 2) - 1), slots_(mask_ + 1) {}
+
+    // The index of `key`, and whether it is new (then it gets `next`).
+    std::pair<std::uint32_t, bool> insert(const VertexKey& key, std::uint32_t next) {
+        for (std::size_t at = hash(key) & mask_;; at = (at + 1) & mask_) {
+            Slot& slot = slots_[at];
+            if (slot.index == empty) {
+                slot = {key, next};
+                return {next, true};
+            }
+            if (slot.key == key) return {slot.index, false};
+        }
     }
+
+private:
+    static constexpr std::uint32_t empty = 0xffffffffu;
+    struct Slot {
+        VertexKey key;
+        std::uint32_t index = empty;
+    };
+    static std::size_t hash(const VertexKey& k) {
+        const std::uint64_t h = (std::uint64_t(k.position) * 0x9E3779B97F4A7C15ull) ^
+                                (std::uint64_t(k.normal) * 0xC2B2AE3D27D4EB4Full) ^
+                                (std::uint64_t(k.texcoord) * 0x165667B19E3779F9ull);
+        return std::size_t(h ^ (h >> 29));
+    }
+    std::size_t mask_;
+    std::vector<Slot> slots_;
 };
 
 // What a model's reader adds to the geometry: `vt` values, vertex colors,
@@ -239,9 +274,9 @@ private:
         // Parsed as double so that values below float's range round to 0
         // instead of failing; values above it are refused.
         double value = 0.0;
-        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        const bool number = scene::parse_double(digits, value);
         const float result = static_cast<float>(value);
-        if (error != std::errc() || end != digits.data() + digits.size() || !std::isfinite(result)) {
+        if (!number || !std::isfinite(result)) {
             // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on a + chain here.
             std::string message = "expected a number, got '";
             message.append(token).append("'");
@@ -265,8 +300,7 @@ private:
     // so the range is known when the face is read.
     std::uint32_t resolve(std::string_view token, std::string_view part, std::size_t count, const char* what) const {
         long long value = 0;
-        const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
-        if (part.empty() || error != std::errc() || end != part.data() + part.size()) {
+        if (!scene::parse_integer(part, value)) {
             fail(std::string("expected a ") + what + " index (an integer), got '" + std::string(part) + "'" +
                  (part == token ? "" : " in '" + std::string(token) + "'"));
         }
@@ -340,16 +374,15 @@ private:
         }
         // One output vertex per distinct (position, normal) pair, so that
         // positions and normals share the index as Mesh requires.
-        std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_pair;
-        vertex_of_pair.reserve(corners_.size());
+        VertexIndex vertex_of_pair(corners_.size());
         for (const Corner& corner : corners_) {
-            const std::uint64_t key = std::uint64_t(corner.position) << 32 | corner.normal;
-            const auto [it, inserted] = vertex_of_pair.try_emplace(key, std::uint32_t(mesh.positions.size()));
+            const auto [index, inserted] =
+                vertex_of_pair.insert({corner.position, corner.normal, none}, std::uint32_t(mesh.positions.size()));
             if (inserted) {
                 mesh.positions.push_back(positions_[corner.position]);
                 mesh.normals.push_back(normals_[corner.normal]);
             }
-            mesh.indices.push_back(it->second);
+            mesh.indices.push_back(index);
         }
         return mesh;
     }
@@ -378,22 +411,36 @@ private:
         const bool colors = !colors_.empty();
         if (colors) colors_.resize(positions_.size(), glm::vec4(1.0f));
         // Groups by first appearance: the default group (faces before any
-        // usemtl) is `none`, and comes first if it has faces.
+        // usemtl) is `none`, and comes first if it has faces. Each group's
+        // triangles in file order, by a counting sort on its slot (`none`
+        // after the named groups), so that many groups cost no more than one.
+        const std::size_t slots = group_names_.size() + 1;
+        const auto slot_of = [&](std::uint32_t group) { return group == none ? slots - 1 : std::size_t(group); };
         std::vector<std::uint32_t> order;
+        std::vector<std::size_t> start(slots + 1, 0);
         for (const std::uint32_t group : triangle_groups_) {
-            if (std::find(order.begin(), order.end(), group) == order.end()) order.push_back(group);
+            if (start[slot_of(group) + 1]++ == 0) order.push_back(group);
+        }
+        for (std::size_t g = 0; g < slots; ++g) start[g + 1] += start[g];
+        std::vector<std::uint32_t> by_group(triangle_groups_.size());
+        {
+            std::vector<std::size_t> next(start.begin(), start.end() - 1);
+            for (std::size_t t = 0; t < triangle_groups_.size(); ++t)
+                by_group[next[slot_of(triangle_groups_[t])]++] = std::uint32_t(t);
         }
         Model model;
         model.has_materials = !materials_.empty();
         for (const std::uint32_t group : order) {
             Mesh mesh;
-            std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> vertex_of;
-            for (std::size_t t = 0; t < triangle_groups_.size(); ++t) {
-                if (triangle_groups_[t] != group) continue;
+            const std::size_t first = start[slot_of(group)], last = start[slot_of(group) + 1];
+            VertexIndex vertex_of(3 * (last - first));
+            mesh.indices.reserve(3 * (last - first));
+            for (std::size_t i = first; i < last; ++i) {
+                const std::size_t t = by_group[i];
                 for (std::size_t k = 3 * t; k < 3 * t + 3; ++k) {
                     const Corner& corner = corners_[k];
                     const VertexKey key{corner.position, every_corner_has_normal ? corner.normal : 0, corner.texcoord};
-                    const auto [it, inserted] = vertex_of.try_emplace(key, std::uint32_t(mesh.positions.size()));
+                    const auto [index, inserted] = vertex_of.insert(key, std::uint32_t(mesh.positions.size()));
                     if (inserted) {
                         mesh.positions.push_back(positions_[corner.position]);
                         mesh.normals.push_back(every_corner_has_normal ? normals_[corner.normal]
@@ -403,7 +450,7 @@ private:
                         }
                         if (colors) mesh.colors.push_back(colors_[corner.position]);
                     }
-                    mesh.indices.push_back(it->second);
+                    mesh.indices.push_back(index);
                 }
             }
             SurfaceMaterial material;
