@@ -114,9 +114,10 @@ private:
 };
 
 // The multisampled back end on one set-up triangle at a time, as
-// SingleTriangleRasterizer: every tile of the image in a SampleBuffer, its
-// depths cleared; reports the samples the triangle wrote, as
-// (y * width + x) * samples + s, and resets them.
+// SingleTriangleRasterizer: every tile of the image in a SampleBuffer, whose
+// blocks the kernel clears when a triangle first reaches them; reports the
+// samples the triangle wrote, as (y * width + x) * samples + s, and resets
+// them.
 class SampleTriangleRasterizer {
 public:
     SampleTriangleRasterizer(int width, int height, int samples) : width_(width), height_(height), samples_(samples) {
@@ -158,6 +159,9 @@ public:
         for (int y = t.min_y; y <= t.max_y; ++y)
             for (int x = t.min_x; x <= t.max_x; ++x) {
                 const SampleTile tile = this->tile(x / tile_size, y / tile_size);
+                // A block no triangle has reached holds no samples yet.
+                const int bit = (y % tile_size / block_size) * tile.blocks_side + x % tile_size / block_size;
+                if ((*tile.live >> bit & 1) == 0) continue;
                 const std::size_t at = tile.block_at(x, y) + std::size_t(y % block_size * block_size + x % block_size);
                 bool any = false;
                 for (int s = 0; s < samples_; ++s) {

@@ -98,10 +98,14 @@ void SampleBuffer::resize(int tiles, int workers, int tile_side, int samples) {
     tiles_ = tiles;
     const std::size_t count = std::size_t(tiles) + std::size_t(workers);
     const std::size_t n = count * std::size_t(tile_side) * std::size_t(tile_side) * std::size_t(samples);
-    depth_.assign(n, far_depth);
-    rg_.assign(n, 0u);
-    b_.assign(n, 0u);
-    live_.assign(count, ~std::uint64_t(0));
+    // Emptied first, so that a larger size allocates afresh and copies nothing.
+    depth_.clear();
+    rg_.clear();
+    b_.clear();
+    depth_.resize(n);
+    rg_.resize(n);
+    b_.resize(n);
+    live_.assign(count, 0);
     composed_.assign(count, 0);
 }
 

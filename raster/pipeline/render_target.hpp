@@ -55,6 +55,26 @@ struct LineAligned {
     bool operator==(const LineAligned&) const = default;
 };
 
+// LineAligned whose vector::resize(n) leaves the values indeterminate
+// (default-initialized) instead of zeroing them: for the sample planes,
+// whose blocks a frame clears when it first reaches them (SampleTile), so
+// that a fresh buffer (100 MB at 1080p and 4 samples) is not written whole
+// and its pages are touched only where a frame keeps a tile's samples.
+template <class T>
+struct LineAlignedUninitialized : LineAligned<T> {
+    template <class U>
+    struct rebind {
+        using other = LineAlignedUninitialized<U>;
+    };
+    LineAlignedUninitialized() = default;
+    template <class U>
+    explicit LineAlignedUninitialized(const LineAlignedUninitialized<U>&) {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+};
+
 inline constexpr int block_size = 8;
 inline constexpr int block_pixels = block_size * block_size;
 // The depth a frame clears to: the far plane, which no fragment's depth test
@@ -245,8 +265,9 @@ inline constexpr std::uint32_t background_sample = 0xffffffffu;
 class SampleBuffer {
 public:
     // Room for `tiles` tiles of tile_side x tile_side pixels (a multiple of
-    // block_size) and `workers` scratch tiles at `samples` per pixel; depths
-    // far, colors 0.
+    // block_size) and `workers` scratch tiles at `samples` per pixel, their
+    // values indeterminate and no block live: a frame clears the blocks it
+    // reaches (SampleTile).
     void resize(int tiles, int workers, int tile_side, int samples);
     static std::uint64_t bytes_needed(int tiles, int workers, int tile_side, int samples) {
         const std::uint64_t count = std::uint64_t(tiles) + std::uint64_t(workers);
@@ -256,7 +277,7 @@ public:
     }
     int samples() const { return samples_; }
     // Tile `index`, whose top-left pixel is image pixel (x, y), with
-    // its live mask (every block live after resize) and `touched`.
+    // its live mask and `touched`.
     SampleTile tile(int index, int x, int y, std::uint64_t* touched);
     // Worker `worker`'s scratch tile, placed at image pixel (x, y).
     SampleTile scratch(int worker, int x, int y, std::uint64_t* touched) {
@@ -265,8 +286,8 @@ public:
 
 private:
     int samples_ = 1, tile_side_ = 0, tiles_ = 0;
-    std::vector<float, LineAligned<float>> depth_;
-    std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
+    std::vector<float, LineAlignedUninitialized<float>> depth_;
+    std::vector<std::uint32_t, LineAlignedUninitialized<std::uint32_t>> rg_, b_;
     std::vector<std::uint64_t> live_, composed_;  // per tile
 };
 
