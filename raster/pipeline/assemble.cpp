@@ -107,20 +107,12 @@ public:
         point.world = world;
         point.normal = normal;
     }
-    void push() {
-        if (d_.options.shading != Shading::flat) {
-            if (!d_.surface.empty()) store_at(surfaces_, surface_);
-            if (d_.outputs) {
-                output_.triangle = triangle_;
-                store_at(outputs_, output_);
-            }
-            bins_.add(out_.staging());
-            out_.commit();
-            return;
-        }
-        queue_output_[queued_].triangle = triangle_;
-        lit_by_[queued_++] = std::uint8_t(points_ - 1);
-    }
+    // Keeps the triangle set up in slot().
+    void push() { keep(nullptr); }
+    // Keeps `t`, set up elsewhere (the lanes' group): copied once, where
+    // slot() and push() would copy it to the list's staging triangle and,
+    // with streaming stores, from there again.
+    void push(const SetupTriangle& t) { keep(&t); }
     // Lights and appends the queued triangles.
     void flush() {
         const bool surface = !d_.surface.empty();
@@ -148,6 +140,27 @@ public:
     }
 
 private:
+    void keep(const SetupTriangle* t) {
+        if (d_.options.shading != Shading::flat) {
+            if (!d_.surface.empty()) store_at(surfaces_, surface_);
+            if (d_.outputs) {
+                output_.triangle = triangle_;
+                store_at(outputs_, output_);
+            }
+            if (t != nullptr) {
+                bins_.add(*t);
+                out_.push_back(*t);
+                return;
+            }
+            bins_.add(out_.staging());
+            out_.commit();
+            return;
+        }
+        if (t != nullptr) queue_[queued_] = *t;
+        queue_output_[queued_].triangle = triangle_;
+        lit_by_[queued_++] = std::uint8_t(points_ - 1);
+    }
+
     // At the index the triangle being pushed gets in out_.
     template <class T>
     void store_at(std::vector<T>& list, const T& value) {
@@ -265,7 +278,6 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
                 if (group.set_up >> k & 1) {
                     if (flat) output.begin_input();
                     if (d.outputs) output.set_triangle(std::uint32_t(i) + std::uint32_t(k));
-                    output.slot() = group.triangles[k];
                     if (flat) output.light_at(group.world[k], group.normal[k]);
                     SurfaceSetup* const surface = output.surface_slot();
                     OutputSetup* const extra = output.output_slot();
@@ -274,7 +286,7 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
                         const TriangleSources sources = corners(d, indices + 3 * (i + std::size_t(k)), scratch);
                         setup_surface_outputs(sources, (group.front >> k & 1) != 0, d.options.shading, surface, extra);
                     }
-                    output.push();
+                    output.push(group.triangles[k]);
                     ++stats.triangles_drawn;
                 } else if (group.rejected >> k & 1) {
                     ++stats.triangles_culled;
