@@ -103,6 +103,7 @@ inline void stream_fence() { _mm_sfence(); }
 
 // Round to nearest, ties to even (vcvtps2dq under the default MXCSR).
 inline vint<8> round_to_int(vfloat<8> a) { return _mm256_cvtps_epi32(a.v); }
+inline vint<8> truncate_to_int(vfloat<8> a) { return _mm256_cvttps_epi32(a.v); }
 inline vint<8> as_int(vfloat<8> a) { return _mm256_castps_si256(a.v); }
 inline vfloat<8> as_float(vint<8> a) { return _mm256_castsi256_ps(a.v); }
 inline vint<8> gather(const std::int32_t* p, vint<8> i) { return _mm256_i32gather_epi32(p, i.v, 4); }
@@ -149,6 +150,17 @@ inline vfloat<8> compress(vfloat<8> a, vbool<8> m) { return _mm256_permutevar8x3
 inline vint<8> compress(vint<8> a, vbool<8> m) { return _mm256_permutevar8x32_epi32(a.v, compress_permutation(m)); }
 inline void scatter(std::uint32_t* p, vint<8> i, vint<8> a, vbool<8> m) { scatter_lanes<8>(p, i, a, m); }
 inline vfloat<8> permute(vfloat<8> t, vint<8> i) { return _mm256_permutevar8x32_ps(t.v, i.v); }
+// As avx512.hpp's: the minima of a and ~a over the lanes of `m`, side by side.
+inline void reduce_halves(vint<8> a, vbool<8> m, std::uint32_t& least, std::uint32_t& most) {
+    const __m256i none = _mm256_set1_epi32(-1), in = _mm256_castps_si256(m.v);
+    const __m256i low = _mm256_blendv_epi8(none, a.v, in);
+    const __m256i high = _mm256_blendv_epi8(none, _mm256_xor_si256(a.v, none), in);
+    __m256i v = _mm256_min_epu16(_mm256_permute2x128_si256(low, high, 0x20), _mm256_permute2x128_si256(low, high, 0x31));
+    v = _mm256_min_epu16(v, _mm256_shuffle_epi32(v, 0x4e));
+    v = _mm256_min_epu16(v, _mm256_shuffle_epi32(v, 0xb1));
+    least = std::uint32_t(_mm_cvtsi128_si32(_mm256_castsi256_si128(v)));
+    most = ~std::uint32_t(_mm_cvtsi128_si32(_mm256_extracti128_si256(v, 1)));
+}
 
 }  // namespace raster::simd
 

@@ -120,6 +120,7 @@ inline void stream_fence() { _mm_sfence(); }
 
 // Round to nearest, ties to even (vcvtps2dq under the default MXCSR).
 inline vint<16> round_to_int(vfloat<16> a) { return _mm512_cvtps_epi32(a.v); }
+inline vint<16> truncate_to_int(vfloat<16> a) { return _mm512_cvttps_epi32(a.v); }
 inline vint<16> as_int(vfloat<16> a) { return _mm512_castps_si512(a.v); }
 inline vfloat<16> as_float(vint<16> a) { return _mm512_castsi512_ps(a.v); }
 inline vint<16> gather(const std::int32_t* p, vint<16> i) { return _mm512_i32gather_epi32(i.v, p, 4); }
@@ -152,16 +153,22 @@ inline vfloat<16> permute(vfloat<16> t, vint<16> i) { return _mm512_permutexvar_
 inline vfloat<16> permute(vfloat<16> lo, vfloat<16> hi, vint<16> i) { return _mm512_permutex2var_ps(lo.v, i.v, hi.v); }
 inline std::int32_t reduce_min(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_min_epi32(m.v, a.v); }
 inline std::int32_t reduce_max(vint<16> a, vbool<16> m) { return _mm512_mask_reduce_max_epi32(m.v, a.v); }
-// The least low half and the least high half of the lanes of `m` as
-// unsigned 16-bit numbers (lanes outside `m` count as 0xffff in both),
-// (high << 16) | low: two 16-lane reductions in the steps of one.
-inline std::uint32_t reduce_min_halves(vint<16> a, vbool<16> m) {
-    const __m512i v = _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), m.v, a.v);
-    const __m256i x = _mm256_min_epu16(_mm512_castsi512_si256(v), _mm512_extracti64x4_epi64(v, 1));
-    __m128i y = _mm_min_epu16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
-    y = _mm_min_epu16(y, _mm_shuffle_epi32(y, 0x4e));
-    y = _mm_min_epu16(y, _mm_shuffle_epi32(y, 0xb1));
-    return std::uint32_t(_mm_cvtsi128_si32(y));
+// The least and the greatest low half and high half of the lanes of `m`
+// as unsigned 16-bit numbers (m not empty), each pair as (high << 16) |
+// low: the minima of a and of ~a (whose least halves are the greatest of
+// a's, complemented) reduced side by side, four reductions in the steps of
+// one.
+inline void reduce_halves(vint<16> a, vbool<16> m, std::uint32_t& least, std::uint32_t& most) {
+    const __m512i none = _mm512_set1_epi32(-1);
+    const __m512i low = _mm512_mask_mov_epi32(none, m.v, a.v);
+    const __m512i high = _mm512_mask_mov_epi32(none, m.v, _mm512_xor_si512(a.v, none));
+    // Each one's 256-bit halves, low's minima in the lower half, high's above.
+    __m512i v = _mm512_min_epu16(_mm512_shuffle_i64x2(low, high, 0x44), _mm512_shuffle_i64x2(low, high, 0xee));
+    v = _mm512_min_epu16(v, _mm512_shuffle_i64x2(v, v, 0xb1));
+    v = _mm512_min_epu16(v, _mm512_shuffle_epi32(v, _MM_PERM_BADC));
+    v = _mm512_min_epu16(v, _mm512_shuffle_epi32(v, _MM_PERM_CDAB));
+    least = std::uint32_t(_mm_cvtsi128_si32(_mm512_castsi512_si128(v)));
+    most = ~std::uint32_t(_mm_cvtsi128_si32(_mm512_extracti32x4_epi32(v, 2)));
 }
 
 }  // namespace raster::simd

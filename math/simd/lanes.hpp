@@ -18,7 +18,8 @@
 //   (arithmetic); i >= j, i < j; mulhi16(i, j): each lane's two unsigned
 //   16-bit halves multiplied, the high 16 bits of each product in its half
 //   (fixed-point weights on 16-bit channels: pipeline/sample.inl);
-//   to_float(i), round_to_int(a) (nearest even), as_int(a) / as_float(i)
+//   to_float(i), round_to_int(a) (nearest even), truncate_to_int(a) (toward
+//   zero; |a| < 2^31), as_int(a) / as_float(i)
 //   (the same bits); m & m, m | m, andnot(m, m) (~m1 & m2), any(m), all(m),
 //   bits(m) (lane k in bit k);
 //   store_masked(p, m, a) and store_masked(p, m, i): writes lanes where m is
@@ -46,9 +47,10 @@
 //   at widths 8 and 16, permute(t, i): lane i & (N - 1) of vfloat t in
 //   each lane (a table in a register); at 16, permute(lo, hi, i) the same
 //   of the 32 lanes of lo then hi; reduce_min(i, m), reduce_max(i, m): the
-//   least and greatest lane of vint i where m is set (m not empty); and
-//   reduce_min_halves(i, m): the least low and high 16-bit halves of those
-//   lanes, unsigned, as (high << 16) | low.
+//   least and greatest lane of vint i where m is set (m not empty); and at
+//   widths 8 and 16, reduce_halves(i, m, least, most): the least and the
+//   greatest low and high 16-bit halves of those lanes, unsigned, each as
+//   (high << 16) | low.
 //
 // Width 1 (scalar.hpp) is plain C++ and is the reference every wider ISA is
 // tested against; widths 4, 8, 16 are sse4.hpp, avx2.hpp, avx512.hpp, each

@@ -114,6 +114,7 @@ inline void stream_fence() {}  // stream() is a plain store here
 
 // Round to nearest, ties to even, as cvtps2dq does under the default MXCSR.
 inline vint<1> round_to_int(vfloat<1> a) { return static_cast<std::int32_t>(std::nearbyint(a.v)); }
+inline vint<1> truncate_to_int(vfloat<1> a) { return static_cast<std::int32_t>(a.v); }
 inline vint<1> as_int(vfloat<1> a) { return std::bit_cast<std::int32_t>(a.v); }
 inline vfloat<1> as_float(vint<1> a) { return std::bit_cast<float>(a.v); }
 inline vint<1> gather(const std::int32_t* p, vint<1> i) { return p[i.v]; }

@@ -108,6 +108,7 @@ inline void stream_fence() { _mm_sfence(); }
 
 // Round to nearest, ties to even (cvtps2dq under the default MXCSR).
 inline vint<4> round_to_int(vfloat<4> a) { return _mm_cvtps_epi32(a.v); }
+inline vint<4> truncate_to_int(vfloat<4> a) { return _mm_cvttps_epi32(a.v); }
 inline vint<4> as_int(vfloat<4> a) { return _mm_castps_si128(a.v); }
 inline vfloat<4> as_float(vint<4> a) { return _mm_castsi128_ps(a.v); }
 // SSE4 has no gather: four loads.

@@ -175,15 +175,12 @@ template <int N, int Reach>
     constexpr int width = 2 * Reach + 1;
     // The least and greatest i and j of the wanted lanes.
     std::int32_t i0, i1, j0, j1;
-    if constexpr (N == 16) {
+    if constexpr (N >= 8) {
         // A wanted lane's i and j are in [0, N), N <= max_shadow_resolution
-        // < 2^16: both fit one lane's halves, and 0xffffffff less that
-        // holds 0xffff - i and 0xffff - j, whose least values give the
-        // greatest i and j; two reductions for four.
+        // < 2^16: both fit one lane's halves, reduced together.
         static_assert(max_shadow_resolution <= 0x10000);
-        const I packed = (j << 16) | i;
-        const std::uint32_t least = reduce_min_halves(packed, wanted);
-        const std::uint32_t most = ~reduce_min_halves(I(-1) - packed, wanted);
+        std::uint32_t least, most;
+        reduce_halves((j << 16) | i, wanted, least, most);
         i0 = std::int32_t(least & 0xffff), j0 = std::int32_t(least >> 16);
         i1 = std::int32_t(most & 0xffff), j1 = std::int32_t(most >> 16);
     } else {
@@ -297,12 +294,9 @@ simd::vfloat<N> shadow_visibility(const ShadowLookup& m, const V3<simd::vfloat<N
     const auto wanted = inside & live;
     if (!any(wanted)) return F(1.0f);
     const F reference = (z - F(m.near)) / F(m.far - m.near) - F(m.bias);
-    // floor() of the coordinates of the wanted lanes (others read texel 0).
-    const auto texel = [&](F c) {
-        c = select(wanted, c, F(0.0f));
-        const I r = round_to_int(c);
-        return select(to_float(r) > c, r - I(1), r);
-    };
+    // floor() of the coordinates of the wanted lanes, which are at least 0,
+    // so truncation (others read texel 0).
+    const auto texel = [&](F c) { return truncate_to_int(select(wanted, c, F(0.0f))); };
     const I i = texel(s), j = texel(t);
     const F lit = m.pcf == 1   ? shadow_lit<N, 0>(m, i, j, reference, wanted)
                   : m.pcf == 3 ? shadow_lit<N, 1>(m, i, j, reference, wanted)
