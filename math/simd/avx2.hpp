@@ -155,7 +155,8 @@ inline void reduce_halves(vint<8> a, vbool<8> m, std::uint32_t& least, std::uint
     const __m256i none = _mm256_set1_epi32(-1), in = _mm256_castps_si256(m.v);
     const __m256i low = _mm256_blendv_epi8(none, a.v, in);
     const __m256i high = _mm256_blendv_epi8(none, _mm256_xor_si256(a.v, none), in);
-    __m256i v = _mm256_min_epu16(_mm256_permute2x128_si256(low, high, 0x20), _mm256_permute2x128_si256(low, high, 0x31));
+    __m256i v =
+        _mm256_min_epu16(_mm256_permute2x128_si256(low, high, 0x20), _mm256_permute2x128_si256(low, high, 0x31));
     v = _mm256_min_epu16(v, _mm256_shuffle_epi32(v, 0x4e));
     v = _mm256_min_epu16(v, _mm256_shuffle_epi32(v, 0xb1));
     least = std::uint32_t(_mm_cvtsi128_si32(_mm256_castsi256_si128(v)));
