@@ -197,10 +197,10 @@ template <int N, int Reach>
     }
     {
         const int last = m.resolution - 1, columns = shadow_summary_columns(m.resolution);
-        const int a0 = std::max(i0 - Reach, 0) / shadow_summary_tile;
-        const int a1 = std::min(i1 + Reach, last) / shadow_summary_tile;
-        const int b0 = std::max(j0 - Reach, 0) / shadow_summary_tile;
-        const int b1 = std::min(j1 + Reach, last) / shadow_summary_tile;
+        // The clamped texels are in [0, N): unsigned, the division is a shift.
+        const auto square_of = [](int texel) { return int(unsigned(texel) / unsigned(shadow_summary_tile)); };
+        const int a0 = square_of(std::max(i0 - Reach, 0)), a1 = square_of(std::min(i1 + Reach, last));
+        const int b0 = square_of(std::max(j0 - Reach, 0)), b1 = square_of(std::min(j1 + Reach, last));
         const float* const square = m.summary + 2 * (b0 * columns + a0);
         const auto settle = [&](float lo, float hi, F& count) {
             const auto all_lit = F(lo) >= reference, some_lit = F(hi) >= reference;
