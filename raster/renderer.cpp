@@ -97,6 +97,8 @@ struct Renderer::Impl {
     int samples;                           // RendererConfig::samples
     mutable FrameStats stats;              // batch.stats(), formed by stats()
     bool in_frame = false;
+    std::size_t draws_said = 0;  // FrameSetup::draws
+    std::size_t draws_made = 0;  // in this frame
 };
 
 void Renderer::Impl::check_indices(const MeshView& mesh) {
@@ -215,6 +217,8 @@ void Renderer::begin_frame(const FrameSetup& setup) {
                    .keep_depth = setup.keep_depth,
                    .outputs = setup.outputs});
     r.in_frame = true;
+    r.draws_said = setup.draws;
+    r.draws_made = 0;
 }
 
 void Renderer::draw(const MeshView& mesh, const Material& material, const glm::mat4& model, std::uint32_t object_id) {
@@ -248,7 +252,10 @@ void Renderer::draw_surface(const MeshView& mesh, const SurfaceMaterial& materia
     for (const auto* map : {&material.diffuse_map, &material.specular_map, &material.emission_map, &material.alpha_map})
         if (*map) check_texture(**map);
     r.check_indices(mesh);
-    r.batch.add(mesh, material, model, object_id);
+    if (r.draws_said != 0 && r.draws_made == r.draws_said)
+        throw Error("Renderer::draw: more draws than FrameSetup::draws (" + std::to_string(r.draws_said) + ")");
+    ++r.draws_made;
+    r.batch.add(mesh, material, model, object_id, r.draws_made == r.draws_said);
 }
 
 void Renderer::end_frame() {

@@ -961,3 +961,59 @@ TEST_CASE("a large image drawn by many chunks and batches: every tile gets its t
         CHECK(wrong == 0);
     }
 }
+
+TEST_CASE("multisampled, a frame that says its draw count draws what one that does not") {
+    // The last draw, 100,000 triangles over several batches: a grid over
+    // the image in rows, then a nearer grid over part of it, whose batches
+    // draw again tiles the first grid's batches drew first (Batch::find_reach).
+    constexpr int width = 1000, height = 600;
+    Mesh mesh;
+    const auto add_grid = [&](int cells, float x0, float y0, float x1, float y1, float z) {
+        const auto base = std::uint32_t(mesh.positions.size());
+        for (int y = 0; y <= cells; ++y)
+            for (int x = 0; x <= cells; ++x)
+                mesh.positions.push_back(
+                    {x0 + (x1 - x0) * float(x) / float(cells), y0 + (y1 - y0) * float(y) / float(cells), z});
+        const auto row = std::uint32_t(cells + 1);
+        for (std::uint32_t y = 0; y < std::uint32_t(cells); ++y)
+            for (std::uint32_t x = 0; x < std::uint32_t(cells); ++x) {
+                const std::uint32_t v = base + y * row + x;
+                mesh.indices.insert(mesh.indices.end(), {v, v + 1, v + row + 1, v, v + row + 1, v + row});
+            }
+    };
+    add_grid(200, -1.0f, -1.0f, 1.0f, 1.0f, 0.5f);
+    add_grid(100, -0.37f, -0.53f, 0.41f, 0.29f, -0.5f);
+    const Mesh small = ndc_triangle({-0.9f, -0.9f, 0.9f}, {-0.5f, -0.9f, 0.9f}, {-0.9f, -0.4f, 0.9f});
+    for (const int threads : {1, 2, 3}) {
+        CAPTURE(threads);
+        Renderer said(width, height, {.threads = threads, .samples = 4});
+        Renderer unsaid(width, height, {.threads = threads, .samples = 4});
+        for (int frame = 0; frame < 2; ++frame) {
+            CAPTURE(frame);
+            FrameSetup setup = unlit_frame();
+            const glm::mat4 model = ndc_model(setup.camera, width, height);
+            for (Renderer* r : {&said, &unsaid}) {
+                setup.draws = r == &said ? 2 : 0;
+                r->begin_frame(setup);
+                r->draw(small, emissive({0, 1, 0}), model);
+                r->draw(mesh, emissive({1, 0, 0}), model);
+                r->end_frame();
+            }
+            int wrong = 0, red_pixels = 0;
+            for (int y = 0; y < height; ++y)
+                for (int x = 0; x < width; ++x) {
+                    wrong += said.framebuffer().pixel(x, y) != unsaid.framebuffer().pixel(x, y);
+                    red_pixels += said.framebuffer().pixel(x, y) == red;
+                }
+            CHECK(wrong == 0);
+            CHECK(red_pixels == width * height);
+        }
+    }
+    Renderer renderer(64, 64, {.threads = 1, .samples = 4});
+    FrameSetup setup = unlit_frame();
+    setup.draws = 1;
+    renderer.begin_frame(setup);
+    renderer.draw(small, emissive({0, 1, 0}), glm::mat4(1.0f));
+    CHECK_THROWS_WITH_AS(renderer.draw(small, emissive({0, 1, 0}), glm::mat4(1.0f)),
+                         "Renderer::draw: more draws than FrameSetup::draws (1)", Error);
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <limits>
 
 namespace raster::pipeline {
 
@@ -57,6 +58,7 @@ Batch::Batch(Framebuffer& framebuffer, ThreadPool& pool, const Backend& backend,
     }
     for (WorkerState& worker : workers_) worker.tile.resize(tile_size, tile_size);
     tile_drawn_.resize(std::size_t(tile_count()));
+    tile_reach_.resize(tile_drawn_.size());
     tile_filled_.assign(tile_drawn_.size(), 1);
     busy_tiles_.reserve(tile_drawn_.size());
     if (samples > 1) samples_.resize(tile_count(), pool.size(), tile_size, samples);
@@ -77,14 +79,14 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     // and occupancy bits (bins.hpp); the tile entries grow with use and are not counted.
     const std::uint64_t setup_bytes = huge_block_bytes(chunks * chunk_triangles * sizeof(SetupTriangle));
     const std::uint64_t chunk_bytes = (2 * tiles + 1) * sizeof(std::uint32_t) + (tiles + 63) / 64 * 8;
-    // Per thread: its tile target. Per tile: two state bytes and its place in the busy list.
+    // Per thread: its tile target. Per tile: two state bytes, its reach and its place in the busy list.
     const std::uint64_t thread_bytes = std::uint64_t(tile_size) * tile_size * pixel_bytes;
     const std::uint64_t sample_bytes =
         samples > 1 ? SampleBuffer::bytes_needed(int(tiles), threads, tile_size, samples) : 0;
     // Per chunk with triangle ids or normals: its triangles' OutputSetup.
     const std::uint64_t output_bytes =
         outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
-    return (2 + sizeof(BusyTile)) * tiles + setup_bytes + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
+    return (2 + sizeof(std::uint32_t) + sizeof(BusyTile)) * tiles + setup_bytes + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
            sample_bytes + output_bytes + OutputBuffer::bytes_needed(width, height, samples, outputs);
 }
 
@@ -97,13 +99,15 @@ void Batch::begin(const BatchFrame& frame) {
     draws_.clear();
     textures_.clear();
     triangles_ = 0;  // the chunks are emptied as the batch reaches them (for_each_chunk)
+    batches_ = 0;
+    reach_known_ = false;
     clear_pending();
     for (WorkerState& w : workers_) w.stats = {};
     std::fill(tile_drawn_.begin(), tile_drawn_.end(), std::uint8_t{0});
 }
 
 void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
-                std::uint32_t object_id) {
+                std::uint32_t object_id, bool last) {
     // A started back end reads the draw records and lights in place.
     if (draws_.size() == draws_.capacity() || lights_.size() + frame_.lights.size() > lights_.capacity()) wait();
     RenderOptions options = frame_.options;
@@ -156,7 +160,8 @@ void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm
                   viewport(), guard_, draw, backend_.light_vertices, backend_.setup_group,
                   surface ? std::span<const VertexSurface>(surface_vertices_).subspan(base, vertex_count)
                           : std::span<const VertexSurface>(),
-                  outputs_.planes().per_triangle()});
+                  outputs_.planes().per_triangle()},
+                 last);
         clear_pending();  // only the vertices of this draw, none pending
         return;
     }
@@ -301,8 +306,9 @@ void Batch::for_each_chunk(std::size_t start, std::size_t count, Fn&& fn) {
     });
 }
 
-void Batch::assemble(const DrawContext& draw) {
+void Batch::assemble(const DrawContext& draw, bool last) {
     const std::size_t count = draw.indices.size() / 3;
+    if (last && samples_.samples() > 1 && count > capacity() - triangles_) find_reach(draw);
     for (std::size_t done = 0; done < count;) {
         // This round: the draw's next triangles, up to the end of the batch.
         const std::size_t take = std::min(count - done, capacity() - triangles_);
@@ -314,6 +320,42 @@ void Batch::assemble(const DrawContext& draw) {
         triangles_ += take;
         done += take;
         if (triangles_ == capacity()) start_tiles();
+    }
+}
+
+void Batch::find_reach(const DrawContext& draw) {
+    const std::size_t count = draw.indices.size() / 3, first = capacity() - triangles_;
+    std::fill(tile_reach_.begin(), tile_reach_.end(), batches_);
+    reach_known_ = true;
+    // A piece of a chunk's length lies in one batch (a batch is whole chunks
+    // from `first` on). Its vertices are those from its least index to its
+    // greatest: for a mesh whose triangles come in the order of their
+    // vertices, about the piece's own; for any mesh, a superset.
+    for (std::size_t lo = first; lo < count; lo += chunk_triangles) {
+        const auto batch = std::uint32_t(batches_ + 1 + (lo - first) / capacity());
+        const auto piece = draw.indices.subspan(3 * lo, 3 * (std::min(count, lo + chunk_triangles) - lo));
+        const auto [low, high] = std::minmax_element(piece.begin(), piece.end());
+        std::uint32_t codes = 0;
+        std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+        for (std::uint32_t v = *low; v <= *high; ++v) {
+            const ProjectedVertex& p = draw.projected[v];
+            codes |= p.code;
+            x0 = std::min(x0, p.window.x), x1 = std::max(x1, p.window.x);
+            y0 = std::min(y0, p.window.y), y1 = std::max(y1, p.window.y);
+        }
+        // A triangle's bounds (place_triangle) lie within a pixel of its
+        // corners; one that a plane clips, or without a window position, may
+        // reach any tile.
+        int tx0 = 0, ty0 = 0, tx1 = tiles_x_ - 1, ty1 = tiles_y_ - 1;
+        if ((codes & (outcode_clip_bits | vertex_not_finite | vertex_no_window)) == 0) {
+            const auto tile_of = [](std::int32_t fixed_x, int pixels, int step) {
+                return std::clamp(fixed_x / fixed::one + step, 0, pixels - 1) / tile_size;
+            };
+            tx0 = tile_of(x0, width_, -1), tx1 = tile_of(x1, width_, 1);
+            ty0 = tile_of(y0, height_, -1), ty1 = tile_of(y1, height_, 1);
+        }
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) tile_reach_[std::size_t(ty * tiles_x_ + tx)] = batch;
     }
 }
 
@@ -391,7 +433,8 @@ void Batch::start_tiles() {
 void Batch::prepare_tiles(bool last_of_frame) {
     wait();  // the last batch's back end, which reads busy_tiles_
     const std::size_t used = items(triangles_, chunk_triangles);
-    tile_pass_ = {!last_of_frame || frame_.keep_depth, last_of_frame, used, draws_.data(), lights_};
+    const std::uint32_t batch = batches_++;
+    tile_pass_ = {!last_of_frame || frame_.keep_depth, used, draws_.data(), lights_};
     // for_each_chunk built every full chunk's lists; the last may be partial.
     if (triangles_ % chunk_triangles != 0) chunks_[used - 1].bins.build();
 
@@ -410,7 +453,11 @@ void Batch::prepare_tiles(bool last_of_frame) {
             const int bit = std::countr_zero(busy);
             std::uint32_t c = 0;
             while ((chunks_[c].bins.occupied()[w] >> bit & 1) == 0) ++c;
-            busy_tiles_.push_back({std::uint32_t(w * 64 + std::size_t(bit)), c});
+            const auto tile = std::uint32_t(w * 64 + std::size_t(bit));
+            // The samples of a tile the frame first draws here stay in the
+            // worker's scratch tile unless a later batch may draw it.
+            const bool keep = !last_of_frame && !tile_drawn_[tile] && (!reach_known_ || tile_reach_[tile] > batch);
+            busy_tiles_.push_back({tile, c, keep});
         }
     }
 }
@@ -477,8 +524,8 @@ void Batch::draw_tile(std::size_t item, int worker) {
         state.stats.pixels_shaded += rasterize(work);
     }
     if (multisampled) {
-        const bool keep = !tile_drawn_[tile] && !tile_pass_.last;
-        backend_.resolve_tile(samples, framebuffer_, frame_.resolve, tile_pass_.keep_depth, keep ? &kept : nullptr);
+        backend_.resolve_tile(samples, framebuffer_, frame_.resolve, tile_pass_.keep_depth,
+                              busy_tiles_[item].keep_samples ? &kept : nullptr);
     } else {
         backend_.store_tile(state.tile, framebuffer_, frame_.background, tile_pass_.keep_depth);
         state.tile_cleared = true;

@@ -113,8 +113,10 @@ public:
     // raster/limits.hpp). The mesh may be released once add() returns.
     // Its maps must stay alive until finish() (the batch keeps a reference).
     // `object_id` is its FrameOutputs::object_id (0: its place in the frame plus 1).
+    // `last`: no draw follows it in the frame (FrameSetup::draws), so the
+    // batches it fills know which tiles a later batch can reach.
     void add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
-             std::uint32_t object_id = 0);
+             std::uint32_t object_id = 0, bool last = false);
     // The frame's last flush (depth kept only if the frame asked to), then
     // the background into every tile the frame did not draw, then the
     // extra outputs into outputs().
@@ -158,9 +160,12 @@ private:
         Cull cull;                              // the frame's, or none for a double-sided material
     };
 
-    // A tile the batch draws, and the first chunk with triangles in it.
+    // A tile the batch draws, and the first chunk with triangles in it;
+    // multisampled, whether its samples go to the image's SampleBuffer
+    // after the batch, for a later batch to draw over (SampleBuffer).
     struct BusyTile {
         std::uint32_t tile, first_chunk;
+        bool keep_samples;
     };
 
     // Per-worker accumulators, a cache line apart so workers do not share lines.
@@ -190,7 +195,11 @@ private:
     bool copies_pending() const { return pool_.size() > 1; }
     // The pending draws' vertices, from their copied attributes, in parallel.
     void transform_pending();
-    void assemble(const DrawContext& draw);
+    // `last`: the frame's last draw (add).
+    void assemble(const DrawContext& draw, bool last);
+    // Before the frame's last draw is assembled, when it fills later
+    // batches: tile_reach_ from its triangles' vertices.
+    void find_reach(const DrawContext& draw);
     // Assembles the pending draws, which fit the batch, in one pass.
     void assemble_pending();
     // Forgets the pending draws and every transformed vertex.
@@ -253,6 +262,15 @@ private:
     std::size_t triangles_ = 0;             // input triangles in the current batch
     std::vector<std::uint8_t> tile_drawn_;  // per tile: the framebuffer holds this frame's pixels
     std::vector<BusyTile> busy_tiles_;      // the tiles the batch draws, ascending
+    // The batches the frame has handed to the back end so far; the one
+    // being filled is number batches_ (from 0).
+    std::uint32_t batches_ = 0;
+    // Once reach_known_ (the frame's last draw is being assembled): per
+    // tile, the last batch of the frame whose triangles may reach it, a
+    // conservative bound from their vertices' window positions. Before
+    // that any later batch may reach any tile.
+    std::vector<std::uint32_t> tile_reach_;
+    bool reach_known_ = false;
     // Per tile: the framebuffer's pixels there are all `filled_background_`
     // with depth 1 (a new framebuffer is color 0, depth 1).
     std::vector<std::uint8_t> tile_filled_;
@@ -263,7 +281,6 @@ private:
     // while their storage does not move.
     struct TilePass {
         bool keep_depth = true;
-        bool last = false;     // the frame's last batch
         std::size_t used = 0;  // chunks
         const DrawRecord* draws = nullptr;
         std::span<const ShadeLight> lights;

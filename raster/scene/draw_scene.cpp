@@ -36,9 +36,19 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputR
             for (const ModelPart& part : object.parts)
                 if (!blended(part)) casters.push_back({*part.mesh, object.model * part.transform, &part.material});
     }
-    const FrameSetup setup{
-        scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,
-        casters,      outputs};
+    // The draws below: every part but the blended ones with no positions.
+    std::size_t draws = 0;
+    for (const SceneObject& object : scene.objects)
+        for (const ModelPart& part : object.parts) draws += !blended(part) || !part.mesh->positions.empty();
+    const FrameSetup setup{scene.camera,
+                           scene.lights,
+                           scene.render,
+                           scene.image.background,
+                           keep_depth,
+                           scene.image.background_alpha,
+                           casters,
+                           outputs,
+                           draws};
     renderer.begin_frame(setup);
     // The contract sorts objects (scene objects, whose box holds every part),
     // not a mesh file's parts; an object's blended parts follow in order.

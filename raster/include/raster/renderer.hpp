@@ -42,6 +42,7 @@
 //   clamped to [0, 1] and rounded to 8 bits, sRGB-encoded first if asked.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -81,6 +82,12 @@ struct FrameSetup {
     // pass (framebuffer.hpp, FrameOutputs); none by default, and a frame
     // that asks for none does no work for them.
     OutputRequest outputs{};
+    // How many draw() and draw_surface() calls the frame makes, if the
+    // caller knows (0: not said). A multisampled frame then knows its last
+    // draw, and does not keep the samples of the tiles no later triangle
+    // reaches (draw_scene says it). A draw past this count throws
+    // raster::Error.
+    std::size_t draws = 0;
 };
 
 // How a renderer runs; fixed when it is created. The defaults suit most uses.
