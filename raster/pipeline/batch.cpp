@@ -327,27 +327,39 @@ void Batch::find_reach(const DrawContext& draw) {
     const std::size_t count = draw.indices.size() / 3, first = capacity() - triangles_;
     std::fill(tile_reach_.begin(), tile_reach_.end(), batches_);
     reach_known_ = true;
-    // A piece of a chunk's length lies in one batch (a batch is whole chunks
-    // from `first` on). Its vertices are those from its least index to its
-    // greatest: for a mesh whose triangles come in the order of their
-    // vertices, about the piece's own; for any mesh, a superset.
-    for (std::size_t lo = first; lo < count; lo += chunk_triangles) {
+    constexpr std::uint32_t unbounded = outcode_clip_bits | vertex_not_finite | vertex_no_window;
+    const Cull cull = draw.options.cull;
+    // A piece of 64 triangles lies in one batch (a batch is whole chunks
+    // from `first` on), and is small enough that its box is close to its
+    // triangles for a mesh made in order (a sphere's piece of a ring of
+    // latitude, not the ring's box). Its bound is that of the triangles setup may keep:
+    // those no plane rejects whole, not culled by facing (place_triangle's
+    // test), each within a pixel of its corners; one that a plane clips, or
+    // with a corner without a window position, may reach any tile.
+    constexpr std::size_t piece = 64;
+    static_assert(chunk_triangles % piece == 0);
+    for (std::size_t lo = first; lo < count; lo += piece) {
         const auto batch = std::uint32_t(batches_ + 1 + (lo - first) / capacity());
-        const auto piece = draw.indices.subspan(3 * lo, 3 * (std::min(count, lo + chunk_triangles) - lo));
-        const auto [low, high] = std::minmax_element(piece.begin(), piece.end());
-        std::uint32_t codes = 0;
         std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0, x1 = -x0, y1 = -x0;
-        for (std::uint32_t v = *low; v <= *high; ++v) {
-            const ProjectedVertex& p = draw.projected[v];
-            codes |= p.code;
-            x0 = std::min(x0, p.window.x), x1 = std::max(x1, p.window.x);
-            y0 = std::min(y0, p.window.y), y1 = std::max(y1, p.window.y);
+        bool whole = false;
+        for (std::size_t t = lo; t < std::min(count, lo + piece) && !whole; ++t) {
+            const ProjectedVertex& a = draw.projected[draw.indices[3 * t]];
+            const ProjectedVertex& b = draw.projected[draw.indices[3 * t + 1]];
+            const ProjectedVertex& c = draw.projected[draw.indices[3 * t + 2]];
+            if (a.code & b.code & c.code & ~(vertex_not_finite | vertex_no_window)) continue;
+            whole = ((a.code | b.code | c.code) & unbounded) != 0;
+            const std::int64_t area = std::int64_t(b.window.x - a.window.x) * (c.window.y - a.window.y) -
+                                      std::int64_t(c.window.x - a.window.x) * (b.window.y - a.window.y);
+            if (!whole && (area == 0 || (cull == Cull::back && area > 0) || (cull == Cull::front && area < 0)))
+                continue;
+            x0 = std::min({x0, a.window.x, b.window.x, c.window.x});
+            x1 = std::max({x1, a.window.x, b.window.x, c.window.x});
+            y0 = std::min({y0, a.window.y, b.window.y, c.window.y});
+            y1 = std::max({y1, a.window.y, b.window.y, c.window.y});
         }
-        // A triangle's bounds (place_triangle) lie within a pixel of its
-        // corners; one that a plane clips, or without a window position, may
-        // reach any tile.
+        if (!whole && x0 > x1) continue;  // setup keeps none of them
         int tx0 = 0, ty0 = 0, tx1 = tiles_x_ - 1, ty1 = tiles_y_ - 1;
-        if ((codes & (outcode_clip_bits | vertex_not_finite | vertex_no_window)) == 0) {
+        if (!whole) {
             const auto tile_of = [](std::int32_t fixed_x, int pixels, int step) {
                 return std::clamp(fixed_x / fixed::one + step, 0, pixels - 1) / tile_size;
             };
