@@ -332,10 +332,11 @@ void Batch::find_reach(const DrawContext& draw) {
     // A piece of 64 triangles lies in one batch (a batch is whole chunks
     // from `first` on), and is small enough that its box is close to its
     // triangles for a mesh made in order (a sphere's piece of a ring of
-    // latitude, not the ring's box). Its bound is that of the triangles setup may keep:
-    // those no plane rejects whole, not culled by facing (place_triangle's
-    // test), each within a pixel of its corners; one that a plane clips, or
-    // with a corner without a window position, may reach any tile.
+    // latitude, not the ring's box). Its bound is that of the triangles
+    // setup may keep: those no plane rejects whole, not culled by facing
+    // (place_triangle's test), each within a pixel of its corners; one that
+    // a plane clips, or with a corner without a window position, may reach
+    // any tile.
     constexpr std::size_t piece = 64;
     static_assert(chunk_triangles % piece == 0);
     for (std::size_t lo = first; lo < count; lo += piece) {
@@ -348,8 +349,11 @@ void Batch::find_reach(const DrawContext& draw) {
             const ProjectedVertex& c = draw.projected[draw.indices[3 * t + 2]];
             if (a.code & b.code & c.code & ~(vertex_not_finite | vertex_no_window)) continue;
             whole = ((a.code | b.code | c.code) & unbounded) != 0;
-            const std::int64_t area = std::int64_t(b.window.x - a.window.x) * (c.window.y - a.window.y) -
-                                      std::int64_t(c.window.x - a.window.x) * (b.window.y - a.window.y);
+            // place_triangle's area; wrapping, for a corner without a window
+            // position (which makes the piece whole) has none.
+            const auto d = [](std::int32_t p, std::int32_t q) { return std::uint64_t(std::int64_t(p) - q); };
+            const auto area = std::int64_t(d(b.window.x, a.window.x) * d(c.window.y, a.window.y) -
+                                           d(c.window.x, a.window.x) * d(b.window.y, a.window.y));
             if (!whole && (area == 0 || (cull == Cull::back && area > 0) || (cull == Cull::front && area < 0)))
                 continue;
             x0 = std::min({x0, a.window.x, b.window.x, c.window.x});
