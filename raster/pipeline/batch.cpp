@@ -86,8 +86,9 @@ std::uint64_t Batch::memory_needed(int width, int height, int threads, int sampl
     // Per chunk with triangle ids or normals: its triangles' OutputSetup.
     const std::uint64_t output_bytes =
         outputs.triangle_id || outputs.normal ? chunks * chunk_triangles * sizeof(OutputSetup) : 0;
-    return (2 + sizeof(std::uint32_t) + sizeof(BusyTile)) * tiles + setup_bytes + chunks * chunk_bytes + std::uint64_t(threads) * thread_bytes +
-           sample_bytes + output_bytes + OutputBuffer::bytes_needed(width, height, samples, outputs);
+    return (2 + sizeof(std::uint32_t) + sizeof(BusyTile)) * tiles + setup_bytes + chunks * chunk_bytes +
+           std::uint64_t(threads) * thread_bytes + sample_bytes + output_bytes +
+           OutputBuffer::bytes_needed(width, height, samples, outputs);
 }
 
 void Batch::begin(const BatchFrame& frame) {
@@ -106,8 +107,8 @@ void Batch::begin(const BatchFrame& frame) {
     std::fill(tile_drawn_.begin(), tile_drawn_.end(), std::uint8_t{0});
 }
 
-void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
-                std::uint32_t object_id, bool last) {
+void Batch::add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id,
+                bool last) {
     // A started back end reads the draw records and lights in place.
     if (draws_.size() == draws_.capacity() || lights_.size() + frame_.lights.size() > lights_.capacity()) wait();
     RenderOptions options = frame_.options;

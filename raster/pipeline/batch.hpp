@@ -115,8 +115,8 @@ public:
     // `object_id` is its FrameOutputs::object_id (0: its place in the frame plus 1).
     // `last`: no draw follows it in the frame (FrameSetup::draws), so the
     // batches it fills know which tiles a later batch can reach.
-    void add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model,
-             std::uint32_t object_id = 0, bool last = false);
+    void add(const MeshView& mesh, const SurfaceMaterial& material, const glm::mat4& model, std::uint32_t object_id = 0,
+             bool last = false);
     // The frame's last flush (depth kept only if the frame asked to), then
     // the background into every tile the frame did not draw, then the
     // extra outputs into outputs().

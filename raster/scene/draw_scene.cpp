@@ -40,15 +40,9 @@ void draw_scene(Renderer& renderer, const Scene& scene, bool keep_depth, OutputR
     std::size_t draws = 0;
     for (const SceneObject& object : scene.objects)
         for (const ModelPart& part : object.parts) draws += !blended(part) || !part.mesh->positions.empty();
-    const FrameSetup setup{scene.camera,
-                           scene.lights,
-                           scene.render,
-                           scene.image.background,
-                           keep_depth,
-                           scene.image.background_alpha,
-                           casters,
-                           outputs,
-                           draws};
+    const FrameSetup setup{
+        scene.camera, scene.lights, scene.render, scene.image.background, keep_depth, scene.image.background_alpha,
+        casters,      outputs,      draws};
     renderer.begin_frame(setup);
     // The contract sorts objects (scene objects, whose box holds every part),
     // not a mesh file's parts; an object's blended parts follow in order.
