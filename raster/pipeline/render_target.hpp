@@ -23,57 +23,11 @@
 #include <span>
 #include <vector>
 
-#include "pipeline/platform.hpp"
+#include "pipeline/uninitialized.hpp"
 #include "raster/framebuffer.hpp"
 #include "raster/limits.hpp"
 
 namespace raster::pipeline {
-
-// Allocates on cache-line boundaries, and from 2 MiB on in whole huge
-// pages (platform.hpp): a multisampled frame's samples at 1080p are 100 MB,
-// which in 4 KiB pages faulted 17,500 times, some 150 ms, before the first
-// frame drew anything (docs/llvmpipe.md).
-template <class T>
-struct LineAligned {
-    using value_type = T;
-    static constexpr std::align_val_t line{64};
-    LineAligned() = default;
-    template <class U>
-    explicit LineAligned(const LineAligned<U>&) {}
-    T* allocate(std::size_t n) {
-        if (n > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_array_new_length();
-        if (n * sizeof(T) >= huge_page) return static_cast<T*>(allocate_huge(n * sizeof(T)));
-        return static_cast<T*>(::operator new(n * sizeof(T), line));
-    }
-    // The unsized form: clang does not declare sized deallocation by default.
-    void deallocate(T* p, std::size_t n) {
-        if (n * sizeof(T) >= huge_page) return std::free(p);
-        ::operator delete(p, line);
-    }
-    // What allocate(n) takes, as memory_needed counts it.
-    static std::uint64_t bytes(std::uint64_t n) { return huge_block_bytes(n * sizeof(T)); }
-    bool operator==(const LineAligned&) const = default;
-};
-
-// LineAligned whose vector::resize(n) leaves the values indeterminate
-// (default-initialized) instead of zeroing them: for the sample planes,
-// whose blocks a frame clears when it first reaches them (SampleTile), so
-// that a fresh buffer (100 MB at 1080p and 4 samples) is not written whole
-// and its pages are touched only where a frame keeps a tile's samples.
-template <class T>
-struct LineAlignedUninitialized : LineAligned<T> {
-    template <class U>
-    struct rebind {
-        using other = LineAlignedUninitialized<U>;
-    };
-    LineAlignedUninitialized() = default;
-    template <class U>
-    explicit LineAlignedUninitialized(const LineAlignedUninitialized<U>&) {}
-    template <class U>
-    void construct(U* p) noexcept {
-        ::new (static_cast<void*>(p)) U;
-    }
-};
 
 inline constexpr int block_size = 8;
 inline constexpr int block_pixels = block_size * block_size;
@@ -286,8 +240,12 @@ public:
 
 private:
     int samples_ = 1, tile_side_ = 0, tiles_ = 0;
-    std::vector<float, LineAlignedUninitialized<float>> depth_;
-    std::vector<std::uint32_t, LineAlignedUninitialized<std::uint32_t>> rg_, b_;
+    // Written before they are read: a frame clears the blocks it reaches
+    // (SampleTile), so a fresh buffer (100 MB at 1080p and 4 samples) is
+    // not written whole and its pages are touched only where a frame keeps
+    // a tile's samples.
+    UninitializedVector<float> depth_;
+    UninitializedVector<std::uint32_t> rg_, b_;
     std::vector<std::uint64_t> live_, composed_;  // per tile
 };
 

@@ -3,11 +3,14 @@
 // parallel would otherwise find it zeroed first, by one thread: the frame's
 // transformed vertices (geometry_heavy: 250k vertices, 18 MB) were cleared on
 // the calling thread before the workers overwrote them, ~1.8 ms a frame
-// while the other worker waited. From 2 MiB on they are on huge pages
-// (platform.hpp): in 4 KiB pages the first frame of a 100k-vertex mesh
-// faulted some 1,300 pages in for its vertex arrays (docs/threads.md).
+// while the other worker waited. Their memory is LineAligned's: on cache
+// lines, and from 2 MiB on on huge pages (platform.hpp): in 4 KiB pages the
+// first frame of a 100k-vertex mesh faulted some 1,300 pages in for its
+// vertex arrays (docs/threads.md).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <memory>
@@ -20,8 +23,35 @@
 
 namespace raster::pipeline {
 
+// Allocates on cache-line boundaries, and from 2 MiB on in whole huge
+// pages (platform.hpp): a multisampled frame's samples at 1080p are 100 MB,
+// which in 4 KiB pages faulted 17,500 times, some 150 ms, before the first
+// frame drew anything (docs/llvmpipe.md).
 template <class T>
-struct DefaultInitAllocator : std::allocator<T> {
+struct LineAligned {
+    using value_type = T;
+    static constexpr std::align_val_t line{64};
+    LineAligned() = default;
+    template <class U>
+    explicit LineAligned(const LineAligned<U>&) {}
+    T* allocate(std::size_t n) {
+        if (n > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_array_new_length();
+        if (n * sizeof(T) >= huge_page) return static_cast<T*>(allocate_huge(n * sizeof(T)));
+        return static_cast<T*>(::operator new(n * sizeof(T), line));
+    }
+    // The unsized form: clang does not declare sized deallocation by default.
+    void deallocate(T* p, std::size_t n) {
+        if (n * sizeof(T) >= huge_page) return std::free(p);
+        ::operator delete(p, line);
+    }
+    // What allocate(n) takes, as memory_needed counts it.
+    static std::uint64_t bytes(std::uint64_t n) { return huge_block_bytes(n * sizeof(T)); }
+    bool operator==(const LineAligned&) const = default;
+};
+
+// LineAligned whose resize() default-initializes new elements.
+template <class T>
+struct DefaultInitAllocator : LineAligned<T> {
     template <class U>
     struct rebind {
         using other = DefaultInitAllocator<U>;
@@ -29,17 +59,6 @@ struct DefaultInitAllocator : std::allocator<T> {
     DefaultInitAllocator() = default;
     template <class U>
     explicit DefaultInitAllocator(const DefaultInitAllocator<U>&) {}
-
-    T* allocate(std::size_t n) {
-        static_assert(alignof(T) <= alignof(std::max_align_t), "aligned_alloc's and operator new's alignment");
-        if (n > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_array_new_length();
-        if (n * sizeof(T) < huge_page) return std::allocator<T>::allocate(n);
-        return static_cast<T*>(allocate_huge(n * sizeof(T)));
-    }
-    void deallocate(T* p, std::size_t n) noexcept {
-        if (n * sizeof(T) < huge_page) return std::allocator<T>::deallocate(p, n);
-        std::free(p);
-    }
 
     template <class U>
     void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
