@@ -8,7 +8,6 @@
 // milliseconds.
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <map>
