@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,7 @@
 #include "input_error.hpp"
 #include "raster/mesh_io.hpp"
 #include "scene/mesh_reading.hpp"
+#include "scene/mtl.hpp"
 
 using raster::Mesh;
 using raster::parse_obj;
@@ -341,4 +344,132 @@ TEST_CASE("OBJ number words read as std::from_chars reads them") {
         }
     }
     CHECK(mismatches == 0);
+}
+
+namespace {
+
+// The bytes of a span of plain values, for comparing meshes bit for bit.
+template <class T>
+std::string bytes_of(std::span<const T> values) {
+    return std::string(reinterpret_cast<const char*>(values.data()), values.size_bytes());
+}
+
+// What a reader made of a text: its meshes' bytes, or its error.
+std::string outcome(const std::function<raster::Model()>& read) {
+    try {
+        std::string out;
+        for (const raster::ModelPart& part : read().parts) {
+            const raster::MeshView& m = *part.mesh;
+            out += bytes_of(m.positions) + '|' + bytes_of(m.normals) + '|' + bytes_of(m.indices) + '|' +
+                   bytes_of(m.uvs) + '|' + bytes_of(m.colors) + '#';
+        }
+        return out;
+    } catch (const raster::InputError& e) {
+        return std::string("error: ") + e.what();
+    }
+}
+
+}  // namespace
+
+// The reader takes common records (v, vn, vt of plain numbers, f of plain
+// indices) in one pass as it scans them, and every other line word by word.
+// A line that starts with a blank is never a common record, so the same text
+// with a blank before every line is read word by word throughout: both must
+// give the same meshes or the same error, for texts of common records and
+// near misses (signs, exponents, long numbers and indices, missing or extra
+// words, comments, CR, tabs, indices out of range).
+TEST_CASE("obj: records read in one pass as word by word") {
+    std::mt19937_64 random(20261226);
+    const auto pick = [&](std::initializer_list<const char*> from) {
+        return std::string(from.begin()[random() % from.size()]);
+    };
+    // Mostly what writers emit, and now and then a near miss, so that about
+    // half the texts are read and half refused.
+    const auto rarely = [&] { return random() % 60 == 0; };
+    const auto number = [&] {
+        const std::string n = std::to_string(double(std::int64_t(random() % 2000001) - 1000000) / 1000.0);
+        if (rarely())
+            return pick({"1e3", "-2.5E-2", "+1", "1e", "1e400", "0x10", "nan", "1.2.3", "12345678901234567890.5",
+                         "7e-30", ".5", "-.25", "5.", "-", "1e5x"});
+        return random() % 8 == 0 ? n + pick({"e1", "E-3", "e+2"}) : n;
+    };
+    const auto index = [&](int defined) {
+        if (rarely()) return pick({"0", "-0", "+1", "0000000001", "9999999999", "12a", "", "-"});
+        const int k = 1 + int(random() % std::uint64_t(std::max(defined, 1) + (rarely() ? 2 : 0)));
+        return random() % 5 == 0 ? std::to_string(-k) : std::to_string(k);
+    };
+    const auto blank = [&] { return pick({" ", " ", " ", "\t", "  ", " \r"}); };
+    std::size_t texts = 0, errors = 0;
+    for (int t = 0; t < 3000; ++t) {
+        std::vector<std::string> lines;
+        int positions = 0, normals = 0, texcoords = 0;
+        const int count = 4 + int(random() % 12);
+        for (int l = 0; l < count; ++l) {
+            std::string line;
+            const auto numbers = [&](int usual) {
+                for (int k = rarely() ? int(random() % 7) : usual; k > 0; --k) line += blank() + number();
+            };
+            const std::uint64_t kind = l < 3 ? 0 : random() % 8;
+            if (kind <= 2) {
+                line = "v";
+                numbers(random() % 10 == 0 ? 6 : 3);  // x y z, or with r g b
+                ++positions;
+            } else if (kind == 3) {
+                line = "vn";
+                numbers(3);
+                ++normals;
+            } else if (kind == 4) {
+                line = "vt";
+                numbers(2);
+                ++texcoords;
+            } else {
+                line = "f";
+                std::string form = normals > 0 && texcoords > 0 ? pick({"p", "p/t/n", "p//n", "p/t"})
+                                   : normals > 0                ? pick({"p", "p//n"})
+                                   : texcoords > 0              ? pick({"p", "p/t"})
+                                                                : "p";
+                if (rarely()) form = pick({"p/", "p/t/", "p//", "p/t/n/"});
+                for (int k = rarely() ? int(random() % 3) : 3 + int(random() % 3); k > 0; --k) {
+                    line += blank();
+                    for (const char c : form) {
+                        if (c == '/') line += '/';
+                        else line += index(c == 'p' ? positions : c == 't' ? texcoords : normals);
+                    }
+                }
+            }
+            if (random() % 10 == 0) line += pick({" # a comment", "#", "\r", "\t", "\t#x"});
+            if (rarely()) line += " x";
+            lines.push_back(line);
+        }
+        std::string fast, words;
+        for (const std::string& line : lines) {
+            fast += line + '\n';
+            words += ' ' + line + '\n';
+        }
+        if (random() % 4 == 0) {
+            fast.pop_back();
+            words.pop_back();
+        }
+        const raster::LoadOptions options;
+        const raster::scene::FileReader no_files = [](const std::filesystem::path& p) -> std::string {
+            throw raster::InputError(p.string(), "open", "no files in this test");
+        };
+        for (const bool model : {false, true}) {
+            const auto read = [&](const std::string& text) {
+                return outcome([&]() -> raster::Model {
+                    if (model) return raster::scene::parse_obj_model(text, "t.obj", options, no_files);
+                    raster::Model one;
+                    one.parts.push_back({raster::share_mesh(parse_obj(text, "t.obj", options)), {}, glm::mat4(1.0f)});
+                    return one;
+                });
+            };
+            const std::string a = read(fast), b = read(words);
+            CHECK_MESSAGE(a == b, fast);
+            errors += a.rfind("error: ", 0) == 0;
+            ++texts;
+        }
+    }
+    // Both kinds of text occur: read and refused.
+    CHECK(errors > texts / 10);
+    CHECK(errors < texts * 9 / 10);
 }

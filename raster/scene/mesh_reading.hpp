@@ -69,29 +69,23 @@ inline std::string quote(std::string_view word) {
     return text;
 }
 
-// `word` as std::from_chars reads a whole decimal word into a double
-// (correctly rounded); false unless all of it is a number. The common form,
-// an optional '-', at most 19 digits around an optional '.' and an optional
-// exponent, whose digits are below 2^53 and whose power of ten p is exact in
-// double (|p| <= 22), is one IEEE multiply or divide of exact operands and
-// so rounds as from_chars does (Clinger's fast path); every other word goes
-// to from_chars. A text mesh is mostly such numbers, and from_chars took
-// about 190 instructions each (docs/mesh-files.md, "Reading speed").
-inline bool parse_double(std::string_view word, double& value) {
-    const auto slow = [&] {
-        const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
-        return error == std::errc() && end == word.data() + word.size() && !word.empty();
-    };
+// The number that starts at `p` if it has the common form of a text mesh's
+// coordinates: an optional '-', at most 19 digits around an optional '.' and
+// an optional exponent, whose digits are below 2^53 and whose power of ten p
+// is exact in double (|p| <= 22). Then `value` is one IEEE multiply or divide
+// of exact operands, so it rounds as std::from_chars does (Clinger's fast
+// path), and the result is the end of the number; otherwise nullptr. The
+// caller decides what may follow it.
+inline const char* scan_decimal(const char* p, const char* end, double& value) {
     static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                         1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    std::size_t i = 0;
-    const bool negative = i < word.size() && word[i] == '-';
-    i += negative;
+    const bool negative = p < end && *p == '-';
+    p += negative;
     std::uint64_t digits = 0;
     int count = 0, fraction = 0;
     bool point = false;
-    for (; i < word.size(); ++i) {
-        const char c = word[i];
+    for (; p < end; ++p) {
+        const char c = *p;
         if (c >= '0' && c <= '9') {
             digits = digits * 10 + std::uint64_t(c - '0');
             ++count;
@@ -103,24 +97,33 @@ inline bool parse_double(std::string_view word, double& value) {
         }
     }
     int exponent = 0;
-    if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
-        std::size_t j = i + 1;
-        const bool below = j < word.size() && word[j] == '-';
-        j += below || (j < word.size() && word[j] == '+');
-        const std::size_t first = j;
-        for (; j < word.size() && word[j] >= '0' && word[j] <= '9' && j - first < 4; ++j)
-            exponent = exponent * 10 + (word[j] - '0');
-        if (j == first) return slow();
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        const char* q = p + 1;
+        const bool below = q < end && *q == '-';
+        q += below || (q < end && *q == '+');
+        const char* const first = q;
+        for (; q < end && *q >= '0' && *q <= '9' && q - first < 4; ++q) exponent = exponent * 10 + (*q - '0');
+        if (q == first) return nullptr;
         exponent = below ? -exponent : exponent;
-        i = j;
+        p = q;
     }
     const int power = exponent - fraction;
-    if (i != word.size() || count == 0 || count > 19 || digits > (std::uint64_t(1) << 53) || power < -22 || power > 22)
-        return slow();
+    if (count == 0 || count > 19 || digits > (std::uint64_t(1) << 53) || power < -22 || power > 22) return nullptr;
     const double mantissa = double(digits);
     value = power < 0 ? mantissa / powers[-power] : mantissa * powers[power];
     if (negative) value = -value;
-    return true;
+    return p;
+}
+
+// `word` as std::from_chars reads a whole decimal word into a double
+// (correctly rounded); false unless all of it is a number. A text mesh is
+// mostly numbers of scan_decimal's form; from_chars, which reads the others,
+// took about 190 instructions each (docs/mesh-files.md, "Reading speed").
+inline bool parse_double(std::string_view word, double& value) {
+    const char* const end = word.data() + word.size();
+    if (scan_decimal(word.data(), end, value) == end && !word.empty()) return true;
+    const auto [last, error] = std::from_chars(word.data(), end, value);
+    return error == std::errc() && last == end && !word.empty();
 }
 
 // `word` as std::from_chars reads a whole decimal integer into a long long;

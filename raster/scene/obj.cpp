@@ -2,14 +2,15 @@
 // `v`, `vn` and `f` for the geometry (load_obj), and for a model
 // (load_obj_model) also `vt`, vertex colors, `mtllib` and `usemtl`; every
 // other record is skipped. The reader
-// walks the text once, splitting it into string_views and converting with
-// the exact fast paths of mesh_reading.hpp (std::from_chars for the rest):
-// no allocation or stream per token, so a 100k-line file is read in tens of
-// milliseconds.
+// walks the text once: the common records are read as they are scanned
+// (read_plain_record), the other lines split into string_views and
+// converted with the exact fast paths of mesh_reading.hpp (std::from_chars
+// for the rest); no allocation or stream per token.
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <string>
@@ -141,12 +142,139 @@ public:
 private:
     void read_lines() {
         reserve_records();
-        scene::for_each_line(text_, [&](std::string_view line, std::size_t number) {
-            line_ = number;
+        const char* p = text_.data();
+        const char* const end = p + text_.size();
+        for (line_ = 0; p < end;) {
+            ++line_;
+            if (const char* next = read_plain_record(p, end)) {
+                p = next;
+                continue;
+            }
+            const char* eol = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
+            if (eol == nullptr) eol = end;
+            const std::string_view line(p, std::size_t(eol - p));
             // A comment may also end a record ("v 1 2 3 # tip"), and so a
             // material name (as MTL files read it).
             parse_line(line.substr(0, line.find('#')));
-        });
+            p = eol == end ? end : eol + 1;
+        }
+    }
+
+    // The line at `p` read as it is scanned, in one pass, if it is one of the
+    // common records: `v`, `vn` or `vt` of numbers of scan_decimal's form and
+    // `f` of plain indices in range. Then the result is the next line's start.
+    // Anything else, and every line parse_line would refuse, gives nullptr
+    // before any record changes, and parse_line reads it (the same values and
+    // every error): splitting a line into words and reading them after took
+    // about twice as long (docs/mesh-files.md, "Reading speed").
+    const char* read_plain_record(const char* p, const char* end) {
+        if (end - p < 2) return nullptr;
+        if (p[0] == 'f' && is_blank(p[1])) return read_plain_face(p + 2, end);
+        if (p[0] != 'v') return nullptr;
+        if (is_blank(p[1])) {
+            check_records(positions_.size(), "v");
+            glm::vec3 v;
+            p = read_plain_numbers(p + 2, end, &v[0], 3);
+            if (p == nullptr) return nullptr;
+            positions_.push_back(v);
+            return p;
+        }
+        if (end - p < 3 || !is_blank(p[2])) return nullptr;
+        if (p[1] == 'n') {
+            check_records(normals_.size(), "vn");
+            glm::vec3 normal;
+            p = read_plain_numbers(p + 3, end, &normal[0], 3);
+            if (p == nullptr) return nullptr;
+            normals_.push_back(unit_or_up(glm::dvec3(normal)));
+            return p;
+        }
+        if (p[1] == 't' && model_) {
+            check_records(texcoord_count_, "vt");
+            glm::vec2 uv;
+            p = read_plain_numbers(p + 3, end, &uv[0], 2);
+            if (p == nullptr) return nullptr;
+            ++texcoord_count_;
+            texcoords_.push_back(uv);
+            return p;
+        }
+        return nullptr;
+    }
+
+    static const char* skip_blanks(const char* p, const char* end) {
+        while (p < end && is_blank(*p)) ++p;
+        return p;
+    }
+
+    // Whether a word ends at `p`: a blank, the line's end or a comment.
+    static bool word_ends(const char* p, const char* end) {
+        return p == end || is_blank(*p) || *p == '\n' || *p == '#';
+    }
+
+    // The next line's start if only blanks or a comment are left of this
+    // one at `p`, else nullptr.
+    static const char* line_end(const char* p, const char* end) {
+        p = skip_blanks(p, end);
+        if (p < end && *p == '#') {
+            p = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
+            if (p == nullptr) return end;
+        }
+        if (p == end) return end;
+        return *p == '\n' ? p + 1 : nullptr;
+    }
+
+    // Exactly `count` numbers and the end of the line, as read_number reads
+    // them; nullptr if any is not of scan_decimal's form (below 2^53 times a
+    // power of ten of at most 22, so finite in float).
+    static const char* read_plain_numbers(const char* p, const char* end, float* values, int count) {
+        for (int k = 0; k < count; ++k) {
+            double value = 0.0;
+            p = scene::scan_decimal(skip_blanks(p, end), end, value);
+            if (p == nullptr || !word_ends(p, end)) return nullptr;
+            values[k] = static_cast<float>(value);
+        }
+        return line_end(p, end);
+    }
+
+    // An index of at most 9 digits that resolve() accepts for `count`
+    // records, read at `p`; the end of its digits, or nullptr.
+    static const char* read_plain_index(const char* p, const char* end, std::size_t count, std::uint32_t& index) {
+        const bool negative = p < end && *p == '-';
+        p += negative;
+        const char* const first = p;
+        const char* const last = first + std::min<std::ptrdiff_t>(end - first, 9);
+        std::uint64_t value = 0;
+        for (; p < last && *p >= '0' && *p <= '9'; ++p) value = value * 10 + std::uint64_t(*p - '0');
+        if (p == first || (p < end && *p >= '0' && *p <= '9') || value < 1 || value > count) return nullptr;
+        index = std::uint32_t(negative ? count - value : value - 1);
+        return p;
+    }
+
+    // A corner (i, i/t, i//n, i/t/n) as read_corner reads it; nullptr where
+    // read_corner would refuse it.
+    const char* read_plain_corner(const char* p, const char* end, Corner& corner) const {
+        corner = {0, 0, false, none};
+        p = read_plain_index(p, end, positions_.size(), corner.position);
+        if (p == nullptr || p == end || *p != '/') return p;
+        ++p;
+        if (p == end || *p != '/') {
+            p = read_plain_index(p, end, texcoord_count_, corner.texcoord);
+            if (p == nullptr || p == end || *p != '/') return p;
+        }
+        corner.has_normal = true;
+        return read_plain_index(p + 1, end, normals_.size(), corner.normal);
+    }
+
+    const char* read_plain_face(const char* p, const char* end) {
+        face_.clear();
+        for (p = skip_blanks(p, end); p < end && *p != '\n' && *p != '#'; p = skip_blanks(p, end)) {
+            Corner corner;
+            p = read_plain_corner(p, end, corner);
+            if (p == nullptr || !word_ends(p, end)) return nullptr;
+            add_corner(corner);
+        }
+        const char* const next = line_end(p, end);
+        end_face();
+        return next;
     }
 
     // Sizes the position and corner arrays from a count of the `v` and `f`
@@ -337,14 +465,28 @@ private:
     void read_face(Tokens& tokens) {
         face_.clear();
         for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
-            // Each corner past the second adds a triangle: refused before it
-            // is stored, so one endless polygon cannot exhaust memory either.
-            if (face_.size() >= 2 && corners_.size() / 3 + (face_.size() - 1) > max_triangles_) {
-                fail("expected at most " + std::to_string(max_triangles_) +
-                     " triangles in a file (after triangulating polygons), got more");
-            }
+            check_face_size();
             face_.push_back(read_corner(token));
         }
+        end_face();
+    }
+
+    // Each corner past the second adds a triangle: refused before it is
+    // stored, so one endless polygon cannot exhaust memory either.
+    void check_face_size() const {
+        if (face_.size() >= 2 && corners_.size() / 3 + (face_.size() - 1) > max_triangles_) {
+            fail("expected at most " + std::to_string(max_triangles_) +
+                 " triangles in a file (after triangulating polygons), got more");
+        }
+    }
+
+    void add_corner(const Corner& corner) {
+        check_face_size();
+        face_.push_back(corner);
+    }
+
+    // The face read into face_, as triangles.
+    void end_face() {
         if (face_.size() < 3) {
             fail("expected a face with at least 3 vertices, got " + std::to_string(face_.size()));
         }
