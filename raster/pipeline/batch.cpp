@@ -328,49 +328,22 @@ void Batch::find_reach(const DrawContext& draw) {
     const std::size_t count = draw.indices.size() / 3, first = capacity() - triangles_;
     std::fill(tile_reach_.begin(), tile_reach_.end(), batches_);
     reach_known_ = true;
-    constexpr std::uint32_t unbounded = outcode_clip_bits | vertex_not_finite | vertex_no_window;
-    const Cull cull = draw.options.cull;
-    // A piece of 64 triangles lies in one batch (a batch is whole chunks
-    // from `first` on), and is small enough that its box is close to its
-    // triangles for a mesh made in order (a sphere's piece of a ring of
-    // latitude, not the ring's box). Its bound is that of the triangles
-    // setup may keep: those no plane rejects whole, not culled by facing
-    // (place_triangle's test), each within a pixel of its corners; one that
-    // a plane clips, or with a corner without a window position, may reach
-    // any tile.
-    constexpr std::size_t piece = 64;
-    static_assert(chunk_triangles % piece == 0);
-    for (std::size_t lo = first; lo < count; lo += piece) {
+    // A piece of reach_piece triangles lies in one batch (a batch is whole
+    // chunks from `first` on), and is small enough that its box is close to
+    // its triangles for a mesh made in order (a sphere's piece of a ring of
+    // latitude, not the ring's box). Each triangle setup keeps lies within a
+    // pixel of its corners (the box's tiles widened by a pixel below).
+    static_assert(chunk_triangles % reach_piece == 0);
+    for (std::size_t lo = first; lo < count; lo += reach_piece) {
         const auto batch = std::uint32_t(batches_ + 1 + (lo - first) / capacity());
-        std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0, x1 = -x0, y1 = -x0;
-        bool whole = false;
-        for (std::size_t t = lo; t < std::min(count, lo + piece) && !whole; ++t) {
-            const ProjectedVertex& a = draw.projected[draw.indices[3 * t]];
-            const ProjectedVertex& b = draw.projected[draw.indices[3 * t + 1]];
-            const ProjectedVertex& c = draw.projected[draw.indices[3 * t + 2]];
-            if (a.code & b.code & c.code & ~(vertex_not_finite | vertex_no_window)) continue;
-            whole = ((a.code | b.code | c.code) & unbounded) != 0;
-            // place_triangle's area; wrapping, for a corner without a window
-            // position (which makes the piece whole) has none.
-            const auto d = [](std::int32_t p, std::int32_t q) { return std::uint64_t(std::int64_t(p) - q); };
-            const auto area = std::int64_t(d(b.window.x, a.window.x) * d(c.window.y, a.window.y) -
-                                           d(c.window.x, a.window.x) * d(b.window.y, a.window.y));
-            if (!whole && (area == 0 || (cull == Cull::back && area > 0) || (cull == Cull::front && area < 0)))
-                continue;
-            x0 = std::min({x0, a.window.x, b.window.x, c.window.x});
-            x1 = std::max({x1, a.window.x, b.window.x, c.window.x});
-            y0 = std::min({y0, a.window.y, b.window.y, c.window.y});
-            y1 = std::max({y1, a.window.y, b.window.y, c.window.y});
-        }
-        if (!whole && x0 > x1) continue;  // setup keeps none of them
-        int tx0 = 0, ty0 = 0, tx1 = tiles_x_ - 1, ty1 = tiles_y_ - 1;
-        if (!whole) {
-            const auto tile_of = [](std::int32_t fixed_x, int pixels, int step) {
-                return std::clamp(fixed_x / fixed::one + step, 0, pixels - 1) / tile_size;
-            };
-            tx0 = tile_of(x0, width_, -1), tx1 = tile_of(x1, width_, 1);
-            ty0 = tile_of(y0, height_, -1), ty1 = tile_of(y1, height_, 1);
-        }
+        const ReachBox box = backend_.reach_box(draw.projected.data(), draw.indices.data() + 3 * lo,
+                                                int(std::min<std::size_t>(count - lo, reach_piece)), draw.options.cull);
+        if (box.x0 > box.x1) continue;  // setup keeps none of them
+        const auto tile_of = [](std::int32_t fixed_x, int pixels, int step) {
+            return std::clamp(fixed_x / fixed::one + step, 0, pixels - 1) / tile_size;
+        };
+        const int tx0 = tile_of(box.x0, width_, -1), tx1 = tile_of(box.x1, width_, 1);
+        const int ty0 = tile_of(box.y0, height_, -1), ty1 = tile_of(box.y1, height_, 1);
         for (int ty = ty0; ty <= ty1; ++ty)
             for (int tx = tx0; tx <= tx1; ++tx) tile_reach_[std::size_t(ty * tiles_x_ + tx)] = batch;
     }

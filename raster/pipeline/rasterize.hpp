@@ -16,6 +16,7 @@
 #include "pipeline/lighting.hpp"
 #include "pipeline/output_planes.hpp"
 #include "pipeline/project.hpp"
+#include "pipeline/reach.hpp"
 #include "pipeline/render_target.hpp"
 #include "pipeline/setup.hpp"
 #include "pipeline/setup_lanes.hpp"
@@ -178,6 +179,9 @@ struct Backend {
     // (setup_lanes.inl); null in the scalar backend, whose assembly is the
     // reference, one triangle at a time (assemble.cpp).
     SetupGroupLanes setup_group;
+    // The batch's reach bound of a piece of input triangles (reach_lanes.inl;
+    // the scalar backend's at width 1).
+    ReachBoxLanes reach_box;
 };
 
 const Backend& scalar_backend();

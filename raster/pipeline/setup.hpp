@@ -103,6 +103,18 @@ struct WindowVertex {
 // gives the very bits setup would compute per corner.
 bool to_window(const glm::vec4& clip, const Viewport& viewport, WindowVertex& out);
 
+// Whether setup culls a triangle of doubled window area `area` (negative
+// when front-facing, as place_triangle computes it) under `cull`: zero
+// area, or facing the culled way. On a scalar or on lanes (simd::vint,
+// whose comparisons give a vbool), so that setup, its lanes and the
+// batch's reach bound (reach_lanes.inl) decide it the same way.
+template <class Area>
+auto culled_by_facing(Area area, Cull cull) {
+    using Mask = decltype(area < area);
+    const Mask not_front = area >= Area(0), not_back = area < Area(1);
+    return cull == Cull::back ? not_front : cull == Cull::front ? not_back : Mask(not_front & not_back);
+}
+
 // Setup's first half, on window positions alone, so most rejected triangles
 // cost no more than this: facing, zero area and the pixel-center bounding
 // box. Returns false if culled; else writes out's bounds and returns the
@@ -111,10 +123,9 @@ bool to_window(const glm::vec4& clip, const Viewport& viewport, WindowVertex& ou
 // Inline: it runs for every input triangle, most of which it rejects.
 inline bool place_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            const Viewport& viewport, Cull cull, std::int64_t& area, SetupTriangle& out) {
-    area = std::int64_t(b.x - a.x) * (c.y - a.y) - std::int64_t(c.x - a.x) * (b.y - a.y);
     // Counter-clockwise in NDC (y up) is clockwise on screen (y down): area < 0.
-    const bool front = area < 0;
-    if (area == 0 || (cull == Cull::back && !front) || (cull == Cull::front && front)) return false;
+    area = std::int64_t(b.x - a.x) * (c.y - a.y) - std::int64_t(c.x - a.x) * (b.y - a.y);
+    if (culled_by_facing(area, cull)) return false;
 
     // Bounding box of the pixel centers (256 px + 128) inside the triangle's
     // extent, widened by the samples' reach.

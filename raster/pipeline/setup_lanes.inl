@@ -30,7 +30,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
     const auto* projected = reinterpret_cast<const std::int32_t*>(d.projected.data());
     const auto* vertices = reinterpret_cast<const std::int32_t*>(d.vertices.data());
     const bool flat = d.shading == Shading::flat;
-    const B all(true), none(false);
+    const B all(true);
     const auto nonzero = [](I v) { return (v < I(0)) | (v >= I(1)); };
     const auto is_zero = [&](I v) { return andnot(nonzero(v), all); };
     const auto lesser = [](I a, I b) { return select(a < b, a, b); };
@@ -72,7 +72,6 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
         const I area = (bx - ax) * (cy - ay) - (cx - ax) * (by - ay);
         const B front = area < I(0);
         const I size = select(front, I(0) - area, area);
-        const B facing = d.cull == Cull::back ? andnot(front, all) : d.cull == Cull::front ? front : none;
 
         // place_triangle's bounds: exact at any extent.
         const I x0 = greater(I(0), (x_min - near_edge + I(fixed::one - 1)) >> fixed::subpixel_bits);
@@ -80,7 +79,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
         const I x1 = lesser(last_x, (x_max - far_edge) >> fixed::subpixel_bits);
         const I y1 = lesser(last_y, (y_max - far_edge) >> fixed::subpixel_bits);
         const B empty = (x1 < x0) | (y1 < y0);
-        const B culled = in_range & (is_zero(area) | facing);
+        const B culled = in_range & culled_by_facing(area, d.cull);
         rejected = rejected | (candidate & (empty | culled));
         const B placed = andnot(empty | culled, candidate & in_range & (size < I(1 << 24)));
         out.rejected |= bits(rejected) << base;

@@ -17,6 +17,7 @@ namespace isa_avx2 {
 #include "pipeline/rasterize_depth.inl"
 #include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
+#include "pipeline/reach_lanes.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
 #include "pipeline/setup_lanes.inl"
@@ -36,7 +37,8 @@ const Backend& avx2_backend() {
                                  &isa_avx2::rasterize_depth_tile_lanes<8>,
                                  &isa_avx2::clear_depth_tile_lanes<8>,
                                  &isa_avx2::store_depth_tile_lanes<8>,
-                                 &isa_avx2::setup_group_lanes<8>};
+                                 &isa_avx2::setup_group_lanes<8>,
+                                 &isa_avx2::reach_box_lanes<8>};
     return backend;
 }
 

@@ -12,6 +12,7 @@ namespace isa_scalar {
 #include "pipeline/rasterize_depth.inl"
 #include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
+#include "pipeline/reach_lanes.inl"
 }  // namespace isa_scalar
 
 const Backend& scalar_backend() {
@@ -28,7 +29,8 @@ const Backend& scalar_backend() {
                                  &isa_scalar::rasterize_depth_tile_lanes<1>,
                                  &isa_scalar::clear_depth_tile_lanes<1>,
                                  &isa_scalar::store_depth_tile_lanes<1>,
-                                 nullptr};
+                                 nullptr,
+                                 &isa_scalar::reach_box_lanes<1>};
     return backend;
 }
 

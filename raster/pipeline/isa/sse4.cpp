@@ -17,6 +17,7 @@ namespace isa_sse4 {
 #include "pipeline/rasterize_depth.inl"
 #include "pipeline/depth_tile_memory.inl"
 #include "pipeline/tile_memory.inl"
+#include "pipeline/reach_lanes.inl"
 #include "pipeline/light_vertices.inl"
 #include "pipeline/transform_lanes.inl"
 #include "pipeline/setup_lanes.inl"
@@ -36,7 +37,8 @@ const Backend& sse4_backend() {
                                  &isa_sse4::rasterize_depth_tile_lanes<4>,
                                  &isa_sse4::clear_depth_tile_lanes<4>,
                                  &isa_sse4::store_depth_tile_lanes<4>,
-                                 &isa_sse4::setup_group_lanes<4>};
+                                 &isa_sse4::setup_group_lanes<4>,
+                                 &isa_sse4::reach_box_lanes<4>};
     return backend;
 }
 
