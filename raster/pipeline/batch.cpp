@@ -334,7 +334,18 @@ void Batch::find_reach(const DrawContext& draw) {
     // latitude, not the ring's box). Each triangle setup keeps lies within a
     // pixel of its corners (the box's tiles widened by a pixel below).
     static_assert(chunk_triangles % reach_piece == 0);
+    // The pass waits on its loads (the mesh's indices and the projected
+    // corners come from L3 or memory), and the lanes' gathers do not train
+    // the hardware's prefetchers: so the indices are asked for a few pieces
+    // ahead, and the next piece's corners once its indices are in cache.
+    constexpr std::size_t indices_ahead = 4 * 3 * reach_piece, line_indices = 64 / sizeof(std::uint32_t);
+    const std::uint32_t* const indices = draw.indices.data();
     for (std::size_t lo = first; lo < count; lo += reach_piece) {
+        for (std::size_t i = 3 * lo + indices_ahead; i < std::min(3 * count, 3 * (lo + reach_piece) + indices_ahead);
+             i += line_indices)
+            __builtin_prefetch(indices + i);
+        for (std::size_t i = 3 * (lo + reach_piece); i < std::min(3 * count, 3 * (lo + 2 * reach_piece)); i += 4)
+            __builtin_prefetch(&draw.projected[indices[i]]);
         const auto batch = std::uint32_t(batches_ + 1 + (lo - first) / capacity());
         const ReachBox box = backend_.reach_box(draw.projected.data(), draw.indices.data() + 3 * lo,
                                                 int(std::min<std::size_t>(count - lo, reach_piece)), draw.options.cull);

@@ -1,7 +1,7 @@
 // The reach bound's box over N lanes (reach.hpp): N input triangles at a
 // time, their corners gathered, the box kept per lane and reduced at the
-// end. Included by each backend's pipeline/isa/*.cpp inside its own
-// namespace, like setup_lanes.inl, whose rejections it repeats.
+// end, so that no triangle costs a branch. Included by each backend's
+// pipeline/isa/*.cpp inside its own namespace, like setup_lanes.inl.
 
 template <int N>
 ReachBox reach_box_lanes(const ProjectedVertex* projected_vertices, const std::uint32_t* indices, int count,
