@@ -11,6 +11,7 @@ ReachBox reach_box_lanes(const ProjectedVertex* projected_vertices, const std::u
     static_assert(sizeof(ProjectedVertex) == 5 * sizeof(std::int32_t));
     static_assert(vertex_no_window == 1u << 31, "the sign bit: a lane tests it by v < 0");
     constexpr int projected_words = 5;
+    static_assert(max_draw_vertices * projected_words <= 0x7fffffff, "word offsets of corners fit a lane");
     const auto* index_words = reinterpret_cast<const std::int32_t*>(indices);
     const auto* projected = reinterpret_cast<const std::int32_t*>(projected_vertices);
     const auto nonzero = [](I v) { return (v < I(0)) | (v >= I(1)); };
