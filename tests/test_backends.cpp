@@ -4,6 +4,7 @@
 // both backends (so a coverage difference cannot hide under another
 // triangle).
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -413,11 +414,12 @@ TEST_SUITE("backends") {
                     const Viewport viewport{w, h, reach};
                     const LaneDraw draw{vertices, projected, viewport, cull, shading, 7};
                     SetupGroup group;
+                    SetupTriangle triangles[SetupGroup::size];
                     // Groups of 16, 15 and 14 triangles, so that some are partial.
                     for (std::uint32_t first = 0, step = 0; first < triangle_count; ++step) {
                         const int count =
                             int(std::min<std::uint32_t>(SetupGroup::size - step % 3, triangle_count - first));
-                        lanes(draw, indices.data() + 3 * std::size_t(first), count, group);
+                        lanes(draw, indices.data() + 3 * std::size_t(first), count, group, triangles);
                         CHECK((group.set_up & group.rejected) == 0);
                         for (int k = 0; k < count; ++k) {
                             const std::uint32_t* index = indices.data() + 3 * (std::size_t(first) + std::size_t(k));
@@ -464,7 +466,7 @@ TEST_SUITE("backends") {
                                 {&vertices[index[0]], &vertices[index[1]], &vertices[index[2]]}};
                             finish_setup(a.window, b.window, c.window, sources, area, shading, glm::vec3(0.0f), 7,
                                          want);
-                            const SetupTriangle& got = group.triangles[k];
+                            const SetupTriangle& got = triangles[std::popcount(group.set_up & ((1u << k) - 1))];
                             // Flat shading's color is assembly's, lit at the point below.
                             const int used = shading == Shading::flat      ? 0
                                              : shading == Shading::gouraud ? 9

@@ -295,10 +295,11 @@ TEST_CASE("assemble_triangles from projected vertices: the per-corner path's tri
                         // Some of them took the lanes.
                         const LaneDraw lane_draw{vertices, projected, viewport, cull, shading, 3};
                         SetupGroup group;
+                        SetupTriangle triangles[SetupGroup::size];
                         int on_lanes = 0;
                         for (std::size_t i = 0; i < mesh.triangle_count(); i += SetupGroup::size) {
                             const int count = int(std::min<std::size_t>(SetupGroup::size, mesh.triangle_count() - i));
-                            lanes.setup_group(lane_draw, mesh.indices.data() + 3 * i, count, group);
+                            lanes.setup_group(lane_draw, mesh.indices.data() + 3 * i, count, group, triangles);
                             on_lanes += std::popcount(group.set_up);
                         }
                         CHECK(on_lanes > 100);

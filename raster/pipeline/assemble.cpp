@@ -1,6 +1,7 @@
 #include "pipeline/assemble.hpp"
 
 #include <algorithm>
+#include <bit>
 
 #include <glm/geometric.hpp>
 
@@ -270,11 +271,30 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
         for (std::size_t i = first; i < last; ++i) assemble_one(i);
     } else {
         const LaneDraw draw{d.vertices, d.projected, d.viewport, d.options.cull, d.options.shading, d.draw};
+        // Triangles that need nothing of assembly but their bins are set up
+        // by the lanes straight into the list; the others into `group_out`,
+        // from which Output copies them.
+        const bool direct = !flat && d.surface.empty() && !d.outputs && !out.streaming();
         SetupGroup group;
+        SetupTriangle group_out[SetupGroup::size];
         for (std::size_t i = first; i < last; i += SetupGroup::size) {
             const int count = int(std::min<std::size_t>(SetupGroup::size, last - i));
-            d.setup_group(draw, indices + 3 * i, count, group);
-            for (int k = 0; k < count; ++k) {
+            SetupTriangle* const to = direct ? out.room(SetupGroup::size) : group_out;
+            d.setup_group(draw, indices + 3 * i, count, group, to);
+            const int placed = std::popcount(group.set_up);
+            if (direct) {
+                if ((group.set_up | group.rejected) == (1u << count) - 1) {
+                    for (int j = 0; j < placed; ++j) bins.add(to[j]);
+                    out.append(std::size_t(placed));
+                    stats.triangles_drawn += std::size_t(placed);
+                    stats.triangles_culled += std::size_t(count - placed);
+                    continue;
+                }
+                // The reference's triangles go between them, set up where
+                // these are: from a copy.
+                std::copy(to, to + placed, group_out);
+            }
+            for (int k = 0, j = 0; k < count; ++k) {
                 if (group.set_up >> k & 1) {
                     if (flat) output.begin_input();
                     if (d.outputs) output.set_triangle(std::uint32_t(i) + std::uint32_t(k));
@@ -286,7 +306,7 @@ void assemble_triangles(const DrawContext& d, std::size_t first, std::size_t las
                         const TriangleSources sources = corners(d, indices + 3 * (i + std::size_t(k)), scratch);
                         setup_surface_outputs(sources, (group.front >> k & 1) != 0, d.options.shading, surface, extra);
                     }
-                    output.push(group.triangles[k]);
+                    output.push(group_out[j++]);
                     ++stats.triangles_drawn;
                 } else if (group.rejected >> k & 1) {
                     ++stats.triangles_culled;

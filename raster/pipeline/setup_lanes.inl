@@ -18,7 +18,8 @@
 // The other float operations are the reference's, in its order, unfused.
 
 template <int N>
-void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int count, SetupGroup& out) {
+void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int count, SetupGroup& out,
+                       SetupTriangle* to) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using B = simd::vbool<N>;
@@ -43,6 +44,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
     alignas(64) std::int32_t edge_a[3][N], edge_b[3][N], edge_c[3][N], fraction[3][N], bounds[4][N];
     alignas(64) float offset[2][N], planes[4][3][N], point[6][N];
     out.set_up = out.rejected = out.front = 0;
+    int written = 0;  // to[written] is the next set-up triangle's
     for (int base = 0; base < count; base += N) {
         const I lane = I::load(block_lanes.index) + I(base);
         const B live = lane < I(count);
@@ -165,7 +167,7 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
                                           : std::span<glm::vec3 ClipVertex::*const>();
         for (std::uint32_t set = bits(placed); set != 0; set &= set - 1) {
             const int l = __builtin_ctz(set);
-            SetupTriangle& t = out.triangles[base + l];
+            SetupTriangle& t = to[written++];
             for (int k = 0; k < 3; ++k) {
                 t.edges[k] = {edge_a[k][l], edge_b[k][l], edge_c[k][l]};
                 t.edge_fraction[k] = std::uint8_t(fraction[k][l]);

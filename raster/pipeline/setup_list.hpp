@@ -10,6 +10,7 @@
 // code's choices") has the figures.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <memory>
@@ -71,6 +72,16 @@ public:
         if (streaming_) push_back(staging_);
         else ++size_;
     }
+
+    // Without streaming stores: room for `count` triangles at the end, set
+    // up in place by a writer of several at a time (assemble.cpp's lanes);
+    // append(n) keeps the first n of them.
+    bool streaming() const { return streaming_; }
+    SetupTriangle* room(std::size_t count) {
+        if (size_ + count > capacity_) reserve(std::max(capacity_ * 2 + 16, size_ + count));
+        return data_ + size_;
+    }
+    void append(std::size_t count) { size_ += count; }
 
     // Inline: it runs for every set-up triangle.
     void push_back(const SetupTriangle& t) {
