@@ -30,7 +30,11 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
     const auto* index_words = reinterpret_cast<const std::int32_t*>(indices);
     const auto* projected = reinterpret_cast<const std::int32_t*>(d.projected.data());
     const auto* vertices = reinterpret_cast<const std::int32_t*>(d.vertices.data());
-    const bool flat = d.shading == Shading::flat;
+    // In locals: the record stores below could alias `d` for the compiler.
+    const Shading shading = d.shading;
+    const bool flat = shading == Shading::flat;
+    const std::uint32_t draw = d.draw;
+    const ClipVertex* const clip_vertices = d.vertices.data();
     const B all(true), none(false);
     const auto nonzero = [](I v) { return (v < I(0)) | (v >= I(1)); };
     const auto is_zero = [&](I v) { return andnot(nonzero(v), all); };
@@ -161,10 +165,16 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
         i0.store(corner[0]);
         s1.store(corner[1]);
         s2.store(corner[2]);
-        const std::span<glm::vec3 ClipVertex::*const> fields =
-            d.shading == Shading::gouraud ? std::span(gouraud_attributes)
-            : d.shading == Shading::phong ? std::span(phong_attributes)
-                                          : std::span<glm::vec3 ClipVertex::*const>();
+        // a0, a1 - a0, a2 - a0 of one field in `slots`: the field a constant,
+        // so each is a load at a fixed offset.
+        const auto differences = [](float* slots, glm::vec3 ClipVertex::*field, const ClipVertex& a0,
+                                    const ClipVertex& a1, const ClipVertex& a2) {
+            for (int c = 0; c < 3; ++c) {
+                slots[c] = (a0.*field)[c];
+                slots[c + 3] = (a1.*field)[c] - (a0.*field)[c];
+                slots[c + 6] = (a2.*field)[c] - (a0.*field)[c];
+            }
+        };
         for (std::uint32_t set = bits(placed); set != 0; set &= set - 1) {
             const int l = __builtin_ctz(set);
             SetupTriangle& t = to[written++];
@@ -186,17 +196,16 @@ void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int coun
             t.inv_w = plane_at(1);
             t.bary1_w = plane_at(2);
             t.bary2_w = plane_at(3);
-            t.draw = d.draw;
-            const ClipVertex& a0 = d.vertices[std::size_t(corner[0][l])];
-            const ClipVertex& a1 = d.vertices[std::size_t(corner[1][l])];
-            const ClipVertex& a2 = d.vertices[std::size_t(corner[2][l])];
-            for (std::size_t f = 0; f < fields.size(); ++f)
-                for (int c = 0; c < 3; ++c) {
-                    const glm::vec3 ClipVertex::*field = fields[f];
-                    t.attributes[9 * f + std::size_t(c)] = (a0.*field)[c];
-                    t.attributes[9 * f + std::size_t(c) + 3] = (a1.*field)[c] - (a0.*field)[c];
-                    t.attributes[9 * f + std::size_t(c) + 6] = (a2.*field)[c] - (a0.*field)[c];
-                }
+            t.draw = draw;
+            const ClipVertex& a0 = clip_vertices[corner[0][l]];
+            const ClipVertex& a1 = clip_vertices[corner[1][l]];
+            const ClipVertex& a2 = clip_vertices[corner[2][l]];
+            if (shading == Shading::gouraud) {
+                differences(t.attributes, gouraud_attributes[0], a0, a1, a2);
+            } else if (shading == Shading::phong) {
+                differences(t.attributes, phong_attributes[0], a0, a1, a2);
+                differences(t.attributes + 9, phong_attributes[1], a0, a1, a2);
+            }
             if (flat) {
                 out.world[base + l] = {point[0][l], point[1][l], point[2][l]};
                 out.normal[base + l] = {point[3][l], point[4][l], point[5][l]};
