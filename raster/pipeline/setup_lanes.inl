@@ -18,8 +18,7 @@
 // The other float operations are the reference's, in its order, unfused.
 
 template <int N>
-void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int count, SetupGroup& out,
-                       SetupTriangle* to) {
+void setup_group_lanes(const LaneDraw& d, const std::uint32_t* indices, int count, SetupGroup& out, SetupTriangle* to) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     using B = simd::vbool<N>;
