@@ -54,15 +54,14 @@ struct SetupGroup {
 inline constexpr std::size_t max_lane_vertices = 0x7fffffff / (sizeof(ClipVertex) / sizeof(float));
 
 // Culls and sets up input triangles [0, count) of `indices` (three each,
-// checked against the vertex count), count <= SetupGroup::size, writing the
-// set-up ones to `to` (room for SetupGroup::size) in input order without
-// gaps: input triangle k's at to[std::popcount(set_up & ((1u << k) - 1))],
-// with the attributes but flat shading's color (assembly lights `world`,
-// `normal` for it); a surface draw's and the outputs'
-// (setup_surface_outputs) are assembly's. Contiguous, so that `to` can be a
-// chunk's list itself (assemble.cpp). The draw
+// checked against the vertex count), count <= SetupGroup::size. The draw
 // has vertex normals or is flat-shaded (no face-normal corners) and at most
-// max_lane_vertices vertices.
+// max_lane_vertices vertices. The set-up triangles go to `to` (room for
+// SetupGroup::size) in input order without gaps, so that `to` can be a
+// chunk's list itself (assemble.cpp): input triangle k's at
+// to[std::popcount(set_up & ((1u << k) - 1))], with the attributes but flat
+// shading's color (assembly lights `world`, `normal` for it); a surface
+// draw's and the outputs' (setup_surface_outputs) are assembly's.
 using SetupGroupLanes = void (*)(const LaneDraw& draw, const std::uint32_t* indices, int count, SetupGroup& out,
                                  SetupTriangle* to);
 
