@@ -35,6 +35,10 @@ void Bins::build() {
     if (entries_.size() < total) entries_.resize(total);
     for (std::uint32_t i = 0; i < added_; ++i) {
         const TileRange r = rects_[i];
+        if (r.x0 == r.x1 && r.y0 == r.y1) {  // one tile, as in add()
+            entries_[cursor_[std::size_t(r.y0 * tiles_x_ + r.x0)]++] = i;
+            continue;
+        }
         for (int ty = r.y0; ty <= r.y1; ++ty)
             for (int tx = r.x0; tx <= r.x1; ++tx) entries_[cursor_[std::size_t(ty * tiles_x_ + tx)]++] = i;
     }

@@ -38,6 +38,11 @@ public:
         const TileRange r{std::uint16_t(unsigned(t.min_x) / tile_size), std::uint16_t(unsigned(t.min_y) / tile_size),
                           std::uint16_t(unsigned(t.max_x) / tile_size), std::uint16_t(unsigned(t.max_y) / tile_size)};
         rects_[added_++] = r;
+        // Most triangles of a mesh lie in one tile: no loop for them.
+        if (r.x0 == r.x1 && r.y0 == r.y1) {
+            ++cursor_[std::size_t(r.y0 * tiles_x_ + r.x0)];
+            return;
+        }
         for (int ty = r.y0; ty <= r.y1; ++ty)
             for (int tx = r.x0; tx <= r.x1; ++tx) ++cursor_[std::size_t(ty * tiles_x_ + tx)];
     }
