@@ -498,10 +498,37 @@ private:
 
     // ---- accessors -------------------------------------------------------
 
+    // An accessor's elements where they are in their buffer, checked.
+    struct Elements {
+        const tinygltf::Accessor* accessor;
+        std::string place;
+        const unsigned char* base;  // null without a buffer view: the elements are zeros
+        std::size_t stride;
+    };
+
     // The accessor's elements as floats, `components` each, checked against
     // `rule` and against its buffer view and buffer.
     std::vector<float> read_accessor(int index, const std::string& from, const AccessorRule& rule,
                                      int& components) const {
+        const Elements e = elements(index, from, rule, components);
+        const tinygltf::Accessor& accessor = *e.accessor;
+        std::vector<float> values(accessor.count * std::size_t(components), 0.0f);
+        if (e.base == nullptr) return values;
+        convert_elements(accessor.componentType, e.base, accessor.count, e.stride, components, accessor.normalized,
+                         values.data());
+        // Only float components can be non-finite.
+        if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+            const auto bad = std::find_if_not(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
+            if (bad != values.end()) {
+                fail(e.place, "expected finite numbers, got a non-finite one in element " +
+                                  std::to_string(std::size_t(bad - values.begin()) / std::size_t(components)));
+            }
+        }
+        return values;
+    }
+
+    // The checks of read_accessor, and where the elements are.
+    Elements elements(int index, const std::string& from, const AccessorRule& rule, int& components) const {
         if (index < 0 || std::size_t(index) >= model_.accessors.size()) {
             fail(from, "expected an accessor index " + range_text(model_.accessors.size()) + ", got " +
                            std::to_string(index));
@@ -536,9 +563,8 @@ private:
         }
         const std::size_t size = std::size_t(component_bytes(accessor.componentType));
         const std::size_t element = size * std::size_t(components);
-        std::vector<float> values(accessor.count * std::size_t(components), 0.0f);
         // Without a buffer view the elements are zeros (the specification's rule).
-        if (accessor.bufferView < 0) return values;
+        if (accessor.bufferView < 0) return {&accessor, place, nullptr, element};
         if (std::size_t(accessor.bufferView) >= model_.bufferViews.size()) {
             fail(place + "/bufferView", "expected a bufferView index " + range_text(model_.bufferViews.size()) +
                                             ", got " + std::to_string(accessor.bufferView));
@@ -565,18 +591,7 @@ private:
                             std::to_string(accessor.bufferView) + "'s " + std::to_string(view.byteLength) +
                             " bytes, got " + std::to_string(needed) + " bytes needed");
         }
-        const unsigned char* base = buffer.data.data() + view.byteOffset + accessor.byteOffset;
-        convert_elements(accessor.componentType, base, accessor.count, stride, components, accessor.normalized,
-                         values.data());
-        // Only float components can be non-finite.
-        if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
-            const auto bad = std::find_if_not(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
-            if (bad != values.end()) {
-                fail(place, "expected finite numbers, got a non-finite one in element " +
-                                std::to_string(std::size_t(bad - values.begin()) / std::size_t(components)));
-            }
-        }
-        return values;
+        return {&accessor, place, buffer.data.data() + view.byteOffset + accessor.byteOffset, stride};
     }
 
     static std::string type_names(const std::vector<int>& types) {
@@ -677,23 +692,30 @@ private:
         }
         std::vector<std::uint32_t> order;
         if (primitive.indices >= 0) {
-            const std::vector<float> indices =
-                read_accessor(primitive.indices, place + "/indices",
-                              {"indices",
-                               {TINYGLTF_TYPE_SCALAR},
-                               {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                               false},
-                              components);
-            order.reserve(indices.size());
-            for (std::size_t k = 0; k < indices.size(); ++k) {
-                // Integers up to 2^24 are exact in float; larger ones are out of range anyway.
-                if (!(indices[k] < float(count))) {
-                    fail(pointer("accessors", std::size_t(primitive.indices)),
-                         "expected indices < " + std::to_string(count) + " (POSITION's count), got " +
-                             std::to_string(std::uint64_t(indices[k])) + " at element " + std::to_string(k));
-                }
-                order.push_back(std::uint32_t(indices[k]));
+            const Elements e = elements(primitive.indices, place + "/indices",
+                                        {"indices",
+                                         {TINYGLTF_TYPE_SCALAR},
+                                         {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                                         false},
+                                        components);
+            order.resize(e.accessor->count);
+            switch (e.base == nullptr ? 0 : e.accessor->componentType) {
+                case 0: break;  // zeros
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: copy_indices<std::uint8_t>(e, order); break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: copy_indices<std::uint16_t>(e, order); break;
+                default: copy_indices<std::uint32_t>(e, order); break;
+            }
+            // Compared as floats, as every accessor is read: integers up to
+            // 2^24 are exact in float; larger ones are out of range anyway.
+            const float limit = float(count);
+            const auto bad =
+                std::find_if_not(order.begin(), order.end(), [limit](std::uint32_t i) { return float(i) < limit; });
+            if (bad != order.end()) {
+                fail(pointer("accessors", std::size_t(primitive.indices)),
+                     "expected indices < " + std::to_string(count) + " (POSITION's count), got " +
+                         std::to_string(std::uint64_t(float(*bad))) + " at element " +
+                         std::to_string(std::size_t(bad - order.begin())));
             }
         } else {
             order.resize(count);
@@ -702,6 +724,16 @@ private:
         triangulate(std::move(order), mode, place, mesh.indices);
         if (mesh.normals.empty()) compute_vertex_normals(mesh);
         return mesh;
+    }
+
+    // An index accessor's elements of type T as they are.
+    template <class T>
+    static void copy_indices(const Elements& e, std::vector<std::uint32_t>& order) {
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            T value;
+            std::memcpy(&value, e.base + k * e.stride, sizeof value);
+            order[k] = value;
+        }
     }
 
     void triangulate(std::vector<std::uint32_t> order, int mode, const std::string& place,

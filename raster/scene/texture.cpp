@@ -39,22 +39,45 @@ namespace {
 static_assert(STBI_MAX_DIMENSIONS == max_texture_side);
 
 // Level k + 1 from level k: the 2 x 2 box, the last column or row of an odd
-// size dropped (the format's rule).
+// size dropped (the format's rule). Only a side of 1 repeats its texel.
 TextureLevel half(const TextureLevel& level) {
     TextureLevel next{std::max(1, level.width / 2), std::max(1, level.height / 2), {}, {}};
     next.texels.resize(std::size_t(next.width) * std::size_t(next.height));
-    const auto at = [&](int i, int j) {
-        return level.texels[std::size_t(j) * std::size_t(level.width) + std::size_t(i)];
-    };
+    const std::size_t dx = level.width > 1 ? 1 : 0;
+    const std::size_t dy = level.height > 1 ? std::size_t(level.width) : 0;
     for (int j = 0; j < next.height; ++j) {
-        const int j0 = std::min(2 * j, level.height - 1), j1 = std::min(2 * j + 1, level.height - 1);
-        for (int i = 0; i < next.width; ++i) {
-            const int i0 = std::min(2 * i, level.width - 1), i1 = std::min(2 * i + 1, level.width - 1);
-            next.texels[std::size_t(j) * std::size_t(next.width) + std::size_t(i)] =
-                (at(i0, j0) + at(i1, j0) + at(i0, j1) + at(i1, j1)) * 0.25f;
+        const float* row = &level.texels[2 * std::size_t(j) * std::size_t(level.width)].r;
+        float* out = &next.texels[std::size_t(j) * std::size_t(next.width)].r;
+        // Channel by channel, in the order (a + b + c + d) * 0.25 of the vec4
+        // sum, as a loop of floats that vectorizes.
+        for (std::size_t i = 0; i < std::size_t(next.width); ++i) {
+            const float* a = row + 8 * i;
+            const float* b = a + 4 * dx;
+            const float* c = a + 4 * dy;
+            const float* d = c + 4 * dx;
+            for (int k = 0; k < 4; ++k) out[4 * i + std::size_t(k)] = (a[k] + b[k] + c[k] + d[k]) * 0.25f;
         }
     }
     return next;
+}
+
+// A channel as 16-bit unsigned normalized, rounded half up, as lround
+// rounds these non-negative values (equal for every float in [0, 1]:
+// docs/textures.md), in float steps that vectorize: the product's floor is
+// its truncation, and its fraction is exact. A NaN channel packs as 0.
+std::uint32_t unorm16(float c) {
+    const float p = std::min(1.0f, std::max(0.0f, c)) * 65535.0f;
+    const auto floor = std::int32_t(p);
+    return std::uint32_t(floor + std::int32_t(p - float(floor) >= 0.5f));
+}
+
+// A level's `packed` from its texels. Word k packs channels 2k and 2k + 1 of
+// the texels read as floats (R | G << 16, B | A << 16).
+void pack_level(TextureLevel& level) {
+    level.packed.resize(2 * level.texels.size());
+    const float* channels = &level.texels.data()->r;
+    for (std::size_t k = 0; k < level.packed.size(); ++k)
+        level.packed[k] = unorm16(channels[2 * k]) | unorm16(channels[2 * k + 1]) << 16;
 }
 
 std::string size_text(int width, int height) { return std::to_string(width) + " x " + std::to_string(height); }
@@ -114,50 +137,43 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
     texture.wrap_s = wrap_s;
     texture.wrap_t = wrap_t;
     texture.srgb = srgb;
-    TextureLevel base{width, height, std::vector<glm::vec4>(texels), {}};
-    // Each channel's linear value by a table, chosen once.
+    TextureLevel base{width, height, std::vector<glm::vec4>(texels), std::vector<std::uint32_t>(2 * texels)};
+    // Each channel's linear value and its packed word by tables, chosen
+    // once: the words are unorm16 of the very floats stored.
     const pipeline::SrgbDecodeTable& decode = pipeline::srgb_decode8_table();
     std::array<float, 256> unorm{}, color{};
+    std::array<std::uint32_t, 256> unorm_word{}, color_word{};
     for (int c = 0; c < 256; ++c) {
         unorm[std::size_t(c)] = float(c) / 255.0f;
         color[std::size_t(c)] = srgb ? decode[c] : unorm[std::size_t(c)];
+        unorm_word[std::size_t(c)] = unorm16(unorm[std::size_t(c)]);
+        color_word[std::size_t(c)] = unorm16(color[std::size_t(c)]);
     }
     for (int y = 0; y < height; ++y) {
         // Image row y (from the top) is OpenGL's row height - 1 - y.
         const std::uint8_t* row = rgba.data() + std::size_t(y) * std::size_t(width) * 4;
-        glm::vec4* out = base.texels.data() + std::size_t(height - 1 - y) * std::size_t(width);
+        const std::size_t first = std::size_t(height - 1 - y) * std::size_t(width);
+        glm::vec4* out = base.texels.data() + first;
+        std::uint32_t* words = base.packed.data() + 2 * first;
         for (int x = 0; x < width; ++x) {
             const std::uint8_t* t = row + 4 * std::size_t(x);
             out[x] = {color[t[0]], color[t[1]], color[t[2]], unorm[t[3]]};
+            words[2 * x] = color_word[t[0]] | color_word[t[1]] << 16;
+            words[2 * x + 1] = color_word[t[2]] | unorm_word[t[3]] << 16;
         }
     }
     texture.levels.push_back(std::move(base));
     if (filter == TextureFilter::trilinear) {
         while (texture.levels.back().width > 1 || texture.levels.back().height > 1) {
             texture.levels.push_back(half(texture.levels.back()));
+            pack_level(texture.levels.back());
         }
     }
-    pack_texture_levels(texture);
     return texture;
 }
 
 void pack_texture_levels(Texture& texture) {
-    // Rounded half up, as lround rounds these non-negative values (equal for
-    // every float in [0, 1]: docs/textures.md), in float steps that
-    // vectorize: the product's floor is its truncation, and its fraction is
-    // exact. A NaN channel packs as 0.
-    const auto unorm16 = [](float c) {
-        const float p = std::min(1.0f, std::max(0.0f, c)) * 65535.0f;
-        const auto floor = std::int32_t(p);
-        return std::uint32_t(floor + std::int32_t(p - float(floor) >= 0.5f));
-    };
-    for (TextureLevel& level : texture.levels) {
-        // Word k packs channels 2k and 2k + 1 of the texels read as floats (R | G << 16, B | A << 16).
-        level.packed.resize(2 * level.texels.size());
-        const float* channels = &level.texels.data()->r;
-        for (std::size_t k = 0; k < level.packed.size(); ++k)
-            level.packed[k] = unorm16(channels[2 * k]) | unorm16(channels[2 * k + 1]) << 16;
-    }
+    for (TextureLevel& level : texture.levels) pack_level(level);
 }
 
 Texture decode_texture(std::string_view bytes, const std::string& source, const std::string& place, bool srgb,
