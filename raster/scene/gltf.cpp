@@ -949,7 +949,8 @@ Model parse_gltf(std::string_view bytes, const std::filesystem::path& file, cons
 
 Model load_gltf(const std::filesystem::path& file, const LoadOptions& options) {
     const std::uintmax_t max_bytes = options.max_file_bytes != 0 ? options.max_file_bytes : max_obj_file_bytes;
-    return parse_gltf(scene::read_text_file(file, max_bytes), file, options);
+    const scene::FileBytes bytes(file, max_bytes);
+    return parse_gltf(bytes.bytes(), file, options);
 }
 
 }  // namespace raster

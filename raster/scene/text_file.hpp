@@ -11,7 +11,12 @@
 #include <memory>
 #include <string>
 
+#include <string_view>
+
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "raster/error.hpp"
 
@@ -59,5 +64,43 @@ inline std::string read_text_file(const std::filesystem::path& file, std::uintma
     if (std::ferror(stream.get())) throw fail(errno != 0 ? errno : EIO);
     return text;
 }
+
+// A whole binary input file (GLB, binary PLY or STL): a regular file
+// mapped, so that its bytes are neither zeroed nor copied into fresh pages
+// (what read_text_file's read costs, docs/view.md); anything else, and every
+// refusal, as read_text_file reads and words it.
+class FileBytes {
+public:
+    FileBytes(const std::filesystem::path& file, std::uintmax_t max_bytes) {
+        const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd >= 0) {
+            struct stat status {};
+            if (::fstat(fd, &status) == 0 && S_ISREG(status.st_mode) && status.st_size > 0 &&
+                std::uintmax_t(status.st_size) <= max_bytes) {
+                void* map = ::mmap(nullptr, std::size_t(status.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+                if (map != MAP_FAILED) {
+                    map_ = map;
+                    size_ = std::size_t(status.st_size);
+                }
+            }
+            ::close(fd);
+        }
+        if (map_ == nullptr) text_ = read_text_file(file, max_bytes);
+    }
+    FileBytes(const FileBytes&) = delete;
+    FileBytes& operator=(const FileBytes&) = delete;
+    ~FileBytes() {
+        if (map_ != nullptr) ::munmap(map_, size_);
+    }
+
+    std::string_view bytes() const {
+        return map_ != nullptr ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(text_);
+    }
+
+private:
+    void* map_ = nullptr;
+    std::size_t size_ = 0;
+    std::string text_;
+};
 
 }  // namespace raster::scene
