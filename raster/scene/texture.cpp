@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -156,10 +157,16 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
         glm::vec4* out = base.texels.data() + first;
         std::uint32_t* words = base.packed.data() + 2 * first;
         for (int x = 0; x < width; ++x) {
-            const std::uint8_t* t = row + 4 * std::size_t(x);
-            out[x] = {color[t[0]], color[t[1]], color[t[2]], unorm[t[3]]};
-            words[2 * x] = color_word[t[0]] | color_word[t[1]] << 16;
-            words[2 * x + 1] = color_word[t[2]] | unorm_word[t[3]] << 16;
+            std::uint32_t t;
+            std::memcpy(&t, row + 4 * std::size_t(x), 4);
+            const std::uint32_t r = t & 255, g = t >> 8 & 255, b = t >> 16 & 255, a = t >> 24;
+            float* o = &out[x].r;
+            o[0] = color[r];
+            o[1] = color[g];
+            o[2] = color[b];
+            o[3] = unorm[a];
+            words[2 * x] = color_word[r] | color_word[g] << 16;
+            words[2 * x + 1] = color_word[b] | unorm_word[a] << 16;
         }
     }
     texture.levels.push_back(std::move(base));
