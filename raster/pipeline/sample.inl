@@ -5,7 +5,8 @@
 // GL_LINEAR_MIPMAP_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
 // GL_MIRRORED_REPEAT per axis. Texels are linear RGBA (an sRGB image was
 // decoded at load, texture.cpp), packed to 16 bits a channel, so a texel
-// is one 64-bit load a lane.
+// is one 64-bit load a lane and GL_LINEAR's four are one 32-byte load
+// (TextureLevel::footprints).
 // Included by rasterize.inl inside an ISA's namespace, before shade.inl.
 
 template <int N>
@@ -52,9 +53,8 @@ template <int N>
 // Texel index i in [0, size) on a level `size` texels wide, for i in
 // [-1, size) (wrap_below) or [0, size] (wrap_above): repeat wraps round,
 // clamp and mirror (on a folded coordinate, where -1 and size are the
-// mirror images of 0 and size - 1) clamp. GL_LINEAR's lower neighbour at
-// x in [0, size] is in [-1, size) and its upper one in [0, size], so each
-// needs one side.
+// mirror images of 0 and size - 1) clamp: the index of GL_NEAREST's texel
+// on either side of a texel edge.
 template <int N>
 simd::vint<N> wrap_below(simd::vint<N> i, int size, TextureWrap wrap) {
     using I = simd::vint<N>;
@@ -86,18 +86,11 @@ struct TexelWords {
 };
 
 // The texels at `index` (row-major, in range) of a level: one 64-bit load
-// of each lane's RGBA16, in lane order or in pair order.
+// of each lane's RGBA16, in lane order.
 template <int N>
 TexelWords<N> fetch_words(const std::int32_t* words, simd::vint<N> index) {
     TexelWords<N> w;
     gather_pairs(words, index, w.a, w.b);
-    return w;
-}
-
-template <int N>
-TexelWords<N> fetch_pairs(const std::int32_t* words, simd::vint<N> index) {
-    TexelWords<N> w;
-    gather_pair_order(words, index, w.a, w.b);
     return w;
 }
 
@@ -176,40 +169,49 @@ Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const
 }
 
 // GL_LINEAR's four texels on one level, read, with the weights of the
-// upper ones (in 16-bit units), all in pair order: gathered apart from
-// their filtering so that trilinear issues both levels' eight gathers
-// before it waits on any.
+// upper ones (in 16-bit units): gathered apart from their filtering so that
+// trilinear issues both levels' loads before it waits on any. The texels
+// are one footprint (TextureLevel::footprints) a lane, in quad order
+// (math/simd): `quad[k]` the lower column's words, (i, j) then (i, j + 1),
+// and `quad[k + 4]` the upper column's; `alpha` in quad order, `beta` in
+// pair order.
 template <int N>
 struct LinearTaps {
-    TexelWords<N> t00, t10, t01, t11;
-    TexelWords<N> alpha, beta;
+    simd::vint<N> quad[8];
+    simd::vint<N> alpha[4];
+    TexelWords<N> beta;
 };
 
 template <int N>
-[[gnu::always_inline]] inline LinearTaps<N> linear_taps(const Texture& texture, const TextureLevel& level,
-                                                        const Wrapped<N>& s, const Wrapped<N>& t) {
+[[gnu::always_inline]] inline LinearTaps<N> linear_taps(const TextureLevel& level, const Wrapped<N>& s,
+                                                        const Wrapped<N>& t) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
     // Texel centers at (i + 0.5) / size: the four around (x, y), from x - 0.5
     // in 16.16 fixed point (sides up to 8192: below 2^29), whose integer
-    // part is the lower texel and whose fraction the upper ones' weight.
+    // part is the lower texel (-1 to size - 1, wrapped in the footprint)
+    // and whose fraction the upper ones' weight.
     const auto fixed = [](F c, int size) { return round_to_int(c * F(float(size) * 65536.0f) - F(32768.0f)); };
     const I xf = fixed(s.s, level.width), yf = fixed(t.s, level.height);
-    const I i0 = xf >> 16, j0 = yf >> 16;
-    const I ia = wrap_below<N>(i0, level.width, texture.wrap_s);
-    const I ib = wrap_above<N>(i0 + I(1), level.width, texture.wrap_s);
-    const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
-    const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
-    const std::int32_t* words = level_words(level);
-    return {fetch_pairs<N>(words, ra + ia), fetch_pairs<N>(words, ra + ib),  fetch_pairs<N>(words, rb + ia),
-            fetch_pairs<N>(words, rb + ib), pair_weights<N>(xf & I(0xffff)), pair_weights<N>(yf & I(0xffff))};
+    const I index = ((yf >> 16) + I(1)) * I(level.width + 1) + (xf >> 16) + I(1);
+    LinearTaps<N> taps;
+    gather_quad_order(reinterpret_cast<const std::int32_t*>(level.footprints.data()), index, taps.quad);
+    const I alpha = xf & I(0xffff);
+    to_quad_order(alpha | (alpha << 16), taps.alpha);
+    taps.beta = pair_weights<N>(yf & I(0xffff));
+    return taps;
 }
 
-// GL_LINEAR of the taps, in 16-bit fixed point on the texel words (in
-// pair order).
+// GL_LINEAR of the taps, in 16-bit fixed point on the texel words: each
+// column's two texels blended along x (both rows at once, in quad order),
+// then the rows, in pair order.
 template <int N>
 [[gnu::always_inline]] inline TexelWords<N> filter(const LinearTaps<N>& taps) {
-    return lerp16<N>(lerp16<N>(taps.t00, taps.t10, taps.alpha), lerp16<N>(taps.t01, taps.t11, taps.alpha), taps.beta);
+    simd::vint<N> rows[4];
+    for (int k = 0; k < 4; ++k) rows[k] = lerp16<N>(taps.quad[k], taps.quad[k + 4], taps.alpha[k]);
+    TexelWords<N> lower, upper;
+    from_quad_order(rows, lower.a, lower.b, upper.a, upper.b);
+    return lerp16<N>(lower, upper, taps.beta);
 }
 
 // Bilinear samples where each live lane has its own level (`level`, in
@@ -219,7 +221,7 @@ TexelWords<N> sample_levels(const Texture& texture, simd::vint<N> level, const W
                             simd::vbool<N> live, int lo, int hi) {
     using I = simd::vint<N>;
     const auto at = [&](int l) {
-        return lane_order<N>(filter<N>(linear_taps<N>(texture, texture.levels[std::size_t(l)], s, t)));
+        return lane_order<N>(filter<N>(linear_taps<N>(texture.levels[std::size_t(l)], s, t)));
     };
     TexelWords<N> out = at(lo);
     for (int l = lo + 1; l <= hi; ++l) {
@@ -275,7 +277,7 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     const int last = int(texture.levels.size()) - 1;
     if (texture.filter == TextureFilter::nearest) return sample_nearest<N>(texture, texture.levels[0], s, t);
     if (texture.filter == TextureFilter::bilinear || last == 0)
-        return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture, texture.levels[0], s, t))));
+        return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture.levels[0], s, t))));
     const F w(float(texture.levels[0].width)), h(float(texture.levels[0].height));
     const F xu = d.du_dx * w, xv = d.dv_dx * h, yu = d.du_dy * w, yv = d.dv_dy * h;
     const F rho2 = max(madd(xu, xu, xv * xv), madd(yu, yu, yv * yv));
@@ -291,9 +293,9 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     if (lo == hi) {
         // Every live lane on one level (the usual case): both levels'
         // texels are gathered before either is filtered.
-        const LinearTaps<N> near = linear_taps<N>(texture, texture.levels[std::size_t(lo)], s, t);
+        const LinearTaps<N> near = linear_taps<N>(texture.levels[std::size_t(lo)], s, t);
         if (!any(blended)) return unpack<N>(lane_order<N>(filter<N>(near)));
-        const LinearTaps<N> next = linear_taps<N>(texture, texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
+        const LinearTaps<N> next = linear_taps<N>(texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
         return unpack<N>(lane_order<N>(lerp16<N>(filter<N>(near), filter<N>(next), pair_weights<N>(fraction))));
     }
     const TexelWords<N> near = sample_levels<N>(texture, level, s, t, live, lo, hi);
