@@ -128,10 +128,12 @@ inline void from_pair_order(vint<8> lo, vint<8> hi, vint<8>& first, vint<8>& sec
 // leave pair order. Lane loads: a gather would load each 32-bit word apart.
 inline constexpr int quad_lane8(int r, int c) { return 4 * (r / 2) + 2 * c + r % 2; }
 inline void gather_quad_order(const std::int32_t* p, vint<8> i, vint<8> (&q)[8]) {
-    alignas(32) std::int32_t index[8];
-    i.store(index);
+    // Byte offsets, below 2^32: a zero-extended word each.
+    alignas(32) std::uint32_t offset[8];
+    (i << 5).store(reinterpret_cast<std::int32_t*>(offset));
+    const char* bytes = reinterpret_cast<const char*>(p);
     const auto quad = [&](int lane, int half) {
-        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 8 * std::ptrdiff_t(index[lane]) + 4 * half));
+        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + offset[lane] + 16 * half));
     };
     for (int r = 0; r < 4; ++r) {
         for (int half = 0; half < 2; ++half) {

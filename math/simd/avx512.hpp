@@ -144,10 +144,12 @@ inline void from_pair_order(vint<16> lo, vint<16> hi, vint<16>& first, vint<16>&
 // into their halves: a gather would load each 64-bit pair apart.
 inline constexpr int quad_lane16(int r, int c) { return 8 * (r / 2) + 2 * c + r % 2; }
 inline void gather_quad_order(const std::int32_t* p, vint<16> i, vint<16> (&q)[8]) {
-    alignas(64) std::int32_t index[16];
-    i.store(index);
+    // Byte offsets, below 2^32: a zero-extended word each.
+    alignas(64) std::uint32_t offset[16];
+    (i << 5).store(reinterpret_cast<std::int32_t*>(offset));
+    const char* bytes = reinterpret_cast<const char*>(p);
     const auto quad = [&](int lane) {
-        return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 8 * std::ptrdiff_t(index[lane])));
+        return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + offset[lane]));
     };
     const auto two = [&](int a, int b) { return _mm512_inserti64x4(_mm512_castsi256_si512(quad(a)), quad(b), 1); };
     for (int r = 0; r < 4; ++r) {

@@ -35,7 +35,7 @@
 //   lane-wise arithmetic on pairs, such as mulhi16, can take per-lane
 //   operands without moving the pairs);
 //   gather_quad_order(p, i, q): each lane's eight words p[8 i] to
-//   p[8 i + 7], one 32-byte load a lane, in quad order (ISA-defined): q[0]
+//   p[8 i + 7] (32 i below 2^32), one 32-byte load a lane, in quad order (ISA-defined): q[0]
 //   to q[3] hold the lanes' words 0-3 and q[4] to q[7] their words 4-7 in
 //   the same places (so lane-wise arithmetic between q[k] and q[k + 4]
 //   pairs word w with word w + 4 of the same lane); to_quad_order(i, q),

@@ -134,10 +134,12 @@ inline void from_pair_order(vint<4> lo, vint<4> hi, vint<4>& first, vint<4>& sec
 }
 // Quad order: q[k] and q[k + 4] hold lane k's words 0-3 and 4-7.
 inline void gather_quad_order(const std::int32_t* p, vint<4> i, vint<4> (&q)[8]) {
-    alignas(16) std::int32_t index[4];
-    i.store(index);
+    // Byte offsets, below 2^32: a zero-extended word each.
+    alignas(16) std::uint32_t offset[4];
+    (i << 5).store(reinterpret_cast<std::int32_t*>(offset));
+    const char* bytes = reinterpret_cast<const char*>(p);
     for (int k = 0; k < 4; ++k) {
-        const auto* quad = reinterpret_cast<const __m128i*>(p + 8 * std::ptrdiff_t(index[k]));
+        const auto* quad = reinterpret_cast<const __m128i*>(bytes + offset[k]);
         q[k] = _mm_loadu_si128(quad);
         q[k + 4] = _mm_loadu_si128(quad + 1);
     }

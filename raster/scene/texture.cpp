@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -152,22 +153,27 @@ int wrap_neighbour(int i, int size, TextureWrap wrap) {
     return i < 0 ? 0 : size - 1;
 }
 
-// TextureLevel::footprints from `packed`.
+// TextureLevel::footprints from `packed`: a row's entries from its two
+// texel rows, the first and last (whose neighbour may wrap) apart, the
+// others plain copies of two words.
 void build_footprints(TextureLevel& level, TextureWrap wrap_s, TextureWrap wrap_t) {
     const int w = level.width, h = level.height;
     level.footprints.resize(8 * std::size_t(w + 1) * std::size_t(h + 1));
     std::uint32_t* out = level.footprints.data();
-    const auto texel = [&](int i, int j) { return level.packed.data() + 2 * (std::size_t(j) * std::size_t(w) + i); };
     for (int j = -1; j < h; ++j) {
-        const int ja = wrap_neighbour(j, h, wrap_t), jb = wrap_neighbour(j + 1, h, wrap_t);
-        for (int i = -1; i < w; ++i, out += 8) {
-            const int ia = wrap_neighbour(i, w, wrap_s), ib = wrap_neighbour(i + 1, w, wrap_s);
-            const std::uint32_t* corners[4] = {texel(ia, ja), texel(ia, jb), texel(ib, ja), texel(ib, jb)};
-            for (int c = 0; c < 4; ++c) {
-                out[2 * c] = corners[c][0];
-                out[2 * c + 1] = corners[c][1];
-            }
-        }
+        const std::uint32_t* a = level.packed.data() + 2 * std::size_t(wrap_neighbour(j, h, wrap_t)) * std::size_t(w);
+        const std::uint32_t* b =
+            level.packed.data() + 2 * std::size_t(wrap_neighbour(j + 1, h, wrap_t)) * std::size_t(w);
+        const auto entry = [&](int ia, int ib) {
+            std::memcpy(out, a + 2 * ia, 8);
+            std::memcpy(out + 2, b + 2 * ia, 8);
+            std::memcpy(out + 4, a + 2 * ib, 8);
+            std::memcpy(out + 6, b + 2 * ib, 8);
+            out += 8;
+        };
+        entry(wrap_neighbour(-1, w, wrap_s), 0);
+        for (int i = 0; i + 1 < w; ++i) entry(i, i + 1);
+        entry(w - 1, wrap_neighbour(w, w, wrap_s));
     }
 }
 
