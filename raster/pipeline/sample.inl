@@ -5,8 +5,8 @@
 // GL_LINEAR_MIPMAP_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
 // GL_MIRRORED_REPEAT per axis. Texels are linear RGBA (an sRGB image was
 // decoded at load, texture.cpp), packed to 16 bits a channel, so a texel
-// is one 64-bit load a lane and GL_LINEAR's four are one 32-byte load
-// (TextureLevel::footprints).
+// is one 64-bit load a lane, and on a trilinear map GL_LINEAR's four are
+// one 32-byte load (TextureLevel::footprints).
 // Included by rasterize.inl inside an ISA's namespace, before shade.inl.
 
 template <int N>
@@ -53,8 +53,9 @@ template <int N>
 // Texel index i in [0, size) on a level `size` texels wide, for i in
 // [-1, size) (wrap_below) or [0, size] (wrap_above): repeat wraps round,
 // clamp and mirror (on a folded coordinate, where -1 and size are the
-// mirror images of 0 and size - 1) clamp: the index of GL_NEAREST's texel
-// on either side of a texel edge.
+// mirror images of 0 and size - 1) clamp. GL_LINEAR's lower neighbour at
+// x in [0, size] is in [-1, size) and its upper one in [0, size], so each
+// needs one side.
 template <int N>
 simd::vint<N> wrap_below(simd::vint<N> i, int size, TextureWrap wrap) {
     using I = simd::vint<N>;
@@ -86,11 +87,18 @@ struct TexelWords {
 };
 
 // The texels at `index` (row-major, in range) of a level: one 64-bit load
-// of each lane's RGBA16, in lane order.
+// of each lane's RGBA16, in lane order or in pair order.
 template <int N>
 TexelWords<N> fetch_words(const std::int32_t* words, simd::vint<N> index) {
     TexelWords<N> w;
     gather_pairs(words, index, w.a, w.b);
+    return w;
+}
+
+template <int N>
+TexelWords<N> fetch_pairs(const std::int32_t* words, simd::vint<N> index) {
+    TexelWords<N> w;
+    gather_pair_order(words, index, w.a, w.b);
     return w;
 }
 
@@ -168,9 +176,36 @@ Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const
     return unpack<N>(fetch_words<N>(level_words(level), j * I(level.width) + i));
 }
 
-// GL_LINEAR's four texels on one level, read, with the weights of the
-// upper ones (in 16-bit units): gathered apart from their filtering so that
-// trilinear issues both levels' loads before it waits on any. The texels
+// GL_LINEAR on a bilinear map: its four texels gathered from `packed`
+// (one 64-bit load each), wrapped on the one side each can leave the
+// level, filtered in pair order. A trilinear map's texels are read from
+// its footprints (below), which a bilinear one has none of: at the levels
+// trilinear picks, a lane group's footprints share cache lines, but a
+// minified bilinear level is read sparsely, where four times the bytes
+// cost more than the gathers they save (docs/textures.md).
+template <int N>
+TexelWords<N> sample_packed_linear(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s,
+                                   const Wrapped<N>& t) {
+    using F = simd::vfloat<N>;
+    using I = simd::vint<N>;
+    // x - 0.5 in 16.16 fixed point, as linear_taps below.
+    const auto fixed = [](F c, int size) { return round_to_int(c * F(float(size) * 65536.0f) - F(32768.0f)); };
+    const I xf = fixed(s.s, level.width), yf = fixed(t.s, level.height);
+    const I i0 = xf >> 16, j0 = yf >> 16;
+    const I ia = wrap_below<N>(i0, level.width, texture.wrap_s);
+    const I ib = wrap_above<N>(i0 + I(1), level.width, texture.wrap_s);
+    const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
+    const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
+    const std::int32_t* words = level_words(level);
+    const TexelWords<N> alpha = pair_weights<N>(xf & I(0xffff)), beta = pair_weights<N>(yf & I(0xffff));
+    return lerp16<N>(lerp16<N>(fetch_pairs<N>(words, ra + ia), fetch_pairs<N>(words, ra + ib), alpha),
+                     lerp16<N>(fetch_pairs<N>(words, rb + ia), fetch_pairs<N>(words, rb + ib), alpha), beta);
+}
+
+// GL_LINEAR's four texels on one level of a trilinear map, read, with the
+// weights of the upper ones (in 16-bit units): gathered apart from their
+// filtering so that trilinear issues both levels' loads before it waits on
+// any. The texels
 // are one footprint (TextureLevel::footprints) a lane, in quad order
 // (math/simd): `quad[k]` the lower column's words, (i, j) then (i, j + 1),
 // and `quad[k + 4]` the upper column's; `alpha` in quad order, `beta` in
@@ -276,8 +311,9 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     const Wrapped<N> s = wrap_coordinate<N>(u, texture.wrap_s), t = wrap_coordinate<N>(v, texture.wrap_t);
     const int last = int(texture.levels.size()) - 1;
     if (texture.filter == TextureFilter::nearest) return sample_nearest<N>(texture, texture.levels[0], s, t);
-    if (texture.filter == TextureFilter::bilinear || last == 0)
-        return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture.levels[0], s, t))));
+    if (texture.filter == TextureFilter::bilinear)
+        return unpack<N>(lane_order<N>(sample_packed_linear<N>(texture, texture.levels[0], s, t)));
+    if (last == 0) return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture.levels[0], s, t))));
     const F w(float(texture.levels[0].width)), h(float(texture.levels[0].height));
     const F xu = d.du_dx * w, xv = d.dv_dx * h, yu = d.du_dy * w, yv = d.dv_dy * h;
     const F rho2 = max(madd(xu, xu, xv * xv), madd(yu, yu, yv * yv));

@@ -196,7 +196,7 @@ void pack_texture_levels(Texture& texture) {
         for (std::size_t k = 0; k < level.packed.size(); ++k)
             level.packed[k] = unorm16(channels[2 * k]) | unorm16(channels[2 * k + 1]) << 16;
         level.footprints.clear();
-        if (texture.filter != TextureFilter::nearest) build_footprints(level, texture.wrap_s, texture.wrap_t);
+        if (texture.filter == TextureFilter::trilinear) build_footprints(level, texture.wrap_s, texture.wrap_t);
     }
 }
 

@@ -273,8 +273,8 @@ enum class TextureWrap : std::uint8_t { repeat, clamp, mirror };
 // `packed` is what sampling reads: the texels as 16-bit unsigned normalized
 // RGBA (clamped to [0, 1]), two words a texel, R | G << 16 and B | A << 16
 // (half the bytes and half the gathers of floats; 2^-17 from them).
-// `footprints` is what GL_LINEAR reads (a texture whose filter is not
-// nearest): for each lower texel (i, j), i from -1 to width - 1 and j from
+// `footprints` is what GL_LINEAR reads on a trilinear texture (the others
+// have none): for each lower texel (i, j), i from -1 to width - 1 and j from
 // -1 to height - 1, the 2 x 2 texels it filters with, already wrapped by
 // the texture's wrap modes, as 8 words of `packed` (texels (i, j), (i, j + 1),
 // (i + 1, j), (i + 1, j + 1)) at word 8 ((j + 1) (width + 1) + i + 1): one
