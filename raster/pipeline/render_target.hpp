@@ -23,37 +23,11 @@
 #include <span>
 #include <vector>
 
-#include "pipeline/platform.hpp"
+#include "pipeline/uninitialized.hpp"
 #include "raster/framebuffer.hpp"
 #include "raster/limits.hpp"
 
 namespace raster::pipeline {
-
-// Allocates on cache-line boundaries, and from 2 MiB on in whole huge
-// pages (platform.hpp): a multisampled frame's samples at 1080p are 100 MB,
-// which in 4 KiB pages faulted 17,500 times, some 150 ms, before the first
-// frame drew anything (docs/llvmpipe.md).
-template <class T>
-struct LineAligned {
-    using value_type = T;
-    static constexpr std::align_val_t line{64};
-    LineAligned() = default;
-    template <class U>
-    explicit LineAligned(const LineAligned<U>&) {}
-    T* allocate(std::size_t n) {
-        if (n > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_array_new_length();
-        if (n * sizeof(T) >= huge_page) return static_cast<T*>(allocate_huge(n * sizeof(T)));
-        return static_cast<T*>(::operator new(n * sizeof(T), line));
-    }
-    // The unsized form: clang does not declare sized deallocation by default.
-    void deallocate(T* p, std::size_t n) {
-        if (n * sizeof(T) >= huge_page) return std::free(p);
-        ::operator delete(p, line);
-    }
-    // What allocate(n) takes, as memory_needed counts it.
-    static std::uint64_t bytes(std::uint64_t n) { return huge_block_bytes(n * sizeof(T)); }
-    bool operator==(const LineAligned&) const = default;
-};
 
 inline constexpr int block_size = 8;
 inline constexpr int block_pixels = block_size * block_size;
@@ -245,8 +219,9 @@ inline constexpr std::uint32_t background_sample = 0xffffffffu;
 class SampleBuffer {
 public:
     // Room for `tiles` tiles of tile_side x tile_side pixels (a multiple of
-    // block_size) and `workers` scratch tiles at `samples` per pixel; depths
-    // far, colors 0.
+    // block_size) and `workers` scratch tiles at `samples` per pixel, their
+    // values indeterminate and no block live: a frame clears the blocks it
+    // reaches (SampleTile).
     void resize(int tiles, int workers, int tile_side, int samples);
     static std::uint64_t bytes_needed(int tiles, int workers, int tile_side, int samples) {
         const std::uint64_t count = std::uint64_t(tiles) + std::uint64_t(workers);
@@ -256,7 +231,7 @@ public:
     }
     int samples() const { return samples_; }
     // Tile `index`, whose top-left pixel is image pixel (x, y), with
-    // its live mask (every block live after resize) and `touched`.
+    // its live mask and `touched`.
     SampleTile tile(int index, int x, int y, std::uint64_t* touched);
     // Worker `worker`'s scratch tile, placed at image pixel (x, y).
     SampleTile scratch(int worker, int x, int y, std::uint64_t* touched) {
@@ -265,8 +240,12 @@ public:
 
 private:
     int samples_ = 1, tile_side_ = 0, tiles_ = 0;
-    std::vector<float, LineAligned<float>> depth_;
-    std::vector<std::uint32_t, LineAligned<std::uint32_t>> rg_, b_;
+    // Written before they are read: a frame clears the blocks it reaches
+    // (SampleTile), so a fresh buffer (100 MB at 1080p and 4 samples) is
+    // not written whole and its pages are touched only where a frame keeps
+    // a tile's samples.
+    UninitializedVector<float> depth_;
+    UninitializedVector<std::uint32_t> rg_, b_;
     std::vector<std::uint64_t> live_, composed_;  // per tile
 };
 
