@@ -55,9 +55,7 @@ inline void check_model(const raster::Model& model) {
                 const raster::TextureLevel& level = t.levels[k];
                 if (level.width < 1 || level.height < 1 ||
                     level.texels.size() != std::size_t(level.width) * std::size_t(level.height) ||
-                    level.packed.size() != 2 * level.texels.size() ||
-                    (t.filter == raster::TextureFilter::trilinear &&
-                     level.footprints.size() != 8 * std::size_t(level.width + 1) * std::size_t(level.height + 1)))
+                    level.packed.size() != 2 * level.texels.size())
                     std::abort();
                 if (k > 0 && (level.width != std::max(1, t.levels[k - 1].width / 2) ||
                               level.height != std::max(1, t.levels[k - 1].height / 2)))

@@ -58,9 +58,7 @@ void check_texture(const Texture& texture) {
         const TextureLevel& level = texture.levels[k];
         if (level.width < 1 || level.height < 1 || level.width > max_texture_side || level.height > max_texture_side ||
             level.texels.size() != std::size_t(level.width) * std::size_t(level.height) ||
-            level.packed.size() != 2 * level.texels.size() ||
-            (texture.filter == TextureFilter::trilinear &&
-             level.footprints.size() != 8 * std::size_t(level.width + 1) * std::size_t(level.height + 1)))
+            level.packed.size() != 2 * level.texels.size())
             throw Error("Renderer::draw: the texture '" + texture.source + "' level " + std::to_string(k) + " is " +
                         std::to_string(level.width) + " x " + std::to_string(level.height) + " with " +
                         std::to_string(level.texels.size()) + " texels, expected sides from 1 to " +

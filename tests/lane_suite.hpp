@@ -64,8 +64,6 @@ enum class LaneOp {
     gather_pairs_second,
     pair_order_first,
     pair_order_second,
-    quad_order_x,
-    quad_order_y,
     srgb_encode8,
     compress,
     scatter,
@@ -82,9 +80,6 @@ enum class LaneOp {
 // `gather_pairs_first` / `_second` the pair i of j masked to [0, n / 2);
 // `pair_order_first` / `_second` the same pair's words times i (mulhi16),
 // multiplied in pair order (to_pair_order) and then put in lane order;
-// `quad_order_x` / `_y` gather the eight words 8i to 8i + 7 of j (i masked to
-// [0, n / 8)), blend words w and w + 4 by i (to_quad_order, mulhi16), and put
-// words 0-1 (x) or 2-3 (y) of the result in lane order, as first - 7 second;
 // `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
 // `compress` writes compress(i, a < b) to i_out and compress(a, a < b) to
 // f_out; `scatter` fills i_out with -1, then scatters i where a < b to the

@@ -110,18 +110,6 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 put(op == LaneOp::pair_order_first ? first : second);
                 break;
             }
-            case LaneOp::quad_order_x:
-            case LaneOp::quad_order_y: {
-                I q[8], w[4], r[4], x_lo, x_hi, y_lo, y_hi, first, second;
-                gather_quad_order(x.j, i & I(x.n / 8 - 1), q);
-                to_quad_order(i, w);
-                for (int m = 0; m < 4; ++m) r[m] = mulhi16(q[m], w[m]) + q[m + 4];
-                from_quad_order(r, x_lo, x_hi, y_lo, y_hi);
-                if (op == LaneOp::quad_order_x) from_pair_order(x_lo, x_hi, first, second);
-                else from_pair_order(y_lo, y_hi, first, second);
-                put(first - second * I(7));
-                break;
-            }
             case LaneOp::compress:
                 put(compress(i, a < b));
                 compress(a, a < b).store(fo);

@@ -172,7 +172,7 @@ std::shared_ptr<const raster::Texture> level_ramp(int size) {
         const int side = size >> k;
         const float value = float(k) / float(levels - 1);
         const glm::vec4 texel(value, float(k % 2), 1.0f, 1.0f);
-        t.levels.push_back({side, side, std::vector<glm::vec4>(std::size_t(side) * side, texel), {}, {}});
+        t.levels.push_back({side, side, std::vector<glm::vec4>(std::size_t(side) * side, texel), {}});
     }
     raster::pack_texture_levels(t);
     return std::make_shared<const raster::Texture>(std::move(t));

@@ -106,7 +106,7 @@ TEST_CASE("sampling: the packed levels hold each channel rounded to 16 bits as l
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     while (values.size() % 4 != 0 || values.size() < 40000) values.push_back(unit(random));
     Texture t;
-    t.levels.push_back({int(values.size() / 4), 1, std::vector<glm::vec4>(values.size() / 4), {}, {}});
+    t.levels.push_back({int(values.size() / 4), 1, std::vector<glm::vec4>(values.size() / 4), {}});
     std::memcpy(t.levels[0].texels.data(), values.data(), values.size() * sizeof(float));
     pack_texture_levels(t);
     REQUIRE(t.levels[0].packed.size() == values.size() / 2);

@@ -218,7 +218,7 @@ TEST_CASE("surface: a texture whose levels do not hold their texels, or are not 
     SurfaceMaterial m;
     auto by_hand = std::make_shared<Texture>();
     by_hand->source = "by hand";
-    by_hand->levels.push_back({2, 2, std::vector<glm::vec4>(4, glm::vec4(1.0f)), {}, {}});
+    by_hand->levels.push_back({2, 2, std::vector<glm::vec4>(4, glm::vec4(1.0f)), {}});
     m.diffuse_map = by_hand;
     CHECK_THROWS_WITH_AS(renderer.draw_surface(quad, m, glm::mat4(1.0f)),
                          doctest::Contains("the texture 'by hand' level 0 is 2 x 2 with 4 texels"), Error);

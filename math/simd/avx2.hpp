@@ -3,7 +3,6 @@
 // Section order, shared by every width: vbool, vfloat, vint, conversions.
 #pragma once
 
-#include <cstddef>
 #include <cstdint>
 #include <immintrin.h>
 
@@ -123,37 +122,6 @@ inline void from_pair_order(vint<8> lo, vint<8> hi, vint<8>& first, vint<8>& sec
     const __m256i low = _mm256_permutevar8x32_epi32(lo.v, split), high = _mm256_permutevar8x32_epi32(hi.v, split);
     first = _mm256_permute2x128_si256(low, high, 0x20);
     second = _mm256_permute2x128_si256(low, high, 0x31);
-}
-// Quad order: 128-bit half c of q[r] and q[r + 4] holds the words 0-3 and
-// 4-7 of lane 4 (r / 2) + 2 c + r % 2, so that from_quad_order's unpacks
-// leave pair order. Lane loads: a gather would load each 32-bit word apart.
-inline constexpr int quad_lane8(int r, int c) { return 4 * (r / 2) + 2 * c + r % 2; }
-inline void gather_quad_order(const std::int32_t* p, vint<8> i, vint<8> (&q)[8]) {
-    // Byte offsets, below 2^32: a zero-extended word each.
-    alignas(32) std::uint32_t offset[8];
-    (i << 5).store(reinterpret_cast<std::int32_t*>(offset));
-    const char* bytes = reinterpret_cast<const char*>(p);
-    const auto quad = [&](int lane, int half) {
-        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + offset[lane] + 16 * half));
-    };
-    for (int r = 0; r < 4; ++r) {
-        for (int half = 0; half < 2; ++half) {
-            q[r + 4 * half] = _mm256_inserti128_si256(_mm256_castsi128_si256(quad(quad_lane8(r, 0), half)),
-                                                      quad(quad_lane8(r, 1), half), 1);
-        }
-    }
-}
-inline void to_quad_order(vint<8> i, vint<8> (&q)[4]) {
-    for (int r = 0; r < 4; ++r) {
-        const int a = quad_lane8(r, 0), b = quad_lane8(r, 1);
-        q[r] = _mm256_permutevar8x32_epi32(i.v, _mm256_setr_epi32(a, a, a, a, b, b, b, b));
-    }
-}
-inline void from_quad_order(const vint<8> (&r)[4], vint<8>& x_lo, vint<8>& x_hi, vint<8>& y_lo, vint<8>& y_hi) {
-    x_lo = _mm256_unpacklo_epi64(r[0].v, r[1].v);
-    x_hi = _mm256_unpacklo_epi64(r[2].v, r[3].v);
-    y_lo = _mm256_unpackhi_epi64(r[0].v, r[1].v);
-    y_hi = _mm256_unpackhi_epi64(r[2].v, r[3].v);
 }
 inline void gather_pairs(const std::int32_t* p, vint<8> i, vint<8>& first, vint<8>& second) {
     vint<8> lo, hi;

@@ -4,7 +4,6 @@
 // Section order, shared by every width: vbool, vfloat, vint, conversions.
 #pragma once
 
-#include <cstddef>
 #include <cstdint>
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*() values that
 // -Wuninitialized reports at every use (GCC bug 105593, fixed in GCC 13).
@@ -138,39 +137,6 @@ inline void from_pair_order(vint<16> lo, vint<16> hi, vint<16>& first, vint<16>&
     const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
     first = _mm512_permutex2var_epi32(lo.v, even, hi.v);
     second = _mm512_permutex2var_epi32(lo.v, _mm512_add_epi32(even, _mm512_set1_epi32(1)), hi.v);
-}
-// Quad order: 128-bit part c of q[r] and q[r + 4] holds the words 0-3 and
-// 4-7 of lane 8 (r / 2) + 2 c + r % 2, so that from_quad_order's unpacks
-// leave pair order. Lane loads of 32 bytes, two lanes joined and then split
-// into their halves: a gather would load each 64-bit pair apart.
-inline constexpr int quad_lane16(int r, int c) { return 8 * (r / 2) + 2 * c + r % 2; }
-inline void gather_quad_order(const std::int32_t* p, vint<16> i, vint<16> (&q)[8]) {
-    // Byte offsets, below 2^32: a zero-extended word each.
-    alignas(64) std::uint32_t offset[16];
-    (i << 5).store(reinterpret_cast<std::int32_t*>(offset));
-    const char* bytes = reinterpret_cast<const char*>(p);
-    const auto quad = [&](int lane) {
-        return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + offset[lane]));
-    };
-    const auto two = [&](int a, int b) { return _mm512_inserti64x4(_mm512_castsi256_si512(quad(a)), quad(b), 1); };
-    for (int r = 0; r < 4; ++r) {
-        const __m512i first = two(quad_lane16(r, 0), quad_lane16(r, 1));
-        const __m512i second = two(quad_lane16(r, 2), quad_lane16(r, 3));
-        q[r] = _mm512_shuffle_i64x2(first, second, _MM_SHUFFLE(2, 0, 2, 0));
-        q[r + 4] = _mm512_shuffle_i64x2(first, second, _MM_SHUFFLE(3, 1, 3, 1));
-    }
-}
-inline void to_quad_order(vint<16> i, vint<16> (&q)[4]) {
-    for (int r = 0; r < 4; ++r) {
-        const int a = quad_lane16(r, 0), b = quad_lane16(r, 1), c = quad_lane16(r, 2), d = quad_lane16(r, 3);
-        q[r] = _mm512_permutexvar_epi32(_mm512_setr_epi32(a, a, a, a, b, b, b, b, c, c, c, c, d, d, d, d), i.v);
-    }
-}
-inline void from_quad_order(const vint<16> (&r)[4], vint<16>& x_lo, vint<16>& x_hi, vint<16>& y_lo, vint<16>& y_hi) {
-    x_lo = _mm512_unpacklo_epi64(r[0].v, r[1].v);
-    x_hi = _mm512_unpacklo_epi64(r[2].v, r[3].v);
-    y_lo = _mm512_unpackhi_epi64(r[0].v, r[1].v);
-    y_hi = _mm512_unpackhi_epi64(r[2].v, r[3].v);
 }
 inline void gather_pairs(const std::int32_t* p, vint<16> i, vint<16>& first, vint<16>& second) {
     vint<16> lo, hi;

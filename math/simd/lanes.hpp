@@ -35,14 +35,6 @@
 //   to_pair_order(i, lo, hi), each lane of i twice in pair order (so that
 //   lane-wise arithmetic on pairs, such as mulhi16, can take per-lane
 //   operands without moving the pairs);
-//   gather_quad_order(p, i, q): each lane's eight words p[8 i] to
-//   p[8 i + 7] (32 i below 2^32), one 32-byte load a lane, in quad order (ISA-defined): q[0]
-//   to q[3] hold the lanes' words 0-3 and q[4] to q[7] their words 4-7 in
-//   the same places (so lane-wise arithmetic between q[k] and q[k + 4]
-//   pairs word w with word w + 4 of the same lane); to_quad_order(i, q),
-//   each lane of i in the four places of its words in q[0] to q[3]; and
-//   from_quad_order(r, x_lo, x_hi, y_lo, y_hi), from r[0] to r[3] in quad
-//   order, each lane's words 0-1 (x) and 2-3 (y) in pair order;
 //   compress(a, m) and compress(i, m): the lanes where m is set, in lane
 //   order, moved to the lowest lanes (the others unspecified);
 //   scatter(p, i, j, m): p[i] = j of each lane where m is set, in lane

@@ -131,17 +131,6 @@ inline void from_pair_order(vint<1> lo, vint<1> hi, vint<1>& first, vint<1>& sec
 inline void gather_pairs(const std::int32_t* p, vint<1> i, vint<1>& first, vint<1>& second) {
     gather_pair_order(p, i, first, second);
 }
-// One lane: quad order is its eight words in order.
-inline void gather_quad_order(const std::int32_t* p, vint<1> i, vint<1> (&q)[8]) {
-    for (int k = 0; k < 8; ++k) q[k] = p[8 * std::ptrdiff_t(i.v) + k];
-}
-inline void to_quad_order(vint<1> i, vint<1> (&q)[4]) { q[0] = q[1] = q[2] = q[3] = i; }
-inline void from_quad_order(const vint<1> (&r)[4], vint<1>& x_lo, vint<1>& x_hi, vint<1>& y_lo, vint<1>& y_hi) {
-    x_lo = r[0];
-    x_hi = r[1];
-    y_lo = r[2];
-    y_hi = r[3];
-}
 inline vfloat<1> compress(vfloat<1> a, vbool<1>) { return a; }
 inline vint<1> compress(vint<1> a, vbool<1>) { return a; }
 inline void scatter(std::uint32_t* p, vint<1> i, vint<1> a, vbool<1> m) {

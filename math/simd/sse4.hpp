@@ -133,30 +133,6 @@ inline void from_pair_order(vint<4> lo, vint<4> hi, vint<4>& first, vint<4>& sec
     first = _mm_castps_si128(_mm_shuffle_ps(l, h, _MM_SHUFFLE(2, 0, 2, 0)));
     second = _mm_castps_si128(_mm_shuffle_ps(l, h, _MM_SHUFFLE(3, 1, 3, 1)));
 }
-// Quad order: q[k] and q[k + 4] hold lane k's words 0-3 and 4-7.
-inline void gather_quad_order(const std::int32_t* p, vint<4> i, vint<4> (&q)[8]) {
-    // Byte offsets, below 2^32: a zero-extended word each.
-    alignas(16) std::uint32_t offset[4];
-    (i << 5).store(reinterpret_cast<std::int32_t*>(offset));
-    const char* bytes = reinterpret_cast<const char*>(p);
-    for (int k = 0; k < 4; ++k) {
-        const auto* quad = reinterpret_cast<const __m128i*>(bytes + offset[k]);
-        q[k] = _mm_loadu_si128(quad);
-        q[k + 4] = _mm_loadu_si128(quad + 1);
-    }
-}
-inline void to_quad_order(vint<4> i, vint<4> (&q)[4]) {
-    q[0] = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(0, 0, 0, 0));
-    q[1] = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(1, 1, 1, 1));
-    q[2] = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(2, 2, 2, 2));
-    q[3] = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(3, 3, 3, 3));
-}
-inline void from_quad_order(const vint<4> (&r)[4], vint<4>& x_lo, vint<4>& x_hi, vint<4>& y_lo, vint<4>& y_hi) {
-    x_lo = _mm_unpacklo_epi64(r[0].v, r[1].v);
-    x_hi = _mm_unpacklo_epi64(r[2].v, r[3].v);
-    y_lo = _mm_unpackhi_epi64(r[0].v, r[1].v);
-    y_hi = _mm_unpackhi_epi64(r[2].v, r[3].v);
-}
 inline void gather_pairs(const std::int32_t* p, vint<4> i, vint<4>& first, vint<4>& second) {
     vint<4> lo, hi;
     gather_pair_order(p, i, lo, hi);

@@ -5,8 +5,7 @@
 // GL_LINEAR_MIPMAP_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
 // GL_MIRRORED_REPEAT per axis. Texels are linear RGBA (an sRGB image was
 // decoded at load, texture.cpp), packed to 16 bits a channel, so a texel
-// is one 64-bit load a lane, and on a trilinear map GL_LINEAR's four are
-// one 32-byte load (TextureLevel::footprints).
+// is one 64-bit load a lane.
 // Included by rasterize.inl inside an ISA's namespace, before shade.inl.
 
 template <int N>
@@ -176,19 +175,24 @@ Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const
     return unpack<N>(fetch_words<N>(level_words(level), j * I(level.width) + i));
 }
 
-// GL_LINEAR on a bilinear map: its four texels gathered from `packed`
-// (one 64-bit load each), wrapped on the one side each can leave the
-// level, filtered in pair order. A trilinear map's texels are read from
-// its footprints (below), which a bilinear one has none of: at the levels
-// trilinear picks, a lane group's footprints share cache lines, but a
-// minified bilinear level is read sparsely, where four times the bytes
-// cost more than the gathers they save (docs/textures.md).
+// GL_LINEAR's four texels on one level, read, with the weights of the
+// upper ones (in 16-bit units), all in pair order: gathered apart from
+// their filtering so that trilinear issues both levels' eight gathers
+// before it waits on any.
 template <int N>
-TexelWords<N> sample_packed_linear(const Texture& texture, const TextureLevel& level, const Wrapped<N>& s,
-                                   const Wrapped<N>& t) {
+struct LinearTaps {
+    TexelWords<N> t00, t10, t01, t11;
+    TexelWords<N> alpha, beta;
+};
+
+template <int N>
+[[gnu::always_inline]] inline LinearTaps<N> linear_taps(const Texture& texture, const TextureLevel& level,
+                                                        const Wrapped<N>& s, const Wrapped<N>& t) {
     using F = simd::vfloat<N>;
     using I = simd::vint<N>;
-    // x - 0.5 in 16.16 fixed point, as linear_taps below.
+    // Texel centers at (i + 0.5) / size: the four around (x, y), from x - 0.5
+    // in 16.16 fixed point (sides up to 8192: below 2^29), whose integer
+    // part is the lower texel and whose fraction the upper ones' weight.
     const auto fixed = [](F c, int size) { return round_to_int(c * F(float(size) * 65536.0f) - F(32768.0f)); };
     const I xf = fixed(s.s, level.width), yf = fixed(t.s, level.height);
     const I i0 = xf >> 16, j0 = yf >> 16;
@@ -197,56 +201,15 @@ TexelWords<N> sample_packed_linear(const Texture& texture, const TextureLevel& l
     const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
     const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
     const std::int32_t* words = level_words(level);
-    const TexelWords<N> alpha = pair_weights<N>(xf & I(0xffff)), beta = pair_weights<N>(yf & I(0xffff));
-    return lerp16<N>(lerp16<N>(fetch_pairs<N>(words, ra + ia), fetch_pairs<N>(words, ra + ib), alpha),
-                     lerp16<N>(fetch_pairs<N>(words, rb + ia), fetch_pairs<N>(words, rb + ib), alpha), beta);
+    return {fetch_pairs<N>(words, ra + ia), fetch_pairs<N>(words, ra + ib),  fetch_pairs<N>(words, rb + ia),
+            fetch_pairs<N>(words, rb + ib), pair_weights<N>(xf & I(0xffff)), pair_weights<N>(yf & I(0xffff))};
 }
 
-// GL_LINEAR's four texels on one level of a trilinear map, read, with the
-// weights of the upper ones (in 16-bit units): gathered apart from their
-// filtering so that trilinear issues both levels' loads before it waits on
-// any. The texels
-// are one footprint (TextureLevel::footprints) a lane, in quad order
-// (math/simd): `quad[k]` the lower column's words, (i, j) then (i, j + 1),
-// and `quad[k + 4]` the upper column's; `alpha` in quad order, `beta` in
-// pair order.
-template <int N>
-struct LinearTaps {
-    simd::vint<N> quad[8];
-    simd::vint<N> alpha[4];
-    TexelWords<N> beta;
-};
-
-template <int N>
-[[gnu::always_inline]] inline LinearTaps<N> linear_taps(const TextureLevel& level, const Wrapped<N>& s,
-                                                        const Wrapped<N>& t) {
-    using F = simd::vfloat<N>;
-    using I = simd::vint<N>;
-    // Texel centers at (i + 0.5) / size: the four around (x, y), from x - 0.5
-    // in 16.16 fixed point (sides up to 8192: below 2^29), whose integer
-    // part is the lower texel (-1 to size - 1, wrapped in the footprint)
-    // and whose fraction the upper ones' weight.
-    const auto fixed = [](F c, int size) { return round_to_int(c * F(float(size) * 65536.0f) - F(32768.0f)); };
-    const I xf = fixed(s.s, level.width), yf = fixed(t.s, level.height);
-    const I index = ((yf >> 16) + I(1)) * I(level.width + 1) + (xf >> 16) + I(1);
-    LinearTaps<N> taps;
-    gather_quad_order(reinterpret_cast<const std::int32_t*>(level.footprints.data()), index, taps.quad);
-    const I alpha = xf & I(0xffff);
-    to_quad_order(alpha | (alpha << 16), taps.alpha);
-    taps.beta = pair_weights<N>(yf & I(0xffff));
-    return taps;
-}
-
-// GL_LINEAR of the taps, in 16-bit fixed point on the texel words: each
-// column's two texels blended along x (both rows at once, in quad order),
-// then the rows, in pair order.
+// GL_LINEAR of the taps, in 16-bit fixed point on the texel words (in
+// pair order).
 template <int N>
 [[gnu::always_inline]] inline TexelWords<N> filter(const LinearTaps<N>& taps) {
-    simd::vint<N> rows[4];
-    for (int k = 0; k < 4; ++k) rows[k] = lerp16<N>(taps.quad[k], taps.quad[k + 4], taps.alpha[k]);
-    TexelWords<N> lower, upper;
-    from_quad_order(rows, lower.a, lower.b, upper.a, upper.b);
-    return lerp16<N>(lower, upper, taps.beta);
+    return lerp16<N>(lerp16<N>(taps.t00, taps.t10, taps.alpha), lerp16<N>(taps.t01, taps.t11, taps.alpha), taps.beta);
 }
 
 // Bilinear samples where each live lane has its own level (`level`, in
@@ -256,7 +219,7 @@ TexelWords<N> sample_levels(const Texture& texture, simd::vint<N> level, const W
                             simd::vbool<N> live, int lo, int hi) {
     using I = simd::vint<N>;
     const auto at = [&](int l) {
-        return lane_order<N>(filter<N>(linear_taps<N>(texture.levels[std::size_t(l)], s, t)));
+        return lane_order<N>(filter<N>(linear_taps<N>(texture, texture.levels[std::size_t(l)], s, t)));
     };
     TexelWords<N> out = at(lo);
     for (int l = lo + 1; l <= hi; ++l) {
@@ -311,9 +274,8 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     const Wrapped<N> s = wrap_coordinate<N>(u, texture.wrap_s), t = wrap_coordinate<N>(v, texture.wrap_t);
     const int last = int(texture.levels.size()) - 1;
     if (texture.filter == TextureFilter::nearest) return sample_nearest<N>(texture, texture.levels[0], s, t);
-    if (texture.filter == TextureFilter::bilinear)
-        return unpack<N>(lane_order<N>(sample_packed_linear<N>(texture, texture.levels[0], s, t)));
-    if (last == 0) return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture.levels[0], s, t))));
+    if (texture.filter == TextureFilter::bilinear || last == 0)
+        return unpack<N>(lane_order<N>(filter<N>(linear_taps<N>(texture, texture.levels[0], s, t))));
     const F w(float(texture.levels[0].width)), h(float(texture.levels[0].height));
     const F xu = d.du_dx * w, xv = d.dv_dx * h, yu = d.du_dy * w, yv = d.dv_dy * h;
     const F rho2 = max(madd(xu, xu, xv * xv), madd(yu, yu, yv * yv));
@@ -329,9 +291,9 @@ Texel<N> sample_texture(const Texture& texture, simd::vfloat<N> u, simd::vfloat<
     if (lo == hi) {
         // Every live lane on one level (the usual case): both levels'
         // texels are gathered before either is filtered.
-        const LinearTaps<N> near = linear_taps<N>(texture.levels[std::size_t(lo)], s, t);
+        const LinearTaps<N> near = linear_taps<N>(texture, texture.levels[std::size_t(lo)], s, t);
         if (!any(blended)) return unpack<N>(lane_order<N>(filter<N>(near)));
-        const LinearTaps<N> next = linear_taps<N>(texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
+        const LinearTaps<N> next = linear_taps<N>(texture, texture.levels[std::size_t(min_int(lo + 1, last))], s, t);
         return unpack<N>(lane_order<N>(lerp16<N>(filter<N>(near), filter<N>(next), pair_weights<N>(fraction))));
     }
     const TexelWords<N> near = sample_levels<N>(texture, level, s, t, live, lo, hi);

@@ -5,7 +5,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -42,7 +41,7 @@ static_assert(STBI_MAX_DIMENSIONS == max_texture_side);
 // Level k + 1 from level k: the 2 x 2 box, the last column or row of an odd
 // size dropped (the format's rule).
 TextureLevel half(const TextureLevel& level) {
-    TextureLevel next{std::max(1, level.width / 2), std::max(1, level.height / 2), {}, {}, {}};
+    TextureLevel next{std::max(1, level.width / 2), std::max(1, level.height / 2), {}, {}};
     next.texels.resize(std::size_t(next.width) * std::size_t(next.height));
     const auto at = [&](int i, int j) {
         return level.texels[std::size_t(j) * std::size_t(level.width) + std::size_t(i)];
@@ -115,7 +114,7 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
     texture.wrap_s = wrap_s;
     texture.wrap_t = wrap_t;
     texture.srgb = srgb;
-    TextureLevel base{width, height, std::vector<glm::vec4>(texels), {}, {}};
+    TextureLevel base{width, height, std::vector<glm::vec4>(texels), {}};
     // Each channel's linear value by a table, chosen once.
     const pipeline::SrgbDecodeTable& decode = pipeline::srgb_decode8_table();
     std::array<float, 256> unorm{}, color{};
@@ -142,43 +141,6 @@ Texture make_texture(int width, int height, std::span<const std::uint8_t> rgba, 
     return texture;
 }
 
-namespace {
-
-// GL_LINEAR's neighbour of texel i - 1 or i + 1 past a level's side: the
-// other end (repeat) or the edge (clamp, and mirror, whose folded
-// coordinate has the edge texel beyond each end).
-int wrap_neighbour(int i, int size, TextureWrap wrap) {
-    if (i >= 0 && i < size) return i;
-    if (wrap == TextureWrap::repeat) return i < 0 ? i + size : i - size;
-    return i < 0 ? 0 : size - 1;
-}
-
-// TextureLevel::footprints from `packed`: a row's entries from its two
-// texel rows, the first and last (whose neighbour may wrap) apart, the
-// others plain copies of two words.
-void build_footprints(TextureLevel& level, TextureWrap wrap_s, TextureWrap wrap_t) {
-    const int w = level.width, h = level.height;
-    level.footprints.resize(8 * std::size_t(w + 1) * std::size_t(h + 1));
-    std::uint32_t* out = level.footprints.data();
-    for (int j = -1; j < h; ++j) {
-        const std::uint32_t* a = level.packed.data() + 2 * std::size_t(wrap_neighbour(j, h, wrap_t)) * std::size_t(w);
-        const std::uint32_t* b =
-            level.packed.data() + 2 * std::size_t(wrap_neighbour(j + 1, h, wrap_t)) * std::size_t(w);
-        const auto entry = [&](int ia, int ib) {
-            std::memcpy(out, a + 2 * ia, 8);
-            std::memcpy(out + 2, b + 2 * ia, 8);
-            std::memcpy(out + 4, a + 2 * ib, 8);
-            std::memcpy(out + 6, b + 2 * ib, 8);
-            out += 8;
-        };
-        entry(wrap_neighbour(-1, w, wrap_s), 0);
-        for (int i = 0; i + 1 < w; ++i) entry(i, i + 1);
-        entry(w - 1, wrap_neighbour(w, w, wrap_s));
-    }
-}
-
-}  // namespace
-
 void pack_texture_levels(Texture& texture) {
     // Rounded half up, as lround rounds these non-negative values (equal for
     // every float in [0, 1]: docs/textures.md), in float steps that
@@ -195,8 +157,6 @@ void pack_texture_levels(Texture& texture) {
         const float* channels = &level.texels.data()->r;
         for (std::size_t k = 0; k < level.packed.size(); ++k)
             level.packed[k] = unorm16(channels[2 * k]) | unorm16(channels[2 * k + 1]) << 16;
-        level.footprints.clear();
-        if (texture.filter == TextureFilter::trilinear) build_footprints(level, texture.wrap_s, texture.wrap_t);
     }
 }
 

@@ -273,20 +273,12 @@ enum class TextureWrap : std::uint8_t { repeat, clamp, mirror };
 // `packed` is what sampling reads: the texels as 16-bit unsigned normalized
 // RGBA (clamped to [0, 1]), two words a texel, R | G << 16 and B | A << 16
 // (half the bytes and half the gathers of floats; 2^-17 from them).
-// `footprints` is what GL_LINEAR reads on a trilinear texture (the others
-// have none): for each lower texel (i, j), i from -1 to width - 1 and j from
-// -1 to height - 1, the 2 x 2 texels it filters with, already wrapped by
-// the texture's wrap modes, as 8 words of `packed` (texels (i, j), (i, j + 1),
-// (i + 1, j), (i + 1, j + 1)) at word 8 ((j + 1) (width + 1) + i + 1): one
-// 32-byte load instead of four (32 bytes a texel; docs/textures.md).
-// make_texture fills both; pack_texture_levels does for a texture built by
-// hand, or whose filter or wrap modes changed.
+// make_texture fills it; pack_texture_levels does for a texture built by hand.
 struct TextureLevel {
     int width = 0;
     int height = 0;
     std::vector<glm::vec4> texels;
     std::vector<std::uint32_t> packed;
-    std::vector<std::uint32_t> footprints;
 };
 
 // A decoded image with its sampling state. Texels are stored linear (an
@@ -302,8 +294,7 @@ struct Texture {
 
 // Limits of one image, so that a small hostile PNG or JPEG cannot ask for
 // gigabytes: each side at most 8192 texels, at most 2^24 texels (a
-// 4096 x 4096 image: 256 MiB of linear texels, 341 MiB with its mipmaps;
-// with `packed` and `footprints`, 56 bytes a texel: 1.17 GiB).
+// 4096 x 4096 image: 256 MiB of linear texels, 341 MiB with its mipmaps).
 inline constexpr int max_texture_side = 8192;
 inline constexpr std::size_t max_texture_texels = std::size_t(1) << 24;
 
