@@ -64,6 +64,8 @@ enum class LaneOp {
     gather_pairs_second,
     pair_order_first,
     pair_order_second,
+    adjacent_pairs_first,
+    adjacent_pairs_second,
     srgb_encode8,
     compress,
     scatter,
@@ -80,6 +82,9 @@ enum class LaneOp {
 // `gather_pairs_first` / `_second` the pair i of j masked to [0, n / 2);
 // `pair_order_first` / `_second` the same pair's words times i (mulhi16),
 // multiplied in pair order (to_pair_order) and then put in lane order;
+// `adjacent_pairs_first` / `_second` the pairs i and i + 1 of j (i masked
+// to [0, n / 4)) read at once (gather_adjacent_pair_order), the first
+// pair's words or the second's put in lane order, as first - 7 second;
 // `srgb_encode8` encodes a, in [0, 1] (pipeline/color.hpp).
 // `compress` writes compress(i, a < b) to i_out and compress(a, a < b) to
 // f_out; `scatter` fills i_out with -1, then scatters i where a < b to the

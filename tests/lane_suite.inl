@@ -110,6 +110,15 @@ void apply_lanes(LaneOp op, const LaneArgs& x) {
                 put(op == LaneOp::pair_order_first ? first : second);
                 break;
             }
+            case LaneOp::adjacent_pairs_first:
+            case LaneOp::adjacent_pairs_second: {
+                I lo, hi, next_lo, next_hi, first, second;
+                gather_adjacent_pair_order(x.j, i & I(x.n / 4 - 1), lo, hi, next_lo, next_hi);
+                if (op == LaneOp::adjacent_pairs_first) from_pair_order(lo, hi, first, second);
+                else from_pair_order(next_lo, next_hi, first, second);
+                put(first - second * I(7));
+                break;
+            }
             case LaneOp::compress:
                 put(compress(i, a < b));
                 compress(a, a < b).store(fo);

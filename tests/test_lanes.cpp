@@ -175,7 +175,9 @@ TEST_SUITE("lanes") {
                        {LaneOp::gather_pairs_first, "gather_pairs_first"},
                        {LaneOp::gather_pairs_second, "gather_pairs_second"},
                        {LaneOp::pair_order_first, "pair_order_first"},
-                       {LaneOp::pair_order_second, "pair_order_second"}};
+                       {LaneOp::pair_order_second, "pair_order_second"},
+                       {LaneOp::adjacent_pairs_first, "adjacent_pairs_first"},
+                       {LaneOp::adjacent_pairs_second, "adjacent_pairs_second"}};
         for (const auto& op : int_ops)
             check_same_ints(run(simd, op.op, in), run(&apply_lanes_scalar, op.op, in), op.name);
 

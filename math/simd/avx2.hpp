@@ -112,6 +112,22 @@ inline void gather_pair_order(const std::int32_t* p, vint<8> i, vint<8>& lo, vin
     lo = _mm256_i32gather_epi64(q, _mm256_castsi256_si128(i.v), 8);
     hi = _mm256_i32gather_epi64(q, _mm256_extracti128_si256(i.v, 1), 8);
 }
+// Lanes 2 k and 2 k + 1 in 128-bit half k of the two vectors the unpacks
+// interleave, so the even and odd lanes' pairs alternate as in pair order.
+inline void gather_adjacent_pair_order(const std::int32_t* p, vint<8> i, vint<8>& lo, vint<8>& hi, vint<8>& next_lo,
+                                       vint<8>& next_hi) {
+    // Byte offsets, below 2^32: a zero-extended word each.
+    alignas(32) std::uint32_t offset[8];
+    (i << 3).store(reinterpret_cast<std::int32_t*>(offset));
+    const char* bytes = reinterpret_cast<const char*>(p);
+    const auto two = [&](int k) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + offset[k])); };
+    const auto join = [&](int a, int b) { return _mm256_inserti128_si256(_mm256_castsi128_si256(two(a)), two(b), 1); };
+    const __m256i even_lo = join(0, 2), odd_lo = join(1, 3), even_hi = join(4, 6), odd_hi = join(5, 7);
+    lo = _mm256_unpacklo_epi64(even_lo, odd_lo);
+    next_lo = _mm256_unpackhi_epi64(even_lo, odd_lo);
+    hi = _mm256_unpacklo_epi64(even_hi, odd_hi);
+    next_hi = _mm256_unpackhi_epi64(even_hi, odd_hi);
+}
 inline void to_pair_order(vint<8> i, vint<8>& lo, vint<8>& hi) {
     lo = _mm256_permutevar8x32_epi32(i.v, _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3));
     hi = _mm256_permutevar8x32_epi32(i.v, _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7));

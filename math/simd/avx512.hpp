@@ -128,6 +128,27 @@ inline void gather_pair_order(const std::int32_t* p, vint<16> i, vint<16>& lo, v
     lo = _mm512_i32gather_epi64(_mm512_castsi512_si256(i.v), p, 8);
     hi = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(i.v, 1), p, 8);
 }
+// Lanes 2 k and 2 k + 1 in 128-bit part k of the two vectors the unpacks
+// interleave, so the even and odd lanes' pairs alternate as in pair order.
+inline void gather_adjacent_pair_order(const std::int32_t* p, vint<16> i, vint<16>& lo, vint<16>& hi,
+                                       vint<16>& next_lo, vint<16>& next_hi) {
+    // Byte offsets, below 2^32: a zero-extended word each.
+    alignas(64) std::uint32_t offset[16];
+    (i << 3).store(reinterpret_cast<std::int32_t*>(offset));
+    const char* bytes = reinterpret_cast<const char*>(p);
+    const auto two = [&](int k) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + offset[k])); };
+    const auto join = [&](int a) {
+        __m512i v = _mm512_castsi128_si512(two(a));
+        v = _mm512_inserti32x4(v, two(a + 2), 1);
+        v = _mm512_inserti32x4(v, two(a + 4), 2);
+        return _mm512_inserti32x4(v, two(a + 6), 3);
+    };
+    const __m512i even_lo = join(0), odd_lo = join(1), even_hi = join(8), odd_hi = join(9);
+    lo = _mm512_unpacklo_epi64(even_lo, odd_lo);
+    next_lo = _mm512_unpackhi_epi64(even_lo, odd_lo);
+    hi = _mm512_unpacklo_epi64(even_hi, odd_hi);
+    next_hi = _mm512_unpackhi_epi64(even_hi, odd_hi);
+}
 inline void to_pair_order(vint<16> i, vint<16>& lo, vint<16>& hi) {
     lo = _mm512_permutexvar_epi32(_mm512_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7), i.v);
     hi = _mm512_permutexvar_epi32(_mm512_setr_epi32(8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13, 14, 14, 15, 15), i.v);

@@ -34,7 +34,11 @@
 //   from_pair_order(lo, hi, a, b) that puts them in lane order, and
 //   to_pair_order(i, lo, hi), each lane of i twice in pair order (so that
 //   lane-wise arithmetic on pairs, such as mulhi16, can take per-lane
-//   operands without moving the pairs);
+//   operands without moving the pairs); and
+//   gather_adjacent_pair_order(p, i, lo, hi, next_lo, next_hi), the pairs
+//   i and i + 1 of each lane (8 i below 2^32) as gather_pair_order(p, i,
+//   lo, hi) and gather_pair_order(p, i + 1, next_lo, next_hi) give them, from
+//   one 128-bit load a lane;
 //   compress(a, m) and compress(i, m): the lanes where m is set, in lane
 //   order, moved to the lowest lanes (the others unspecified);
 //   scatter(p, i, j, m): p[i] = j of each lane where m is set, in lane

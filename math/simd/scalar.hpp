@@ -123,6 +123,11 @@ inline void gather_pair_order(const std::int32_t* p, vint<1> i, vint<1>& lo, vin
     lo = p[2 * std::ptrdiff_t(i.v)];
     hi = p[2 * std::ptrdiff_t(i.v) + 1];
 }
+inline void gather_adjacent_pair_order(const std::int32_t* p, vint<1> i, vint<1>& lo, vint<1>& hi, vint<1>& next_lo,
+                                       vint<1>& next_hi) {
+    gather_pair_order(p, i, lo, hi);
+    gather_pair_order(p, i + vint<1>(1), next_lo, next_hi);
+}
 inline void to_pair_order(vint<1> i, vint<1>& lo, vint<1>& hi) { lo = hi = i; }
 inline void from_pair_order(vint<1> lo, vint<1> hi, vint<1>& first, vint<1>& second) {
     first = lo;

@@ -124,6 +124,19 @@ inline void gather_pair_order(const std::int32_t* p, vint<4> i, vint<4>& lo, vin
     lo = _mm_unpacklo_epi64(pair(_mm_cvtsi128_si32(i.v)), pair(_mm_extract_epi32(i.v, 1)));
     hi = _mm_unpacklo_epi64(pair(_mm_extract_epi32(i.v, 2)), pair(_mm_extract_epi32(i.v, 3)));
 }
+inline void gather_adjacent_pair_order(const std::int32_t* p, vint<4> i, vint<4>& lo, vint<4>& hi, vint<4>& next_lo,
+                                       vint<4>& next_hi) {
+    // Byte offsets, below 2^32: a zero-extended word each.
+    alignas(16) std::uint32_t offset[4];
+    (i << 3).store(reinterpret_cast<std::int32_t*>(offset));
+    const char* bytes = reinterpret_cast<const char*>(p);
+    const auto two = [&](int k) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + offset[k])); };
+    const __m128i l0 = two(0), l1 = two(1), l2 = two(2), l3 = two(3);
+    lo = _mm_unpacklo_epi64(l0, l1);
+    next_lo = _mm_unpackhi_epi64(l0, l1);
+    hi = _mm_unpacklo_epi64(l2, l3);
+    next_hi = _mm_unpackhi_epi64(l2, l3);
+}
 inline void to_pair_order(vint<4> i, vint<4>& lo, vint<4>& hi) {
     lo = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(1, 1, 0, 0));
     hi = _mm_shuffle_epi32(i.v, _MM_SHUFFLE(3, 3, 2, 2));

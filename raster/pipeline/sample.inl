@@ -5,7 +5,8 @@
 // GL_LINEAR_MIPMAP_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
 // GL_MIRRORED_REPEAT per axis. Texels are linear RGBA (an sRGB image was
 // decoded at load, texture.cpp), packed to 16 bits a channel, so a texel
-// is one 64-bit load a lane.
+// is one 64-bit load a lane, and GL_LINEAR's two texels of a row one
+// 128-bit load where neither wraps.
 // Included by rasterize.inl inside an ISA's namespace, before shade.inl.
 
 template <int N>
@@ -101,6 +102,13 @@ TexelWords<N> fetch_pairs(const std::int32_t* words, simd::vint<N> index) {
     return w;
 }
 
+// The texels at `index` and `index + 1` (both in range) in pair order, from
+// one 128-bit load a lane.
+template <int N>
+void fetch_adjacent_pairs(const std::int32_t* words, simd::vint<N> index, TexelWords<N>& first, TexelWords<N>& second) {
+    gather_adjacent_pair_order(words, index, first.a, first.b, second.a, second.b);
+}
+
 template <int N>
 TexelWords<N> lane_order(const TexelWords<N>& pairs) {
     TexelWords<N> w;
@@ -177,8 +185,8 @@ Texel<N> sample_nearest(const Texture& texture, const TextureLevel& level, const
 
 // GL_LINEAR's four texels on one level, read, with the weights of the
 // upper ones (in 16-bit units), all in pair order: gathered apart from
-// their filtering so that trilinear issues both levels' eight gathers
-// before it waits on any.
+// their filtering so that trilinear issues both levels' loads before it
+// waits on any.
 template <int N>
 struct LinearTaps {
     TexelWords<N> t00, t10, t01, t11;
@@ -201,8 +209,21 @@ template <int N>
     const I ra = wrap_below<N>(j0, level.height, texture.wrap_t) * I(level.width);
     const I rb = wrap_above<N>(j0 + I(1), level.height, texture.wrap_t) * I(level.width);
     const std::int32_t* words = level_words(level);
-    return {fetch_pairs<N>(words, ra + ia), fetch_pairs<N>(words, ra + ib),  fetch_pairs<N>(words, rb + ia),
-            fetch_pairs<N>(words, rb + ib), pair_weights<N>(xf & I(0xffff)), pair_weights<N>(yf & I(0xffff))};
+    LinearTaps<N> taps;
+    taps.alpha = pair_weights<N>(xf & I(0xffff));
+    taps.beta = pair_weights<N>(yf & I(0xffff));
+    if (!any((i0 < I(0)) | (i0 >= I(level.width - 1)))) {
+        // No lane's two columns wrap round the row: each row's two texels
+        // are side by side in `packed`, one 128-bit load.
+        fetch_adjacent_pairs<N>(words, ra + ia, taps.t00, taps.t10);
+        fetch_adjacent_pairs<N>(words, rb + ia, taps.t01, taps.t11);
+    } else {
+        taps.t00 = fetch_pairs<N>(words, ra + ia);
+        taps.t10 = fetch_pairs<N>(words, ra + ib);
+        taps.t01 = fetch_pairs<N>(words, rb + ia);
+        taps.t11 = fetch_pairs<N>(words, rb + ib);
+    }
+    return taps;
 }
 
 // GL_LINEAR of the taps, in 16-bit fixed point on the texel words (in
