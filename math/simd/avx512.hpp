@@ -130,8 +130,8 @@ inline void gather_pair_order(const std::int32_t* p, vint<16> i, vint<16>& lo, v
 }
 // Lanes 2 k and 2 k + 1 in 128-bit part k of the two vectors the unpacks
 // interleave, so the even and odd lanes' pairs alternate as in pair order.
-inline void gather_adjacent_pair_order(const std::int32_t* p, vint<16> i, vint<16>& lo, vint<16>& hi,
-                                       vint<16>& next_lo, vint<16>& next_hi) {
+inline void gather_adjacent_pair_order(const std::int32_t* p, vint<16> i, vint<16>& lo, vint<16>& hi, vint<16>& next_lo,
+                                       vint<16>& next_hi) {
     // Byte offsets, below 2^32: a zero-extended word each.
     alignas(64) std::uint32_t offset[16];
     (i << 3).store(reinterpret_cast<std::int32_t*>(offset));
