@@ -142,24 +142,24 @@ public:
 
 private:
     void keep(const SetupTriangle* t) {
-        if (d_.options.shading != Shading::flat) {
-            if (!d_.surface.empty()) store_at(surfaces_, surface_);
-            if (d_.outputs) {
-                output_.triangle = triangle_;
-                store_at(outputs_, output_);
-            }
-            if (t != nullptr) {
-                bins_.add(*t);
-                out_.push_back(*t);
-                return;
-            }
-            bins_.add(out_.staging());
-            out_.commit();
+        if (d_.options.shading == Shading::flat) {
+            if (t != nullptr) queue_[queued_] = *t;
+            queue_output_[queued_].triangle = triangle_;
+            lit_by_[queued_++] = std::uint8_t(points_ - 1);
             return;
         }
-        if (t != nullptr) queue_[queued_] = *t;
-        queue_output_[queued_].triangle = triangle_;
-        lit_by_[queued_++] = std::uint8_t(points_ - 1);
+        if (!d_.surface.empty()) store_at(surfaces_, surface_);
+        if (d_.outputs) {
+            output_.triangle = triangle_;
+            store_at(outputs_, output_);
+        }
+        if (t != nullptr) {
+            bins_.add(*t);
+            out_.push_back(*t);
+        } else {
+            bins_.add(out_.staging());
+            out_.commit();
+        }
     }
 
     // At the index the triangle being pushed gets in out_.
